@@ -1,0 +1,31 @@
+"""Every error luciole raises on purpose, with a message a user can act on."""
+
+from __future__ import annotations
+
+
+class LucioleError(Exception):
+    """Base class of all luciole errors."""
+
+
+class ValidationError(LucioleError, ValueError):
+    """A value given through the Python API is out of range, of the wrong shape, or NaN."""
+
+
+class SceneFileError(LucioleError):
+    """A scene file is unreadable or invalid; the message names the file and the key."""
+
+
+class ResourceError(LucioleError):
+    """A mesh, texture or other file is missing or cannot be read; the message names the path."""
+
+
+class ShaderError(LucioleError):
+    """A shader failed to compile or link; the message names the .glsl file and line."""
+
+
+class ContextError(LucioleError):
+    """No OpenGL 3.3 context could be created."""
+
+
+class AnimationError(LucioleError, ValueError):
+    """A keyframe track is invalid; the message names the track and the key."""

@@ -1,0 +1,107 @@
+"""Triangle geometry: positions, normals, texture coordinates and indices (pure data)."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from luciole.errors import ValidationError
+
+_ids = itertools.count(1)
+
+
+class Geometry:
+    """An indexed triangle mesh.
+
+    Attributes
+    ----------
+    positions : (N, 3) float32
+        Vertex positions in the mesh's local space.
+    normals : (N, 3) float32
+        Unit vertex normals.
+    uvs : (N, 2) float32
+        Texture coordinates, ``v = 0`` at the bottom of the image as in OpenGL.
+    indices : (M, 3) uint32
+        Counter-clockwise triangles (front faces).
+
+    ``version`` grows whenever the arrays are replaced, so the renderer uploads a geometry
+    again only after it changed.
+    """
+
+    def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None):
+        self.name = name
+        self.id = next(_ids)
+        self.version = 0
+        self.set_arrays(positions, normals, uvs, indices)
+
+    def set_arrays(self, positions, normals=None, uvs=None, indices=None) -> None:
+        """Replace the arrays (validated); missing normals are computed, missing uvs are 0."""
+        positions = _array(positions, np.float32, 3, "positions")
+        n = len(positions)
+        if indices is None:
+            if n % 3:
+                raise ValidationError(f"positions: {n} vertices is not a whole number of triangles")
+            indices = np.arange(n, dtype=np.uint32).reshape(-1, 3)
+        indices = np.asarray(indices)
+        if indices.size and (indices.min() < 0 or indices.max() >= n):
+            raise ValidationError(f"indices: expected values in [0, {n}), got {indices.max()}")
+        indices = _array(indices, np.uint32, 3, "indices")
+        normals = vertex_normals(positions, indices) if normals is None else normals
+        normals = _array(normals, np.float32, 3, "normals", rows=n)
+        uvs = np.zeros((n, 2), np.float32) if uvs is None else uvs
+        uvs = _array(uvs, np.float32, 2, "uvs", rows=n)
+        self.positions, self.normals, self.uvs, self.indices = positions, normals, uvs, indices
+        self.version += 1
+
+    def __repr__(self) -> str:
+        label = f" {self.name!r}" if self.name else ""
+        return f"<Geometry{label}: {self.vertex_count} vertices, {self.triangle_count} triangles>"
+
+    @property
+    def vertex_count(self) -> int:
+        return len(self.positions)
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.indices)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of the positions."""
+        if not len(self.positions):
+            return np.zeros((2, 3), np.float32)
+        return np.stack([self.positions.min(axis=0), self.positions.max(axis=0)])
+
+    def interleaved(self) -> np.ndarray:
+        """Vertex data as one float32 array, per vertex ``position(3) normal(3) uv(2)``."""
+        return np.hstack([self.positions, self.normals, self.uvs]).astype(np.float32)
+
+
+def _array(value, dtype, columns: int, name: str, rows: int | None = None) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=np.float64 if dtype == np.float32 else np.int64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{name}: expected a numeric array") from None
+    if array.ndim == 1 and array.size % columns == 0:
+        array = array.reshape(-1, columns)
+    if array.ndim != 2 or array.shape[1] != columns:
+        raise ValidationError(f"{name}: expected shape (N, {columns}), got {array.shape}")
+    if rows is not None and len(array) != rows:
+        raise ValidationError(f"{name}: expected {rows} rows (one per vertex), got {len(array)}")
+    if dtype == np.float32 and not np.all(np.isfinite(array)):
+        raise ValidationError(f"{name}: expected finite numbers (found NaN or infinity)")
+    return np.ascontiguousarray(array, dtype=dtype)
+
+
+def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Area-weighted smooth vertex normals of an indexed triangle mesh."""
+    p = np.asarray(positions, np.float64)
+    tri = np.asarray(indices, np.int64).reshape(-1, 3)
+    face = np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]])
+    normals = np.zeros_like(p)
+    for k in range(3):
+        np.add.at(normals, tri[:, k], face)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    fallback = np.array([0.0, 1.0, 0.0])
+    return np.where(length > 1e-20, normals / np.maximum(length, 1e-20), fallback)

@@ -1,0 +1,237 @@
+"""Light sources of the Phong model (pure data; the renderer packs them for the GPU).
+
+For a surface point ``P`` with unit normal ``N``, unit vector to the camera ``V`` and material
+colours ``Ka, Kd, Ks`` and shininess ``s``, every light contributes (classic Phong, not
+Blinn-Phong)::
+
+    L        = -direction                       (directional)
+             = normalize(position - P)          (point, spot)
+    diffuse  = max(N . L, 0)
+    specular = pow(clamp(V . reflect(-L, N), 0, 1), s)
+    colour   = La*Ka + diffuse*Ld*Kd + specular*Ls*Ks
+
+Point and spot lights multiply all three terms (ambient included) by the attenuation
+``1 / (constant + linear*d + quadratic*d^2)`` with ``d = |position - P|``. Spot lights
+multiply the diffuse and specular terms by the cone factor
+``clamp((cos_theta - cos(outer)) / (cos(inner) - cos(outer)), 0, 1)`` with
+``cos_theta = L . -direction``; with ``inner == outer`` it is a hard cut-off (1 inside, 0
+outside). The sum over all lights is clamped to [0, 1] (linear colour, no gamma).
+
+Positions and directions are in the light node's local space and follow its parents.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.math.vectors import as_finite_scalar, as_finite_vector, normalize
+from luciole.scene.node import Node
+
+
+def _colour(value, name: str) -> np.ndarray:
+    c = as_finite_vector(np.broadcast_to(np.asarray(value, dtype=float), (3,)), 3, name)
+    if np.any(c < 0):
+        raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c)}")
+    return c
+
+
+def _direction(value, name: str) -> np.ndarray:
+    d = as_finite_vector(value, 3, name)
+    normalize(d, name)  # rejects a zero-length direction
+    return d
+
+
+class Light(Node):
+    """Base of all lights: the ambient, diffuse and specular colours (linear RGB, >= 0)."""
+
+    def __init__(self, ambient=0.0, diffuse=1.0, specular=1.0, *, name=None, **node_kwargs):
+        super().__init__(name, **node_kwargs)
+        self.ambient = ambient
+        self.diffuse = diffuse
+        self.specular = specular
+        self.enabled = True
+
+    @property
+    def ambient(self) -> np.ndarray:
+        """Ambient colour ``La`` (linear RGB; a scalar means grey)."""
+        return self._ambient.copy()
+
+    @ambient.setter
+    def ambient(self, value) -> None:
+        self._ambient = _colour(value, f"{type(self).__name__}.ambient")
+
+    @property
+    def diffuse(self) -> np.ndarray:
+        """Diffuse colour ``Ld`` (linear RGB; may exceed 1 for a bright light)."""
+        return self._diffuse.copy()
+
+    @diffuse.setter
+    def diffuse(self, value) -> None:
+        self._diffuse = _colour(value, f"{type(self).__name__}.diffuse")
+
+    @property
+    def specular(self) -> np.ndarray:
+        """Specular colour ``Ls`` (linear RGB)."""
+        return self._specular.copy()
+
+    @specular.setter
+    def specular(self, value) -> None:
+        self._specular = _colour(value, f"{type(self).__name__}.specular")
+
+
+class DirectionalLight(Light):
+    """A light infinitely far away whose rays travel along ``direction`` (need not be unit).
+
+    ``L = -normalize(world direction)``; no attenuation.
+    """
+
+    def __init__(self, direction=(0.0, -1.0, 0.0), ambient=0.0, diffuse=1.0, specular=1.0, **kw):
+        super().__init__(ambient, diffuse, specular, **kw)
+        self.direction = direction
+
+    @property
+    def direction(self) -> np.ndarray:
+        return self._direction.copy()
+
+    @direction.setter
+    def direction(self, value) -> None:
+        self._direction = _direction(value, f"{type(self).__name__}.direction")
+
+    @property
+    def world_direction(self) -> np.ndarray:
+        """Unit direction of travel of the light in world space."""
+        return normalize(self.world_matrix[:3, :3] @ self._direction, "world direction")
+
+
+class PointLight(Light):
+    """A light at ``position`` (the node's translation) radiating in all directions.
+
+    All three terms are scaled by ``1 / (constant + linear*d + quadratic*d^2)``; the three
+    coefficients are >= 0 and not all zero.
+    """
+
+    def __init__(
+        self,
+        position=(0.0, 0.0, 0.0),
+        ambient=0.0,
+        diffuse=1.0,
+        specular=1.0,
+        constant: float = 1.0,
+        linear: float = 0.0,
+        quadratic: float = 0.0,
+        **kw,
+    ):
+        kw.setdefault("translation", position)
+        super().__init__(ambient, diffuse, specular, **kw)
+        self.set_attenuation(constant, linear, quadratic)
+
+    @property
+    def position(self) -> np.ndarray:
+        """The light's position relative to its parent (the same as ``translation``)."""
+        return self.translation
+
+    @position.setter
+    def position(self, value) -> None:
+        self.translation = value
+
+    def set_attenuation(self, constant: float, linear: float, quadratic: float) -> None:
+        """Set the three attenuation coefficients at once (checked together)."""
+        values = [
+            as_finite_scalar(v, f"{type(self).__name__}.{n}")
+            for v, n in ((constant, "constant"), (linear, "linear"), (quadratic, "quadratic"))
+        ]
+        for v, n in zip(values, ("constant", "linear", "quadratic"), strict=True):
+            if v < 0:
+                raise ValidationError(f"{type(self).__name__}.{n}: expected >= 0, got {v}")
+        if sum(values) <= 0:
+            raise ValidationError(
+                f"{type(self).__name__}: constant + linear + quadratic must not all be zero "
+                "(the attenuation 1 / (c + l*d + q*d^2) would divide by zero)"
+            )
+        self._constant, self._linear, self._quadratic = values
+
+    @property
+    def constant(self) -> float:
+        return self._constant
+
+    @constant.setter
+    def constant(self, value: float) -> None:
+        self.set_attenuation(value, self._linear, self._quadratic)
+
+    @property
+    def linear(self) -> float:
+        return self._linear
+
+    @linear.setter
+    def linear(self, value: float) -> None:
+        self.set_attenuation(self._constant, value, self._quadratic)
+
+    @property
+    def quadratic(self) -> float:
+        return self._quadratic
+
+    @quadratic.setter
+    def quadratic(self, value: float) -> None:
+        self.set_attenuation(self._constant, self._linear, value)
+
+
+class SpotLight(PointLight):
+    """A point light restricted to a cone around ``direction``.
+
+    ``inner_angle`` and ``outer_angle`` are half-angles from the axis in degrees, in (0, 90],
+    ``inner_angle <= outer_angle``. Between them the light fades linearly in cosine; equal
+    angles give the report's hard cut-off.
+    """
+
+    def __init__(
+        self,
+        position=(0.0, 0.0, 0.0),
+        direction=(0.0, -1.0, 0.0),
+        ambient=0.0,
+        diffuse=1.0,
+        specular=1.0,
+        constant: float = 1.0,
+        linear: float = 0.0,
+        quadratic: float = 0.0,
+        inner_angle: float = 20.0,
+        outer_angle: float = 30.0,
+        **kw,
+    ):
+        super().__init__(position, ambient, diffuse, specular, constant, linear, quadratic, **kw)
+        self.direction = direction
+        self.set_cone(inner_angle, outer_angle)
+
+    direction = DirectionalLight.direction
+    world_direction = DirectionalLight.world_direction
+
+    def set_cone(self, inner_angle: float, outer_angle: float) -> None:
+        """Set both half-angles (degrees) at once, checked together."""
+        inner = as_finite_scalar(inner_angle, "SpotLight.inner_angle")
+        outer = as_finite_scalar(outer_angle, "SpotLight.outer_angle")
+        for v, n in ((inner, "inner_angle"), (outer, "outer_angle")):
+            if not 0.0 < v <= 90.0:
+                raise ValidationError(
+                    f"SpotLight.{n}: expected a half-angle in (0, 90] degrees, got {v}"
+                )
+        if inner > outer:
+            raise ValidationError(
+                f"SpotLight: inner_angle ({inner}) must not exceed outer_angle ({outer})"
+            )
+        self._inner_angle, self._outer_angle = inner, outer
+
+    @property
+    def inner_angle(self) -> float:
+        return self._inner_angle
+
+    @inner_angle.setter
+    def inner_angle(self, value: float) -> None:
+        self.set_cone(value, self._outer_angle)
+
+    @property
+    def outer_angle(self) -> float:
+        return self._outer_angle
+
+    @outer_angle.setter
+    def outer_angle(self, value: float) -> None:
+        self.set_cone(self._inner_angle, value)

@@ -1,0 +1,48 @@
+"""Validated conversion of user input to NumPy vectors."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+
+
+def as_finite_vector(value, size: int, name: str) -> np.ndarray:
+    """Return ``value`` as a float64 vector of ``size`` finite numbers.
+
+    Raises
+    ------
+    ValidationError
+        If the value has another length, is not numeric, or holds NaN or infinity.
+    """
+    try:
+        array = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValidationError(
+            f"{name}: expected {size} numbers, got {value!r}"
+        ) from None
+    if array.shape != (size,):
+        raise ValidationError(f"{name}: expected {size} numbers, got {array.size} ({value!r})")
+    if not np.all(np.isfinite(array)):
+        raise ValidationError(f"{name}: expected finite numbers, got {value!r} (NaN or infinity)")
+    return array
+
+
+def as_finite_scalar(value, name: str) -> float:
+    """Return ``value`` as a finite float, or raise :class:`ValidationError`."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{name}: expected a number, got {value!r}") from None
+    if not np.isfinite(number):
+        raise ValidationError(f"{name}: expected a finite number, got {value!r}")
+    return number
+
+
+def normalize(vector, name: str = "vector") -> np.ndarray:
+    """Return ``vector`` scaled to unit length; a zero-length vector is an error."""
+    v = np.asarray(vector, dtype=np.float64)
+    length = float(np.linalg.norm(v))
+    if not np.isfinite(length) or length < 1e-12:
+        raise ValidationError(f"{name}: expected a non-zero direction, got {tuple(v.tolist())}")
+    return v / length

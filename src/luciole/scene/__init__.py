@@ -1,0 +1,9 @@
+"""Scene graph: nodes, meshes, cameras and the scene root (pure data, no GL)."""
+
+from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.mesh import Mesh
+from luciole.scene.node import Node
+from luciole.scene.scene import Scene
+from luciole.scene.transform import Transform
+
+__all__ = ["Camera", "Mesh", "Node", "OrthographicCamera", "PerspectiveCamera", "Scene", "Transform"]

@@ -1,0 +1,185 @@
+"""The scene-graph node: parent/children, an inherited transform and a geometry-only one."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from luciole.animation.animatable import Animatable
+from luciole.errors import ValidationError
+from luciole.scene.transform import Transform
+
+
+class Node(Animatable):
+    """A node of the scene hierarchy.
+
+    Every node has two transforms, as in the original teaching framework:
+
+    * ``transform`` (``translation``, ``rotation``, ``scale``, ``matrix``) is relative to the
+      parent and inherited by the children;
+    * ``geometry_transform`` (``geometry_translation``, ...) applies to this node's own
+      geometry only (a mesh's shape), never to its children.
+
+    ``world_matrix = parent.world_matrix @ matrix`` is derived on every access, so it is never
+    stale. Meshes, lights and cameras are nodes and follow their parents.
+    """
+
+    def __init__(
+        self,
+        name: str | None = None,
+        *,
+        translation=(0.0, 0.0, 0.0),
+        rotation=(0.0, 0.0, 0.0, 1.0),
+        scale=1.0,
+        matrix=None,
+        visible: bool = True,
+    ):
+        self.name = name
+        self.visible = bool(visible)
+        self.transform = Transform(translation, rotation, scale)
+        if matrix is not None:
+            self.transform.matrix = matrix
+        self.geometry_transform = Transform()
+        self._parent: Node | None = None
+        self._children: list[Node] = []
+
+    def __repr__(self) -> str:
+        label = f" {self.name!r}" if self.name else ""
+        return f"<{type(self).__name__}{label}>"
+
+    # -- hierarchy ---------------------------------------------------------------------------
+    @property
+    def parent(self) -> Node | None:
+        return self._parent
+
+    @property
+    def children(self) -> tuple[Node, ...]:
+        return tuple(self._children)
+
+    def add(self, *nodes: Node) -> Node:
+        """Attach ``nodes`` as children (re-parenting them if needed); returns the first."""
+        if not nodes:
+            raise ValidationError("add: expected at least one node")
+        for node in nodes:
+            if not isinstance(node, Node):
+                raise ValidationError(f"add: expected a Node, got {type(node).__name__}")
+            ancestor: Node | None = self
+            while ancestor is not None:
+                if ancestor is node:
+                    raise ValidationError(f"add: {node!r} is an ancestor of {self!r} (a cycle)")
+                ancestor = ancestor._parent
+            if node._parent is not None:
+                node._parent.remove(node)
+            node._parent = self
+            self._children.append(node)
+        return nodes[0]
+
+    def remove(self, node: Node) -> None:
+        """Detach a child."""
+        try:
+            self._children.remove(node)
+        except ValueError:
+            raise ValidationError(f"remove: {node!r} is not a child of {self!r}") from None
+        node._parent = None
+
+    def traverse(self) -> Iterator[Node]:
+        """This node and all its descendants, depth first, parents before children."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node._children))
+
+    def find(self, name: str) -> Node | None:
+        """The first node in this subtree called ``name``, or None."""
+        return next((n for n in self.traverse() if n.name == name), None)
+
+    # -- inherited transform -----------------------------------------------------------------
+    @property
+    def translation(self) -> np.ndarray:
+        return self.transform.translation
+
+    @translation.setter
+    def translation(self, value) -> None:
+        self.transform.translation = value
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Unit quaternion ``(x, y, z, w)``."""
+        return self.transform.rotation
+
+    @rotation.setter
+    def rotation(self, value) -> None:
+        self.transform.rotation = value
+
+    @property
+    def scale(self) -> np.ndarray:
+        return self.transform.scale
+
+    @scale.setter
+    def scale(self, value) -> None:
+        self.transform.scale = value
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """Local 4x4 matrix relative to the parent, ``T @ R @ S``; settable."""
+        return self.transform.matrix
+
+    @matrix.setter
+    def matrix(self, value) -> None:
+        self.transform.matrix = value
+
+    # -- geometry-only transform -------------------------------------------------------------
+    @property
+    def geometry_translation(self) -> np.ndarray:
+        return self.geometry_transform.translation
+
+    @geometry_translation.setter
+    def geometry_translation(self, value) -> None:
+        self.geometry_transform.translation = value
+
+    @property
+    def geometry_rotation(self) -> np.ndarray:
+        return self.geometry_transform.rotation
+
+    @geometry_rotation.setter
+    def geometry_rotation(self, value) -> None:
+        self.geometry_transform.rotation = value
+
+    @property
+    def geometry_scale(self) -> np.ndarray:
+        return self.geometry_transform.scale
+
+    @geometry_scale.setter
+    def geometry_scale(self, value) -> None:
+        self.geometry_transform.scale = value
+
+    @property
+    def geometry_matrix(self) -> np.ndarray:
+        """This node's geometry-only 4x4 matrix, not inherited by children; settable."""
+        return self.geometry_transform.matrix
+
+    @geometry_matrix.setter
+    def geometry_matrix(self, value) -> None:
+        self.geometry_transform.matrix = value
+
+    # -- derived -----------------------------------------------------------------------------
+    @property
+    def world_matrix(self) -> np.ndarray:
+        """4x4 local-to-world matrix of this node (children inherit it)."""
+        m = self.transform.matrix
+        node = self._parent
+        while node is not None:
+            m = node.transform.matrix @ m
+            node = node._parent
+        return m
+
+    @property
+    def geometry_world_matrix(self) -> np.ndarray:
+        """4x4 matrix this node's own geometry is drawn with: ``world_matrix @ geometry_matrix``."""
+        return self.world_matrix @ self.geometry_transform.matrix
+
+    @property
+    def world_position(self) -> np.ndarray:
+        return self.world_matrix[:3, 3].copy()

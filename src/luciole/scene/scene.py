@@ -1,0 +1,71 @@
+"""The root of a scene: background colour, effects and the node hierarchy."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.lights import Light
+from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.scene.camera import Camera
+from luciole.scene.mesh import Mesh
+from luciole.scene.node import Node
+
+
+class Scene(Node):
+    """The root node of everything rendered together.
+
+    Parameters
+    ----------
+    background : RGB triple, linear, default grey 0.8 like the report's scene
+    duration : float or None
+        Scene-wide loop length in seconds (the report loops every 4 s); None = no loop.
+    """
+
+    def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None):
+        super().__init__(name=name)
+        self.background = background
+        self.duration = duration
+        self.fog = None
+        self.camera: Camera | None = None
+
+    @property
+    def background(self) -> np.ndarray:
+        return self._background.copy()
+
+    @background.setter
+    def background(self, value) -> None:
+        c = np.broadcast_to(np.asarray(value, dtype=float), (3,))
+        self._background = as_finite_vector(c, 3, "Scene.background")
+
+    @property
+    def duration(self) -> float | None:
+        return self._duration
+
+    @duration.setter
+    def duration(self, value: float | None) -> None:
+        if value is not None:
+            value = as_finite_scalar(value, "Scene.duration")
+            if value <= 0:
+                raise ValidationError(f"Scene.duration: expected > 0 seconds, got {value}")
+        self._duration = value
+
+    def meshes(self) -> list[Mesh]:
+        """Visible meshes (a hidden node hides its subtree)."""
+        return [n for n in self._visible_nodes() if isinstance(n, Mesh)]
+
+    def lights(self) -> list[Light]:
+        """Enabled lights in visible subtrees."""
+        return [n for n in self._visible_nodes() if isinstance(n, Light) and n.enabled]
+
+    def cameras(self) -> list[Camera]:
+        return [n for n in self.traverse() if isinstance(n, Camera)]
+
+    def _visible_nodes(self):
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            if not node.visible:
+                continue
+            yield node
+            stack.extend(reversed(node.children))

@@ -1,0 +1,67 @@
+"""Translation / rotation / scale with a matrix view, used twice by every node."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.math.quaternion import quat_normalize
+from luciole.math.transforms import compose_trs, decompose_trs
+from luciole.math.vectors import as_finite_vector
+
+
+class Transform:
+    """A ``T @ R @ S`` transform; ``rotation`` is a unit quaternion ``(x, y, z, w)``."""
+
+    __slots__ = ("_translation", "_rotation", "_scale")
+
+    def __init__(self, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), scale=1.0):
+        self.translation = translation
+        self.rotation = rotation
+        self.scale = scale
+
+    @property
+    def translation(self) -> np.ndarray:
+        return self._translation.copy()
+
+    @translation.setter
+    def translation(self, value) -> None:
+        self._translation = as_finite_vector(value, 3, "translation")
+
+    @property
+    def rotation(self) -> np.ndarray:
+        return self._rotation.copy()
+
+    @rotation.setter
+    def rotation(self, value) -> None:
+        self._rotation = quat_normalize(as_finite_vector(value, 4, "rotation (x, y, z, w)"))
+
+    @property
+    def scale(self) -> np.ndarray:
+        return self._scale.copy()
+
+    @scale.setter
+    def scale(self, value) -> None:
+        if np.ndim(value) == 0:
+            value = (value, value, value)
+        s = as_finite_vector(value, 3, "scale")
+        if np.any(np.abs(s) < 1e-12):
+            raise ValidationError(f"scale: expected non-zero factors, got {tuple(s.tolist())}")
+        self._scale = s
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """The 4x4 matrix ``T @ R @ S``; setting it decomposes it (no shear allowed)."""
+        return compose_trs(self._translation, self._rotation, self._scale)
+
+    @matrix.setter
+    def matrix(self, value) -> None:
+        self._translation, self._rotation, self._scale = decompose_trs(value)
+
+    @property
+    def is_identity(self) -> bool:
+        return (
+            not self._translation.any()
+            and np.allclose(self._rotation, (0, 0, 0, 1))
+            and np.allclose(self._scale, 1.0)
+        )
