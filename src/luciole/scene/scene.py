@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.lights import Light
 from luciole.math.vectors import as_finite_scalar, as_finite_vector
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
@@ -54,8 +53,10 @@ class Scene(Node):
         """Visible meshes (a hidden node hides its subtree)."""
         return [n for n in self._visible_nodes() if isinstance(n, Mesh)]
 
-    def lights(self) -> list[Light]:
+    def lights(self) -> list:
         """Enabled lights in visible subtrees."""
+        from luciole.lights import Light  # lights.py imports the scene package
+
         return [n for n in self._visible_nodes() if isinstance(n, Light) and n.enabled]
 
     def cameras(self) -> list[Camera]:
