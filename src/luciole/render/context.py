@@ -1,0 +1,49 @@
+"""Creating the OpenGL context: headless EGL first (Mesa llvmpipe or a GPU), then the default."""
+
+from __future__ import annotations
+
+import os
+
+import moderngl
+
+from luciole.errors import ContextError
+
+REQUIRED_VERSION = 330
+
+
+def create_context(backend: str | None = None) -> moderngl.Context:
+    """A standalone (headless) OpenGL 3.3 core context.
+
+    ``backend`` (or the ``LUCIOLE_GL_BACKEND`` environment variable) forces a glcontext
+    backend such as ``"egl"``; by default EGL is tried, then the platform default.
+    """
+    backend = backend or os.environ.get("LUCIOLE_GL_BACKEND")
+    attempts = [backend] if backend else ["egl", None]
+    errors = []
+    for candidate in attempts:
+        try:
+            kwargs = {"backend": candidate} if candidate else {}
+            ctx = moderngl.create_context(standalone=True, require=REQUIRED_VERSION, **kwargs)
+        except Exception as exc:  # glcontext raises bare Exceptions with the driver's reason
+            errors.append(f"{candidate or 'default'}: {exc}")
+            continue
+        ctx.extra = {"backend": candidate or "default"}
+        return ctx
+    raise ContextError(
+        "could not create an OpenGL 3.3 core context ("
+        + "; ".join(errors)
+        + "). On Linux install Mesa's EGL and DRI drivers (Debian: libegl1 libgl1-mesa-dri)."
+    )
+
+
+def context_info(ctx: moderngl.Context) -> dict[str, str]:
+    """Renderer, version, vendor, GLSL version and backend of ``ctx``."""
+    info = ctx.info
+    extra = getattr(ctx, "extra", None) or {}
+    return {
+        "renderer": info.get("GL_RENDERER", "?"),
+        "version": info.get("GL_VERSION", "?"),
+        "vendor": info.get("GL_VENDOR", "?"),
+        "glsl": info.get("GL_SHADING_LANGUAGE_VERSION", "?"),
+        "backend": extra.get("backend", "window") if isinstance(extra, dict) else "window",
+    }

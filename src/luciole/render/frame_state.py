@@ -1,0 +1,81 @@
+"""Flatten a scene once per frame into pure data the GL passes consume."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.render.light_packing import PackedLights, pack_lights
+from luciole.scene.camera import Camera
+from luciole.scene.mesh import Mesh
+from luciole.scene.scene import Scene
+
+
+@dataclass
+class DrawItem:
+    """One mesh to draw: its world matrix (geometry transform included) and normal matrix."""
+
+    mesh: Mesh
+    model: np.ndarray
+    normal_matrix: np.ndarray
+
+
+@dataclass
+class FrameState:
+    """Everything a frame needs, in world space, computed once (no GL)."""
+
+    scene: Scene
+    camera: Camera
+    view: np.ndarray
+    projection: np.ndarray
+    camera_position: np.ndarray
+    background: np.ndarray
+    draw_items: list[DrawItem]
+    lights: PackedLights
+    light_objects: list = field(default_factory=list)
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.projection @ self.view
+
+    @property
+    def triangle_count(self) -> int:
+        return sum(item.mesh.geometry.triangle_count for item in self.draw_items)
+
+
+def build_frame_state(scene: Scene, camera: Camera | None, aspect: float) -> FrameState:
+    """World matrices, draw items and packed lights of ``scene`` seen by ``camera``."""
+    if not isinstance(scene, Scene):
+        raise ValidationError(f"render: expected a luciole Scene, got {type(scene).__name__}")
+    camera = camera if camera is not None else scene.camera
+    if camera is None:
+        raise ValidationError("render: no camera given and the scene has no scene.camera")
+    if not isinstance(camera, Camera):
+        raise ValidationError(f"render: expected a Camera, got {type(camera).__name__}")
+    items = []
+    stack = [(scene, np.eye(4))]
+    while stack:  # one pass, parents before children: each world matrix computed once
+        node, parent_world = stack.pop()
+        if not node.visible:
+            continue
+        world = parent_world @ node.transform.matrix
+        if isinstance(node, Mesh) and node.geometry.triangle_count:
+            model = world @ node.geometry_transform.matrix
+            normal_matrix = np.linalg.inv(model[:3, :3]).T
+            items.append(DrawItem(node, model, normal_matrix))
+        stack.extend((child, world) for child in reversed(node.children))
+    lights = scene.lights()
+    view = camera.view_matrix
+    return FrameState(
+        scene=scene,
+        camera=camera,
+        view=view,
+        projection=camera.projection_matrix(aspect),
+        camera_position=camera.world_position,
+        background=scene.background,
+        draw_items=items,
+        lights=pack_lights(lights),
+        light_objects=lights,
+    )

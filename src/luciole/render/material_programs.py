@@ -1,0 +1,71 @@
+"""Which GLSL program draws each material type, and how its uniforms are set.
+
+Material classes stay pure data; this registry is the only place that knows their GPU side.
+New material kinds register here (looked up along the class's MRO).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from luciole.materials import Material, PhongMaterial
+
+Binder = Callable[[moderngl.Program, Material, object], None]
+
+
+@dataclass(frozen=True)
+class MaterialProgram:
+    """The program files of a material kind and the function that sets its uniforms.
+
+    ``bind(program, material, renderer)`` is called before each draw; it may use the
+    renderer's caches (textures) and must only touch texture units >= 1 (0 holds lights).
+    """
+
+    vertex: str
+    fragment: str
+    bind: Binder
+    defines: tuple = ()
+
+
+_REGISTRY: dict[type, MaterialProgram] = {}
+
+
+def register_material_program(material_type: type, program: MaterialProgram) -> None:
+    _REGISTRY[material_type] = program
+
+
+def material_program(material: Material) -> MaterialProgram:
+    for cls in type(material).__mro__:
+        if cls in _REGISTRY:
+            return _REGISTRY[cls]
+    raise TypeError(f"no GPU program is registered for {type(material).__name__}")
+
+
+def set_uniform(program: moderngl.Program, name: str, value) -> None:
+    """Set ``name`` if the program uses it (unused uniforms are optimized away)."""
+    uniform = program.get(name, None)
+    if uniform is None:
+        return
+    if isinstance(value, np.ndarray):
+        uniform.write(np.ascontiguousarray(value, np.float32).tobytes())
+    else:
+        uniform.value = value
+
+
+def bind_phong_coefficients(program: moderngl.Program, material: PhongMaterial) -> None:
+    """The ``u_material`` struct of ``phong_material.glsl``."""
+    set_uniform(program, "u_material.ambient", material._ambient)
+    set_uniform(program, "u_material.diffuse", material._diffuse)
+    set_uniform(program, "u_material.specular", material._specular)
+    set_uniform(program, "u_material.shininess", max(material._shininess, 1e-4))
+
+
+def _bind_phong(program: moderngl.Program, material: PhongMaterial, renderer) -> None:
+    bind_phong_coefficients(program, material)
+
+
+register_material_program(PhongMaterial, MaterialProgram("surface.vert", "phong.frag", _bind_phong))

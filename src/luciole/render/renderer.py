@@ -1,0 +1,229 @@
+"""The Renderer: owns the GL state of one context and draws scenes into images."""
+
+from __future__ import annotations
+
+import time as _time
+
+import moderngl
+import numpy as np
+
+from luciole.render.context import context_info, create_context
+from luciole.render.frame_state import FrameState, build_frame_state
+from luciole.render.gpu_cache import GeometryCache
+from luciole.render.light_packing import LIGHT_TEXELS, PackedLights
+from luciole.render.material_programs import material_program, set_uniform
+from luciole.render.programs import ProgramCache
+from luciole.render.targets import SceneTarget, check_samples, check_size
+from luciole.scene.camera import Camera
+from luciole.scene.scene import Scene
+from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
+
+LIGHT_UNIT = 0  # texture unit of the light records; materials use units >= 1
+
+
+def matrix_bytes(m: np.ndarray) -> bytes:
+    """A NumPy row-major matrix as the column-major float32 bytes GLSL expects."""
+    return np.ascontiguousarray(m.T, np.float32).tobytes()
+
+
+class Renderer:
+    """Draws scenes with one OpenGL context, keeping GPU resources between frames.
+
+    Parameters
+    ----------
+    width, height : int
+        Size of the images in pixels.
+    samples : int
+        Multisample anti-aliasing: 0 (off, default), 2, 4, 8...
+    ctx : moderngl.Context, optional
+        An existing context (the viewer's window); by default a headless one is created
+        (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
+
+    Meshes are uploaded once and again only when their geometry changes; light records are
+    re-uploaded only when they change. ``render`` returns (H, W, 3) uint8 linear RGB,
+    row 0 at the top.
+    """
+
+    def __init__(self, width: int = 640, height: int = 480, *, samples: int = 0,
+                 ctx: moderngl.Context | None = None, backend: str | None = None):  # fmt: skip
+        width, height = check_size(width, height)
+        self._owns_ctx = ctx is None
+        self.ctx = ctx if ctx is not None else create_context(backend)
+        self.samples = check_samples(self.ctx, samples)
+        self.programs = ProgramCache(self.ctx)
+        self.geometries = GeometryCache(self.ctx)
+        self.textures = None  # texture cache: set by the texturing module when it lands
+        self.post_passes: list = []  # post-processing passes, applied in order
+        self.wireframe = False
+        self.stats: dict = {}
+        self._light_texture: moderngl.Texture | None = None
+        self._light_bytes: bytes | None = None
+        self.light_uploads = 0
+        self._target = SceneTarget(self.ctx, width, height, self.samples)
+        self.last_frame: FrameState | None = None
+
+    # -- size and lifetime -------------------------------------------------------------------
+    @property
+    def size(self) -> tuple[int, int]:
+        return self._target.size
+
+    @property
+    def width(self) -> int:
+        return self._target.size[0]
+
+    @property
+    def height(self) -> int:
+        return self._target.size[1]
+
+    @property
+    def target(self) -> SceneTarget:
+        """The offscreen target the scene is drawn into (colour and depth textures)."""
+        return self._target
+
+    def resize(self, width: int, height: int) -> None:
+        width, height = check_size(width, height)
+        if (width, height) != self._target.size:
+            self._target.release()
+            self._target = SceneTarget(self.ctx, width, height, self.samples)
+
+    def release(self) -> None:
+        """Free every GPU resource (and the context if this renderer created it)."""
+        self._target.release()
+        self.geometries.release()
+        self.programs.release()
+        if self._light_texture is not None:
+            self._light_texture.release()
+        if self._owns_ctx:
+            self.ctx.release()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+    def info(self) -> dict[str, str]:
+        """OpenGL renderer, version, vendor, GLSL version and backend."""
+        return context_info(self.ctx)
+
+    # -- shaders -----------------------------------------------------------------------------
+    def reload_shaders(self) -> None:
+        """Recompile all programs from the .glsl files; on error the old ones stay in use."""
+        self.programs.reload()
+        self.geometries.forget_all_programs()
+
+    @staticmethod
+    def shader_paths() -> list:
+        """Every GLSL file the renderer may compile (for file watchers)."""
+        return sorted(CHUNK_DIR.glob("*.glsl")) + sorted(PROGRAM_DIR.glob("*.*"))
+
+    # -- drawing -----------------------------------------------------------------------------
+    def render(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
+        """Draw ``scene`` (at animation ``time`` if given) and return the (H, W, 3) uint8 image."""
+        self.draw(scene, camera, time=time)
+        return self.read()
+
+    def render_to(self, framebuffer: moderngl.Framebuffer, scene: Scene,
+                  camera: Camera | None = None, *, time: float | None = None) -> None:  # fmt: skip
+        """Draw like :meth:`render`, then copy the image into ``framebuffer`` (same size)."""
+        self.draw(scene, camera, time=time)
+        self.ctx.copy_framebuffer(framebuffer, self._target.resolved)
+
+    def read(self) -> np.ndarray:
+        """The last drawn image as (H, W, 3) uint8, row 0 at the top."""
+        return self._target.read_rgb()
+
+    def draw(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
+        """Draw into the offscreen target without reading it back; returns the frame state."""
+        start = _time.perf_counter()
+        if time is not None:
+            from luciole.animation import evaluate_scene
+
+            evaluate_scene(scene, time)
+        width, height = self._target.size
+        frame = build_frame_state(scene, camera, width / height)
+        self._upload_lights(frame.lights)
+        target = self._target
+        target.draw.use()
+        self.ctx.viewport = (0, 0, width, height)
+        background = np.clip(frame.background, 0.0, 1.0)
+        target.draw.clear(*background, 1.0, depth=1.0)
+        self._draw_items(frame)
+        target.resolve()
+        for post_pass in self.post_passes:
+            post_pass.apply(self, frame)
+        self.last_frame = frame
+        self._update_stats(frame, start)
+        self.geometries.collect_garbage()
+        return frame
+
+    def _draw_items(self, frame: FrameState) -> None:
+        ctx = self.ctx
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.wireframe = self.wireframe
+        view_projection = matrix_bytes(frame.view_projection)
+        camera_position = frame.camera_position.astype(np.float32)
+        lights = frame.lights
+        self._light_texture.use(LIGHT_UNIT)
+        for item in frame.draw_items:
+            material = item.mesh.material
+            spec = material_program(material)
+            program = self.programs.get(spec.vertex, spec.fragment, dict(spec.defines))
+            program["u_model"].write(matrix_bytes(item.model))
+            set_uniform(program, "u_normal_matrix", item.normal_matrix.T)
+            program["u_view_projection"].write(view_projection)
+            set_uniform(program, "u_camera_position", camera_position)
+            set_uniform(program, "u_lights", LIGHT_UNIT)
+            set_uniform(program, "u_directional_count", lights.directional_count)
+            set_uniform(program, "u_point_count", lights.point_count)
+            set_uniform(program, "u_spot_count", lights.spot_count)
+            spec.bind(program, material, self)
+            self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
+        ctx.wireframe = False
+
+    def _upload_lights(self, lights: PackedLights) -> None:
+        rows, texels, _ = lights.data.shape
+        data = lights.data.tobytes()
+        texture = self._light_texture
+        if texture is None or texture.size != (texels, rows):
+            if texture is not None:
+                texture.release()
+            texture = self.ctx.texture((texels, rows), 4, dtype="f4")
+            texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._light_texture = texture
+            self._light_bytes = None
+        if data != self._light_bytes:
+            texture.write(data)
+            self._light_bytes = data
+            self.light_uploads += 1
+
+    def _update_stats(self, frame: FrameState, start: float) -> None:
+        lights = frame.lights
+        self.stats = {
+            "frame_ms": (_time.perf_counter() - start) * 1000.0,
+            "triangles": frame.triangle_count,
+            "meshes": len(frame.draw_items),
+            "directional_lights": lights.directional_count,
+            "point_lights": lights.point_count,
+            "spot_lights": lights.spot_count,
+            "light_texels": lights.count * LIGHT_TEXELS,
+        }
+
+
+_shared: dict[int, Renderer] = {}
+
+
+def render(scene: Scene, camera: Camera | None = None, width: int = 640, height: int = 480, *,
+           time: float | None = None, samples: int = 0) -> np.ndarray:  # fmt: skip
+    """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
+
+    A renderer per ``samples`` value is kept and reused between calls, so repeated calls do
+    not recreate the context or recompile shaders.
+    """
+    width, height = check_size(width, height)
+    renderer = _shared.get(samples)
+    if renderer is None:
+        renderer = _shared[samples] = Renderer(width, height, samples=samples)
+    renderer.resize(width, height)
+    return renderer.render(scene, camera, time=time)

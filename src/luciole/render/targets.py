@@ -1,0 +1,78 @@
+"""Offscreen render targets: colour + depth textures, with optional multisampling."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from luciole.errors import ValidationError
+
+
+class SceneTarget:
+    """Where the scene pass draws: an RGBA8 colour texture and a depth texture.
+
+    With ``samples > 1`` drawing goes to multisampled renderbuffers that :meth:`resolve`
+    blits into the textures.
+    """
+
+    def __init__(self, ctx: moderngl.Context, width: int, height: int, samples: int = 0):
+        self.ctx = ctx
+        self.size = (width, height)
+        self.samples = samples
+        self.color = ctx.texture((width, height), 4)
+        self.depth = ctx.depth_texture((width, height))
+        self.resolved = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        self._ms_color = self._ms_depth = None
+        if samples > 1:
+            self._ms_color = ctx.renderbuffer((width, height), 4, samples=samples)
+            self._ms_depth = ctx.depth_renderbuffer((width, height), samples=samples)
+            self.draw = ctx.framebuffer(
+                color_attachments=[self._ms_color], depth_attachment=self._ms_depth
+            )
+        else:
+            self.draw = self.resolved
+
+    def resolve(self) -> None:
+        if self.draw is not self.resolved:
+            self.ctx.copy_framebuffer(self.resolved, self.draw)
+
+    def read_rgb(self) -> np.ndarray:
+        """The resolved colour as (H, W, 3) uint8, row 0 at the top."""
+        width, height = self.size
+        data = self.resolved.read(components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
+
+    def release(self) -> None:
+        if self.draw is not self.resolved:
+            self.draw.release()
+            self._ms_color.release()
+            self._ms_depth.release()
+        self.resolved.release()
+        self.color.release()
+        self.depth.release()
+
+
+def check_size(width, height) -> tuple[int, int]:
+    """Validate a render size in pixels."""
+    try:
+        w, h = int(width), int(height)
+    except (TypeError, ValueError):
+        raise ValidationError(f"render size: expected integers, got {width!r} x {height!r}") from None
+    if w != width or h != height or w <= 0 or h <= 0:
+        raise ValidationError(f"render size: expected positive whole pixels, got {width} x {height}")
+    if w > 16384 or h > 16384:
+        raise ValidationError(f"render size: at most 16384 x 16384, got {w} x {h}")
+    return w, h
+
+
+def check_samples(ctx: moderngl.Context, samples) -> int:
+    """Validate a multisample count: 0 or 1 (off) or a power of two up to the driver's max."""
+    try:
+        s = int(samples)
+    except (TypeError, ValueError):
+        raise ValidationError(f"samples: expected an integer, got {samples!r}") from None
+    if s < 0 or s != samples or (s > 1 and s & (s - 1)):
+        raise ValidationError(f"samples: expected 0, 1, 2, 4, 8 or 16, got {samples!r}")
+    if s > ctx.max_samples:
+        raise ValidationError(f"samples: this OpenGL driver supports at most {ctx.max_samples}")
+    return s

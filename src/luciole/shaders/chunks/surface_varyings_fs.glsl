@@ -1,0 +1,11 @@
+// Fragment stage inputs matching surface_varyings_vs.
+in vec3 v_world_position;
+in vec3 v_world_normal;
+in vec2 v_uv;
+
+// The interpolated normal, renormalized; back faces see the flipped normal so open
+// surfaces (a plane seen from below) are lit on the side the camera sees.
+vec3 surfel_normal_world() {
+    vec3 n = normalize(v_world_normal);
+    return gl_FrontFacing ? n : -n;
+}

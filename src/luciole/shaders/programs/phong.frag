@@ -1,0 +1,23 @@
+#version 330 core
+// The report's Phong model over every light of the scene, linear colour clamped to [0, 1].
+#include "surface_varyings_fs"
+#include "phong_material"
+#include "light_record"
+#include "attenuation"
+#include "spot_factor"
+#include "phong_terms"
+#include "phong_lights"
+#include "light_loop"
+
+uniform vec3 u_camera_position;  // world space
+
+out vec4 f_color;
+
+void main() {
+    vec3 surfel_position = v_world_position;
+    vec3 surfel_normal = surfel_normal_world();
+    vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
+
+    vec3 color = shade_all_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
+}
