@@ -157,6 +157,12 @@ class Renderer:
         self.geometries.collect_garbage()
         return frame
 
+    def render_debug(self, scene: Scene, camera: Camera | None = None, *, time=None):
+        """World position, normal and draw item of every pixel (see :mod:`.debug_targets`)."""
+        from luciole.render.debug_targets import render_debug_targets
+
+        return render_debug_targets(self, scene, camera, time=time)
+
     def _draw_items(self, frame: FrameState) -> None:
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)

@@ -1,0 +1,109 @@
+"""The Phong model of :mod:`luciole.lights`, vectorized over surface points (float64).
+
+Arrays of points are (..., 3); every function broadcasts. Names match the GLSL chunks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+
+
+def _dot(a, b):
+    return np.sum(a * b, axis=-1)
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def attenuation(distance, constant, linear, quadratic):
+    """``1 / (constant + linear*d + quadratic*d^2)``."""
+    d = np.asarray(distance, np.float64)
+    return 1.0 / (constant + linear * d + quadratic * d * d)
+
+
+def spot_factor(cos_theta, cos_inner, cos_outer):
+    """``clamp((cos_theta - cos_outer) / (cos_inner - cos_outer), 0, 1)``; hard when equal."""
+    cos_theta = np.asarray(cos_theta, np.float64)
+    width = cos_inner - cos_outer
+    if width <= 0.0:
+        return (cos_theta >= cos_outer).astype(np.float64)
+    return np.clip((cos_theta - cos_outer) / width, 0.0, 1.0)
+
+
+def diffuse_factor(normal, to_light):
+    """``max(N . L, 0)``."""
+    return np.maximum(_dot(normal, to_light), 0.0)
+
+
+def specular_factor(normal, to_light, to_camera, shininess):
+    """``pow(clamp(V . reflect(-L, N), 0, 1), s)`` (classic Phong)."""
+    incident = -to_light
+    reflected = incident - 2.0 * _dot(normal, incident)[..., None] * normal
+    return np.clip(_dot(to_camera, reflected), 0.0, 1.0) ** max(shininess, 1e-4)
+
+
+def _contribution(light: Light, material, normal, to_light, to_camera, spot):
+    ka, kd, ks = (np.asarray(c, np.float64) for c in (material.ambient, material.diffuse,
+                                                      material.specular))  # fmt: skip
+    ambient = light.ambient * ka
+    diffuse = diffuse_factor(normal, to_light)[..., None] * light.diffuse * kd
+    specular = (specular_factor(normal, to_light, to_camera, material.shininess)[..., None]
+                * light.specular * ks)  # fmt: skip
+    return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
+
+
+def shade_directional_light(light: DirectionalLight, material, position, normal, to_camera):
+    direction = light.world_direction
+    to_light = np.broadcast_to(-direction, np.shape(position))
+    return _contribution(light, material, normal, to_light, to_camera, np.ones(np.shape(position)[:-1]))
+
+
+def _point_terms(light: PointLight, position):
+    offset = light.world_position - position
+    distance = np.linalg.norm(offset, axis=-1)
+    return offset / distance[..., None], distance
+
+
+def shade_point_light(light: PointLight, material, position, normal, to_camera):
+    to_light, distance = _point_terms(light, position)
+    falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+    ones = np.ones(np.shape(position)[:-1])
+    return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, ones)
+
+
+def shade_spot_light(light: SpotLight, material, position, normal, to_camera):
+    to_light, distance = _point_terms(light, position)
+    falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+    cos_theta = _dot(to_light, -light.world_direction)
+    spot = spot_factor(cos_theta, np.cos(np.radians(light.inner_angle)),
+                       np.cos(np.radians(light.outer_angle)))  # fmt: skip
+    return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, spot)
+
+
+def shade_surface(lights, material, position, normal, camera_position, *, clamp=True):
+    """Sum of every light on surface points (linear RGB), clamped to [0, 1] by default.
+
+    ``position`` and ``normal`` are world-space (..., 3) arrays; normals are renormalized.
+    """
+    position = np.asarray(position, np.float64)
+    normal = _unit(np.asarray(normal, np.float64))
+    to_camera = _unit(np.asarray(camera_position, np.float64) - position)
+    color = np.zeros(position.shape, np.float64)
+    for light in lights:
+        if isinstance(light, SpotLight):
+            color += shade_spot_light(light, material, position, normal, to_camera)
+        elif isinstance(light, PointLight):
+            color += shade_point_light(light, material, position, normal, to_camera)
+        elif isinstance(light, DirectionalLight):
+            color += shade_directional_light(light, material, position, normal, to_camera)
+        else:
+            raise TypeError(f"no reference for {type(light).__name__}")
+    return np.clip(color, 0.0, 1.0) if clamp else color
+
+
+def to_unorm8(color) -> np.ndarray:
+    """Linear [0, 1] floats to 8-bit like the GPU's unorm conversion (round to nearest)."""
+    return np.round(np.clip(color, 0.0, 1.0) * 255.0).astype(np.uint8)
