@@ -8,7 +8,7 @@ Importing luciole never creates an OpenGL context; the first render does.
 >>> img = lc.render(scene, lc.PerspectiveCamera(position=(0, 0, 5)), 640, 480)  # doctest: +SKIP
 """
 
-from luciole import geometry, materials
+from luciole import geometry, materials, math
 from luciole.errors import (
     AnimationError,
     ContextError,
@@ -21,6 +21,9 @@ from luciole.errors import (
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
 from luciole.math.transforms import rotation, scaling, translation
+
+# Bound after the ``luciole.render`` package is imported, so ``lc.render`` is the function.
+from luciole.render.renderer import Renderer, render  # noqa: E402  (no GL context is created)
 from luciole.scene import (
     Camera,
     Mesh,
@@ -32,15 +35,6 @@ from luciole.scene import (
 )
 
 __version__ = "0.1.0"
-
-
-def __getattr__(name: str):
-    # The GL-facing API is imported on first use so `import luciole` stays light.
-    if name in ("Renderer", "render"):
-        from luciole.render import renderer
-
-        return getattr(renderer, name)
-    raise AttributeError(f"module 'luciole' has no attribute {name!r}")
 
 
 __all__ = [
@@ -67,6 +61,7 @@ __all__ = [
     "ValidationError",
     "geometry",
     "materials",
+    "math",
     "render",
     "rotation",
     "scaling",

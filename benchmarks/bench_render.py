@@ -1,0 +1,123 @@
+"""Frame times of luciole against a minimal hand-written moderngl Phong shader, same run.
+
+    python benchmarks/bench_render.py [--quick]
+
+1. The report's practical-6 scene (examples/practical6.toml) at 1280x720.
+2. A light sweep: 1, 8, 64, 256, 1024 point lights over the same meshes, at 640x360.
+
+Each case renders and reads back full frames with both renderers on the same context,
+alternating blocks of frames so machine noise hits both alike, and reports the median
+ms/frame and the ratio luciole / baseline (lower is better; 1.0 = as fast as hand-written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from baseline_phong import BaselineRenderer
+
+import luciole as lc
+from luciole.io.scene_file import load_scene
+from luciole.render.context import create_context
+from luciole.render.frame_state import build_frame_state
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def baseline_lights(lights):
+    directional, point, spot = [], [], []
+    for light in lights:
+        if isinstance(light, lc.SpotLight):
+            cos_inner, cos_outer = np.cos(np.radians([light.inner_angle, light.outer_angle]))
+            spot.append([[*light.world_position, cos_inner], [*light.diffuse, cos_outer],
+                         [*light.world_direction, light.linear]])  # fmt: skip
+        elif isinstance(light, lc.PointLight):
+            point.append([[*light.world_position, 0], [*light.diffuse, light.constant],
+                          [0, 0, 0, light.linear]])  # fmt: skip
+        else:
+            directional.append([[*(-light.world_direction), 0], [*light.diffuse, 0], [0, 0, 0, 0]])
+    return directional, point, spot
+
+
+def time_frames(render, frames: int) -> list[float]:
+    times = []
+    for _ in range(frames):
+        start = time.perf_counter()
+        render()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return times
+
+
+def compare(ctx, scene, camera, width, height, frames, rounds):
+    renderer = lc.Renderer(width, height, ctx=ctx)
+    baseline = BaselineRenderer(ctx, width, height)
+    frame = build_frame_state(scene, camera, width / height)
+    baseline.set_meshes([(i.mesh.geometry, i.model, i.mesh.material) for i in frame.draw_items])
+    baseline.set_lights(*baseline_lights(frame.light_objects))
+    view_projection, eye = frame.view_projection, frame.camera_position
+
+    def ours():
+        return renderer.render(scene, camera)
+
+    def theirs():
+        return baseline.render(view_projection, eye)
+
+    ours(), theirs()  # warm-up: compile, upload
+    luciole_ms, baseline_ms = [], []
+    for _ in range(rounds):
+        luciole_ms += time_frames(ours, frames)
+        baseline_ms += time_frames(theirs, frames)
+    same = np.abs(ours().astype(int) - theirs().astype(int)).max()
+    renderer.release()
+    return statistics.median(luciole_ms), statistics.median(baseline_ms), same
+
+
+def light_sweep_scene(count: int, rng) -> tuple[lc.Scene, lc.Camera]:
+    scene = lc.Scene(background=0.8)
+    scene.add(lc.Mesh(lc.geometry.box(20.0, 0.2, 20.0), lc.materials.PEARL, translation=(0, -1.2, 0)))
+    scene.add(lc.Mesh(lc.geometry.monkey(), lc.materials.BRONZE, translation=(-2, 0, 0)))
+    scene.add(lc.Mesh(lc.geometry.monkey(), lc.materials.EMERALD, translation=(2, 0, 0)))
+    for _ in range(count):
+        x, z = rng.uniform(-8, 8, 2)
+        colour = rng.uniform(0, 2.0 / count, 3)
+        scene.add(lc.PointLight(position=(x, rng.uniform(0.5, 4), z), diffuse=colour,
+                                specular=colour, linear=0.5))  # fmt: skip
+    camera = lc.PerspectiveCamera(fov=45.0, position=(0, 3, 8), target=(0, 0, 0))
+    return scene, camera
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer frames (a smoke run)")
+    args = parser.parse_args(argv)
+    frames, rounds = (2, 2) if args.quick else (5, 4)
+    ctx = create_context()
+    info = lc.Renderer(8, 8, ctx=ctx).info()
+    print(f"# {info['renderer']} | OpenGL {info['version']} | backend {info['backend']}")
+    print(f"{'case':<34}{'size':>10}{'luciole ms':>12}{'baseline ms':>13}{'ratio':>8}{'max diff':>10}")
+    rows = []
+    loaded = load_scene(ROOT / "examples" / "practical6.toml")
+    rows.append(("practical-6 scene", loaded.scene, loaded.camera, 1280, 720))
+    rng = np.random.default_rng(1)
+    for count in (1, 8, 64, 256, 1024):
+        scene, camera = light_sweep_scene(count, rng)
+        rows.append((f"light sweep: {count} point lights", scene, camera, 640, 360))
+    for name, scene, camera, width, height in rows:
+        heavy = scene is not loaded.scene and len(scene.lights()) >= 256
+        ours, theirs, diff = compare(ctx, scene, camera, width, height,
+                                     max(1, frames // 2) if heavy else frames, rounds)  # fmt: skip
+        print(f"{name:<34}{f'{width}x{height}':>10}{ours:>12.2f}{theirs:>13.2f}"
+              f"{ours / theirs:>8.2f}{diff:>10d}")  # fmt: skip
+        sys.stdout.flush()
+    print("ratio = luciole / baseline median ms per frame (render + read-back); lower is better.")
+    print("max diff = largest 8-bit channel difference between the two images.")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,160 @@
+"""Renderer behaviour: resource reuse, run-time light counts, sizes, multisampling, errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import luciole as lc
+from luciole.errors import ShaderError, ValidationError
+from luciole.render.programs import build_program
+from luciole.shaders.compose import compose
+
+
+def _scene():
+    scene = lc.Scene(background=(0.1, 0.2, 0.3))
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), lc.materials.GOLD))
+    light = scene.add(lc.PointLight(position=(2, 2, 2)))
+    return scene, light, lc.PerspectiveCamera(position=(0, 0, 4), target=(0, 0, 0))
+
+
+def test_image_shape_dtype_and_orientation(make_renderer):
+    scene = lc.Scene(background=(1.0, 0.0, 0.0))
+    # A quad covering only the top half of an orthographic view: row 0 must be the top.
+    scene.add(lc.Mesh(lc.geometry.plane(4.0, 1.0), lc.PhongMaterial(1.0, 0.0, 0.0),
+                      translation=(0, 0.5, 0), rotation=lc.math.quat_from_axis_angle((1, 0, 0), 90)))  # fmt: skip
+    scene.add(lc.DirectionalLight(direction=(0, 0, -1), ambient=(0, 1, 0)))
+    camera = lc.OrthographicCamera(height=2.0, position=(0, 0, 5), target=(0, 0, 0))
+    image = make_renderer(40, 20).render(scene, camera)
+    assert image.shape == (20, 40, 3) and image.dtype == np.uint8
+    assert tuple(image[2, 20]) == (0, 255, 0)  # top: the quad, lit by green ambient
+    assert tuple(image[17, 20]) == (255, 0, 0)  # bottom: background
+
+
+def test_meshes_upload_once_and_lights_only_when_changed(make_renderer):
+    renderer = make_renderer(32, 24)
+    scene, light, camera = _scene()
+    first = renderer.render(scene, camera)
+    assert renderer.geometries.uploads == 1 and renderer.light_uploads == 1
+    again = renderer.render(scene, camera)
+    assert renderer.geometries.uploads == 1 and renderer.light_uploads == 1
+    np.testing.assert_array_equal(first, again)
+    light.position = (-2, 2, 2)
+    moved = renderer.render(scene, camera)
+    assert renderer.light_uploads == 2 and renderer.geometries.uploads == 1
+    assert not np.array_equal(first, moved)
+
+
+def test_geometry_reuploaded_after_change(make_renderer):
+    renderer = make_renderer(32, 24)
+    scene, _, camera = _scene()
+    renderer.render(scene, camera)
+    mesh = scene.meshes()[0]
+    mesh.geometry.set_arrays(mesh.geometry.positions * 0.5, mesh.geometry.normals,
+                             mesh.geometry.uvs, mesh.geometry.indices)  # fmt: skip
+    renderer.render(scene, camera)
+    assert renderer.geometries.uploads == 2
+
+
+def test_adding_and_removing_lights_never_recompiles(make_renderer):
+    renderer = make_renderer(32, 24)
+    scene, _, camera = _scene()
+    renderer.render(scene, camera)
+    programs = dict(renderer.programs._programs)
+    extra = [scene.add(lc.SpotLight(position=(0, 3, 0))) for _ in range(40)]
+    renderer.render(scene, camera)
+    for light in extra:
+        scene.remove(light)
+    scene.add(lc.DirectionalLight())
+    renderer.render(scene, camera)
+    assert renderer.programs._programs == programs
+    assert renderer.stats["spot_lights"] == 0 and renderer.stats["directional_lights"] == 1
+
+
+def test_zero_lights_is_black_not_stale(make_renderer):
+    """The original framework left the old light count in place when a kind became empty."""
+    renderer = make_renderer(32, 24)
+    scene, light, camera = _scene()
+    assert renderer.render(scene, camera)[12, 16].max() > 50
+    scene.remove(light)
+    assert renderer.render(scene, camera)[12, 16].max() == 0
+
+
+def test_hidden_nodes_and_disabled_lights(make_renderer):
+    renderer = make_renderer(32, 24)
+    scene, light, camera = _scene()
+    light.enabled = False
+    assert renderer.render(scene, camera)[12, 16].max() == 0
+    scene.meshes()[0].visible = False
+    assert tuple(renderer.render(scene, camera)[12, 16]) == (26, 51, 76)
+
+
+def test_multisampling_smooths_edges_only(make_renderer):
+    scene, _, camera = _scene()
+    plain = make_renderer(64, 48).render(scene, camera)
+    smooth = make_renderer(64, 48, samples=4).render(scene, camera)
+    assert smooth.shape == plain.shape
+    differs = np.any(plain != smooth, axis=2)
+    assert 0 < differs.mean() < 0.2  # edge pixels change, the interior does not
+    assert np.abs(plain[24, 32].astype(int) - smooth[24, 32]).max() <= 1
+
+
+def test_resize_and_render_size_validation(make_renderer):
+    renderer = make_renderer(32, 24)
+    scene, _, camera = _scene()
+    renderer.resize(50, 30)
+    assert renderer.render(scene, camera).shape == (30, 50, 3)
+    for size in [(0, 10), (10, 0), (-1, 5), (2.5, 4)]:
+        with pytest.raises(ValidationError, match="render size"):
+            renderer.resize(*size)
+    with pytest.raises(ValidationError, match="render size"):
+        lc.render(scene, camera, 0, 10)
+    with pytest.raises(ValidationError, match="samples"):
+        make_renderer(8, 8, samples=3)
+
+
+def test_render_needs_a_camera(make_renderer):
+    scene, _, camera = _scene()
+    with pytest.raises(ValidationError, match="camera"):
+        make_renderer(8, 8).render(scene)
+    scene.camera = camera
+    assert make_renderer(8, 8).render(scene).shape == (8, 8, 3)
+
+
+def test_module_level_render_reuses_its_renderer():
+    scene, _, camera = _scene()
+    a = lc.render(scene, camera, 30, 20)
+    b = lc.render(scene, camera, 60, 40)
+    assert a.shape == (20, 30, 3) and b.shape == (40, 60, 3)
+
+
+def test_shader_error_names_glsl_file_and_line(tmp_path, gl_context):
+    broken = tmp_path / "broken.frag"
+    broken.write_text('#version 330 core\n#include "attenuation"\nout vec4 f_color;\n'
+                      "void main() {\n    f_color = vec4(undefined_thing);\n}\n")  # fmt: skip
+    with pytest.raises(ShaderError) as info:
+        build_program(gl_context, "surface.vert", str(broken))
+    message = str(info.value)
+    assert "broken.frag:5" in message and "undefined_thing" in message
+
+
+def test_unknown_include_is_an_error(tmp_path):
+    program = tmp_path / "p.frag"
+    program.write_text('#version 330 core\n#include "no_such_chunk"\nvoid main() {}\n')
+    with pytest.raises(ShaderError, match=r"p\.frag:2: unknown shader chunk 'no_such_chunk'"):
+        compose(program)
+
+
+def test_chunks_included_once_and_line_map(tmp_path):
+    program = tmp_path / "twice.frag"
+    program.write_text('#version 330 core\n#include "attenuation"\n#include "attenuation"\n')
+    source = compose(program)
+    assert source.text.count("float attenuation(") == 1
+    assert source.text.startswith("#version 330 core\n#line 2 0\n")
+    assert any(f.endswith("attenuation.glsl") for f in source.files)
+
+
+def test_info_reports_the_context(make_renderer):
+    info = make_renderer(8, 8).info()
+    assert set(info) >= {"renderer", "version", "vendor", "backend", "glsl"}
+    assert info["version"] != "?"
