@@ -8,7 +8,8 @@ Importing luciole never creates an OpenGL context; the first render does.
 >>> img = lc.render(scene, lc.PerspectiveCamera(position=(0, 0, 5)), 640, 480)  # doctest: +SKIP
 """
 
-from luciole import geometry, materials, math
+from luciole import animation, geometry, materials, math
+from luciole.animation import Track, animation_duration, evaluate_scene
 from luciole.errors import (
     AnimationError,
     ContextError,
@@ -57,8 +58,12 @@ __all__ = [
     "SceneFileError",
     "ShaderError",
     "SpotLight",
+    "Track",
     "Transform",
     "ValidationError",
+    "animation",
+    "animation_duration",
+    "evaluate_scene",
     "geometry",
     "materials",
     "math",
