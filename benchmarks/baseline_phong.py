@@ -26,9 +26,9 @@ void main() {
 
 FRAGMENT = """
 #version 330 core
+#define MAX_LIGHTS @MAX_LIGHTS@
 in vec3 v_position; in vec3 v_normal;
-struct Light { vec4 position_cos_inner; vec4 direction_cos_outer; vec4 color_attenuation[3]; };
-layout(std140) uniform Lights { vec4 data[3 * %(max)d]; };
+layout(std140) uniform Lights { vec4 data[3 * MAX_LIGHTS]; };
 uniform int u_dir_count; uniform int u_point_count; uniform int u_spot_count;
 uniform vec3 u_ka; uniform vec3 u_kd; uniform vec3 u_ks; uniform float u_shininess;
 uniform vec3 u_camera;
@@ -57,12 +57,13 @@ void main() {
     for (; i < u_dir_count + u_point_count + u_spot_count; ++i) {
         vec3 o = data[3 * i].xyz - v_position; float dist = length(o); vec3 l = o / dist;
         float cos_inner = data[3 * i].w, cos_outer = data[3 * i + 1].w;
-        float spot = clamp((dot(l, -data[3 * i + 2].xyz) - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+        float spot = clamp((dot(l, -data[3 * i + 2].xyz) - cos_outer) / (cos_inner - cos_outer),
+                           0.0, 1.0);
         color += spot * phong(n, l, v, data[3 * i + 1].xyz) / (1.0 + data[3 * i + 2].w * dist);
     }
     f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
 }
-""" % {"max": MAX_LIGHTS}
+""".replace("@MAX_LIGHTS@", str(MAX_LIGHTS))
 
 
 class BaselineRenderer:
@@ -82,7 +83,9 @@ class BaselineRenderer:
         for geometry, model, material in items:
             vbo = self.ctx.buffer(np.hstack([geometry.positions, geometry.normals]).astype("f4"))
             ibo = self.ctx.buffer(geometry.indices.astype("u4"))
-            vao = self.ctx.vertex_array(self.program, [(vbo, "3f 3f", "a_position", "a_normal")], ibo)
+            vao = self.ctx.vertex_array(
+                self.program, [(vbo, "3f 3f", "a_position", "a_normal")], ibo
+            )
             normal = np.linalg.inv(model[:3, :3]).T
             self.meshes.append((vao, model, normal, material))
 

@@ -34,11 +34,21 @@ def baseline_lights(lights):
     for light in lights:
         if isinstance(light, lc.SpotLight):
             cos_inner, cos_outer = np.cos(np.radians([light.inner_angle, light.outer_angle]))
-            spot.append([[*light.world_position, cos_inner], [*light.diffuse, cos_outer],
-                         [*light.world_direction, light.linear]])  # fmt: skip
+            spot.append(
+                [
+                    [*light.world_position, cos_inner],
+                    [*light.diffuse, cos_outer],
+                    [*light.world_direction, light.linear],
+                ]
+            )
         elif isinstance(light, lc.PointLight):
-            point.append([[*light.world_position, 0], [*light.diffuse, light.constant],
-                          [0, 0, 0, light.linear]])  # fmt: skip
+            point.append(
+                [
+                    [*light.world_position, 0],
+                    [*light.diffuse, light.constant],
+                    [0, 0, 0, light.linear],
+                ]
+            )
         else:
             directional.append([[*(-light.world_direction), 0], [*light.diffuse, 0], [0, 0, 0, 0]])
     return directional, point, spot
@@ -79,14 +89,19 @@ def compare(ctx, scene, camera, width, height, frames, rounds):
 
 def light_sweep_scene(count: int, rng) -> tuple[lc.Scene, lc.Camera]:
     scene = lc.Scene(background=0.8)
-    scene.add(lc.Mesh(lc.geometry.box(20.0, 0.2, 20.0), lc.materials.PEARL, translation=(0, -1.2, 0)))
+    scene.add(
+        lc.Mesh(lc.geometry.box(20.0, 0.2, 20.0), lc.materials.PEARL, translation=(0, -1.2, 0))
+    )
     scene.add(lc.Mesh(lc.geometry.monkey(), lc.materials.BRONZE, translation=(-2, 0, 0)))
     scene.add(lc.Mesh(lc.geometry.monkey(), lc.materials.EMERALD, translation=(2, 0, 0)))
     for _ in range(count):
         x, z = rng.uniform(-8, 8, 2)
         colour = rng.uniform(0, 2.0 / count, 3)
-        scene.add(lc.PointLight(position=(x, rng.uniform(0.5, 4), z), diffuse=colour,
-                                specular=colour, linear=0.5))  # fmt: skip
+        scene.add(
+            lc.PointLight(
+                position=(x, rng.uniform(0.5, 4), z), diffuse=colour, specular=colour, linear=0.5
+            )
+        )
     camera = lc.PerspectiveCamera(fov=45.0, position=(0, 3, 8), target=(0, 0, 0))
     return scene, camera
 
@@ -99,7 +114,9 @@ def main(argv=None) -> int:
     ctx = create_context()
     info = lc.Renderer(8, 8, ctx=ctx).info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | backend {info['backend']}")
-    print(f"{'case':<34}{'size':>10}{'luciole ms':>12}{'baseline ms':>13}{'ratio':>8}{'max diff':>10}")
+    print(
+        f"{'case':<34}{'size':>10}{'luciole ms':>12}{'baseline ms':>13}{'ratio':>8}{'max diff':>10}"
+    )
     rows = []
     loaded = load_scene(ROOT / "examples" / "practical6.toml")
     rows.append(("practical-6 scene", loaded.scene, loaded.camera, 1280, 720))
@@ -109,10 +126,13 @@ def main(argv=None) -> int:
         rows.append((f"light sweep: {count} point lights", scene, camera, 640, 360))
     for name, scene, camera, width, height in rows:
         heavy = scene is not loaded.scene and len(scene.lights()) >= 256
-        ours, theirs, diff = compare(ctx, scene, camera, width, height,
-                                     max(1, frames // 2) if heavy else frames, rounds)  # fmt: skip
-        print(f"{name:<34}{f'{width}x{height}':>10}{ours:>12.2f}{theirs:>13.2f}"
-              f"{ours / theirs:>8.2f}{diff:>10d}")  # fmt: skip
+        ours, theirs, diff = compare(
+            ctx, scene, camera, width, height, max(1, frames // 2) if heavy else frames, rounds
+        )
+        print(
+            f"{name:<34}{f'{width}x{height}':>10}{ours:>12.2f}{theirs:>13.2f}"
+            f"{ours / theirs:>8.2f}{diff:>10d}"
+        )
         sys.stdout.flush()
     print("ratio = luciole / baseline median ms per frame (render + read-back); lower is better.")
     print("max diff = largest 8-bit channel difference between the two images.")

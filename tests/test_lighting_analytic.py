@@ -22,7 +22,9 @@ def _top_view(make_renderer, lights, material, background=0.0):
     scene.add(lc.Mesh(lc.geometry.plane(10.0, 10.0), material))
     for light in lights:
         scene.add(light)
-    camera = lc.OrthographicCamera(height=10.0, position=(0, 10, 0), target=(0, 0, 0), up=(0, 0, -1))
+    camera = lc.OrthographicCamera(
+        height=10.0, position=(0, 10, 0), target=(0, 0, 0), up=(0, 0, -1)
+    )
     return make_renderer(N, N).render(scene, camera).astype(np.float64) / 255.0
 
 
@@ -34,15 +36,24 @@ def _close(actual, expected, tol=1.5 / 255):
 def test_point_light_straight_above_plane(make_renderer, attenuation):
     h = 2.0
     c, lin, q = attenuation
-    light = lc.PointLight(position=(0, h, 0), ambient=0.1, diffuse=0.9, specular=0.0,
-                          constant=c, linear=lin, quadratic=q)  # fmt: skip
+    light = lc.PointLight(
+        position=(0, h, 0),
+        ambient=0.1,
+        diffuse=0.9,
+        specular=0.0,
+        constant=c,
+        linear=lin,
+        quadratic=q,
+    )
     material = lc.PhongMaterial(ambient=1.0, diffuse=1.0, specular=0.0, shininess=1.0)
     image = _top_view(make_renderer, [light], material)
     d = np.sqrt(X**2 + Z**2 + h**2)
     expected = (0.1 + 0.9 * h / d) / (c + lin * d + q * d * d)
     _close(image[..., 0], np.clip(expected, 0, 1))
     # Straight below the light: N.L = 1 and d = h.
-    assert image[49:51, 49:51, 0] == pytest.approx((0.1 + 0.9) / (c + lin * h + q * h * h), abs=2 / 255)
+    assert image[49:51, 49:51, 0] == pytest.approx(
+        (0.1 + 0.9) / (c + lin * h + q * h * h), abs=2 / 255
+    )
 
 
 def test_specular_peak_directly_below_light_and_camera(make_renderer):
@@ -57,14 +68,24 @@ def test_specular_peak_directly_below_light_and_camera(make_renderer):
 
 def test_soft_spot_cone_edges(make_renderer):
     h, inner, outer = 3.0, 20.0, 35.0
-    spot = lc.SpotLight(position=(0, h, 0), direction=(0, -1, 0), diffuse=1.0, specular=0.0,
-                        inner_angle=inner, outer_angle=outer)  # fmt: skip
+    spot = lc.SpotLight(
+        position=(0, h, 0),
+        direction=(0, -1, 0),
+        diffuse=1.0,
+        specular=0.0,
+        inner_angle=inner,
+        outer_angle=outer,
+    )
     material = lc.PhongMaterial(ambient=0.0, diffuse=1.0, specular=0.0)
     image = _top_view(make_renderer, [spot], material)[..., 0]
     r = np.sqrt(X**2 + Z**2)
     cos_theta = h / np.sqrt(r**2 + h**2)
-    factor = np.clip((cos_theta - np.cos(np.radians(outer)))
-                     / (np.cos(np.radians(inner)) - np.cos(np.radians(outer))), 0, 1)  # fmt: skip
+    factor = np.clip(
+        (cos_theta - np.cos(np.radians(outer)))
+        / (np.cos(np.radians(inner)) - np.cos(np.radians(outer))),
+        0,
+        1,
+    )
     _close(image, factor * cos_theta)
     assert image[r < h * np.tan(np.radians(inner)) - 0.1].min() > 0.9
     assert image[r > h * np.tan(np.radians(outer)) + 0.1].max() == 0.0
@@ -72,8 +93,14 @@ def test_soft_spot_cone_edges(make_renderer):
 
 def test_hard_spot_cutoff(make_renderer):
     h, angle = 3.0, 25.0
-    spot = lc.SpotLight(position=(0, h, 0), direction=(0, -1, 0), diffuse=1.0, specular=0.0,
-                        inner_angle=angle, outer_angle=angle)  # fmt: skip
+    spot = lc.SpotLight(
+        position=(0, h, 0),
+        direction=(0, -1, 0),
+        diffuse=1.0,
+        specular=0.0,
+        inner_angle=angle,
+        outer_angle=angle,
+    )
     image = _top_view(make_renderer, [spot], lc.PhongMaterial(0.0, 1.0, 0.0))[..., 0]
     r = np.sqrt(X**2 + Z**2)
     edge = h * np.tan(np.radians(angle))
@@ -85,8 +112,9 @@ def test_hard_spot_cutoff(make_renderer):
 @pytest.mark.parametrize("angle_from_normal", [0.0, 60.0, 85.0, 89.0, 90.0, 120.0])
 def test_grazing_and_behind_directional_light(make_renderer, angle_from_normal):
     a = np.radians(angle_from_normal)
-    light = lc.DirectionalLight(direction=(np.sin(a), -np.cos(a), 0.0), ambient=0.05,
-                                diffuse=1.0, specular=0.0)  # fmt: skip
+    light = lc.DirectionalLight(
+        direction=(np.sin(a), -np.cos(a), 0.0), ambient=0.05, diffuse=1.0, specular=0.0
+    )
     image = _top_view(make_renderer, [light], lc.PhongMaterial(1.0, 1.0, 0.0))
     expected = 0.05 + max(np.cos(a), 0.0)
     _close(image[..., 2], np.full((N, N), min(expected, 1.0)))
@@ -102,10 +130,24 @@ def test_point_light_behind_surface_gives_attenuated_ambient_only(make_renderer)
 
 def test_more_lights_than_the_reports_limit_add_up(make_renderer):
     # 12 directional + 15 point + 11 spot lights: every one counts (the report capped at 10).
-    lights = [lc.DirectionalLight(direction=(0, -1, 0), diffuse=0.01, specular=0.0) for _ in range(12)]
-    lights += [lc.PointLight(position=(0, 1e3, 0), ambient=0.01, diffuse=0.0, specular=0.0) for _ in range(15)]
-    lights += [lc.SpotLight(position=(0, 5, 0), direction=(0, -1, 0), diffuse=0.02, specular=0.0,
-                            inner_angle=89, outer_angle=90) for _ in range(11)]  # fmt: skip
+    lights = [
+        lc.DirectionalLight(direction=(0, -1, 0), diffuse=0.01, specular=0.0) for _ in range(12)
+    ]
+    lights += [
+        lc.PointLight(position=(0, 1e3, 0), ambient=0.01, diffuse=0.0, specular=0.0)
+        for _ in range(15)
+    ]
+    lights += [
+        lc.SpotLight(
+            position=(0, 5, 0),
+            direction=(0, -1, 0),
+            diffuse=0.02,
+            specular=0.0,
+            inner_angle=89,
+            outer_angle=90,
+        )
+        for _ in range(11)
+    ]
     image = _top_view(make_renderer, lights, lc.PhongMaterial(1.0, 1.0, 0.0))
     centre = image[50, 50, 0]
     assert centre == pytest.approx(12 * 0.01 + 15 * 0.01 + 11 * 0.02, abs=2 / 255)

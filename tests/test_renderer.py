@@ -21,8 +21,14 @@ def _scene():
 def test_image_shape_dtype_and_orientation(make_renderer):
     scene = lc.Scene(background=(1.0, 0.0, 0.0))
     # A quad covering only the top half of an orthographic view: row 0 must be the top.
-    scene.add(lc.Mesh(lc.geometry.plane(4.0, 1.0), lc.PhongMaterial(1.0, 0.0, 0.0),
-                      translation=(0, 0.5, 0), rotation=lc.math.quat_from_axis_angle((1, 0, 0), 90)))  # fmt: skip
+    scene.add(
+        lc.Mesh(
+            lc.geometry.plane(4.0, 1.0),
+            lc.PhongMaterial(1.0, 0.0, 0.0),
+            translation=(0, 0.5, 0),
+            rotation=lc.math.quat_from_axis_angle((1, 0, 0), 90),
+        )
+    )
     scene.add(lc.DirectionalLight(direction=(0, 0, -1), ambient=(0, 1, 0)))
     camera = lc.OrthographicCamera(height=2.0, position=(0, 0, 5), target=(0, 0, 0))
     image = make_renderer(40, 20).render(scene, camera)
@@ -50,8 +56,12 @@ def test_geometry_reuploaded_after_change(make_renderer):
     scene, _, camera = _scene()
     renderer.render(scene, camera)
     mesh = scene.meshes()[0]
-    mesh.geometry.set_arrays(mesh.geometry.positions * 0.5, mesh.geometry.normals,
-                             mesh.geometry.uvs, mesh.geometry.indices)  # fmt: skip
+    mesh.geometry.set_arrays(
+        mesh.geometry.positions * 0.5,
+        mesh.geometry.normals,
+        mesh.geometry.uvs,
+        mesh.geometry.indices,
+    )
     renderer.render(scene, camera)
     assert renderer.geometries.uploads == 2
 
@@ -130,8 +140,10 @@ def test_module_level_render_reuses_its_renderer():
 
 def test_shader_error_names_glsl_file_and_line(tmp_path, gl_context):
     broken = tmp_path / "broken.frag"
-    broken.write_text('#version 330 core\n#include "attenuation"\nout vec4 f_color;\n'
-                      "void main() {\n    f_color = vec4(undefined_thing);\n}\n")  # fmt: skip
+    broken.write_text(
+        '#version 330 core\n#include "attenuation"\nout vec4 f_color;\n'
+        "void main() {\n    f_color = vec4(undefined_thing);\n}\n"
+    )
     with pytest.raises(ShaderError) as info:
         build_program(gl_context, "surface.vert", str(broken))
     message = str(info.value)

@@ -25,15 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_scalar, as_finite_vector, normalize
+from luciole.math.vectors import as_colour, as_finite_scalar, as_finite_vector, normalize
 from luciole.scene.node import Node
-
-
-def _colour(value, name: str) -> np.ndarray:
-    c = as_finite_vector(np.broadcast_to(np.asarray(value, dtype=float), (3,)), 3, name)
-    if np.any(c < 0):
-        raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c)}")
-    return c
 
 
 def _direction(value, name: str) -> np.ndarray:
@@ -59,7 +52,7 @@ class Light(Node):
 
     @ambient.setter
     def ambient(self, value) -> None:
-        self._ambient = _colour(value, f"{type(self).__name__}.ambient")
+        self._ambient = as_colour(value, f"{type(self).__name__}.ambient")
 
     @property
     def diffuse(self) -> np.ndarray:
@@ -68,7 +61,7 @@ class Light(Node):
 
     @diffuse.setter
     def diffuse(self, value) -> None:
-        self._diffuse = _colour(value, f"{type(self).__name__}.diffuse")
+        self._diffuse = as_colour(value, f"{type(self).__name__}.diffuse")
 
     @property
     def specular(self) -> np.ndarray:
@@ -77,7 +70,7 @@ class Light(Node):
 
     @specular.setter
     def specular(self, value) -> None:
-        self._specular = _colour(value, f"{type(self).__name__}.specular")
+        self._specular = as_colour(value, f"{type(self).__name__}.specular")
 
 
 class DirectionalLight(Light):

@@ -10,15 +10,8 @@ import numpy as np
 
 from luciole.animation.animatable import Animatable
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.math.vectors import as_colour, as_finite_scalar
 from luciole.presets import MATERIAL_TABLE
-
-
-def _colour(value, name: str) -> np.ndarray:
-    c = as_finite_vector(np.broadcast_to(np.asarray(value, dtype=float), (3,)), 3, name)
-    if np.any(c < 0):
-        raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c)}")
-    return c
 
 
 class Material(Animatable):
@@ -67,7 +60,7 @@ class PhongMaterial(Material):
 
     @ambient.setter
     def ambient(self, value) -> None:
-        self._ambient = _colour(value, f"{type(self).__name__}.ambient")
+        self._ambient = as_colour(value, f"{type(self).__name__}.ambient")
 
     @property
     def diffuse(self) -> np.ndarray:
@@ -75,7 +68,7 @@ class PhongMaterial(Material):
 
     @diffuse.setter
     def diffuse(self, value) -> None:
-        self._diffuse = _colour(value, f"{type(self).__name__}.diffuse")
+        self._diffuse = as_colour(value, f"{type(self).__name__}.diffuse")
 
     @property
     def specular(self) -> np.ndarray:
@@ -83,7 +76,7 @@ class PhongMaterial(Material):
 
     @specular.setter
     def specular(self, value) -> None:
-        self._specular = _colour(value, f"{type(self).__name__}.specular")
+        self._specular = as_colour(value, f"{type(self).__name__}.specular")
 
     @property
     def shininess(self) -> float:

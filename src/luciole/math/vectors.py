@@ -18,9 +18,7 @@ def as_finite_vector(value, size: int, name: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError):
-        raise ValidationError(
-            f"{name}: expected {size} numbers, got {value!r}"
-        ) from None
+        raise ValidationError(f"{name}: expected {size} numbers, got {value!r}") from None
     if array.shape != (size,):
         raise ValidationError(f"{name}: expected {size} numbers, got {array.size} ({value!r})")
     if not np.all(np.isfinite(array)):
@@ -46,3 +44,13 @@ def normalize(vector, name: str = "vector") -> np.ndarray:
     if not np.isfinite(length) or length < 1e-12:
         raise ValidationError(f"{name}: expected a non-zero direction, got {tuple(v.tolist())}")
     return v / length
+
+
+def as_colour(value, name: str, *, non_negative: bool = True) -> np.ndarray:
+    """An RGB triple (linear) from three numbers or one grey value."""
+    if np.ndim(value) == 0:
+        value = (value, value, value)
+    c = as_finite_vector(value, 3, name)
+    if non_negative and np.any(c < 0):
+        raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c.tolist())}")
+    return c

@@ -46,19 +46,25 @@ def specular_factor(normal, to_light, to_camera, shininess):
 
 
 def _contribution(light: Light, material, normal, to_light, to_camera, spot):
-    ka, kd, ks = (np.asarray(c, np.float64) for c in (material.ambient, material.diffuse,
-                                                      material.specular))  # fmt: skip
+    ka, kd, ks = (
+        np.asarray(c, np.float64) for c in (material.ambient, material.diffuse, material.specular)
+    )
     ambient = light.ambient * ka
     diffuse = diffuse_factor(normal, to_light)[..., None] * light.diffuse * kd
-    specular = (specular_factor(normal, to_light, to_camera, material.shininess)[..., None]
-                * light.specular * ks)  # fmt: skip
+    specular = (
+        specular_factor(normal, to_light, to_camera, material.shininess)[..., None]
+        * light.specular
+        * ks
+    )
     return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
 
 
 def shade_directional_light(light: DirectionalLight, material, position, normal, to_camera):
     direction = light.world_direction
     to_light = np.broadcast_to(-direction, np.shape(position))
-    return _contribution(light, material, normal, to_light, to_camera, np.ones(np.shape(position)[:-1]))
+    return _contribution(
+        light, material, normal, to_light, to_camera, np.ones(np.shape(position)[:-1])
+    )
 
 
 def _point_terms(light: PointLight, position):
@@ -78,8 +84,9 @@ def shade_spot_light(light: SpotLight, material, position, normal, to_camera):
     to_light, distance = _point_terms(light, position)
     falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
     cos_theta = _dot(to_light, -light.world_direction)
-    spot = spot_factor(cos_theta, np.cos(np.radians(light.inner_angle)),
-                       np.cos(np.radians(light.outer_angle)))  # fmt: skip
+    spot = spot_factor(
+        cos_theta, np.cos(np.radians(light.inner_angle)), np.cos(np.radians(light.outer_angle))
+    )
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, spot)
 
 

@@ -103,7 +103,7 @@ def light_record_glsl() -> str:
         for k in range(LIGHT_TEXELS)
     )
     assigns = "\n".join(f"    light.{name} = t{texel}.{sw};" for name, texel, sw in LIGHT_LAYOUT)
-    return f"""// Generated from luciole.render.light_packing.LIGHT_LAYOUT: edit the Python, not this.
+    return f"""// Generated from luciole.render.light_packing.LIGHT_LAYOUT: edit that, not this.
 struct Light {{
 {members}
 }};

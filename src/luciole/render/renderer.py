@@ -44,8 +44,15 @@ class Renderer:
     row 0 at the top.
     """
 
-    def __init__(self, width: int = 640, height: int = 480, *, samples: int = 0,
-                 ctx: moderngl.Context | None = None, backend: str | None = None):  # fmt: skip
+    def __init__(
+        self,
+        width: int = 640,
+        height: int = 480,
+        *,
+        samples: int = 0,
+        ctx: moderngl.Context | None = None,
+        backend: str | None = None,
+    ):
         width, height = check_size(width, height)
         self._owns_ctx = ctx is None
         self.ctx = ctx if ctx is not None else create_context(backend)
@@ -123,8 +130,14 @@ class Renderer:
         self.draw(scene, camera, time=time)
         return self.read()
 
-    def render_to(self, framebuffer: moderngl.Framebuffer, scene: Scene,
-                  camera: Camera | None = None, *, time: float | None = None) -> None:  # fmt: skip
+    def render_to(
+        self,
+        framebuffer: moderngl.Framebuffer,
+        scene: Scene,
+        camera: Camera | None = None,
+        *,
+        time: float | None = None,
+    ) -> None:
         """Draw like :meth:`render`, then copy the image into ``framebuffer`` (same size)."""
         self.draw(scene, camera, time=time)
         self.ctx.copy_framebuffer(framebuffer, self._target.resolved)
@@ -220,8 +233,15 @@ class Renderer:
 _shared: dict[int, Renderer] = {}
 
 
-def render(scene: Scene, camera: Camera | None = None, width: int = 640, height: int = 480, *,
-           time: float | None = None, samples: int = 0) -> np.ndarray:  # fmt: skip
+def render(
+    scene: Scene,
+    camera: Camera | None = None,
+    width: int = 640,
+    height: int = 480,
+    *,
+    time: float | None = None,
+    samples: int = 0,
+) -> np.ndarray:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
     A renderer per ``samples`` value is kept and reused between calls, so repeated calls do

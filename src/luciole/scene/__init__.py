@@ -6,4 +6,12 @@ from luciole.scene.node import Node
 from luciole.scene.scene import Scene
 from luciole.scene.transform import Transform
 
-__all__ = ["Camera", "Mesh", "Node", "OrthographicCamera", "PerspectiveCamera", "Scene", "Transform"]
+__all__ = [
+    "Camera",
+    "Mesh",
+    "Node",
+    "OrthographicCamera",
+    "PerspectiveCamera",
+    "Scene",
+    "Transform",
+]

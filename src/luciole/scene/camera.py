@@ -18,8 +18,16 @@ from luciole.scene.node import Node
 class Camera(Node):
     """Base camera: clip planes, optional fixed aspect, view matrix from the world matrix."""
 
-    def __init__(self, position=(0.0, 0.0, 5.0), target=None, up=(0.0, 1.0, 0.0),
-                 near: float = 0.1, far: float = 100.0, aspect: float | None = None, **kw):  # fmt: skip
+    def __init__(
+        self,
+        position=(0.0, 0.0, 5.0),
+        target=None,
+        up=(0.0, 1.0, 0.0),
+        near: float = 0.1,
+        far: float = 100.0,
+        aspect: float | None = None,
+        **kw,
+    ):
         kw.setdefault("translation", position)
         super().__init__(**kw)
         self.set_clip(near, far)
@@ -88,9 +96,17 @@ class Camera(Node):
 class PerspectiveCamera(Camera):
     """Perspective camera with a vertical field of view ``fov`` in degrees, in (0, 180)."""
 
-    def __init__(self, fov: float = 45.0, position=(0.0, 0.0, 5.0), target=(0.0, 0.0, 0.0),
-                 up=(0.0, 1.0, 0.0), near: float = 0.1, far: float = 100.0,
-                 aspect: float | None = None, **kw):  # fmt: skip
+    def __init__(
+        self,
+        fov: float = 45.0,
+        position=(0.0, 0.0, 5.0),
+        target=(0.0, 0.0, 0.0),
+        up=(0.0, 1.0, 0.0),
+        near: float = 0.1,
+        far: float = 100.0,
+        aspect: float | None = None,
+        **kw,
+    ):
         super().__init__(position, target, up, near, far, aspect, **kw)
         self.fov = fov
 
@@ -112,9 +128,17 @@ class PerspectiveCamera(Camera):
 class OrthographicCamera(Camera):
     """Orthographic camera showing ``height`` world units vertically (width from aspect)."""
 
-    def __init__(self, height: float = 10.0, position=(0.0, 0.0, 5.0), target=(0.0, 0.0, 0.0),
-                 up=(0.0, 1.0, 0.0), near: float = 0.1, far: float = 100.0,
-                 aspect: float | None = None, **kw):  # fmt: skip
+    def __init__(
+        self,
+        height: float = 10.0,
+        position=(0.0, 0.0, 5.0),
+        target=(0.0, 0.0, 0.0),
+        up=(0.0, 1.0, 0.0),
+        near: float = 0.1,
+        far: float = 100.0,
+        aspect: float | None = None,
+        **kw,
+    ):
         super().__init__(position, target, up, near, far, aspect, **kw)
         self.height = height
 

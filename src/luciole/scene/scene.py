@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.math.vectors import as_colour, as_finite_scalar
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
@@ -34,8 +34,7 @@ class Scene(Node):
 
     @background.setter
     def background(self, value) -> None:
-        c = np.broadcast_to(np.asarray(value, dtype=float), (3,))
-        self._background = as_finite_vector(c, 3, "Scene.background")
+        self._background = as_colour(value, "Scene.background", non_negative=False)
 
     @property
     def duration(self) -> float | None:
