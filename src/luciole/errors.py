@@ -29,3 +29,10 @@ class ContextError(LucioleError):
 
 class AnimationError(LucioleError, ValueError):
     """A keyframe track is invalid; the message names the track and the key."""
+
+
+class ExportError(LucioleError):
+    """Writing an image, video or frame sequence failed (disk full, encoder failure...).
+
+    The message names the file; frames written before the failure are kept.
+    """

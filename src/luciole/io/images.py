@@ -1,0 +1,132 @@
+"""Writing and checking PNG files atomically: a reader never sees a half-written image.
+
+A PNG is first written to a temporary file in the destination's folder (``.NAME.XXXX.tmp``),
+then moved over the destination with :func:`os.replace`, which is atomic on POSIX and Windows
+when both paths are on the same file system. An interrupted write leaves at most a stale
+temporary file, which :func:`remove_stale_temporaries` deletes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from luciole.errors import ExportError, ValidationError
+
+TEMP_SUFFIX = ".tmp"
+
+
+def as_rgb8(image) -> np.ndarray:
+    """``image`` as a C-contiguous (H, W, 3) uint8 array, or raise :class:`ValidationError`."""
+    array = np.asarray(image)
+    if array.ndim != 3 or array.shape[2] not in (3, 4) or array.dtype != np.uint8:
+        raise ValidationError(
+            f"image: expected an (H, W, 3) uint8 array, got shape {array.shape} {array.dtype}"
+        )
+    return np.ascontiguousarray(array[:, :, :3])
+
+
+def temporary_prefix(path: Path) -> str:
+    """The name prefix of the temporary files written for ``path``: ``.NAME.``."""
+    return f".{path.name}."
+
+
+def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
+    """Write ``image`` to ``path`` as an 8-bit RGB PNG, atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        Destination; its folder must exist. An existing file is replaced.
+    image : (H, W, 3) uint8 array
+        Row 0 at the top (an alpha channel, if any, is dropped).
+    compress_level : int, 0..9, default 6
+        zlib level: 0 stores, 1 is fastest, 9 is smallest.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ExportError
+        If the file cannot be written (missing folder, permission, disk full); the message
+        names the path and the system's reason. No partial file is left behind.
+    """
+    path = Path(path)
+    pixels = Image.fromarray(as_rgb8(image), "RGB")
+    fd = None
+    temp = None
+    try:
+        fd, temp_name = tempfile.mkstemp(
+            prefix=temporary_prefix(path), suffix=TEMP_SUFFIX, dir=path.parent
+        )
+        temp = Path(temp_name)
+        with os.fdopen(fd, "wb") as stream:
+            fd = None  # owned by the stream now
+            pixels.save(stream, format="PNG", compress_level=compress_level)
+        os.replace(temp, path)
+        temp = None
+    except OSError as exc:
+        raise ExportError(f"cannot write {path}: {exc.strerror or exc}") from exc
+    finally:
+        if fd is not None:
+            os.close(fd)
+        if temp is not None:
+            with contextlib.suppress(OSError):
+                temp.unlink()
+    return path
+
+
+def png_size(path) -> tuple[int, int] | None:
+    """``(width, height)`` of a complete, undamaged 8-bit RGB PNG at ``path``, else None.
+
+    The whole file is checked: every chunk's CRC up to ``IEND`` (so a truncated file is
+    rejected), and the image must decode. Missing files, other formats and other pixel modes
+    give None.
+    """
+    try:
+        with Image.open(path) as image:
+            if image.format != "PNG" or image.mode != "RGB":
+                return None
+            size = image.size
+            image.verify()
+        with Image.open(path) as image:
+            image.load()
+    except (OSError, SyntaxError, ValueError, Image.DecompressionBombError):
+        return None
+    return size
+
+
+def read_png(path) -> np.ndarray:
+    """The PNG at ``path`` as an (H, W, 3) uint8 array, row 0 at the top."""
+    with Image.open(path) as image:
+        return np.asarray(image.convert("RGB"))
+
+
+def remove_stale_temporaries(folder, name_glob: str = "*") -> list[Path]:
+    """Delete the temporary files that interrupted :func:`write_png_atomic` calls left.
+
+    Parameters
+    ----------
+    folder : str or Path
+    name_glob : str, default "*"
+        Glob of the destination names whose temporaries to remove (e.g. ``"frame_*.png"``).
+
+    Returns
+    -------
+    list of Path
+        The files removed.
+    """
+    removed = []
+    for temp in Path(folder).glob(f".{name_glob}.*{TEMP_SUFFIX}"):
+        with contextlib.suppress(OSError):
+            temp.unlink()
+            removed.append(temp)
+    return removed
