@@ -1,0 +1,177 @@
+"""Scene files: TOML, validated against :mod:`luciole.io.scene_schema`, built into a Scene.
+
+A scene file describes everything the Python API can (the full reference, with every key,
+is ``docs/scene-files.md``)::
+
+    [scene]
+    background = 0.8                # a colour: one number (grey) or [r, g, b], linear RGB
+    duration = 4.0                  # loop length in seconds (optional)
+
+    [render]
+    size = "1280x720"               # or width = 1280, height = 720
+    samples = 4                     # MSAA samples, 0 = off
+
+    [camera]
+    type = "perspective"            # or "orthographic" (then height = world units shown)
+    fov = 45.0                      # vertical, degrees
+    position = [0, 3, 8]
+    target = [0, 0, 0]
+
+    [materials.ground]              # a named material: a preset, optionally overridden...
+    preset = "pearl"
+    [materials.matte_red]           # ... or the four Phong values
+    ambient = [0.1, 0, 0]
+    diffuse = [0.8, 0, 0]
+    specular = 0.2
+    shininess = 8.0
+
+    [[node]]
+    name = "floor"
+    type = "mesh"                   # group | mesh | directional | point | spot | camera
+    geometry = { primitive = "box", width = 20, height = 0.2, depth = 20 }
+    material = "ground"             # a [materials] name, a preset name or an inline table
+    translation = [0, -1.2, 0]
+
+    [[node]]
+    name = "head"
+    type = "mesh"
+    geometry = { file = "meshes/head.obj" }   # relative to this file's folder
+    material = { preset = "bronze", shininess = 50 }
+    rotation = { angle = 30, axis = [0, 1, 0] }
+
+    [[node.children]]               # follows "head"; or a top-level node with parent = "head"
+    type = "point"
+    position = [0, 2, 0]
+    diffuse = [1, 1, 1]
+    linear = 0.5
+
+Transforms (every node): ``translation``, ``rotation`` (a quaternion ``[x, y, z, w]``,
+``{angle = DEG, axis = [x, y, z]}`` or ``{euler = [X, Y, Z], order = "XYZ"}`` in degrees, the
+first letter applied first about the fixed axes), ``scale`` (a number or three) or instead
+``matrix`` (4 rows of 4, translation in the last column). Meshes also take
+``geometry_translation``/``_rotation``/``_scale``/``_matrix``, which place the mesh's own
+geometry without moving its children.
+
+Every problem raises :class:`~luciole.errors.SceneFileError` naming the file, the key path
+(``node[2].inner_angle``) and what was expected; TOML syntax errors give the line and column.
+The values the API rejects (``inner_angle > outer_angle``, a zero direction, attenuation all
+zero...) and unreadable mesh files are reported the same way.
+
+Extending the format (``[[animation]]``, ``[effects]``, new node or material kinds): a module
+registers its models with :func:`luciole.io.scene_schema.register_section` (or
+``register_node_kind``/``register_material_kind``), its builders with
+``luciole.io.scene_build.apply_section.register`` (or ``build_node.register``/
+``build_material.register``), and is named in :data:`EXTENSIONS`.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib
+import os
+import re
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import ValidationError as PydanticValidationError
+
+from luciole.errors import SceneFileError
+from luciole.io import scene_schema as schema
+from luciole.io.scene_build import BuildContext, scene_file_error
+from luciole.scene import Camera, Scene
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+# Modules that register extra sections or node kinds when imported: one line per module.
+EXTENSIONS: tuple[str, ...] = ()
+
+DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
+
+
+@dataclass
+class LoadedScene:
+    """What a scene file describes: the scene, the camera to render it with and the image."""
+
+    scene: Scene
+    camera: Camera
+    width: int = DEFAULT_WIDTH
+    height: int = DEFAULT_HEIGHT
+    samples: int = 0
+    path: Path | None = None
+
+    def render(self, width=None, height=None, *, time=None, samples=None) -> np.ndarray:
+        """Render with :func:`luciole.render`; arguments left None come from the file."""
+        import luciole
+
+        return luciole.render(self.scene, self.camera, width or self.width,
+                              height or self.height, time=time,
+                              samples=self.samples if samples is None else samples)  # fmt: skip
+
+
+def load_scene(path: str | os.PathLike) -> LoadedScene:
+    """Read, validate and build the scene file at ``path`` (UTF-8 TOML).
+
+    Raises
+    ------
+    SceneFileError
+        If the file cannot be read, is not valid TOML, does not match the schema, holds a
+        value the API rejects, or names a mesh file that is missing or unreadable.
+    """
+    name = os.fspath(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise SceneFileError(f"{name}: scene file not found") from None
+    except OSError as exc:
+        raise SceneFileError(f"{name}: cannot read the scene file ({exc.strerror})") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise SceneFileError(f"{name}:{line}: not UTF-8 text (TOML files are UTF-8)") from None
+    return loads_scene(text, path=path)
+
+
+def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene:
+    """Build a scene from TOML ``text``; ``path`` names it in errors and anchors mesh paths."""
+    name = os.fspath(path) if path is not None else "<scene>"
+    raw = _parse_toml(text, name)
+    _load_extensions()
+    try:
+        spec = schema.scene_file_model().model_validate(raw)
+    except PydanticValidationError as exc:
+        errors = [(tuple(e["loc"]), e["msg"]) for e in exc.errors()]
+        raise scene_file_error(name, raw, errors) from None
+    base_dir = Path(path).resolve().parent if path is not None else Path.cwd()
+    scene = BuildContext(name, base_dir, raw).build(spec)
+    render = spec.render or schema.RenderSpec()
+    width, height = render.size or (render.width or DEFAULT_WIDTH, render.height or DEFAULT_HEIGHT)
+    return LoadedScene(scene, scene.camera, width, height, render.samples or 0,
+                       Path(path) if path is not None else None)  # fmt: skip
+
+
+def _parse_toml(text: str, name: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        reason = str(exc)
+        where = re.search(r"\s*\(at line (\d+), column (\d+)\)$", reason)
+        if where is None:
+            raise SceneFileError(f"{name}: invalid TOML: {reason}") from None
+        line, column = int(where[1]), int(where[2])
+        source = text.splitlines()[line - 1] if line <= len(text.splitlines()) else ""
+        raise SceneFileError(
+            f"{name}:{line}:{column}: invalid TOML: {reason[: where.start()]}\n"
+            f"    {source}\n    {' ' * (column - 1)}^"
+        ) from None
+
+
+@functools.cache
+def _load_extensions() -> None:
+    for module in EXTENSIONS:
+        importlib.import_module(module)
