@@ -1,8 +1,10 @@
 """A minimal hand-written moderngl Phong renderer: the baseline luciole is timed against.
 
-One program, one pass, lights in a uniform block with a run-time count per kind, the same
-classic Phong equations, the same meshes, render size and read-back as luciole. No scene
-graph, no caches, no validation: the least work a hand-written program could do.
+Written the way the LearnOpenGL "multiple lights" chapter does it: one program, one pass,
+one loop per light kind with run-time counts, the full classic Phong model per light
+(ambient, diffuse and specular colours, constant-linear-quadratic attenuation, soft spot
+cone), lights in std140 uniform blocks (one per kind), the same meshes, render size and
+read-back as luciole. No scene graph, no caches, no validation, no generality beyond this.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-MAX_LIGHTS = 1024  # 3 vec4 x 1024 x 16 B = 48 KiB: fits the 64 KiB uniform block limit
+MAX_DIRECTIONAL, MAX_POINT, MAX_SPOT = 16, 1024, 16  # the point block is 64 KiB, the limit
 
 VERTEX = """
 #version 330 core
@@ -26,44 +28,83 @@ void main() {
 
 FRAGMENT = """
 #version 330 core
-#define MAX_LIGHTS @MAX_LIGHTS@
 in vec3 v_position; in vec3 v_normal;
-layout(std140) uniform Lights { vec4 data[3 * MAX_LIGHTS]; };
+struct DirLight { vec4 direction; vec4 ambient; vec4 diffuse; vec4 specular; };
+struct PointLight { vec4 position_constant; vec4 ambient_linear; vec4 diffuse_quadratic;
+                    vec4 specular; };
+struct SpotLight { vec4 position_constant; vec4 direction_linear; vec4 ambient_quadratic;
+                   vec4 diffuse_cos_inner; vec4 specular_cos_outer; };
+layout(std140) uniform DirLights { DirLight dir_lights[@MAX_DIRECTIONAL@]; };
+layout(std140) uniform PointLights { PointLight point_lights[@MAX_POINT@]; };
+layout(std140) uniform SpotLights { SpotLight spot_lights[@MAX_SPOT@]; };
 uniform int u_dir_count; uniform int u_point_count; uniform int u_spot_count;
 uniform vec3 u_ka; uniform vec3 u_kd; uniform vec3 u_ks; uniform float u_shininess;
 uniform vec3 u_camera;
-// Per light: data[3i] = position (or -direction for directional) + spot cos_inner,
-// data[3i+1] = colour (diffuse = specular, no ambient) + point constant / spot cos_outer,
-// data[3i+2] = spot direction + linear. The benchmark scenes need no more (spot constant 1,
-// no quadratic, no ambient light), so the baseline does slightly less work than luciole.
 out vec4 f_color;
-vec3 phong(vec3 n, vec3 l, vec3 v, vec3 c) {
-    float d = max(dot(n, l), 0.0);
-    float s = pow(clamp(dot(v, reflect(-l, n)), 0.0, 1.0), u_shininess);
-    return d * c * u_kd + s * c * u_ks;
+
+vec3 phong(vec3 n, vec3 l, vec3 v, vec3 la, vec3 ld, vec3 ls, float spot) {
+    float diff = max(dot(n, l), 0.0);
+    float spec = pow(clamp(dot(v, reflect(-l, n)), 0.0, 1.0), u_shininess);
+    return la * u_ka + spot * (diff * ld * u_kd + spec * ls * u_ks);
 }
+
 void main() {
-    vec3 n = normalize(v_normal); if (!gl_FrontFacing) n = -n;
+    vec3 n = normalize(v_normal);
+    if (!gl_FrontFacing) n = -n;
     vec3 v = normalize(u_camera - v_position);
     vec3 color = vec3(0.0);
-    int i = 0;
-    for (; i < u_dir_count; ++i)
-        color += phong(n, data[3 * i].xyz, v, data[3 * i + 1].xyz);
-    for (; i < u_dir_count + u_point_count; ++i) {
-        vec3 o = data[3 * i].xyz - v_position; float dist = length(o);
-        color += phong(n, o / dist, v, data[3 * i + 1].xyz)
-                 / (data[3 * i + 1].w + data[3 * i + 2].w * dist);
+    for (int i = 0; i < u_dir_count; ++i) {
+        DirLight L = dir_lights[i];
+        color += phong(n, -L.direction.xyz, v, L.ambient.rgb, L.diffuse.rgb, L.specular.rgb, 1.0);
     }
-    for (; i < u_dir_count + u_point_count + u_spot_count; ++i) {
-        vec3 o = data[3 * i].xyz - v_position; float dist = length(o); vec3 l = o / dist;
-        float cos_inner = data[3 * i].w, cos_outer = data[3 * i + 1].w;
-        float spot = clamp((dot(l, -data[3 * i + 2].xyz) - cos_outer) / (cos_inner - cos_outer),
-                           0.0, 1.0);
-        color += spot * phong(n, l, v, data[3 * i + 1].xyz) / (1.0 + data[3 * i + 2].w * dist);
+    for (int i = 0; i < u_point_count; ++i) {
+        PointLight L = point_lights[i];
+        vec3 o = L.position_constant.xyz - v_position;
+        float d = length(o);
+        float att = 1.0 / (L.position_constant.w + L.ambient_linear.w * d
+                           + L.diffuse_quadratic.w * d * d);
+        color += att * phong(n, o / d, v, L.ambient_linear.rgb, L.diffuse_quadratic.rgb,
+                             L.specular.rgb, 1.0);
+    }
+    for (int i = 0; i < u_spot_count; ++i) {
+        SpotLight L = spot_lights[i];
+        vec3 o = L.position_constant.xyz - v_position;
+        float d = length(o);
+        vec3 l = o / d;
+        float att = 1.0 / (L.position_constant.w + L.direction_linear.w * d
+                           + L.ambient_quadratic.w * d * d);
+        float cos_inner = L.diffuse_cos_inner.w, cos_outer = L.specular_cos_outer.w;
+        float spot = clamp((dot(l, -L.direction_linear.xyz) - cos_outer)
+                           / (cos_inner - cos_outer), 0.0, 1.0);
+        color += att * phong(n, l, v, L.ambient_quadratic.rgb, L.diffuse_cos_inner.rgb,
+                             L.specular_cos_outer.rgb, spot);
     }
     f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
 }
-""".replace("@MAX_LIGHTS@", str(MAX_LIGHTS))
+"""
+for _name, _value in (("MAX_DIRECTIONAL", MAX_DIRECTIONAL), ("MAX_POINT", MAX_POINT),
+                      ("MAX_SPOT", MAX_SPOT)):  # fmt: skip
+    FRAGMENT = FRAGMENT.replace(f"@{_name}@", str(_value))
+
+
+def light_records(lights):
+    """Directional, point and spot records (lists of 4-float rows) of luciole lights."""
+    import luciole as lc
+
+    directional, point, spot = [], [], []
+    for light in lights:
+        la, ld, ls = light.ambient, light.diffuse, light.specular
+        if isinstance(light, lc.SpotLight):
+            cos_inner, cos_outer = np.cos(np.radians([light.inner_angle, light.outer_angle]))
+            spot.append([[*light.world_position, light.constant],
+                         [*light.world_direction, light.linear], [*la, light.quadratic],
+                         [*ld, cos_inner], [*ls, cos_outer]])  # fmt: skip
+        elif isinstance(light, lc.PointLight):
+            point.append([[*light.world_position, light.constant], [*la, light.linear],
+                          [*ld, light.quadratic], [*ls, 0.0]])  # fmt: skip
+        else:
+            directional.append([[*light.world_direction, 0.0], [*la, 0], [*ld, 0], [*ls, 0]])
+    return directional, point, spot
 
 
 class BaselineRenderer:
@@ -73,9 +114,18 @@ class BaselineRenderer:
         self.ctx, self.size = ctx, (width, height)
         self.program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
         self.fbo = ctx.simple_framebuffer((width, height))
-        self.ubo = ctx.buffer(reserve=MAX_LIGHTS * 48)
-        self.program["Lights"].binding = 0
+        self.blocks = []
+        for binding, (name, capacity, rows) in enumerate(
+            (
+                ("DirLights", MAX_DIRECTIONAL, 4),
+                ("PointLights", MAX_POINT, 4),
+                ("SpotLights", MAX_SPOT, 5),
+            )  # fmt: skip
+        ):
+            self.program[name].binding = binding
+            self.blocks.append(ctx.buffer(reserve=capacity * rows * 16))
         self.meshes = []
+        self.counts = (0, 0, 0)
 
     def set_meshes(self, items) -> None:
         """``items``: (Geometry, 4x4 model, PhongMaterial) triples, uploaded once."""
@@ -89,24 +139,27 @@ class BaselineRenderer:
             normal = np.linalg.inv(model[:3, :3]).T
             self.meshes.append((vao, model, normal, material))
 
-    def set_lights(self, directional, point, spot) -> None:
-        """Lists of (vec4, vec4, vec4) records, packed into the uniform block."""
-        records = [r for group in (directional, point, spot) for r in group]
-        self.ubo.write(np.asarray(records, "f4").tobytes())
-        self.counts = (len(directional), len(point), len(spot))
+    def set_lights(self, lights) -> None:
+        groups = light_records(lights)
+        for block, records in zip(self.blocks, groups, strict=True):
+            if records:
+                block.write(np.asarray(records, "f4").tobytes())
+        self.counts = tuple(len(g) for g in groups)
 
     def render(self, view_projection, camera_position) -> np.ndarray:
         p = self.program
         self.fbo.use()
         self.fbo.clear(0.8, 0.8, 0.8, 1.0)
         self.ctx.enable_only(moderngl.DEPTH_TEST)
-        self.ubo.bind_to_uniform_block(0)
-        p["u_view_projection"].write(view_projection.T.astype("f4"))
+        for binding, block in enumerate(self.blocks):
+            block.bind_to_uniform_block(binding)
+        p["u_view_projection"].write(view_projection.T.astype("f4").tobytes())
         p["u_camera"].value = tuple(camera_position)
         p["u_dir_count"].value, p["u_point_count"].value, p["u_spot_count"].value = self.counts
         for vao, model, normal, material in self.meshes:
-            p["u_model"].write(model.T.astype("f4"))
-            p["u_normal_matrix"].write(normal.T.astype("f4"))
+            p["u_model"].write(model.T.astype("f4").tobytes())
+            p["u_normal_matrix"].write(normal.T.astype("f4").tobytes())
+            p["u_ka"].value = tuple(material.ambient)
             p["u_kd"].value = tuple(material.diffuse)
             p["u_ks"].value = tuple(material.specular)
             p["u_shininess"].value = max(material.shininess, 1e-4)

@@ -29,31 +29,6 @@ from luciole.render.frame_state import build_frame_state
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def baseline_lights(lights):
-    directional, point, spot = [], [], []
-    for light in lights:
-        if isinstance(light, lc.SpotLight):
-            cos_inner, cos_outer = np.cos(np.radians([light.inner_angle, light.outer_angle]))
-            spot.append(
-                [
-                    [*light.world_position, cos_inner],
-                    [*light.diffuse, cos_outer],
-                    [*light.world_direction, light.linear],
-                ]
-            )
-        elif isinstance(light, lc.PointLight):
-            point.append(
-                [
-                    [*light.world_position, 0],
-                    [*light.diffuse, light.constant],
-                    [0, 0, 0, light.linear],
-                ]
-            )
-        else:
-            directional.append([[*(-light.world_direction), 0], [*light.diffuse, 0], [0, 0, 0, 0]])
-    return directional, point, spot
-
-
 def time_frames(render, frames: int) -> list[float]:
     times = []
     for _ in range(frames):
@@ -68,7 +43,7 @@ def compare(ctx, scene, camera, width, height, frames, rounds):
     baseline = BaselineRenderer(ctx, width, height)
     frame = build_frame_state(scene, camera, width / height)
     baseline.set_meshes([(i.mesh.geometry, i.model, i.mesh.material) for i in frame.draw_items])
-    baseline.set_lights(*baseline_lights(frame.light_objects))
+    baseline.set_lights(frame.light_objects)
     view_projection, eye = frame.view_projection, frame.camera_position
 
     def ours():
