@@ -381,7 +381,8 @@ BAD_INPUT = [
     ("fov range", "[camera]\nfov = 180", "camera.fov", "(0, 180)"),
     ("near/far", "[camera]\nnear = 10\nfar = 1", "camera", "far (1.0) must exceed near"),
     # render size of zero
-    ("zero size", "[render]\nsize = '0x10'", "render.size", "at least 1 pixel"),
+    ("zero size", "[render]\nsize = '0x10'", "render.size",
+     '"WIDTHxHEIGHT" of at least 1 pixel each, got "0x10"'),
     ("bad size", "[render]\nsize = 'big'", "render.size", '"WIDTHxHEIGHT"'),
     ("zero width", "[render]\nwidth = 0\nheight = 10", "render.width", "integer >= 1"),
     ("width alone", "[render]\nwidth = 10", "render", "give both 'width' and 'height'"),

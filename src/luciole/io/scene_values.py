@@ -192,7 +192,7 @@ def parse_size(value: Any) -> tuple[int, int]:
         raise ValueError(f'expected a size "WIDTHxHEIGHT" such as "1280x720", got {got}')
     width, height = int(match[1]), int(match[2])
     if width < 1 or height < 1:
-        raise ValueError(f"expected a width and a height of at least 1 pixel, got {value!r}")
+        raise ValueError(f'expected "WIDTHxHEIGHT" of at least 1 pixel each, got "{value}"')
     return width, height
 
 

@@ -1,0 +1,61 @@
+"""Helpers shared by the CLI commands: error reporting and option parsing."""
+
+from __future__ import annotations
+
+import functools
+import math
+import sys
+
+import typer
+from rich.console import Console
+from rich.text import Text
+
+from luciole.errors import LucioleError
+from luciole.io.scene_values import parse_size
+
+# soft_wrap: never break a long path or key in the middle when the terminal is narrow.
+stdout = Console(highlight=False, soft_wrap=True)
+stderr = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+def report_error(message: str) -> None:
+    """Print ``message`` in red on stderr, as plain text (no rich markup is interpreted)."""
+    stderr.print(Text("error: ", style="bold red") + Text(message, style="red"))
+
+
+def reports_errors(command):
+    """Decorate a command so a LucioleError ends it with a message and exit status 1."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        except LucioleError as exc:
+            report_error(str(exc))
+            raise typer.Exit(1) from None
+        except KeyboardInterrupt:
+            report_error("interrupted")
+            raise typer.Exit(130) from None
+
+    return wrapper
+
+
+def size_option(value: str | None) -> tuple[int, int] | None:
+    """Callback of a ``--size WxH`` option: ``"1280x720"`` -> ``(1280, 720)``."""
+    if value is None:
+        return None
+    try:
+        return parse_size(value)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc)) from None
+
+
+def finite_option(value: float | None) -> float | None:
+    """Callback of a float option that must be finite (``nan`` and ``inf`` rejected)."""
+    if value is not None and not math.isfinite(value):
+        raise typer.BadParameter(f"expected a finite number, got {value}")
+    return value
+
+
+def is_terminal() -> bool:
+    return sys.stdout.isatty()

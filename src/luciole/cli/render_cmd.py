@@ -1,0 +1,70 @@
+"""``luciole render SCENE.toml -o out.png``: render a scene file headless to a PNG."""
+
+from __future__ import annotations
+
+import time as clock
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from luciole.cli.common import finite_option, reports_errors, size_option, stdout
+from luciole.errors import ExportError
+
+
+def _png_path(value: Path | None) -> Path | None:
+    if value is not None and value.suffix.lower() != ".png":
+        raise typer.BadParameter(f"expected a file name ending in .png, got '{value}'")
+    return value
+
+
+@reports_errors
+def render(
+    scene_file: Annotated[
+        Path, typer.Argument(metavar="SCENE.toml", help="Scene file to render.", show_default=False)
+    ],
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output", "-o", callback=_png_path, metavar="FILE.png",
+            help="PNG to write; its folder is created if needed. [default: SCENE.png]",
+        ),
+    ] = None,
+    size: Annotated[
+        str | None,
+        typer.Option(callback=size_option, metavar="WxH",
+                     help="Image size, e.g. 1280x720. [default: the file's [render] size]"),
+    ] = None,
+    samples: Annotated[
+        int | None,
+        typer.Option(min=0, metavar="N",
+                     help="MSAA samples (0 = off). [default: the file's [render] samples]"),
+    ] = None,
+    time: Annotated[
+        float | None,
+        typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
+                     help="Animation time to render. [default: no animation evaluated]"),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
+) -> None:  # fmt: skip
+    """Render SCENE.toml headless (OpenGL 3.3 on EGL) and write a PNG."""
+    from luciole.io.images import write_png_atomic
+    from luciole.io.scene_file import load_scene
+
+    start = clock.perf_counter()
+    loaded = load_scene(scene_file)
+    width, height = size or (loaded.width, loaded.height)
+    image = loaded.render(width, height, time=time, samples=samples)
+    output = output or Path(scene_file.stem + ".png")
+    try:
+        output.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ExportError(f"cannot create the folder {output.parent}: {exc.strerror}") from None
+    write_png_atomic(output, image)
+    if not quiet:
+        seconds = clock.perf_counter() - start
+        stdout.print(f"wrote {output} ({width}x{height}, {seconds:.2f} s)")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("render")(render)
