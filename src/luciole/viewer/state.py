@@ -262,7 +262,9 @@ def _label(key: str) -> str:
     names = {"equal": "+", "minus": "-", "kp_add": "keypad +", "kp_subtract": "keypad -"}
     if key in names:
         return names[key]
-    return key.upper() if len(key) <= 3 else key.capitalize()
+    if len(key) == 1 or (key[0] == "f" and key[1:].isdigit()):
+        return key.upper()
+    return key.capitalize()
 
 
 _SHOT_RE = re.compile(r"^(?P<stem>.+)-(?P<n>\d{4,})\.png$")

@@ -1,0 +1,172 @@
+"""The Dear ImGui side panel: stats, time, camera, display toggles, lights and materials.
+
+Edits go straight into the live scene objects (their validating setters reject bad values,
+which the panel then ignores), so they last until the scene file is reloaded.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import replace
+
+from imgui_bundle import imgui
+
+from luciole.errors import LucioleError
+from luciole.lights import DirectionalLight, PointLight, SpotLight
+from luciole.viewer.controllers import CONTROLLER_NAMES
+from luciole.viewer.state import SPEED_LIMITS, ViewerState
+
+PANEL_WIDTH = 330
+
+
+def draw_panel(state: ViewerState, scene, stats: dict, window_ms: float) -> ViewerState:
+    """Build the panel for this frame and return the state as the user left it."""
+    imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever)
+    imgui.set_next_window_size(imgui.ImVec2(PANEL_WIDTH, 520), imgui.Cond_.first_use_ever)
+    imgui.begin("luciole")
+    try:
+        _stats(stats, window_ms)
+        state = _time(state)
+        state = _display(state)
+        _lights(scene)
+        _materials(scene)
+    finally:
+        imgui.end()
+    return state
+
+
+def _stats(stats: dict, window_ms: float) -> None:
+    if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
+        return
+    fps = 1000.0 / window_ms if window_ms > 0 else 0.0
+    imgui.text(
+        f"frame {window_ms:6.2f} ms ({fps:5.1f} fps), scene pass {stats.get('frame_ms', 0):.2f} ms"
+    )
+    imgui.text(f"triangles {stats.get('triangles', 0):,}   meshes {stats.get('meshes', 0)}")
+    imgui.text(
+        "lights: directional {}  point {}  spot {}".format(
+            stats.get("directional_lights", 0),
+            stats.get("point_lights", 0),
+            stats.get("spot_lights", 0),
+        )
+    )
+
+
+def _time(state: ViewerState) -> ViewerState:
+    if not imgui.collapsing_header("Time", imgui.TreeNodeFlags_.default_open):
+        return state
+    if imgui.button("Pause" if state.playing else "Play"):
+        state = replace(state, playing=not state.playing)
+    imgui.same_line()
+    if imgui.button("Reset"):
+        state = replace(state, time=0.0)
+    imgui.same_line()
+    _, loop = imgui.checkbox("loop", state.loop)
+    state = replace(state, loop=loop)
+    end = state.duration if state.duration else max(10.0, state.time)
+    changed, t = imgui.slider_float("time (s)", float(state.time), 0.0, float(end))
+    if changed:
+        from luciole.viewer.state import set_time
+
+        state = set_time(state, t)
+    changed, speed = imgui.slider_float(
+        "speed", float(state.speed), SPEED_LIMITS[0], SPEED_LIMITS[1], "%.3gx",
+        imgui.SliderFlags_.logarithmic,
+    )  # fmt: skip
+    if changed:
+        state = replace(state, speed=min(max(speed, SPEED_LIMITS[0]), SPEED_LIMITS[1]))
+    return state
+
+
+def _display(state: ViewerState) -> ViewerState:
+    if not imgui.collapsing_header("Camera and display", imgui.TreeNodeFlags_.default_open):
+        return state
+    index = CONTROLLER_NAMES.index(state.controller) if state.controller in CONTROLLER_NAMES else 0
+    changed, index = imgui.combo(
+        "camera (C)", index, [n.replace("_", " ") for n in CONTROLLER_NAMES]
+    )
+    if changed:
+        state = replace(state, controller=CONTROLLER_NAMES[index])
+    _, wireframe = imgui.checkbox("wireframe (F6)", state.wireframe)
+    imgui.same_line()
+    _, gizmos = imgui.checkbox("light gizmos (G)", state.show_gizmos)
+    _, show_help = imgui.checkbox("help (F1)", state.show_help)
+    return replace(state, wireframe=wireframe, show_gizmos=gizmos, show_help=show_help)
+
+
+def _try_set(obj, name: str, value) -> None:
+    with contextlib.suppress(LucioleError, ValueError):  # a rejected value keeps the old one
+        setattr(obj, name, value)
+
+
+def _colour(obj, name: str, label: str) -> None:
+    flags = imgui.ColorEditFlags_.hdr | imgui.ColorEditFlags_.float
+    changed, value = imgui.color_edit3(label, [float(v) for v in getattr(obj, name)], flags)
+    if changed:
+        _try_set(obj, name, [max(float(v), 0.0) for v in value])
+
+
+def _lights(scene) -> None:
+    from luciole.lights import Light
+
+    lights = [n for n in scene.traverse() if isinstance(n, Light)]
+    if not imgui.collapsing_header(f"Lights ({len(lights)})"):
+        return
+    for i, light in enumerate(lights):
+        imgui.push_id(f"light{i}")
+        kind = type(light).__name__.replace("Light", "").lower()
+        _, light.enabled = imgui.checkbox("##on", light.enabled)
+        imgui.same_line()
+        if imgui.tree_node(f"{light.name or kind} ({kind})"):
+            _colour(light, "ambient", "ambient")
+            _colour(light, "diffuse", "diffuse")
+            _colour(light, "specular", "specular")
+            if isinstance(light, PointLight):
+                changed, pos = imgui.drag_float3(
+                    "position", [float(v) for v in light.position], 0.05
+                )
+                if changed:
+                    _try_set(light, "position", pos)
+                for name in ("constant", "linear", "quadratic"):
+                    changed, v = imgui.drag_float(
+                        name, float(getattr(light, name)), 0.01, 0.0, 100.0
+                    )
+                    if changed:
+                        _try_set(light, name, v)
+            if isinstance(light, SpotLight):
+                for name in ("inner_angle", "outer_angle"):
+                    changed, v = imgui.slider_float(name, float(getattr(light, name)), 0.1, 90.0)
+                    if changed:
+                        _try_set(light, name, v)
+            if isinstance(light, (DirectionalLight, SpotLight)):
+                changed, d = imgui.drag_float3(
+                    "direction", [float(v) for v in light.direction], 0.02
+                )
+                if changed:
+                    _try_set(light, "direction", d)
+            imgui.tree_pop()
+        imgui.pop_id()
+
+
+def _materials(scene) -> None:
+    materials = []
+    for mesh in scene.meshes():
+        if all(m is not mesh.material for m in materials):
+            materials.append(mesh.material)
+    if not imgui.collapsing_header(f"Materials ({len(materials)})"):
+        return
+    for i, material in enumerate(materials):
+        imgui.push_id(f"material{i}")
+        if imgui.tree_node(f"{material.name or type(material).__name__} #{i}"):
+            for name in ("ambient", "diffuse", "specular"):
+                if hasattr(material, name):
+                    _colour(material, name, name)
+            if hasattr(material, "shininess"):
+                changed, s = imgui.slider_float(
+                    "shininess", float(material.shininess), 0.0, 256.0, "%.1f",
+                    imgui.SliderFlags_.logarithmic,
+                )  # fmt: skip
+                if changed:
+                    _try_set(material, "shininess", s)
+            imgui.tree_pop()
+        imgui.pop_id()
