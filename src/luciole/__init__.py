@@ -34,6 +34,7 @@ from luciole.scene import (
     Scene,
     Transform,
 )
+from luciole.viewer import view  # the window itself is imported on the first call
 
 __version__ = "0.1.0"
 
@@ -71,4 +72,5 @@ __all__ = [
     "rotation",
     "scaling",
     "translation",
+    "view",
 ]
