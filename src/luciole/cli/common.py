@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 import math
-import sys
 
 import typer
 from rich.console import Console
@@ -55,7 +54,3 @@ def finite_option(value: float | None) -> float | None:
     if value is not None and not math.isfinite(value):
         raise typer.BadParameter(f"expected a finite number, got {value}")
     return value
-
-
-def is_terminal() -> bool:
-    return sys.stdout.isatty()

@@ -27,23 +27,23 @@ def render(
         Path | None,
         typer.Option(
             "--output", "-o", callback=_png_path, metavar="FILE.png",
-            help="PNG to write; its folder is created if needed. [default: SCENE.png]",
+            help="PNG to write; its folder is created if needed. Default: SCENE.png here.",
         ),
     ] = None,
     size: Annotated[
         str | None,
         typer.Option(callback=size_option, metavar="WxH",
-                     help="Image size, e.g. 1280x720. [default: the file's [render] size]"),
+                     help="Image size, e.g. 1280x720. Default: the scene file's size."),
     ] = None,
     samples: Annotated[
         int | None,
         typer.Option(min=0, metavar="N",
-                     help="MSAA samples (0 = off). [default: the file's [render] samples]"),
+                     help="MSAA samples (0 = off). Default: the scene file's samples."),
     ] = None,
     time: Annotated[
         float | None,
         typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
-                     help="Animation time to render. [default: no animation evaluated]"),
+                     help="Animation time in seconds. Default: no animation evaluated."),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
 ) -> None:  # fmt: skip
