@@ -29,9 +29,6 @@ def gather() -> dict[str, str]:
 
     with Renderer(16, 16) as renderer:
         gl = renderer.info()
-        if gl.get("glsl", "?") == "?":  # moderngl's ctx.info lacks GL_SHADING_LANGUAGE_VERSION
-            code = renderer.ctx.version_code  # since OpenGL 3.3, GLSL numbers match GL's
-            gl["glsl"] = f"{code // 100}.{code % 100:02d} (core, from the OpenGL version)"
     info = {"luciole": __version__, "python": platform.python_version(),
             "moderngl": moderngl.__version__}  # fmt: skip
     return info | {key: str(gl.get(key, "unknown")) for key, _ in _LABELS}

@@ -44,6 +44,12 @@ def context_info(ctx: moderngl.Context) -> dict[str, str]:
         "renderer": info.get("GL_RENDERER", "?"),
         "version": info.get("GL_VERSION", "?"),
         "vendor": info.get("GL_VENDOR", "?"),
-        "glsl": info.get("GL_SHADING_LANGUAGE_VERSION", "?"),
+        "glsl": info.get("GL_SHADING_LANGUAGE_VERSION") or _glsl_from_gl(ctx.version_code),
         "backend": extra.get("backend", "window") if isinstance(extra, dict) else "window",
     }
+
+
+def _glsl_from_gl(version_code: int) -> str:
+    # moderngl's ctx.info has no GL_SHADING_LANGUAGE_VERSION; since OpenGL 3.3 the core GLSL
+    # version is numbered like the GL version (4.5 -> GLSL 4.50).
+    return f"{version_code // 100}.{version_code % 100:02d}"
