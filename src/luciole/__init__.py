@@ -10,6 +10,7 @@ Importing luciole never creates an OpenGL context; the first render does.
 
 from luciole import animation, geometry, materials, math
 from luciole.animation import Track, animation_duration, evaluate_scene
+from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import (
     AnimationError,
     ContextError,
@@ -44,15 +45,18 @@ __all__ = [
     "Camera",
     "ContextError",
     "DirectionalLight",
+    "Fog",
     "Light",
     "LucioleError",
     "Material",
     "Mesh",
     "Node",
     "OrthographicCamera",
+    "Outline",
     "PerspectiveCamera",
     "PhongMaterial",
     "PointLight",
+    "PostChain",
     "Renderer",
     "ResourceError",
     "Scene",
@@ -61,6 +65,7 @@ __all__ = [
     "SpotLight",
     "Track",
     "Transform",
+    "UnderwaterFog",
     "ValidationError",
     "animation",
     "animation_duration",

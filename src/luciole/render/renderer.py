@@ -7,11 +7,14 @@ import time as _time
 import moderngl
 import numpy as np
 
+from luciole.effects.chain import PostChain
 from luciole.render.context import context_info, create_context
 from luciole.render.frame_state import FrameState, build_frame_state
 from luciole.render.gpu_cache import GeometryCache
 from luciole.render.light_packing import LIGHT_TEXELS, PackedLights
 from luciole.render.material_programs import material_program, set_uniform
+from luciole.render.passes.chain import EffectChain
+from luciole.render.passes.plan import chain_settings
 from luciole.render.programs import ProgramCache
 from luciole.render.targets import SceneTarget, check_samples, check_size
 from luciole.scene.camera import Camera
@@ -61,6 +64,8 @@ class Renderer:
         self.geometries = GeometryCache(self.ctx)
         self.textures = None  # texture cache: set by the texturing module when it lands
         self.post_passes: list = []  # post-processing passes, applied in order
+        self.effects = PostChain()  # effect settings used when scene.effects is None
+        self.effect_chain = EffectChain(self.ctx, self.programs, self.geometries)
         self.wireframe = False
         self.stats: dict = {}
         self._light_texture: moderngl.Texture | None = None
@@ -97,6 +102,7 @@ class Renderer:
         """Free every GPU resource (and the context if this renderer created it)."""
         self._target.release()
         self.geometries.release()
+        self.effect_chain.release()
         self.programs.release()
         if self._light_texture is not None:
             self._light_texture.release()
@@ -118,6 +124,7 @@ class Renderer:
         """Recompile all programs from the .glsl files; on error the old ones stay in use."""
         self.programs.reload()
         self.geometries.forget_all_programs()
+        self.effect_chain.forget_programs()
 
     @staticmethod
     def shader_paths() -> list:
@@ -161,13 +168,22 @@ class Renderer:
         self.ctx.viewport = (0, 0, width, height)
         background = np.clip(frame.background, 0.0, 1.0)
         target.draw.clear(*background, 1.0, depth=1.0)
+        # The pass sequence (luciole.effects.chain): 1. scene, 2. hull outlines in the same
+        # framebuffer, resolve, 3. screen outlines, 4. fog / underwater, back into the target,
+        # 5. custom post passes; read() and render_to() take the target's colour.
+        settings = chain_settings(scene, self.effects)
+        plan = self.effect_chain.plan(frame, settings)
         self._draw_items(frame)
+        self.effect_chain.draw_in_scene_pass(frame, plan, (width, height))
         target.resolve()
+        self.effect_chain.post_process(frame, plan, target, settings)
         for post_pass in self.post_passes:
             post_pass.apply(self, frame)
         self.last_frame = frame
         self._update_stats(frame, start)
+        self.stats["effects"] = plan.stages
         self.geometries.collect_garbage()
+        self.effect_chain.collect_garbage()
         return frame
 
     def render_debug(self, scene: Scene, camera: Camera | None = None, *, time=None):

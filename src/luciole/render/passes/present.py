@@ -1,0 +1,35 @@
+"""Copying and reading finished images."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+
+def present(ctx: moderngl.Context, source: moderngl.Framebuffer,
+            destination: moderngl.Framebuffer) -> None:  # fmt: skip
+    """Copy the first colour attachment of ``source`` into ``destination`` (same size).
+
+    Only colour is copied: ``source`` has no depth buffer, so the blit leaves the
+    destination's depth as it was.
+    """
+    ctx.copy_framebuffer(destination, source)
+
+
+def read_rgb(framebuffer: moderngl.Framebuffer, attachment: int = 0) -> np.ndarray:
+    """A colour attachment as (H, W, 3) uint8, row 0 at the top."""
+    width, height = framebuffer.size
+    data = framebuffer.read(components=3, attachment=attachment, alignment=1)
+    return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
+
+
+def read_texture(texture: moderngl.Texture, components: int | None = None) -> np.ndarray:
+    """A float or uint8 texture as (H, W[, C]) NumPy, row 0 at the *bottom* (GL order)."""
+    width, height = texture.size
+    dtype = {"f1": np.uint8, "f2": np.float16, "f4": np.float32}[texture.dtype]
+    components = components or texture.components
+    data = np.frombuffer(texture.read(), dtype)
+    if texture.depth:
+        return data.reshape(height, width).astype(np.float32)
+    image = data.reshape(height, width, texture.components)[..., :components]
+    return image[..., 0] if components == 1 else image

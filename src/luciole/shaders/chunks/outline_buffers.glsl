@@ -1,0 +1,26 @@
+// Screen outlines: reading the per-frame surface buffers and the per-object outline table.
+// Reference: luciole.reference.outline.
+
+uniform sampler2D u_surface_normal;    // xyz: view-space unit normal
+uniform sampler2D u_surface_depth_id;  // x: linear depth z, y: object id (0 background),
+                                       // z: window depth
+uniform sampler2D u_outline_table;     // object id -> (colour rgb, width px); 256 per row
+
+const float FAR_AWAY = 1e30;           // the depth of the background
+
+bool inside_image(ivec2 pixel) {
+    ivec2 size = textureSize(u_surface_depth_id, 0);
+    return all(greaterThanEqual(pixel, ivec2(0))) && all(lessThan(pixel, size));
+}
+
+int object_id(vec4 depth_id) {
+    return int(depth_id.y + 0.5);
+}
+
+float linear_depth(vec4 depth_id) {
+    return object_id(depth_id) > 0 ? depth_id.x : FAR_AWAY;
+}
+
+vec4 outline_entry(int id) {
+    return texelFetch(u_outline_table, ivec2(id % 256, id / 256), 0);
+}
