@@ -153,6 +153,15 @@ class Renderer:
         """The last drawn image as (H, W, 3) uint8, row 0 at the top."""
         return self._target.read_rgb()
 
+    def read_async(self):
+        """Start reading the image :meth:`read` would return; ``.result()`` gives it later.
+
+        The pixels go to a pixel-pack buffer (two alternate), so the next frame can be drawn
+        before this one is mapped: call ``result()`` on each handle, in order, before the next
+        but one ``read_async``. Must read the same final image as :meth:`read`.
+        """
+        return self._target.read_rgb_async()
+
     def draw(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
         """Draw into the offscreen target without reading it back; returns the frame state."""
         start = _time.perf_counter()

@@ -31,6 +31,8 @@ class SceneTarget:
             )
         else:
             self.draw = self.resolved
+        self._pack_buffers: list = []  # two pixel-pack buffers for read_rgb_async
+        self._pack_tickets = [0, 0]
 
     def resolve(self) -> None:
         if self.draw is not self.resolved:
@@ -42,7 +44,25 @@ class SceneTarget:
         data = self.resolved.read(components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
 
+    def read_rgb_async(self) -> PendingRead:
+        """Start copying the resolved colour into a pixel-pack buffer; returns a handle.
+
+        Two buffers alternate (double buffering): draw the next frame, then call
+        ``result()`` on this handle while the copy of that frame proceeds. A third call
+        reuses this handle's buffer, so take each result before starting two more reads.
+        """
+        width, height = self.size
+        if not self._pack_buffers:
+            self._pack_buffers = [self.ctx.buffer(reserve=width * height * 3) for _ in range(2)]
+        slot = self._pack_tickets.index(min(self._pack_tickets))
+        self._pack_tickets[slot] = max(self._pack_tickets) + 1
+        self.resolved.read_into(self._pack_buffers[slot], components=3, alignment=1)
+        return PendingRead(self, slot, self._pack_tickets[slot])
+
     def release(self) -> None:
+        for buffer in self._pack_buffers:
+            buffer.release()
+        self._pack_buffers = []
         if self.draw is not self.resolved:
             self.draw.release()
             self._ms_color.release()
@@ -50,6 +70,22 @@ class SceneTarget:
         self.resolved.release()
         self.color.release()
         self.depth.release()
+
+
+class PendingRead:
+    """An image being copied into a pixel-pack buffer by :meth:`SceneTarget.read_rgb_async`."""
+
+    def __init__(self, target: SceneTarget, slot: int, ticket: int):
+        self._target, self._slot, self._ticket = target, slot, ticket
+
+    def result(self) -> np.ndarray:
+        """The image as (H, W, 3) uint8, row 0 at the top; waits for the copy to finish."""
+        target = self._target
+        if target._pack_tickets[self._slot] != self._ticket or not target._pack_buffers:
+            raise RuntimeError("this read's buffer was reused: take results in order")
+        width, height = target.size
+        data = target._pack_buffers[self._slot].read()
+        return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
 
 
 def check_size(width, height) -> tuple[int, int]:

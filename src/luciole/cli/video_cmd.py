@@ -1,0 +1,168 @@
+"""``luciole video SCENE.toml -o out.mp4``: render an animation to MP4, GIF or PNG frames.
+
+Frame ``k`` shows the scene at ``start + k / fps`` s, for ``k = 0 .. N - 1`` with
+``N = round(duration * fps)``; the end time is excluded, so a 4 s loop at 30 frames/s gives
+120 frames and loops seamlessly. The format follows from ``-o``: ``NAME.mp4``, ``NAME.gif``,
+a folder (``frames/`` -> ``frames/frame_00000.png``...) or a pattern
+(``frames/shot_%04d.png``). A PNG-sequence export that is interrupted resumes when the same
+command runs again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    ProgressColumn,
+    TextColumn,
+    TimeRemainingColumn,
+)
+from rich.text import Text
+
+from luciole.cli.common import (
+    finite_option,
+    report_error,
+    reports_errors,
+    size_option,
+    stderr,
+    stdout,
+)
+
+
+class _FramesPerSecond(ProgressColumn):
+    """Rendering speed of the task, frames per second (rich's moving estimate)."""
+
+    def render(self, task) -> Text:
+        speed = task.finished_speed or task.speed
+        return Text("  ?  fps" if speed is None else f"{speed:5.1f} fps", style="cyan")
+
+
+def _progress_bar(total_label: str):
+    """A rich progress display and a ``progress(done, total)`` callback driving it."""
+    display = Progress(
+        TextColumn(total_label),
+        BarColumn(),
+        MofNCompleteColumn(),
+        _FramesPerSecond(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=stderr,
+        transient=True,
+    )
+    task = display.add_task("frames", total=None, start=False)
+    started = []
+
+    def progress(done: int, total: int) -> None:
+        if not started:  # frames resumed from disk must not count towards the speed
+            display.reset(task, total=total, completed=done, start=True)
+            started.append(True)
+        else:
+            display.update(task, completed=done)
+
+    return display, progress
+
+
+def _positive(value: float | None) -> float | None:
+    """Callback of an option that must be a finite number > 0 (``nan``, ``inf``, 0 rejected)."""
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise typer.BadParameter(f"expected a finite number > 0, got {value}")
+    return value
+
+
+@reports_errors
+def video(
+    scene_file: Annotated[
+        Path,
+        typer.Argument(metavar="SCENE.toml", help="Scene file to animate.", show_default=False),
+    ],
+    output: Annotated[
+        Path | None,
+        typer.Option("--output", "-o", metavar="OUT",
+                     help="NAME.mp4, NAME.gif, a folder DIR/ or DIR/NAME_%05d.png for numbered "
+                          "PNG frames; folders are created. Default: SCENE.mp4 here."),
+    ] = None,
+    fps: Annotated[
+        float, typer.Option(callback=_positive, metavar="FPS", help="Frames per second (> 0).")
+    ] = 30.0,
+    duration: Annotated[
+        float | None,
+        typer.Option(callback=_positive, metavar="SECONDS",
+                     help="Length of the video in seconds. Default: the scene's loop duration, "
+                          "else its last key time."),
+    ] = None,
+    start: Annotated[
+        float,
+        typer.Option(callback=finite_option, metavar="SECONDS",
+                     help="Animation time of the first frame, in seconds."),
+    ] = 0.0,
+    size: Annotated[
+        str | None,
+        typer.Option(callback=size_option, metavar="WxH",
+                     help="Frame size, e.g. 1280x720 (even for MP4). Default: the scene "
+                          "file's size."),
+    ] = None,
+    samples: Annotated[
+        int | None,
+        typer.Option(min=0, metavar="N",
+                     help="MSAA samples (0 = off). Default: the scene file's samples."),
+    ] = None,
+    overwrite: Annotated[
+        bool,
+        typer.Option("--overwrite",
+                     help="PNG frames: render every frame again instead of resuming."),
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="No progress bar and no summary.")
+    ] = False,
+) -> None:  # fmt: skip
+    """Render SCENE.toml's animation to a video, a GIF or numbered PNG frames."""
+    from luciole.io.export import default_duration, export_video
+    from luciole.io.scene_file import load_scene
+    from luciole.io.video import parse_output
+
+    output = output or Path(scene_file.stem + ".mp4")
+    spec = parse_output(output)  # an unknown extension is reported before the scene loads
+
+    loaded = load_scene(scene_file)
+    width, height = size or (loaded.width, loaded.height)
+    duration = duration if duration is not None else default_duration(loaded.scene)
+    fingerprint = hashlib.sha256(Path(scene_file).read_bytes()).hexdigest()
+    show = not quiet and stderr.is_terminal
+    display, progress = _progress_bar(f"{spec.path.name}") if show else (None, None)
+    try:
+        if display is not None:
+            display.start()
+        result = export_video(
+            loaded.scene, loaded.camera, spec.path, fps=fps, duration=duration, start=start,
+            width=width, height=height,
+            samples=loaded.samples if samples is None else samples,
+            progress=progress, overwrite=overwrite, fingerprint=fingerprint,
+        )  # fmt: skip
+    except KeyboardInterrupt:
+        if display is not None:
+            display.stop()
+        hint = "; run the same command again to resume" if spec.kind == "png" else ""
+        report_error(f"interrupted: the frames written so far are in {spec.path}{hint}")
+        raise typer.Exit(130) from None
+    finally:
+        if display is not None:
+            display.stop()
+    if not quiet:
+        resumed = f", {result.skipped} already complete" if result.skipped else ""
+        stdout.print(
+            f"wrote {result.path} ({result.frame_count} frames{resumed}, "
+            f"{result.width}x{result.height} at {result.fps:g} fps, "
+            f"{result.frame_count / result.fps:.2f} s) in {result.seconds:.1f} s "
+            f"({result.frames_per_second:.1f} frames/s)"
+        )
+
+
+def register(app: typer.Typer) -> None:
+    app.command("video")(video)
