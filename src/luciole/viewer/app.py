@@ -427,7 +427,9 @@ class ViewerApp:
             if self.state.show_panel:
                 from luciole.viewer.panel import draw_panel
 
-                new = draw_panel(self.state, self.scene, self.renderer.stats, self._window_ms)
+                new = draw_panel(
+                    self.state, self.scene, self.renderer.stats, self._window_ms, height
+                )
                 self._apply_state(new)
         now = _time.monotonic()
         self.messages = [(t, m) for t, m in self.messages if t > now][-4:]

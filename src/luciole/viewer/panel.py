@@ -19,10 +19,14 @@ from luciole.viewer.state import SPEED_LIMITS, ViewerState
 PANEL_WIDTH = 330
 
 
-def draw_panel(state: ViewerState, scene, stats: dict, window_ms: float) -> ViewerState:
+def draw_panel(
+    state: ViewerState, scene, stats: dict, window_ms: float, height: int = 720
+) -> ViewerState:
     """Build the panel for this frame and return the state as the user left it."""
     imgui.set_next_window_pos(imgui.ImVec2(8, 8), imgui.Cond_.first_use_ever)
-    imgui.set_next_window_size(imgui.ImVec2(PANEL_WIDTH, 520), imgui.Cond_.first_use_ever)
+    imgui.set_next_window_size(
+        imgui.ImVec2(PANEL_WIDTH, min(520, max(height - 16, 100))), imgui.Cond_.first_use_ever
+    )
     imgui.begin("luciole")
     try:
         _stats(stats, window_ms)
@@ -39,9 +43,8 @@ def _stats(stats: dict, window_ms: float) -> None:
     if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
         return
     fps = 1000.0 / window_ms if window_ms > 0 else 0.0
-    imgui.text(
-        f"frame {window_ms:6.2f} ms ({fps:5.1f} fps), scene pass {stats.get('frame_ms', 0):.2f} ms"
-    )
+    imgui.text(f"frame {window_ms:.2f} ms ({fps:.1f} fps)")
+    imgui.text(f"scene pass {stats.get('frame_ms', 0):.2f} ms")
     imgui.text(f"triangles {stats.get('triangles', 0):,}   meshes {stats.get('meshes', 0)}")
     imgui.text(
         "lights: directional {}  point {}  spot {}".format(
@@ -110,7 +113,7 @@ def _lights(scene) -> None:
     from luciole.lights import Light
 
     lights = [n for n in scene.traverse() if isinstance(n, Light)]
-    if not imgui.collapsing_header(f"Lights ({len(lights)})"):
+    if not imgui.collapsing_header(f"Lights ({len(lights)})", imgui.TreeNodeFlags_.default_open):
         return
     for i, light in enumerate(lights):
         imgui.push_id(f"light{i}")
@@ -153,7 +156,9 @@ def _materials(scene) -> None:
     for mesh in scene.meshes():
         if all(m is not mesh.material for m in materials):
             materials.append(mesh.material)
-    if not imgui.collapsing_header(f"Materials ({len(materials)})"):
+    if not imgui.collapsing_header(
+        f"Materials ({len(materials)})", imgui.TreeNodeFlags_.default_open
+    ):
         return
     for i, material in enumerate(materials):
         imgui.push_id(f"material{i}")
