@@ -197,3 +197,11 @@ def test_screenshot_path_never_overwrites(tmp_path):
     assert screenshot_path(tmp_path, "x", existing=["x-0002.png", "x-12345.png", "y-9999.png"]) == (
         tmp_path / "x-12346.png"
     )
+
+
+def test_docs_list_every_binding():
+    from pathlib import Path
+
+    docs = (Path(__file__).parents[1] / "docs" / "viewer.md").read_text()
+    for b in KEY_BINDINGS:
+        assert f"| {b.description} |" in docs, f"docs/viewer.md misses {b.keys}: {b.description}"
