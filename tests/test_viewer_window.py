@@ -488,3 +488,24 @@ def test_view_command_hooks_keys_and_screenshot(xserver, tmp_path):
     assert state["show_gizmos"] and state["wireframe"] and state["speed"] == 2.0
     assert state["time"] == pytest.approx(1.0)
     assert Image.open(tmp_path / "shot.png").size == (200, 150)
+
+
+def test_headless_render_then_viewer_then_headless_render_in_one_process(xserver, tmp_path):
+    # lc.render leaves an EGL context current; the viewer must step it aside (egl_guard).
+    script = f"""
+import numpy as np, luciole as lc
+from luciole.io.scene_file import loads_scene
+from luciole.viewer.app import ViewerApp
+loaded = loads_scene({SCENE_A!r})
+first = lc.render(loaded.scene, loaded.camera, 64, 48)
+app = ViewerApp(loaded.scene, loaded.camera, size=(64, 48), panel=False, vsync=False)
+app.frame()
+app.close()
+again = lc.render(loaded.scene, loaded.camera, 64, 48)
+print("same" if np.array_equal(first, again) else "different")
+"""
+    env = {**os.environ, "DISPLAY": xserver["display"]}
+    result = subprocess.run([sys.executable, "-c", script], env=env, cwd=tmp_path,
+                            capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "same"

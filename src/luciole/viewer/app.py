@@ -141,11 +141,15 @@ class ViewerApp:
             raise
         self.ctx = self.window.ctx
         from luciole.render.renderer import Renderer  # the same renderer as headless images
-
-        self.renderer = Renderer(*self.window.buffer_size, samples=samples, ctx=self.ctx)
         from luciole.viewer.gl_overlay import OverlayPainter
 
-        self.overlay = OverlayPainter(self.ctx)
+        try:
+            self.renderer = Renderer(*self.window.buffer_size, samples=samples, ctx=self.ctx)
+            self.overlay = OverlayPainter(self.ctx)
+        except BaseException:
+            self.window.destroy()
+            self._restore_egl()
+            raise
         self.imgui = self._start_imgui() if panel else None
         self.state = state or ViewerState()
         self.fixed_dt = fixed_dt
