@@ -257,3 +257,21 @@ def test_make_controller_by_name_and_unknown_name():
 
     with pytest.raises(ValidationError, match="orbit"):
         make_controller("trackball")
+
+
+def test_mirror_camera_copies_projection_and_world_pose_without_touching_the_source():
+    from luciole.scene import OrthographicCamera
+    from luciole.viewer.view_camera import mirror_camera
+
+    parent = Node(translation=(0, 1, 0))
+    source = PerspectiveCamera(fov=70, position=(1, 2, 3), target=(0, 0, 0), near=0.5, far=50)
+    parent.add(source)
+    copy = mirror_camera(source)
+    assert copy is not source and copy.parent is None
+    assert (copy.fov, copy.near, copy.far) == (70, 0.5, 50)
+    assert np.allclose(copy.view_matrix, source.view_matrix)
+    before = source.matrix
+    OrbitController(distance=3).apply_to(copy)
+    assert np.allclose(source.matrix, before)
+    ortho = mirror_camera(OrthographicCamera(height=4.0), copy)
+    assert isinstance(ortho, OrthographicCamera) and ortho.height == 4.0

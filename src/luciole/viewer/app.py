@@ -10,7 +10,6 @@ shown, without the viewer's marks.
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time as _time
 from dataclasses import asdict, replace
@@ -18,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from luciole.errors import ContextError, LucioleError, ShaderError
-from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
-from luciole.viewer.controllers import apply_pose, make_controller, pose_from_camera
+from luciole.errors import LucioleError, ShaderError
+from luciole.scene.camera import Camera, PerspectiveCamera
+from luciole.viewer.controllers import make_controller, pose_from_camera
 from luciole.viewer.gizmos import light_gizmos, scene_bounds
 from luciole.viewer.state import (
     Command,
@@ -31,89 +30,11 @@ from luciole.viewer.state import (
     movement_from_keys,
     screenshot_path,
 )
+from luciole.viewer.view_camera import mirror_camera
 from luciole.viewer.watch import FileWatcher
+from luciole.viewer.window import check_display, create_window, key_names
 
-HEADLESS_HINT = (
-    "To render without a window use `luciole render SCENE.toml -o image.png` (or "
-    "`luciole video SCENE.toml -o film.mp4`); to run the viewer on a machine with no screen, "
-    "start it under a virtual X server: `xvfb-run -a luciole view SCENE.toml`."
-)
-
-
-def check_display() -> None:
-    """Raise :class:`ContextError` with a headless hint when no display can exist."""
-    if sys.platform.startswith(("linux", "freebsd")) and not (
-        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-    ):
-        raise ContextError(
-            "luciole view needs a display, and none is available (neither DISPLAY nor "
-            "WAYLAND_DISPLAY is set). " + HEADLESS_HINT
-        )
-
-
-def _create_window(size, title: str, vsync: bool):
-    check_display()
-    try:
-        import glfw
-        import moderngl_window as mglw
-    except ImportError as exc:
-        raise ContextError(
-            f"luciole view needs the optional viewer packages ({exc.name} is missing): "
-            "pip install 'luciole[viewer]'. " + HEADLESS_HINT
-        ) from None
-    reasons: list[str] = []
-    glfw.set_error_callback(lambda code, text: reasons.append(text.decode(errors="replace")))
-    window_cls = mglw.get_local_window_cls("glfw")
-    try:
-        window = window_cls(title=title, size=tuple(size), resizable=True, vsync=vsync,
-                            gl_version=(3, 3), samples=0, cursor=True)  # fmt: skip
-    except Exception as exc:  # GLFW and the driver report failures as bare exceptions
-        reason = "; ".join(reasons) or str(exc)
-        raise ContextError(
-            f"luciole view could not open an OpenGL 3.3 window ({reason}). " + HEADLESS_HINT
-        ) from None
-    window.exit_key = None  # Escape is the viewer's own quit key
-    return window
-
-
-def _key_names(window) -> dict[int, str]:
-    """Backend key codes to the state machine's key names."""
-    names = {}
-    keys = window.keys
-    for attr in dir(keys):
-        if attr.isupper() and not attr.startswith("ACTION"):
-            value = getattr(keys, attr)
-            name = attr.lower()
-            if name.startswith("number_"):
-                name = name[len("number_") :]
-            elif name.startswith("numpad_"):
-                name = "kp_" + name[len("numpad_") :]
-            names[value] = name
-    try:
-        import glfw
-
-        names[glfw.KEY_KP_ADD], names[glfw.KEY_KP_SUBTRACT] = "kp_add", "kp_subtract"
-    except ImportError:
-        pass
-    return names
-
-
-def mirror_camera(source: Camera, target: Camera | None = None) -> Camera:
-    """A free-standing camera with ``source``'s projection and world pose (a new one, or
-    ``target`` updated), so the viewer can move its own copy without touching the scene."""
-    if target is None or type(target) is not type(source):
-        if isinstance(source, OrthographicCamera):
-            target = OrthographicCamera(height=source.height, position=(0, 0, 1))
-        else:
-            target = PerspectiveCamera(position=(0, 0, 1))
-    target.set_clip(source.near, source.far)
-    target.aspect = source.aspect
-    if isinstance(source, PerspectiveCamera):
-        target.fov = source.fov
-    elif isinstance(source, OrthographicCamera):
-        target.height = source.height
-    apply_pose(target, *pose_from_camera(source))
-    return target
+__all__ = ["ViewerApp", "check_display"]
 
 
 class ViewerApp:
@@ -135,7 +56,7 @@ class ViewerApp:
 
         self._restore_egl = release_current_egl()  # see egl_guard: lc.render's context
         try:
-            self.window = _create_window(size, title, vsync)
+            self.window = create_window(size, title, vsync)
         except BaseException:
             self._restore_egl()
             raise
@@ -163,7 +84,7 @@ class ViewerApp:
         self.user_camera = False  # True once the user moved the camera
         self._held: set[str] = set()
         self._shift = False
-        self._key_names = _key_names(self.window)
+        self._key_names = key_names(self.window)
         self._overlay_text: dict[str, object] = {}
         self._last_time = _time.perf_counter()
         self._window_ms = 0.0
