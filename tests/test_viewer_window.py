@@ -288,6 +288,16 @@ def _keys_through_x(fbdir, tmp):
         app.press("f1")  # help off again, so the screenshot below shows the scene
         states["wireframe_shot_differs"] = not np.array_equal(_shot(app, tmp), plain)
         states["screenshots"] = sorted(p.name for p in tmp.glob("luciole-*.png"))
+        app.press("c")
+        app.press("c")  # back to orbit
+        distance = app.controller.distance
+        xdo("click", "4")  # wheel away from the user: zoom in
+        states["zoomed_in"] = app.controller.distance < distance
+        yaw = app.controller.yaw
+        xdo("mousedown", "1")
+        xdo("mousemove", "--sync", str(x + 120), str(y + 70))
+        xdo("mouseup", "1")
+        states["dragged"] = app.user_camera and app.controller.yaw != yaw
         xdo("key", "Escape")
         states["closing"] = app.window.is_closing
         return states
@@ -404,6 +414,7 @@ def test_keys_sent_through_the_x_server_change_the_state(window_worker, xserver,
     assert s["equal"].speed == 2.0
     assert s["wireframe_shot_differs"]
     assert s["screenshots"] == ["luciole-0001.png"]  # F2
+    assert s["zoomed_in"] and s["dragged"]  # the mouse drives the orbit camera
     assert s["closing"]  # Escape
 
 
