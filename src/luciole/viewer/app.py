@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from luciole.animation import animation_duration, evaluate_scene
 from luciole.errors import LucioleError, ShaderError
 from luciole.scene.camera import Camera, PerspectiveCamera
 from luciole.viewer.controllers import make_controller, pose_from_camera
@@ -71,11 +72,19 @@ class ViewerApp:
             self.window.destroy()
             self._restore_egl()
             raise
-        self.imgui = self._start_imgui() if panel else None
-        self.state = state or ViewerState()
+        try:
+            self._setup(scene, camera, state, panel)
+        except BaseException:
+            self.close()
+            raise
         self.fixed_dt = fixed_dt
         self.hud = hud  # the status line and the transient messages
         self.screenshot_dir = Path(screenshot_dir) if screenshot_dir else Path.cwd()
+        self._log("F1: help, Tab: panel, Esc: quit")
+
+    def _setup(self, scene, camera, state, panel) -> None:
+        self.imgui = self._start_imgui() if panel else None
+        self.state = state or ViewerState()
         self.frames = 0
         self.errors: dict[str, str] = {}
         self.messages: list[tuple[float, str]] = []
@@ -92,7 +101,6 @@ class ViewerApp:
         paths = [self.scene_path] if self.scene_path else []
         self.watcher = FileWatcher(paths + list(self.renderer.shader_paths()))
         self._connect_events()
-        self._log("F1: help, Tab: panel, Esc: quit")
 
     # -- scene and camera --------------------------------------------------------------------
     def _set_scene(self, scene, camera: Camera | None) -> None:
@@ -100,14 +108,7 @@ class ViewerApp:
         self.scene = scene
         self.source_camera = source or PerspectiveCamera(position=(0.0, 0.0, 5.0))
         self.centre, self.radius = scene_bounds(scene)
-        duration = None
-        try:
-            from luciole.animation import animation_duration
-
-            duration = animation_duration(scene) or None
-        except ImportError:
-            duration = scene.duration
-        self.state = replace(self.state, duration=duration)
+        self.state = replace(self.state, duration=animation_duration(scene) or None)
         if not self.user_camera:
             self._evaluate()
             self.view_camera = mirror_camera(self.source_camera, getattr(self, "view_camera", None))
@@ -130,10 +131,6 @@ class ViewerApp:
             self.controller.reset_from_camera(self.view_camera)
 
     def _evaluate(self) -> None:
-        try:
-            from luciole.animation import evaluate_scene
-        except ImportError:
-            return
         try:
             evaluate_scene(self.scene, self.state.time)
             self.errors.pop("animation", None)
@@ -457,7 +454,7 @@ class ViewerApp:
     def close(self) -> None:
         if self.window is None:
             return
-        if self.imgui:
+        if getattr(self, "imgui", None):
             self.imgui.release()
             self.imgui = None
         self.overlay.release()
