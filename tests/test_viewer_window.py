@@ -360,7 +360,17 @@ def _panel(fbdir, tmp):
             app.frame()
         scene_only = _shot(app, Path(tmp))
         shown = _on_screen(app, fbdir)
-        return app.imgui is not None, scene_only, shown, dict(app.errors)
+        toggled = None
+        if shutil.which("xdotool"):  # click the sun's checkbox in the panel
+            from luciole.viewer.panel import item_rects
+
+            x0, y0, x1, y1 = item_rects["light:0"]
+            wx, wy = app.window.position
+            cx, cy = str(int(wx + (x0 + x1) / 2)), str(int(wy + (y0 + y1) / 2))
+            subprocess.run(["xdotool", "mousemove", "--sync", cx, cy, "click", "1"], timeout=10)
+            _pump_until(app, lambda: not loaded.scene.find("sun").enabled, timeout=5)
+            toggled = (loaded.scene.find("sun").enabled, _shot(app, Path(tmp)))
+        return app.imgui is not None, scene_only, shown, dict(app.errors), toggled
     finally:
         app.close()
 
@@ -434,7 +444,7 @@ def test_window_resize_resizes_the_picture(window_worker, headless, tmp_path):
 def test_imgui_panel_draws_over_the_scene_not_into_screenshots(
     window_worker, headless, xserver, tmp_path
 ):
-    has_panel, scene_only, shown, errors = window_worker(
+    has_panel, scene_only, shown, errors, toggled = window_worker(
         _panel, str(xserver["fbdir"]), str(tmp_path)
     )
     assert has_panel, "Dear ImGui could not start (see the worker's stderr)"
@@ -443,6 +453,10 @@ def test_imgui_panel_draws_over_the_scene_not_into_screenshots(
     differs = np.abs(shown.astype(int) - scene_only.astype(int)).max(axis=2) > 30
     assert differs[10:200, 10:300].mean() > 0.3  # the panel is on screen, top left
     assert differs[250:, 380:].mean() < 0.01  # and nowhere else
+    if toggled is not None:  # a click on the panel switches the sun off, live
+        enabled, picture = toggled
+        assert enabled is False
+        assert np.abs(picture.astype(int) - scene_only.astype(int)).max() > 30
 
 
 # -- the command ------------------------------------------------------------------------------

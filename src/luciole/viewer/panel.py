@@ -18,6 +18,10 @@ from luciole.viewer.state import SPEED_LIMITS, ViewerState
 
 PANEL_WIDTH = 330
 
+item_rects: dict[str, tuple[float, float, float, float]] = {}
+"""Window-pixel rectangles ``(x0, y0, x1, y1)`` of the last frame's light toggles, by
+``"light:<index>"`` (lets tests click them through the X server)."""
+
 
 def draw_panel(
     state: ViewerState, scene, stats: dict, window_ms: float, height: int = 720
@@ -119,6 +123,8 @@ def _lights(scene) -> None:
         imgui.push_id(f"light{i}")
         kind = type(light).__name__.replace("Light", "").lower()
         _, light.enabled = imgui.checkbox("##on", light.enabled)
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        item_rects[f"light:{i}"] = (lo.x, lo.y, hi.x, hi.y)
         imgui.same_line()
         if imgui.tree_node(f"{light.name or kind} ({kind})"):
             _colour(light, "ambient", "ambient")
