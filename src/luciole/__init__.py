@@ -8,7 +8,7 @@ Importing luciole never creates an OpenGL context; the first render does.
 >>> img = lc.render(scene, lc.PerspectiveCamera(position=(0, 0, 5)), 640, 480)  # doctest: +SKIP
 """
 
-from luciole import animation, geometry, materials, math
+from luciole import animation, geometry, materials, math, textures
 from luciole.animation import Track, animation_duration, evaluate_scene
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import (
@@ -22,6 +22,7 @@ from luciole.errors import (
 )
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
+from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 from luciole.math.transforms import rotation, scaling, translation
 
 # Bound after the ``luciole.render`` package is imported, so ``lc.render`` is the function.
@@ -35,6 +36,7 @@ from luciole.scene import (
     Scene,
     Transform,
 )
+from luciole.textures import Texture
 from luciole.viewer import view  # the window itself is imported on the first call
 
 __version__ = "0.1.0"
@@ -43,6 +45,7 @@ __version__ = "0.1.0"
 __all__ = [
     "AnimationError",
     "Camera",
+    "CartoonTextureMaterial",
     "ContextError",
     "DirectionalLight",
     "Fog",
@@ -63,6 +66,8 @@ __all__ = [
     "SceneFileError",
     "ShaderError",
     "SpotLight",
+    "Texture",
+    "ToonMaterial",
     "Track",
     "Transform",
     "UnderwaterFog",
@@ -76,6 +81,7 @@ __all__ = [
     "render",
     "rotation",
     "scaling",
+    "textures",
     "translation",
     "view",
 ]

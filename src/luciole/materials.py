@@ -30,6 +30,17 @@ class PhongMaterial(Material):
     shininess : float >= 0
         Specular exponent ``s``; sent to the GPU as ``max(s, 1e-4)`` so ``pow(0, 0)`` never
         occurs (as in the original framework).
+    texture : luciole.Texture, image path or (H, W, 3|4) uint8 array, optional
+        A diffuse map sampled at the mesh's texture coordinates. Its linear RGB colour ``T``
+        multiplies the ambient and diffuse coefficients, the specular highlight keeps the
+        light's colour (the conventional textured Phong)::
+
+            colour = sum over lights of  Ia*(Ka*T) + Id*(Kd*T)*max(N.L, 0) + Is*Ks*spec
+
+        with each light's attenuation and spot factor as in :mod:`luciole.lights`.
+    alpha_cutoff : float in [0, 1], optional
+        With a texture: fragments whose texture alpha is below it are discarded (cut-outs:
+        leaves, lettering); ``None`` (default) keeps every fragment. Ignored without a texture.
     """
 
     def __init__(
@@ -38,6 +49,8 @@ class PhongMaterial(Material):
         diffuse=(0.8, 0.8, 0.8),
         specular=(0.5, 0.5, 0.5),
         shininess: float = 32.0,
+        texture=None,
+        alpha_cutoff: float | None = None,
         *,
         name: str | None = None,
     ):
@@ -46,12 +59,17 @@ class PhongMaterial(Material):
         self.diffuse = diffuse
         self.specular = specular
         self.shininess = shininess
+        self.texture = texture
+        self.alpha_cutoff = alpha_cutoff
 
     def __repr__(self) -> str:
         return (
             f"{type(self).__name__}(ambient={tuple(self._ambient)}, "
             f"diffuse={tuple(self._diffuse)}, specular={tuple(self._specular)}, "
-            f"shininess={self._shininess})"
+            f"shininess={self._shininess}"
+            + (f", texture={self._texture!r}" if self._texture is not None else "")
+            + (f", alpha_cutoff={self._alpha_cutoff}" if self._alpha_cutoff is not None else "")
+            + ")"
         )
 
     @property
@@ -89,17 +107,51 @@ class PhongMaterial(Material):
             raise ValidationError(f"{type(self).__name__}.shininess: expected >= 0, got {s}")
         self._shininess = s
 
-    def copy(self, **changes) -> PhongMaterial:
-        """A new material with the same values, except those given."""
-        values = dict(
+    @property
+    def texture(self):
+        """The diffuse map (:class:`luciole.Texture`) or ``None``; shared, not copied."""
+        return self._texture
+
+    @texture.setter
+    def texture(self, value) -> None:
+        from luciole.textures import as_texture
+
+        self._texture = as_texture(value, f"{type(self).__name__}.texture")
+
+    @property
+    def alpha_cutoff(self) -> float | None:
+        return self._alpha_cutoff
+
+    @alpha_cutoff.setter
+    def alpha_cutoff(self, value: float | None) -> None:
+        name = f"{type(self).__name__}.alpha_cutoff"
+        self._alpha_cutoff = None if value is None else unit_interval(value, name)
+
+    def _copy_values(self) -> dict:
+        """Constructor arguments that rebuild this material (used by :meth:`copy`)."""
+        return dict(
             ambient=self._ambient,
             diffuse=self._diffuse,
             specular=self._specular,
             shininess=self._shininess,
+            texture=self._texture,
+            alpha_cutoff=self._alpha_cutoff,
             name=self.name,
         )
+
+    def copy(self, **changes) -> PhongMaterial:
+        """A new material with the same values, except those given (a texture is shared)."""
+        values = self._copy_values()
         values.update(changes)
         return type(self)(**values)
+
+
+def unit_interval(value, name: str) -> float:
+    """``value`` as a float in [0, 1], or raise :class:`ValidationError` naming ``name``."""
+    number = as_finite_scalar(value, name)
+    if not 0.0 <= number <= 1.0:
+        raise ValidationError(f"{name}: expected a number in [0, 1], got {number}")
+    return number
 
 
 def preset(name: str) -> PhongMaterial:

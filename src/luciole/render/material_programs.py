@@ -15,6 +15,7 @@ import numpy as np
 from luciole.materials import Material, PhongMaterial
 
 Binder = Callable[[moderngl.Program, Material, object], None]
+Selector = Callable[[Material], "MaterialProgram"]
 
 
 @dataclass(frozen=True)
@@ -31,17 +32,19 @@ class MaterialProgram:
     defines: tuple = ()
 
 
-_REGISTRY: dict[type, MaterialProgram] = {}
+_REGISTRY: dict[type, MaterialProgram | Selector] = {}
 
 
-def register_material_program(material_type: type, program: MaterialProgram) -> None:
+def register_material_program(material_type: type, program: MaterialProgram | Selector) -> None:
+    """``program``: a MaterialProgram, or a function choosing one per material instance."""
     _REGISTRY[material_type] = program
 
 
 def material_program(material: Material) -> MaterialProgram:
     for cls in type(material).__mro__:
         if cls in _REGISTRY:
-            return _REGISTRY[cls]
+            entry = _REGISTRY[cls]
+            return entry if isinstance(entry, MaterialProgram) else entry(material)
     raise TypeError(f"no GPU program is registered for {type(material).__name__}")
 
 
@@ -68,4 +71,10 @@ def _bind_phong(program: moderngl.Program, material: PhongMaterial, renderer) ->
     bind_phong_coefficients(program, material)
 
 
-register_material_program(PhongMaterial, MaterialProgram("surface.vert", "phong.frag", _bind_phong))
+PHONG_PROGRAM = MaterialProgram("surface.vert", "phong.frag", _bind_phong)
+register_material_program(PhongMaterial, PHONG_PROGRAM)
+
+# Textured Phong, cartoon texture and toon: their own module, which uses the names above.
+from luciole.render import stylized_programs  # noqa: E402
+
+stylized_programs.register(register_material_program, PHONG_PROGRAM)

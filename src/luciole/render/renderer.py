@@ -17,6 +17,7 @@ from luciole.render.passes.chain import EffectChain
 from luciole.render.passes.plan import chain_settings
 from luciole.render.programs import ProgramCache
 from luciole.render.targets import SceneTarget, check_samples, check_size
+from luciole.render.texture_cache import TextureCache
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
@@ -62,7 +63,7 @@ class Renderer:
         self.samples = check_samples(self.ctx, samples)
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
-        self.textures = None  # texture cache: set by the texturing module when it lands
+        self.textures = TextureCache(self.ctx)
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
         self.effect_chain = EffectChain(self.ctx, self.programs, self.geometries)
@@ -102,6 +103,7 @@ class Renderer:
         """Free every GPU resource (and the context if this renderer created it)."""
         self._target.release()
         self.geometries.release()
+        self.textures.release()
         self.effect_chain.release()
         self.programs.release()
         if self._light_texture is not None:

@@ -1,0 +1,245 @@
+"""NumPy reference of the texture sampling, cartoon texture and toon shaders (float64).
+
+Names match the GLSL chunks (``texture_sampling``, ``posterize``, ``toon_lights``). Texture
+sampling reproduces OpenGL at the base mipmap level: ``"mipmap"`` textures are sampled like
+``"linear"`` ones, which is what the GPU does when a texture is magnified.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from luciole.lights import DirectionalLight, PointLight, SpotLight
+from luciole.reference.phong import (
+    attenuation,
+    diffuse_factor,
+    shade_surface,
+    specular_factor,
+    spot_factor,
+)
+
+
+def _dot(a, b):
+    return np.sum(a * b, axis=-1)
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+# -- colour ---------------------------------------------------------------------------------
+def srgb_to_linear(value):
+    """sRGB decoding (IEC 61966-2-1).
+
+    ``c / 12.92`` for ``c <= 0.04045``, else ``((c + 0.055) / 1.055) ** 2.4``.
+    """
+    c = np.asarray(value, np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def posterize(value, steps):
+    """``floor(value * steps) / steps``."""
+    return np.floor(np.asarray(value, np.float64) * steps) / steps
+
+
+def cartoon_texture_color(texel, steps):
+    """``texel * posterize(sqrt(length(texel)), steps)``, with the length of the RGBA vector."""
+    texel = np.asarray(texel, np.float64)
+    brightness = np.sqrt(np.linalg.norm(texel, axis=-1, keepdims=True))
+    return texel * posterize(brightness, steps)
+
+
+# -- texture sampling -----------------------------------------------------------------------
+def texture_texels(texture) -> np.ndarray:
+    """The texture's texels as linear float RGBA, row 0 at ``v = 0`` (the bottom)."""
+    texels = np.asarray(texture.image, np.float64)[::-1] / 255.0
+    if texture.colorspace == "srgb":
+        texels = np.concatenate([srgb_to_linear(texels[..., :3]), texels[..., 3:]], axis=-1)
+    return texels
+
+
+def wrap_texel_index(index, count: int, wrap: str):
+    """Integer texel indices wrapped like OpenGL; -1 marks a border texel."""
+    index = np.asarray(index, np.int64)
+    if wrap == "repeat":
+        return np.mod(index, count)
+    if wrap == "mirrored_repeat":
+        folded = np.mod(index, 2 * count)
+        return np.where(folded >= count, 2 * count - 1 - folded, folded)
+    if wrap == "clamp_to_edge":
+        return np.clip(index, 0, count - 1)
+    if wrap == "clamp_to_border":
+        return np.where((index < 0) | (index >= count), -1, index)
+    raise ValueError(f"unknown wrap mode {wrap!r}")
+
+
+def _fetch(texels, border, i, j):
+    height, width = texels.shape[:2]
+    outside = (i < 0) | (j < 0)
+    values = texels[np.clip(j, 0, height - 1), np.clip(i, 0, width - 1)]
+    return np.where(outside[..., None], border, values)
+
+
+def sample_texture(texture, uv, *, filter: str | None = None) -> np.ndarray:
+    """The texture's linear RGBA at texture coordinates ``uv`` (..., 2), base level.
+
+    ``st = uv * uv_scale + uv_offset``; nearest reads texel ``floor(st * size)``; linear
+    blends the four texels around ``st * size - 0.5``; both wrap indices as OpenGL does.
+    """
+    filter = filter or texture.filter
+    texels = texture_texels(texture)
+    height, width = texels.shape[:2]
+    border = np.asarray(texture.border_color, np.float64)
+    st = np.asarray(uv, np.float64) * texture.uv_scale + texture.uv_offset
+    x, y = st[..., 0] * width, st[..., 1] * height
+    wrap = texture.wrap
+    if filter == "nearest":
+        i = wrap_texel_index(np.floor(x), width, wrap)
+        j = wrap_texel_index(np.floor(y), height, wrap)
+        return _fetch(texels, border, i, j)
+    x, y = x - 0.5, y - 0.5
+    i0, j0 = np.floor(x), np.floor(y)
+    a, b = (x - i0)[..., None], (y - j0)[..., None]
+    i = [wrap_texel_index(i0 + k, width, wrap) for k in (0, 1)]
+    j = [wrap_texel_index(j0 + k, height, wrap) for k in (0, 1)]
+    bottom = (1 - a) * _fetch(texels, border, i[0], j[0]) + a * _fetch(texels, border, i[1], j[0])
+    top = (1 - a) * _fetch(texels, border, i[0], j[1]) + a * _fetch(texels, border, i[1], j[1])
+    return (1 - b) * bottom + b * top
+
+
+# -- textured Phong and the cartoon texture shader -----------------------------------------
+def textured_phong_material(material, texel):
+    """The per-point Phong coefficients of a textured material: ``Ka*T``, ``Kd*T``, ``Ks``."""
+    tint = np.asarray(texel, np.float64)[..., :3]
+    return SimpleNamespace(
+        ambient=np.asarray(material.ambient) * tint,
+        diffuse=np.asarray(material.diffuse) * tint,
+        specular=np.asarray(material.specular),
+        shininess=material.shininess,
+    )
+
+
+def kept_by_cutoff(texel, alpha_cutoff) -> np.ndarray:
+    """Which points survive the alpha cut-out (``alpha >= cutoff``; all when None)."""
+    alpha = np.asarray(texel, np.float64)[..., 3]
+    if alpha_cutoff is None:
+        return np.ones(alpha.shape, bool)
+    return alpha >= alpha_cutoff
+
+
+def shade_textured_phong(lights, material, position, normal, camera_position, texel):
+    """Textured Phong colour (clamped) at points whose texture colour is ``texel``."""
+    per_point = textured_phong_material(material, texel)
+    return shade_surface(lights, per_point, position, normal, camera_position)
+
+
+def shade_cartoon_texture(lights, material, position, normal, camera_position, texel):
+    """The report's cartoon texture colour: ``clamp(cartoon(tex).rgb * light, 0, 1)``."""
+    light = shade_surface(lights, material, position, normal, camera_position, clamp=False)
+    return np.clip(cartoon_texture_color(texel, material.steps)[..., :3] * light, 0.0, 1.0)
+
+
+# -- toon -----------------------------------------------------------------------------------
+def toon_diffuse_level(material, n_dot_l):
+    """Band level (..., 3) for ``max(N.L, 0)``: first ``threshold`` exceeded, or the ramp."""
+    d = np.asarray(n_dot_l, np.float64)
+    if material.ramp is not None:
+        uv = np.stack([d, np.full_like(d, 0.5)], axis=-1)
+        return sample_texture(material.ramp, uv)[..., :3]
+    level = np.full(d.shape, material.shadow_level)
+    for threshold, value in zip(material.thresholds[::-1], material.levels[::-1], strict=True):
+        level = np.where(d > threshold, value, level)  # later (higher) bands win
+    return np.repeat(level[..., None], 3, axis=-1)
+
+
+def toon_specular_level(material, normal, to_light, to_camera):
+    """1 where ``pow(clamp(R.V, 0, 1), shininess) > specular_threshold``, else 0."""
+    phong = specular_factor(normal, to_light, to_camera, material.shininess)
+    return (phong > material.specular_threshold).astype(np.float64)
+
+
+def toon_contribution(light, material, normal, to_light, to_camera, spot, tint=1.0):
+    """``Ia*Ka*T + spot*(level*Id*Kd*T + highlight*Is*Ks)`` for one light (no attenuation)."""
+    tint = np.asarray(tint, np.float64)
+    ambient = light.ambient * material.ambient * tint
+    level = toon_diffuse_level(material, diffuse_factor(normal, to_light))
+    diffuse = level * light.diffuse * material.color * tint
+    highlight = toon_specular_level(material, normal, to_light, to_camera)[..., None]
+    specular = highlight * light.specular * material.specular
+    return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
+
+
+def shade_toon_light(light, material, position, normal, to_camera, tint=1.0):
+    """One light of any kind on a toon surface, with attenuation and the spot cone."""
+    shape = np.shape(position)[:-1]
+    if isinstance(light, (PointLight, SpotLight)):
+        offset = light.world_position - position
+        distance = np.linalg.norm(offset, axis=-1)
+        to_light = offset / distance[..., None]
+        falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+        spot = np.ones(shape)
+        if isinstance(light, SpotLight):
+            spot = spot_factor(
+                _dot(to_light, -light.world_direction),
+                np.cos(np.radians(light.inner_angle)),
+                np.cos(np.radians(light.outer_angle)),
+            )
+        contribution = toon_contribution(light, material, normal, to_light, to_camera, spot, tint)
+        return falloff[..., None] * contribution
+    if isinstance(light, DirectionalLight):
+        to_light = np.broadcast_to(-light.world_direction, np.shape(position))
+        return toon_contribution(light, material, normal, to_light, to_camera, np.ones(shape), tint)
+    raise TypeError(f"no reference for {type(light).__name__}")
+
+
+def rim_mask(normal, to_camera, threshold) -> np.ndarray:
+    """The course's silhouette: True where ``V.N <= threshold``."""
+    return _dot(normal, to_camera) <= threshold
+
+
+def shade_toon_surface(lights, material, position, normal, camera_position, texel=None):
+    """Toon colour (clamped) over every light, then the rim colour where the rim applies.
+
+    ``texel`` (..., 4) is the diffuse map's colour at each point, when the material has one.
+    """
+    position = np.asarray(position, np.float64)
+    normal = _unit(np.asarray(normal, np.float64))
+    to_camera = _unit(np.asarray(camera_position, np.float64) - position)
+    tint = 1.0 if texel is None else np.asarray(texel, np.float64)[..., :3]
+    color = np.zeros(position.shape, np.float64)
+    for light in lights:
+        color += shade_toon_light(light, material, position, normal, to_camera, tint)
+    if material.rim:
+        rim = rim_mask(normal, to_camera, material.rim_threshold)
+        color[rim] = material.rim_color
+    return np.clip(color, 0.0, 1.0)
+
+
+# -- any material ---------------------------------------------------------------------------
+def shade_material_surface(material, lights, position, normal, camera_position, uv):
+    """Colour (clamped, linear) and kept mask of points of any luciole surface material.
+
+    ``uv`` (..., 2) are the points' texture coordinates. Points the material's alpha cut-out
+    discards are False in the mask (what is behind them shows).
+    """
+    from luciole.materials import PhongMaterial
+    from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
+
+    texture = getattr(material, "texture", None)
+    texel = None if texture is None else sample_texture(texture, uv)
+    kept = np.ones(np.shape(position)[:-1], bool)
+    if texel is not None:
+        kept = kept_by_cutoff(texel, material.alpha_cutoff)
+    if isinstance(material, CartoonTextureMaterial):
+        color = shade_cartoon_texture(lights, material, position, normal, camera_position, texel)
+    elif isinstance(material, ToonMaterial):
+        color = shade_toon_surface(lights, material, position, normal, camera_position, texel)
+    elif isinstance(material, PhongMaterial) and texel is not None:
+        color = shade_textured_phong(lights, material, position, normal, camera_position, texel)
+    elif isinstance(material, PhongMaterial):
+        color = shade_surface(lights, material, position, normal, camera_position)
+    else:
+        raise TypeError(f"no reference for {type(material).__name__}")
+    return color, kept

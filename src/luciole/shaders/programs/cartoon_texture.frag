@@ -1,0 +1,32 @@
+#version 330 core
+// The report's cartoon texture shader: Phong summed over every light (any number of each
+// kind), times the texture colour scaled by its posterized brightness; texels whose alpha is
+// below the cut-out threshold are discarded. out = clamp(cartoon(tex) * vec4(light, 1), 0, 1).
+#include "surface_varyings_fs"
+#include "phong_material"
+#include "light_record"
+#include "attenuation"
+#include "spot_factor"
+#include "phong_terms"
+#include "phong_lights"
+#include "light_loop"
+#include "texture_sampling"
+#include "diffuse_map"
+#include "posterize"
+
+uniform vec3 u_camera_position;  // world space
+uniform float u_steps;           // posterize levels, >= 1
+
+out vec4 f_color;
+
+void main() {
+    vec4 texel = diffuse_map_texel(v_uv);
+
+    vec3 surfel_position = v_world_position;
+    vec3 surfel_normal = surfel_normal_world();
+    vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
+
+    vec3 light = shade_all_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    vec4 color = cartoon_texture_color(texel, u_steps) * vec4(light, 1.0);
+    f_color = vec4(clamp(color.rgb, 0.0, 1.0), 1.0);
+}

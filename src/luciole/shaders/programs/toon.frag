@@ -1,0 +1,40 @@
+#version 330 core
+// Toon shading over every light: banded (or ramp-mapped) diffuse, an optional hard-edged
+// highlight, and the course's optional rim darkening (rim colour where V.N <= threshold).
+// An optional diffuse map multiplies the colour and ambient, with an alpha cut-out.
+#define LIGHT_MATERIAL ToonMaterial
+#include "surface_varyings_fs"
+#include "light_record"
+#include "attenuation"
+#include "spot_factor"
+#include "phong_terms"
+#include "texture_sampling"
+#include "toon_material"
+#include "toon_lights"
+#include "light_loop"
+#include "diffuse_map"
+
+uniform vec3 u_camera_position;  // world space
+uniform bool u_use_texture;
+uniform bool u_rim;
+uniform float u_rim_threshold;
+uniform vec3 u_rim_color;
+
+out vec4 f_color;
+
+void main() {
+    vec4 texel = u_use_texture ? diffuse_map_texel(v_uv) : vec4(1.0);
+
+    vec3 surfel_position = v_world_position;
+    vec3 surfel_normal = surfel_normal_world();
+    vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
+
+    ToonMaterial material = u_toon;
+    material.color *= texel.rgb;
+    material.ambient *= texel.rgb;
+    vec3 color = shade_all_lights(material, surfel_position, surfel_normal, surfel_to_camera);
+    if (u_rim && dot(surfel_to_camera, surfel_normal) <= u_rim_threshold) {
+        color = u_rim_color;
+    }
+    f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
+}

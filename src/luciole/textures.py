@@ -1,0 +1,292 @@
+"""Textures as plain data: an RGBA8 image plus how it is sampled (no GPU objects here).
+
+A :class:`Texture` holds an (H, W, 4) uint8 image with row 0 at the *top* of the picture, as
+image files and NumPy arrays store it. Texture coordinates follow OpenGL: ``(u, v) = (0, 0)``
+is the bottom-left corner of the image and ``(1, 1)`` its top-right corner, so the renderer
+flips the rows on upload. The renderer's texture cache uploads an image once and again only
+when :attr:`Texture.version` changes.
+
+>>> import numpy as np, luciole as lc
+>>> tex = lc.Texture(np.zeros((4, 8, 3), np.uint8), wrap="mirrored_repeat", filter="nearest")
+>>> tex.size
+(8, 4)
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+
+from luciole.animation.animatable import Animatable
+from luciole.errors import ValidationError
+from luciole.math.vectors import as_finite_vector
+
+WRAP_MODES = ("repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border")
+FILTERS = ("nearest", "linear", "mipmap")
+COLORSPACES = ("linear", "srgb")
+
+_ids = itertools.count(1)
+
+
+class Texture(Animatable):
+    """An image sampled by materials, with its wrap mode, filter and colour space.
+
+    Parameters
+    ----------
+    source : str, os.PathLike, (H, W, 3) or (H, W, 4) uint8 array, or PIL.Image.Image
+        An image file (read now with Pillow, see :func:`luciole.io.textures.load_image`) or
+        pixels with row 0 at the top. RGB images get alpha 255.
+    wrap : {"repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border"}, default "repeat"
+        What texture coordinates outside [0, 1] read, in both directions: the image tiled,
+        tiled with every other copy mirrored, the nearest edge texel, or ``border_color``.
+    filter : {"nearest", "linear", "mipmap"}, default "linear"
+        ``"nearest"``: the texel under the sample point. ``"linear"``: bilinear between the
+        four nearest texel centres. ``"mipmap"``: trilinear (bilinear in the two nearest
+        mipmap levels, blended); mipmaps are built on upload; magnified like ``"linear"``.
+    colorspace : {"linear", "srgb"}, default "linear"
+        How the stored 8-bit values are interpreted. ``"srgb"`` decodes them to linear RGB
+        with the sRGB transfer function (IEC 61966-2-1) before filtering and lighting:
+        ``c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4``; alpha stays linear.
+        Use it for photographs and painted images; keep ``"linear"`` for data and for the
+        report's look (its shaders used the stored values directly).
+    border_color : 4 floats in [0, 1], default (0, 0, 0, 0)
+        Linear RGBA read outside [0, 1] with ``wrap="clamp_to_border"``.
+    uv_scale, uv_offset : 2 floats, default (1, 1) and (0, 0)
+        Texture transform applied to the mesh's coordinates before wrapping:
+        ``st = uv * uv_scale + uv_offset`` (``uv_scale = (4, 4)`` tiles the image 4 times).
+        Animatable, like ``border_color`` (``texture.animate("uv_offset", ...)`` scrolls it).
+    name : str, optional
+
+    Raises
+    ------
+    ResourceError
+        A file that is missing, unreadable or in an unsupported mode (the message names it).
+    ValidationError
+        An array of the wrong shape or dtype, or an unknown wrap, filter or colour space.
+    """
+
+    def __init__(
+        self,
+        source,
+        wrap: str = "repeat",
+        filter: str = "linear",
+        colorspace: str = "linear",
+        *,
+        border_color=(0.0, 0.0, 0.0, 0.0),
+        uv_scale=(1.0, 1.0),
+        uv_offset=(0.0, 0.0),
+        name: str | None = None,
+    ):
+        self.id = next(_ids)
+        self.version = 0
+        self.path: Path | None = None
+        self.name = name
+        self.set_image(source)
+        self.wrap = wrap
+        self.filter = filter
+        self.colorspace = colorspace
+        self.border_color = border_color
+        self.uv_scale = uv_scale
+        self.uv_offset = uv_offset
+
+    def __repr__(self) -> str:
+        what = f"{str(self.path)!r}" if self.path is not None else f"{self.width}x{self.height}"
+        return (
+            f"Texture({what}, wrap={self._wrap!r}, filter={self._filter!r}, "
+            f"colorspace={self._colorspace!r})"
+        )
+
+    # -- image -------------------------------------------------------------------------------
+    def set_image(self, source) -> None:
+        """Replace the pixels (a path, an array or a Pillow image); bumps :attr:`version`."""
+        if isinstance(source, (str, Path)) or hasattr(source, "__fspath__"):
+            from luciole.io.textures import load_image
+
+            self._image = load_image(source)
+            self.path = Path(source)
+        elif hasattr(source, "mode") and hasattr(source, "getbands"):  # a PIL image
+            from luciole.io.textures import image_to_rgba
+
+            self._image = image_to_rgba(source, self.name or "PIL image")
+            self.path = None
+        else:
+            self._image = _rgba8(source, self._label())
+            self.path = None
+        self._image.setflags(write=False)
+        self.version += 1
+
+    @property
+    def image(self) -> np.ndarray:
+        """The (H, W, 4) uint8 RGBA pixels, row 0 at the top (read-only view)."""
+        return self._image
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """``(width, height)`` in texels."""
+        return int(self._image.shape[1]), int(self._image.shape[0])
+
+    @property
+    def width(self) -> int:
+        return int(self._image.shape[1])
+
+    @property
+    def height(self) -> int:
+        return int(self._image.shape[0])
+
+    @property
+    def has_transparency(self) -> bool:
+        """Whether any texel has alpha below 255."""
+        return bool(np.any(self._image[..., 3] < 255))
+
+    # -- sampling state ----------------------------------------------------------------------
+    @property
+    def wrap(self) -> str:
+        return self._wrap
+
+    @wrap.setter
+    def wrap(self, value: str) -> None:
+        self._wrap = _choice(value, WRAP_MODES, f"{self._label()}.wrap")
+
+    @property
+    def filter(self) -> str:
+        return self._filter
+
+    @filter.setter
+    def filter(self, value: str) -> None:
+        self._filter = _choice(value, FILTERS, f"{self._label()}.filter")
+
+    @property
+    def colorspace(self) -> str:
+        return self._colorspace
+
+    @colorspace.setter
+    def colorspace(self, value: str) -> None:
+        self._colorspace = _choice(value, COLORSPACES, f"{self._label()}.colorspace")
+
+    @property
+    def border_color(self) -> np.ndarray:
+        return self._border_color.copy()
+
+    @border_color.setter
+    def border_color(self, value) -> None:
+        name = f"{self._label()}.border_color"
+        color = _rgba_float(value, name)
+        if np.any((color < 0) | (color > 1)):
+            raise ValidationError(f"{name}: expected RGBA values in [0, 1], got {tuple(color)}")
+        self._border_color = color
+
+    @property
+    def uv_scale(self) -> np.ndarray:
+        return self._uv_scale.copy()
+
+    @uv_scale.setter
+    def uv_scale(self, value) -> None:
+        name = f"{self._label()}.uv_scale"
+        self._uv_scale = as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
+
+    @property
+    def uv_offset(self) -> np.ndarray:
+        return self._uv_offset.copy()
+
+    @uv_offset.setter
+    def uv_offset(self, value) -> None:
+        name = f"{self._label()}.uv_offset"
+        self._uv_offset = as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
+
+    def _label(self) -> str:
+        if self.name:
+            return f"Texture {self.name!r}"
+        if getattr(self, "path", None) is not None:
+            return f"Texture {str(self.path)!r}"
+        return "Texture"
+
+
+def as_texture(value, name: str) -> Texture | None:
+    """``None``, a :class:`Texture`, or a path/array/Pillow image wrapped in a new Texture."""
+    if value is None or isinstance(value, Texture):
+        return value
+    if isinstance(value, (str, Path, np.ndarray)) or hasattr(value, "__fspath__"):
+        return Texture(value)
+    if hasattr(value, "mode") and hasattr(value, "getbands"):
+        return Texture(value)
+    raise ValidationError(
+        f"{name}: expected a luciole Texture, an image path or an (H, W, 3|4) uint8 array, "
+        f"got {type(value).__name__}"
+    )
+
+
+def checker(
+    squares: int = 8,
+    size: int = 64,
+    colors=((1.0, 1.0, 1.0), (0.1, 0.1, 0.1)),
+    **texture_options,
+) -> Texture:
+    """A ``squares`` x ``squares`` checkerboard of ``size`` x ``size`` texels.
+
+    The top-left square has ``colors[0]`` (linear RGB or RGBA in [0, 1]). Extra keyword
+    arguments go to :class:`Texture` (``wrap``, ``filter``, ...).
+    """
+    if squares < 1 or size < squares:
+        raise ValidationError(f"checker: need 1 <= squares <= size, got {squares} and {size}")
+    a, b = (_rgba_unorm(c, "checker.colors") for c in colors)
+    cell = (np.arange(size) * squares) // size
+    odd = (cell[:, None] + cell[None, :]) % 2 == 1
+    return Texture(np.where(odd[..., None], b, a).astype(np.uint8), **texture_options)
+
+
+def ramp(colors, **texture_options) -> Texture:
+    """A one-row toon ramp: texel ``i`` of ``n`` is lit by ``N.L`` in ``[i/n, (i+1)/n)``.
+
+    ``colors`` are linear RGB (or RGBA) in [0, 1], darkest (``N.L = 0``) first; a number is a
+    grey level. Defaults to ``wrap="clamp_to_edge", filter="nearest"`` (hard bands); pass
+    ``filter="linear"`` for soft transitions.
+    """
+    rows = [_rgba_unorm(np.repeat(c, 3) if np.ndim(c) == 0 else c, "ramp.colors") for c in colors]
+    if not rows:
+        raise ValidationError("ramp: expected at least one colour")
+    texture_options.setdefault("wrap", "clamp_to_edge")
+    texture_options.setdefault("filter", "nearest")
+    return Texture(np.stack(rows)[None, :, :], **texture_options)
+
+
+def _rgba_float(color, name: str) -> np.ndarray:
+    """RGB or RGBA in [0, 1] as 4 floats (alpha 1 when omitted)."""
+    try:
+        c = np.asarray(color, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{name}: expected 3 or 4 numbers in [0, 1], got {color!r}") from None
+    if c.size == 3:
+        c = np.append(c, 1.0)
+    c = as_finite_vector(c, 4, name)
+    if np.any((c < 0) | (c > 1)):
+        raise ValidationError(f"{name}: expected values in [0, 1], got {tuple(c.tolist())}")
+    return c
+
+
+def _rgba_unorm(color, name: str) -> np.ndarray:
+    return np.round(_rgba_float(color, name) * 255.0).astype(np.uint8)
+
+
+def _rgba8(source, label: str) -> np.ndarray:
+    array = np.asarray(source) if not isinstance(source, np.ndarray) else source
+    if array.dtype != np.uint8:
+        raise ValidationError(
+            f"{label}: expected a uint8 image array, got dtype {array.dtype}; convert floats in "
+            "[0, 1] with (a * 255).round().astype(numpy.uint8)"
+        )
+    if array.ndim != 3 or array.shape[2] not in (3, 4) or array.shape[0] < 1 or array.shape[1] < 1:
+        raise ValidationError(
+            f"{label}: expected an (H, W, 3) or (H, W, 4) image array, got shape {array.shape}"
+        )
+    if array.shape[2] == 3:
+        alpha = np.full(array.shape[:2] + (1,), 255, np.uint8)
+        array = np.concatenate([array, alpha], axis=2)
+    return np.array(array, dtype=np.uint8, order="C", copy=True)
+
+
+def _choice(value, options: tuple[str, ...], name: str) -> str:
+    if not isinstance(value, str) or value.lower() not in options:
+        raise ValidationError(f"{name}: expected one of {', '.join(options)}; got {value!r}")
+    return value.lower()
