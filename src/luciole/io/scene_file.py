@@ -88,7 +88,9 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 # Modules that register extra sections or node kinds when imported: one line per module.
-EXTENSIONS: tuple[str, ...] = ()
+EXTENSIONS: tuple[str, ...] = (
+    "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
+)
 
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
 
