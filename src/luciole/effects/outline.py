@@ -39,14 +39,16 @@ class Outline(Animatable):
 
         i.e. exactly ``width`` pixels on screen in the direction the normal projects to.
         Coincident vertices move together, so hard-edged meshes (a box, with one normal per
-        face) get closed outlines; the hull is depth-tested, so nearer objects hide it. It
-        needs closed meshes (a lone plane has no back to show).
+        face) get closed outlines; the hull is depth-tested, so nearer objects hide it (and
+        the floor an object stands on hides the line along the contact). It needs closed
+        meshes (a lone plane has no back to show).
 
         ``"screen"``: a post pass over buffers of view-space normals, linear depth and object
         ids drawn for this frame. It draws the silhouette (outside the object, ``width``
-        pixels) and the inner edges where the depth has a ridge or the normal turns by more
-        than the chain's ``crease_angle`` (a line about ``width`` pixels wide, centred on the
-        edge); see :mod:`luciole.render.passes.screen_outline`. Works on open surfaces too.
+        pixels, also along the contact with a surface it stands on) and the inner edges
+        where the depth has a ridge or the normal turns by more than the chain's
+        ``crease_angle`` (a line about ``width`` pixels wide, centred on the edge); see
+        :mod:`luciole.render.passes.screen_outline`. Works on open surfaces too.
     enabled : bool, default True
 
     Both methods run in headless rendering, so they appear in images and videos alike.

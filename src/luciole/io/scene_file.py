@@ -90,6 +90,7 @@ else:  # pragma: no cover
 # Modules that register extra sections or node kinds when imported: one line per module.
 EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
+    "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
 )
 
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480

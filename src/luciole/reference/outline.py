@@ -122,7 +122,7 @@ def screen_outline(colour, depth, z, ids, window_depth, edges, table, depth_thre
             edge_q, _ = _shift(np.asarray(edges, bool), dy, dx, False)
             width = widths[id_q]
             valid = inside & (id_q > 0) & (width > 0) & (z_q < best_z)
-            hit = (id_q != ids) & (z_q < z_p) & (d2 <= width * width)
+            hit = (id_q != ids) & (z_q < z_p * (1 + threshold)) & (d2 <= width * width)
             inner = np.float32(0.5) * (width - np.float32(1))
             hit |= (inner >= 0) & (d2 <= inner * inner) & (z_p >= z_q * (1 - threshold)) & edge_q
             hit &= valid

@@ -11,8 +11,9 @@ Three steps, each one program:
    both neighbours of one axis (a nearer part of the object over a farther part). ``1/z`` is
    affine in screen space on any plane, so flat faces never ridge, however steep.
 3. ``outline_screen.frag`` paints pixel ``p`` with the colour of the nearest outlined object
-   ``a`` that reaches it: a silhouette (``p`` not in ``a``, farther than a pixel ``q`` of
-   ``a`` with ``|p - q| <= width(a)``), or an inner edge (``q`` an edge pixel of ``a``,
+   ``a`` that reaches it: a silhouette (``p`` not in ``a``, not clearly nearer than a pixel
+   ``q`` of ``a`` with ``|p - q| <= width(a)``: ``z_q < z_p (1 + t)``, so the line where an
+   object stands on a floor is drawn too), or an inner edge (``q`` an edge pixel of ``a``,
    ``|p - q| <= (width(a) - 1) / 2``, ``p`` not in front of ``q``). It also writes the depth
    of ``q`` for the fog pass.
 

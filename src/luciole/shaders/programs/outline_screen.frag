@@ -1,6 +1,7 @@
 #version 330 core
 // Screen outlines, last pass: paint every pixel within an outlined object's reach.
-//   silhouette: p is not object a, is farther than a pixel q of a, |p - q| <= width(a);
+//   silhouette: p is not object a, is not clearly nearer than a pixel q of a
+//               (z_q < z_p (1 + depth_threshold): contact lines count), |p - q| <= width(a);
 //   inner edge: q of a is an edge pixel, |p - q| <= (width(a) - 1) / 2 and p is not in
 //               front of q (z_p >= z_q (1 - depth_threshold)).
 // The nearest such q gives the colour, and its depth (so fog treats the line like its object).
@@ -42,7 +43,8 @@ void main() {
             if (width <= 0.0 || z_q >= best_z) {
                 continue;
             }
-            bool hit = id_q != id_p && z_q < z_p && d2 <= width * width;
+            bool hit = id_q != id_p && z_q < z_p * (1.0 + u_depth_threshold)
+                       && d2 <= width * width;
             float inner = 0.5 * (width - 1.0);
             if (!hit && inner >= 0.0 && d2 <= inner * inner
                 && z_p >= z_q * (1.0 - u_depth_threshold)) {
