@@ -43,7 +43,7 @@ class EffectChain:
         self.screen = ScreenOutlines(ctx, programs, geometries, self.fullscreen)
         self.fog = FogPass(self.fullscreen)
         self._targets: PostTargets | None = None
-        self.last_plan: EffectPlan | None = None
+        self.last_plan: EffectPlan | None = None  # the plan of the last frame (for tools)
 
     @staticmethod
     def plan(frame: FrameState, settings: PostChain) -> EffectPlan:

@@ -1,4 +1,4 @@
-"""Copying and reading finished images."""
+"""Presenting the chain's last image, and reading textures back (for tests and tools)."""
 
 from __future__ import annotations
 
@@ -14,13 +14,6 @@ def present(ctx: moderngl.Context, source: moderngl.Framebuffer,
     destination's depth as it was.
     """
     ctx.copy_framebuffer(destination, source)
-
-
-def read_rgb(framebuffer: moderngl.Framebuffer, attachment: int = 0) -> np.ndarray:
-    """A colour attachment as (H, W, 3) uint8, row 0 at the top."""
-    width, height = framebuffer.size
-    data = framebuffer.read(components=3, attachment=attachment, alignment=1)
-    return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
 
 
 def read_texture(texture: moderngl.Texture, components: int | None = None) -> np.ndarray:
