@@ -170,3 +170,41 @@ def test_info_reports_the_context(make_renderer):
     info = make_renderer(8, 8).info()
     assert set(info) >= {"renderer", "version", "vendor", "backend", "glsl"}
     assert info["version"] != "?"
+
+
+def test_light_storage_switches_past_the_block_capacity_without_compiling(make_renderer):
+    """Records live in a uniform block, or in a data texture once they do not fit; both
+    program variants exist from the first frame, so crossing over compiles nothing."""
+    renderer = make_renderer(48, 36)
+    scene, _, camera = _scene()
+    small = renderer.render(scene, camera)
+    assert not renderer.lights.in_texture
+    programs = dict(renderer.programs._programs)
+    capacity = renderer.lights.capacity
+    extra = [
+        scene.add(lc.PointLight(position=(0, 50, 0), diffuse=0.0, specular=0.0))
+        for _ in range(capacity)
+    ]
+    big = renderer.render(scene, camera)
+    assert renderer.lights.in_texture
+    for light in extra:
+        scene.remove(light)
+    again = renderer.render(scene, camera)
+    assert not renderer.lights.in_texture
+    assert renderer.programs._programs == programs
+    # Dark lights change nothing: both storages give the same picture.
+    np.testing.assert_array_equal(small, big)
+    np.testing.assert_array_equal(small, again)
+
+
+def test_camera_outside_the_scene_is_animated_too(make_renderer):
+    scene, _, _ = _scene()
+    camera = lc.PerspectiveCamera(position=(0, 0, 4), target=(0, 0, 0))
+    camera.animate("fov", [0.0, 1.0], [30.0, 90.0])
+    renderer = make_renderer(32, 24)
+    renderer.render(scene, camera, time=1.0)
+    assert camera.fov == 90.0
+    assert (
+        renderer.render(scene, camera, time=0.0).tolist()
+        != renderer.render(scene, camera, time=1.0).tolist()
+    )

@@ -8,6 +8,7 @@ from luciole.animation.animatable import Animatable
 from luciole.animation.evaluate import (
     animatables,
     animation_duration,
+    evaluate_frame,
     evaluate_scene,
     scene_time,
 )
@@ -21,6 +22,7 @@ __all__ = [
     "Track",
     "animatables",
     "animation_duration",
+    "evaluate_frame",
     "evaluate_scene",
     "scene_time",
 ]

@@ -92,6 +92,27 @@ def evaluate_scene(scene: Animatable, time: float) -> float:
     return local
 
 
+def evaluate_frame(scene: Animatable, camera, time: float) -> float:
+    """:func:`evaluate_scene`, plus the camera a frame is rendered with when the scene does
+    not reach it (a camera passed to ``render`` but not added to the scene)."""
+    local = scene_time(scene, time)
+    reached = list(animatables(scene))
+    for obj in reached:
+        obj.evaluate_animation(local)
+    if camera is not None and not any(obj is camera for obj in reached):
+        for node in _ancestry(camera):
+            node.evaluate_animation(local)
+    return local
+
+
+def _ancestry(node):
+    chain = []
+    while node is not None:
+        chain.append(node)
+        node = getattr(node, "parent", None)
+    return reversed(chain)
+
+
 def animation_duration(scene: Animatable) -> float:
     """Seconds a video of ``scene`` should last by default.
 

@@ -30,9 +30,9 @@ def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTar
     """Draw the debug targets of ``scene`` with ``renderer`` (no multisampling)."""
     ctx = renderer.ctx
     if time is not None:
-        from luciole.animation import evaluate_scene
+        from luciole.animation import evaluate_frame
 
-        evaluate_scene(scene, time)
+        evaluate_frame(scene, camera, time)
     width, height = renderer.size
     frame = build_frame_state(scene, camera, width / height)
     program = renderer.programs.get("surface.vert", "debug_surface.frag")

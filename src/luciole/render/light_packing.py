@@ -1,9 +1,18 @@
 """Light records packed into float32 texels: one layout, used by NumPy and generated GLSL.
 
-Each light takes ``LIGHT_TEXELS`` RGBA32F texels of a 2D data texture, ``LIGHTS_PER_ROW``
-lights per row. Records are sorted by kind (directional, point, spot) so the shader runs one
-loop per kind with run-time counts. The CPU does the trigonometry: cone half-angles become
-cosines here, directions are normalized and in world space.
+Every light, whatever its kind, is one record of ``LIGHT_TEXELS`` vec4s, laid out so that a
+directional or point light needs only the first four (the spot axis and cone come last):
+
+* records are sorted by kind (directional, point, spot) and the shader runs one loop per kind
+  with run-time counts, each doing only that kind's work;
+* a directional light's ``position`` is the unit vector *to* the light (``-direction``);
+* the cone is ``clamp(dot(L, spot_axis) * cone_scale + cone_bias, 0, 1)``: the CPU turns the
+  half-angles into ``scale = 1 / (cos_inner - cos_outer)`` and ``bias = -cos_outer * scale``
+  (a hard cut-off uses a transition :data:`HARD_EDGE` wide in cosine).
+
+The records go to a std140 uniform block when they fit (fast on every driver), otherwise to
+an RGBA32F data texture read with ``texelFetch`` (unbounded): the shader is compiled for both
+and the renderer picks per frame, so the light count never causes a recompile.
 """
 
 from __future__ import annotations
@@ -15,41 +24,59 @@ import numpy as np
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.shaders.compose import GENERATED_CHUNKS
 
-# (field, texel, swizzle) — the single source of truth for the record layout.
+# (field, texel, swizzle): the single source of truth for the record layout.
 LIGHT_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("position", 0, "xyz"),
-    ("cos_inner", 0, "w"),
-    ("direction", 1, "xyz"),
-    ("cos_outer", 1, "w"),
-    ("ambient", 2, "xyz"),
-    ("constant", 2, "w"),
-    ("diffuse", 3, "xyz"),
-    ("linear", 3, "w"),
-    ("specular", 4, "xyz"),
-    ("quadratic", 4, "w"),
+    ("constant", 0, "w"),
+    ("ambient", 1, "xyz"),
+    ("linear", 1, "w"),
+    ("diffuse", 2, "xyz"),
+    ("quadratic", 2, "w"),
+    ("specular", 3, "xyz"),
+    ("cone_scale", 3, "w"),
+    ("spot_axis", 4, "xyz"),
+    ("cone_bias", 4, "w"),
 )
 LIGHT_TEXELS = 1 + max(texel for _, texel, _ in LIGHT_LAYOUT)
-LIGHTS_PER_ROW = 256
+LIGHT_RECORD_BYTES = LIGHT_TEXELS * 16
+LIGHTS_PER_ROW = 256  # data-texture layout: this many records per texture row
+HARD_EDGE = 1e-6  # width, in cosine, of a hard cut-off's transition
 _OFFSETS = {name: texel * 4 + "xyzw".index(sw[0]) for name, texel, sw in LIGHT_LAYOUT}
 _SIZES = {name: len(sw) for name, _, sw in LIGHT_LAYOUT}
 
 
 @dataclass
 class PackedLights:
-    """Light records ready for upload: ``data`` is (rows, LIGHTS_PER_ROW*LIGHT_TEXELS, 4)."""
+    """Light records ready for upload, ``records`` is (count, LIGHT_TEXELS * 4) float32."""
 
-    data: np.ndarray
+    records: np.ndarray
     directional_count: int
     point_count: int
     spot_count: int
 
     @property
     def count(self) -> int:
-        return self.directional_count + self.point_count + self.spot_count
+        return len(self.records)
+
+    def texture_rows(self) -> np.ndarray:
+        """The records laid out for the data texture: (rows, LIGHTS_PER_ROW * TEXELS, 4)."""
+        rows = max(1, -(-self.count // LIGHTS_PER_ROW))
+        data = np.zeros((rows * LIGHTS_PER_ROW, LIGHT_TEXELS * 4), np.float32)
+        data[: self.count] = self.records
+        return data.reshape(rows, LIGHTS_PER_ROW * LIGHT_TEXELS, 4)
+
+
+def cone_coefficients(inner_angle: float, outer_angle: float) -> tuple[float, float]:
+    """``(scale, bias)`` with ``clamp(cos_theta * scale + bias, 0, 1)`` the spot factor."""
+    cos_inner, cos_outer = np.cos(np.radians([inner_angle, outer_angle]))
+    width = cos_inner - cos_outer
+    if width < HARD_EDGE:  # hard cut-off: 1 from cos_outer on, 0 below cos_outer - HARD_EDGE
+        return 1.0 / HARD_EDGE, 1.0 - cos_outer / HARD_EDGE
+    return 1.0 / width, -cos_outer / width
 
 
 def light_kind(light: Light) -> int:
-    """0 directional, 1 point, 2 spot (the order of the records)."""
+    """0 directional, 1 point, 2 spot: the order of the records."""
     if isinstance(light, SpotLight):
         return 2
     if isinstance(light, PointLight):
@@ -60,33 +87,33 @@ def light_kind(light: Light) -> int:
 
 
 def pack_lights(lights: list[Light]) -> PackedLights:
-    """Pack ``lights`` (world-space values taken now) into texel rows."""
-    ordered = sorted(lights, key=light_kind)  # stable: keeps scene order within a kind
+    """Pack ``lights`` (world-space values taken now) into records sorted by kind."""
+    lights = sorted(lights, key=light_kind)  # stable: scene order within a kind
+    records = np.zeros((len(lights), LIGHT_TEXELS * 4), np.float64)
     counts = [0, 0, 0]
-    records = np.zeros((len(ordered), LIGHT_TEXELS * 4), np.float32)
-    for row, light in zip(records, ordered, strict=True):
-        kind = light_kind(light)
-        counts[kind] += 1
-        world = light.world_matrix
+    for row, light in zip(records, lights, strict=True):
         _put(row, "ambient", light.ambient)
         _put(row, "diffuse", light.diffuse)
         _put(row, "specular", light.specular)
-        if kind == 0:
-            _put(row, "direction", light.world_direction)
-            continue
-        _put(row, "position", world[:3, 3])
-        _put(row, "constant", light.constant)
-        _put(row, "linear", light.linear)
-        _put(row, "quadratic", light.quadratic)
-        if kind == 2:
-            _put(row, "direction", light.world_direction)
-            _put(row, "cos_inner", np.cos(np.radians(light.inner_angle)))
-            _put(row, "cos_outer", np.cos(np.radians(light.outer_angle)))
-    rows = max(1, -(-len(ordered) // LIGHTS_PER_ROW))
-    data = np.zeros((rows * LIGHTS_PER_ROW, LIGHT_TEXELS * 4), np.float32)
-    data[: len(ordered)] = records
-    data = data.reshape(rows, LIGHTS_PER_ROW * LIGHT_TEXELS, 4)
-    return PackedLights(data, *counts)
+        if isinstance(light, PointLight):
+            _put(row, "position", light.world_position)
+            _put(row, "constant", light.constant)
+            _put(row, "linear", light.linear)
+            _put(row, "quadratic", light.quadratic)
+            if isinstance(light, SpotLight):
+                counts[2] += 1
+                _put(row, "spot_axis", -light.world_direction)
+                scale, bias = cone_coefficients(light.inner_angle, light.outer_angle)
+                _put(row, "cone_scale", scale)
+                _put(row, "cone_bias", bias)
+            else:
+                counts[1] += 1
+        elif isinstance(light, DirectionalLight):
+            counts[0] += 1
+            _put(row, "position", -light.world_direction)
+        else:
+            raise TypeError(f"unsupported light type {type(light).__name__}")
+    return PackedLights(records.astype(np.float32), *counts)
 
 
 def _put(row: np.ndarray, name: str, value) -> None:
@@ -95,27 +122,46 @@ def _put(row: np.ndarray, name: str, value) -> None:
 
 
 def light_record_glsl() -> str:
-    """GLSL ``struct Light`` and ``fetch_light(index)`` generated from :data:`LIGHT_LAYOUT`."""
-    types = {1: "float", 3: "vec3", 4: "vec4"}
+    """GLSL ``struct Light``, the two storages and ``fetch_light(index)``, from the layout.
+
+    ``LIGHTS_IN_TEXTURE`` selects the data texture; otherwise a uniform block holding
+    ``LIGHT_BLOCK_CAPACITY`` records (both defined by the renderer).
+    """
+    types = {1: "float", 3: "vec3"}
     members = "\n".join(f"    {types[len(sw)]} {name};" for name, _, sw in LIGHT_LAYOUT)
-    fetches = "\n".join(
+    texture_fetch = "\n".join(
         f"    vec4 t{k} = texelFetch(u_lights, base + ivec2({k}, 0), 0);"
         for k in range(LIGHT_TEXELS)
     )
+    block_fetch = "\n".join(
+        f"    vec4 t{k} = u_light_records[index * LIGHT_TEXELS + {k}];" for k in range(LIGHT_TEXELS)
+    )
     assigns = "\n".join(f"    light.{name} = t{texel}.{sw};" for name, texel, sw in LIGHT_LAYOUT)
-    return f"""// Generated from luciole.render.light_packing.LIGHT_LAYOUT: edit that, not this.
+    return f"""// Generated by luciole.render.light_packing.light_record_glsl from LIGHT_LAYOUT.
 struct Light {{
 {members}
 }};
 
-uniform sampler2D u_lights;  // RGBA32F, {LIGHT_TEXELS} texels per light, {LIGHTS_PER_ROW} per row
-
 const int LIGHT_TEXELS = {LIGHT_TEXELS};
+uniform int u_directional_count;
+uniform int u_point_count;
+uniform int u_spot_count;
+
+#ifdef LIGHTS_IN_TEXTURE
 const int LIGHTS_PER_ROW = {LIGHTS_PER_ROW};
+uniform sampler2D u_lights;  // RGBA32F, LIGHT_TEXELS texels per light, LIGHTS_PER_ROW a row
 
 Light fetch_light(int index) {{
     ivec2 base = ivec2((index % LIGHTS_PER_ROW) * LIGHT_TEXELS, index / LIGHTS_PER_ROW);
-{fetches}
+{texture_fetch}
+#else
+layout(std140) uniform LightBlock {{
+    vec4 u_light_records[LIGHT_TEXELS * LIGHT_BLOCK_CAPACITY];
+}};
+
+Light fetch_light(int index) {{
+{block_fetch}
+#endif
     Light light;
 {assigns}
     return light;

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import time as _time
 
 import moderngl
@@ -11,7 +12,8 @@ from luciole.effects.chain import PostChain
 from luciole.render.context import context_info, create_context
 from luciole.render.frame_state import FrameState, build_frame_state
 from luciole.render.gpu_cache import GeometryCache
-from luciole.render.light_packing import LIGHT_TEXELS, PackedLights
+from luciole.render.light_packing import LIGHT_TEXELS
+from luciole.render.light_store import LightStore
 from luciole.render.material_programs import material_program, set_uniform
 from luciole.render.passes.chain import EffectChain
 from luciole.render.passes.plan import chain_settings
@@ -21,8 +23,6 @@ from luciole.render.texture_cache import TextureCache
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
-
-LIGHT_UNIT = 0  # texture unit of the light records; materials use units >= 1
 
 
 def matrix_bytes(m: np.ndarray) -> bytes:
@@ -69,9 +69,7 @@ class Renderer:
         self.effect_chain = EffectChain(self.ctx, self.programs, self.geometries)
         self.wireframe = False
         self.stats: dict = {}
-        self._light_texture: moderngl.Texture | None = None
-        self._light_bytes: bytes | None = None
-        self.light_uploads = 0
+        self.lights = LightStore(self.ctx)
         self._target = SceneTarget(self.ctx, width, height, self.samples)
         self.last_frame: FrameState | None = None
 
@@ -96,23 +94,39 @@ class Renderer:
     def resize(self, width: int, height: int) -> None:
         width, height = check_size(width, height)
         if (width, height) != self._target.size:
-            self._target.release()
-            self._target = SceneTarget(self.ctx, width, height, self.samples)
+            with self._current():
+                self._target.release()
+                self._target = SceneTarget(self.ctx, width, height, self.samples)
 
     def release(self) -> None:
         """Free every GPU resource (and the context if this renderer created it)."""
-        self._target.release()
-        self.geometries.release()
-        self.textures.release()
-        self.effect_chain.release()
-        self.programs.release()
-        if self._light_texture is not None:
-            self._light_texture.release()
+        with self._current():
+            self._target.release()
+            self.geometries.release()
+            self.textures.release()
+            self.effect_chain.release()
+            self.programs.release()
+            self.lights.release()
         if self._owns_ctx:
             self.ctx.release()
 
     def __enter__(self) -> Renderer:
         return self
+
+    @property
+    def light_uploads(self) -> int:
+        """How many times light records were sent to the GPU (they are, only on change)."""
+        return self.lights.uploads
+
+    @contextlib.contextmanager
+    def _current(self):
+        # A context this renderer created is made current before each call that touches GL,
+        # so several renderers (and windows) can take turns on one thread. The previous
+        # context is deliberately not restored: read_async handles and code using self.ctx
+        # directly after a call must find this one current.
+        if self._owns_ctx:
+            self.ctx.mglo.__enter__()
+        yield
 
     def __exit__(self, *exc) -> None:
         self.release()
@@ -124,9 +138,10 @@ class Renderer:
     # -- shaders -----------------------------------------------------------------------------
     def reload_shaders(self) -> None:
         """Recompile all programs from the .glsl files; on error the old ones stay in use."""
-        self.programs.reload()
-        self.geometries.forget_all_programs()
-        self.effect_chain.forget_programs()
+        with self._current():
+            self.programs.reload()
+            self.geometries.forget_all_programs()
+            self.effect_chain.forget_programs()
 
     @staticmethod
     def shader_paths() -> list:
@@ -136,8 +151,9 @@ class Renderer:
     # -- drawing -----------------------------------------------------------------------------
     def render(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
         """Draw ``scene`` (at animation ``time`` if given) and return the (H, W, 3) uint8 image."""
-        self.draw(scene, camera, time=time)
-        return self.read()
+        with self._current():
+            self.draw(scene, camera, time=time)
+            return self.read()
 
     def render_to(
         self,
@@ -148,12 +164,14 @@ class Renderer:
         time: float | None = None,
     ) -> None:
         """Draw like :meth:`render`, then copy the image into ``framebuffer`` (same size)."""
-        self.draw(scene, camera, time=time)
-        self.ctx.copy_framebuffer(framebuffer, self._target.resolved)
+        with self._current():
+            self.draw(scene, camera, time=time)
+            self.ctx.copy_framebuffer(framebuffer, self._target.resolved)
 
     def read(self) -> np.ndarray:
         """The last drawn image as (H, W, 3) uint8, row 0 at the top."""
-        return self._target.read_rgb()
+        with self._current():
+            return self._target.read_rgb()
 
     def read_async(self):
         """Start reading the image :meth:`read` would return; ``.result()`` gives it later.
@@ -162,18 +180,23 @@ class Renderer:
         before this one is mapped: call ``result()`` on each handle, in order, before the next
         but one ``read_async``. Must read the same final image as :meth:`read`.
         """
-        return self._target.read_rgb_async()
+        with self._current():
+            return self._target.read_rgb_async()
 
     def draw(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
         """Draw into the offscreen target without reading it back; returns the frame state."""
+        with self._current():
+            return self._draw(scene, camera, time)
+
+    def _draw(self, scene: Scene, camera: Camera | None, time: float | None) -> FrameState:
         start = _time.perf_counter()
         if time is not None:
-            from luciole.animation import evaluate_scene
+            from luciole.animation import evaluate_frame
 
-            evaluate_scene(scene, time)
+            evaluate_frame(scene, camera, time)
         width, height = self._target.size
         frame = build_frame_state(scene, camera, width / height)
-        self._upload_lights(frame.lights)
+        self.lights.upload(frame.lights)
         target = self._target
         target.draw.use()
         self.ctx.viewport = (0, 0, width, height)
@@ -201,7 +224,8 @@ class Renderer:
         """World position, normal and draw item of every pixel (see :mod:`.debug_targets`)."""
         from luciole.render.debug_targets import render_debug_targets
 
-        return render_debug_targets(self, scene, camera, time=time)
+        with self._current():
+            return render_debug_targets(self, scene, camera, time=time)
 
     def _draw_items(self, frame: FrameState) -> None:
         ctx = self.ctx
@@ -211,16 +235,15 @@ class Renderer:
         view_projection = matrix_bytes(frame.view_projection)
         camera_position = frame.camera_position.astype(np.float32)
         lights = frame.lights
-        self._light_texture.use(LIGHT_UNIT)
         for item in frame.draw_items:
             material = item.mesh.material
             spec = material_program(material)
-            program = self.programs.get(spec.vertex, spec.fragment, dict(spec.defines))
+            program = self.lit_program(spec)
+            self.lights.bind(program)
             program["u_model"].write(matrix_bytes(item.model))
             set_uniform(program, "u_normal_matrix", item.normal_matrix.T)
             program["u_view_projection"].write(view_projection)
             set_uniform(program, "u_camera_position", camera_position)
-            set_uniform(program, "u_lights", LIGHT_UNIT)
             set_uniform(program, "u_directional_count", lights.directional_count)
             set_uniform(program, "u_point_count", lights.point_count)
             set_uniform(program, "u_spot_count", lights.spot_count)
@@ -228,21 +251,17 @@ class Renderer:
             self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
         ctx.wireframe = False
 
-    def _upload_lights(self, lights: PackedLights) -> None:
-        rows, texels, _ = lights.data.shape
-        data = lights.data.tobytes()
-        texture = self._light_texture
-        if texture is None or texture.size != (texels, rows):
-            if texture is not None:
-                texture.release()
-            texture = self.ctx.texture((texels, rows), 4, dtype="f4")
-            texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._light_texture = texture
-            self._light_bytes = None
-        if data != self._light_bytes:
-            texture.write(data)
-            self._light_bytes = data
-            self.light_uploads += 1
+    def lit_program(self, spec) -> moderngl.Program:
+        """The program of a material spec, in the variant reading the current light storage.
+
+        Both variants are compiled together, so switching storage never compiles.
+        """
+        defines = dict(spec.defines)
+        variants = [
+            self.programs.get(spec.vertex, spec.fragment, defines | self.lights.defines(in_texture))
+            for in_texture in (False, True)
+        ]
+        return variants[self.lights.in_texture]
 
     def _update_stats(self, frame: FrameState, start: float) -> None:
         lights = frame.lights

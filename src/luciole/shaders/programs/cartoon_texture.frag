@@ -6,9 +6,10 @@
 #include "phong_material"
 #include "light_record"
 #include "attenuation"
-#include "spot_factor"
+#include "cone_factor"
 #include "phong_terms"
-#include "phong_lights"
+#include "light_response"
+#include "phong_response"
 #include "light_loop"
 #include "texture_sampling"
 #include "diffuse_map"
@@ -26,7 +27,8 @@ void main() {
     vec3 surfel_normal = surfel_normal_world();
     vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
 
-    vec3 light = shade_all_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    LightSums sums = gather_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    vec3 light = phong_color(u_material, sums);
     vec4 color = cartoon_texture_color(texel, u_steps) * vec4(light, 1.0);
     f_color = vec4(clamp(color.rgb, 0.0, 1.0), 1.0);
 }

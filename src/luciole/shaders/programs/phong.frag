@@ -4,9 +4,10 @@
 #include "phong_material"
 #include "light_record"
 #include "attenuation"
-#include "spot_factor"
+#include "cone_factor"
 #include "phong_terms"
-#include "phong_lights"
+#include "light_response"
+#include "phong_response"
 #include "light_loop"
 
 uniform vec3 u_camera_position;  // world space
@@ -18,6 +19,7 @@ void main() {
     vec3 surfel_normal = surfel_normal_world();
     vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
 
-    vec3 color = shade_all_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    LightSums sums = gather_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
+    vec3 color = phong_color(u_material, sums);
     f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

@@ -6,9 +6,10 @@
 #include "phong_material"
 #include "light_record"
 #include "attenuation"
-#include "spot_factor"
+#include "cone_factor"
 #include "phong_terms"
-#include "phong_lights"
+#include "light_response"
+#include "phong_response"
 #include "light_loop"
 #include "texture_sampling"
 #include "diffuse_map"
@@ -27,6 +28,7 @@ void main() {
     PhongMaterial material = u_material;
     material.ambient *= texel.rgb;
     material.diffuse *= texel.rgb;
-    vec3 color = shade_all_lights(material, surfel_position, surfel_normal, surfel_to_camera);
+    LightSums sums = gather_lights(material, surfel_position, surfel_normal, surfel_to_camera);
+    vec3 color = phong_color(material, sums);
     f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

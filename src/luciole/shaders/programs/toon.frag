@@ -6,11 +6,12 @@
 #include "surface_varyings_fs"
 #include "light_record"
 #include "attenuation"
-#include "spot_factor"
+#include "cone_factor"
 #include "phong_terms"
 #include "texture_sampling"
 #include "toon_material"
-#include "toon_lights"
+#include "light_response"
+#include "toon_response"
 #include "light_loop"
 #include "diffuse_map"
 
@@ -32,7 +33,8 @@ void main() {
     ToonMaterial material = u_toon;
     material.color *= texel.rgb;
     material.ambient *= texel.rgb;
-    vec3 color = shade_all_lights(material, surfel_position, surfel_normal, surfel_to_camera);
+    LightSums sums = gather_lights(material, surfel_position, surfel_normal, surfel_to_camera);
+    vec3 color = toon_color(material, sums);
     if (u_rim && dot(surfel_to_camera, surfel_normal) <= u_rim_threshold) {
         color = u_rim_color;
     }
