@@ -281,3 +281,17 @@ def test_monkey_asset_and_licence_are_package_data():
     assert (assets / "suzanne.npz").is_file()
     notice = (assets / "SUZANNE-LICENSE.txt").read_text(encoding="utf-8")
     assert "@gsimone/suzanne" in notice and "ISC" in notice
+
+
+def test_monkey_is_smooth_by_default_and_flat_on_request():
+    smooth, flat = lc.geometry.monkey(), lc.geometry.monkey(smooth=False)
+    p, i = flat.positions, flat.indices
+    face = np.cross(p[i[:, 1]] - p[i[:, 0]], p[i[:, 2]] - p[i[:, 0]])
+    face /= np.linalg.norm(face, axis=1, keepdims=True)
+    flat_agreement = np.sum(flat.normals[i[:, 0]] * face, axis=1).mean()
+    smooth_agreement = np.sum(smooth.normals[i[:, 0]] * face, axis=1).mean()
+    assert flat_agreement > 0.99 > smooth_agreement > 0.8
+    # Vertices at one position share one smooth normal, whatever their split.
+    key = np.round(smooth.positions, 5)
+    _, first, where = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    np.testing.assert_allclose(smooth.normals, smooth.normals[first][where.reshape(-1)], atol=1e-6)

@@ -7,7 +7,7 @@
 Loading (:func:`load`, :func:`load_all`) imports trimesh on first use only.
 """
 
-from luciole.geometry.geometry import Geometry, vertex_normals
+from luciole.geometry.geometry import Geometry, vertex_normals, welded_vertex_normals
 from luciole.geometry.loading import load, load_all
 from luciole.geometry.monkey import monkey
 from luciole.geometry.primitives import box, cone, cylinder, plane, sphere, torus
@@ -24,4 +24,5 @@ __all__ = [
     "sphere",
     "torus",
     "vertex_normals",
+    "welded_vertex_normals",
 ]

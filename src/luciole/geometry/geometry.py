@@ -105,3 +105,14 @@ def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     fallback = np.array([0.0, 1.0, 0.0])
     return np.where(length > 1e-20, normals / np.maximum(length, 1e-20), fallback)
+
+
+def welded_vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Smooth normals across seams: area-weighted over all vertices at the same position.
+
+    Unlike :func:`vertex_normals`, a mesh whose vertices are split (per-face normals, uv
+    seams, STL files) still shades smoothly; the vertices themselves stay split.
+    """
+    welded, where = np.unique(np.asarray(positions), axis=0, return_inverse=True)
+    where = where.reshape(-1)
+    return vertex_normals(welded, where[np.asarray(indices)])[where]

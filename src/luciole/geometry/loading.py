@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ResourceError, ValidationError
-from luciole.geometry.geometry import Geometry, vertex_normals
+from luciole.geometry.geometry import Geometry, welded_vertex_normals
 
 __all__ = ["SUPPORTED_FORMATS", "load", "load_all"]
 
@@ -217,9 +217,7 @@ def _complete_normals(positions, indices, normals) -> np.ndarray:
     Smooth normals are area-weighted over all vertices at the same position, so a file that
     repeats vertices per face (STL always does) still gets smooth shading.
     """
-    welded, where = np.unique(positions, axis=0, return_inverse=True)
-    where = where.reshape(-1)
-    smooth = vertex_normals(welded, where[indices])[where]
+    smooth = welded_vertex_normals(positions, indices)
     if normals is None:
         return smooth
     length = np.linalg.norm(normals, axis=1, keepdims=True)

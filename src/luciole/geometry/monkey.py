@@ -9,7 +9,7 @@ from importlib import resources
 import numpy as np
 
 from luciole.errors import ResourceError
-from luciole.geometry.geometry import Geometry
+from luciole.geometry.geometry import Geometry, welded_vertex_normals
 
 __all__ = ["monkey"]
 
@@ -17,12 +17,18 @@ _ASSET = "suzanne.npz"
 _ARRAYS = ("positions", "normals", "uvs", "indices")
 
 
-def monkey() -> Geometry:
+def monkey(smooth: bool = True) -> Geometry:
     """Suzanne, Blender's monkey head: 7,872 vertices and 3,936 triangles.
 
     Oriented as Blender's glTF export leaves it: ``+Y`` up, the face looking toward ``+Z``,
     2.65 units from ear to ear (x in [-1.33, 1.33], y in [-0.97, 0.94], z in [-0.78, 0.82]),
-    smooth normals and texture coordinates from the file (``v = 0`` at the bottom).
+    texture coordinates from the file (``v = 0`` at the bottom).
+
+    Parameters
+    ----------
+    smooth : bool
+        True (default): smooth normals, area-weighted across the file's split vertices, as
+        the report's OBJ head was shaded. False: the file's own flat per-face normals.
 
     Returns
     -------
@@ -42,6 +48,8 @@ def monkey() -> Geometry:
     ``luciole/assets/SUZANNE-LICENSE.txt``.
     """
     positions, normals, uvs, indices = (array.copy() for array in _arrays())
+    if smooth:
+        normals = welded_vertex_normals(positions, indices)
     return Geometry(positions, normals, uvs, indices, name="monkey")
 
 
