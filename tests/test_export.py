@@ -41,6 +41,13 @@ def sweep_scene(duration: float | None = SECONDS):
 
 
 @pytest.fixture(scope="module")
+def renderer():
+    """The exporting renderer, reused; its own context, made current by each call."""
+    with lc.Renderer(W, H) as shared:
+        yield shared
+
+
+@pytest.fixture(scope="module")
 def expected():
     """Each frame as a single lc.render at k / FPS (its own renderer and context)."""
     scene, camera = sweep_scene()
@@ -103,20 +110,19 @@ def test_default_duration():
         default_duration(lc.Scene())
 
 
-def test_output_is_checked_before_rendering(tmp_path, make_renderer):
+def test_output_is_checked_before_rendering(tmp_path, renderer):
     scene, camera = sweep_scene()
     with pytest.raises(ValidationError, match="unknown extension '.webm'"):
-        export_video(scene, camera, tmp_path / "a.webm", renderer=make_renderer(W, H))
+        export_video(scene, camera, tmp_path / "a.webm", renderer=renderer)
     with pytest.raises(ValidationError, match="even width and height"):
-        export_video(scene, camera, tmp_path / "a.mp4", renderer=make_renderer(W + 1, H))
+        export_video(scene, camera, tmp_path / "a.mp4", width=W + 1, height=H)
     assert list(tmp_path.iterdir()) == []
 
 
 # -- determinism -------------------------------------------------------------------------------
 @pytest.mark.parametrize("readback", ["sync", "pbo"])
-def test_png_frames_equal_single_renders(tmp_path, make_renderer, expected, readback):
+def test_png_frames_equal_single_renders(tmp_path, renderer, expected, readback):
     scene, camera = sweep_scene()
-    renderer = make_renderer(W, H)
     renderer.render(scene, camera, time=1.7)  # whatever came before must not matter
     seen = []
     result = export_video(scene, camera, tmp_path, fps=FPS, renderer=renderer,
@@ -131,24 +137,25 @@ def test_png_frames_equal_single_renders(tmp_path, make_renderer, expected, read
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
 
 
-def test_start_offsets_every_frame(tmp_path, make_renderer, expected):
+def test_start_offsets_every_frame(tmp_path, renderer, expected):
     scene, camera = sweep_scene()
     export_video(scene, camera, tmp_path / "f_%02d.png", fps=FPS, duration=1.0, start=0.5,
-                 renderer=make_renderer(W, H))  # fmt: skip
+                 renderer=renderer)  # fmt: skip
     for k in range(4):
         assert np.array_equal(read_png(tmp_path / f"f_{k:02d}.png"), expected[k + 2])
 
 
-def test_read_async_reads_what_read_reads(make_renderer):
+def test_read_async_reads_what_read_reads(renderer):
     scene, camera = sweep_scene()
-    renderer = make_renderer(W, H)
     renderer.draw(scene, camera, time=0.3)
     first = renderer.read_async()
     renderer.draw(scene, camera, time=1.1)
     second = renderer.read_async()
     now = renderer.read()
+    reference = lc.render(scene, camera, W, H, time=0.3)  # another context becomes current
     assert np.array_equal(second.result(), now)
-    assert np.array_equal(first.result(), lc.render(scene, camera, W, H, time=0.3))
+    assert np.array_equal(first.result(), reference)
+    assert not np.array_equal(reference, now)
     renderer.read_async()
     renderer.read_async()
     with pytest.raises(RuntimeError, match="reused"):
@@ -157,29 +164,28 @@ def test_read_async_reads_what_read_reads(make_renderer):
 
 # -- MP4 and GIF -------------------------------------------------------------------------------
 @pytest.mark.parametrize(("name", "tolerance"), [("anim.mp4", 6.0), ("anim.gif", 6.0)])
-def test_video_files_decode_to_every_frame(tmp_path, make_renderer, expected, name, tolerance):
+def test_video_files_decode_to_every_frame(tmp_path, renderer, expected, name, tolerance):
     scene, camera = sweep_scene()
-    result = export_video(scene, camera, tmp_path / name, fps=FPS, renderer=make_renderer(W, H))
+    result = export_video(scene, camera, tmp_path / name, fps=FPS, renderer=renderer)
     decoded = iio.imread(tmp_path / name)[..., :3]
     assert decoded.shape == (COUNT, H, W, 3)
     assert result.frame_count == COUNT
     assert np.abs(decoded.astype(int) - np.array(expected).astype(int)).mean() < tolerance
 
 
-def test_interrupted_mp4_is_closed_and_playable(tmp_path, make_renderer):
+def test_interrupted_mp4_is_closed_and_playable(tmp_path, renderer):
     scene, camera = sweep_scene()
     path = tmp_path / "cut.mp4"
     with pytest.raises(KeyboardInterrupt):
-        export_video(scene, camera, path, fps=30.0, renderer=make_renderer(W, H),
+        export_video(scene, camera, path, fps=30.0, renderer=renderer,
                      progress=stop_after(5))  # fmt: skip
     decoded = iio.imread(path)
     assert 5 <= len(decoded) < 60 and decoded.shape[1:] == (H, W, 3)
 
 
 # -- resuming PNG sequences --------------------------------------------------------------------
-def test_interrupted_png_export_resumes_without_loss(tmp_path, make_renderer, expected):
+def test_interrupted_png_export_resumes_without_loss(tmp_path, renderer, expected):
     scene, camera = sweep_scene()
-    renderer = make_renderer(W, H)
     with pytest.raises(KeyboardInterrupt):
         # A queue of one frame: at most 2 + 3 (queued, drawn, being written) frames get done.
         export_video(scene, camera, tmp_path, fps=FPS, renderer=renderer, queue_size=1,
@@ -232,9 +238,8 @@ def test_killed_png_export_resumes(tmp_path, expected):
     assert not list(tmp_path.glob(".*.tmp"))
 
 
-def test_other_settings_are_not_resumed(tmp_path, make_renderer, expected):
+def test_other_settings_are_not_resumed(tmp_path, renderer, expected):
     scene, camera = sweep_scene()
-    renderer = make_renderer(W, H)
     export_video(scene, camera, tmp_path, fps=8.0, duration=0.5, renderer=renderer)
     assert (tmp_path / MANIFEST_NAME).exists()
     with pytest.raises(ExportError, match=r"another export \(fps 8.0 there, 4.0 now\).*overwrite"):
@@ -244,16 +249,14 @@ def test_other_settings_are_not_resumed(tmp_path, make_renderer, expected):
     assert np.array_equal(sequence(tmp_path)[3], expected[3])
 
 
-def test_frames_luciole_did_not_record_are_not_trusted(tmp_path, make_renderer):
+def test_frames_luciole_did_not_record_are_not_trusted(tmp_path, renderer):
     scene, camera = sweep_scene()
     images.write_png_atomic(tmp_path / "frame_00000.png", np.zeros((H, W, 3), np.uint8))
     with pytest.raises(ExportError, match="did not record.*overwrite"):
-        export_video(scene, camera, tmp_path, fps=FPS, renderer=make_renderer(W, H))
+        export_video(scene, camera, tmp_path, fps=FPS, renderer=renderer)
 
 
-def test_disk_full_is_an_export_error_and_keeps_earlier_frames(
-    tmp_path, make_renderer, monkeypatch
-):
+def test_disk_full_is_an_export_error_and_keeps_earlier_frames(tmp_path, renderer, monkeypatch):
     scene, camera = sweep_scene()
     real_replace = os.replace
     calls = []
@@ -267,7 +270,7 @@ def test_disk_full_is_an_export_error_and_keeps_earlier_frames(
 
     monkeypatch.setattr(images.os, "replace", replace_until_full)
     with pytest.raises(ExportError, match="frame_00004.png: No space left on device"):
-        export_video(scene, camera, tmp_path, fps=FPS, renderer=make_renderer(W, H))
+        export_video(scene, camera, tmp_path, fps=FPS, renderer=renderer)
     assert sorted(p.name for p in tmp_path.glob("frame_*")) == [
         f"frame_{k:05d}.png" for k in range(4)
     ]

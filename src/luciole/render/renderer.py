@@ -181,7 +181,9 @@ class Renderer:
         but one ``read_async``. Must read the same final image as :meth:`read`.
         """
         with self._current():
-            return self._target.read_rgb_async()
+            handle = self._target.read_rgb_async()
+        handle.current = self._current  # result() makes this renderer's context current
+        return handle
 
     def draw(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
         """Draw into the offscreen target without reading it back; returns the frame state."""

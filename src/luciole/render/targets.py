@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import moderngl
 import numpy as np
 
@@ -77,6 +79,7 @@ class PendingRead:
 
     def __init__(self, target: SceneTarget, slot: int, ticket: int):
         self._target, self._slot, self._ticket = target, slot, ticket
+        self.current = contextlib.nullcontext  # set by the Renderer: makes its context current
 
     def result(self) -> np.ndarray:
         """The image as (H, W, 3) uint8, row 0 at the top; waits for the copy to finish."""
@@ -84,7 +87,8 @@ class PendingRead:
         if target._pack_tickets[self._slot] != self._ticket or not target._pack_buffers:
             raise RuntimeError("this read's buffer was reused: take results in order")
         width, height = target.size
-        data = target._pack_buffers[self._slot].read()
+        with self.current():
+            data = target._pack_buffers[self._slot].read()
         return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
 
 
