@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import errno
+import io
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -12,7 +13,13 @@ from PIL import Image
 
 from luciole.errors import ExportError, ValidationError
 from luciole.io import images
-from luciole.io.images import png_size, read_png, remove_stale_temporaries, write_png_atomic
+from luciole.io.images import (
+    encode_png,
+    png_size,
+    read_png,
+    remove_stale_temporaries,
+    write_png_atomic,
+)
 from luciole.io.video import (
     GifWriter,
     Mp4Writer,
@@ -159,6 +166,23 @@ def test_write_png_atomic_round_trip_leaves_no_temporary(tmp_path):
     assert np.array_equal(read_png(path), image)
     assert png_size(path) == (W, H)
     assert [p.name for p in tmp_path.iterdir()] == ["a.png"]
+
+
+@pytest.mark.parametrize("shape", [(1, 1, 3), (2, 5, 3), (37, 53, 3), (48, 64, 4)])
+@pytest.mark.parametrize("level", [0, 1, 6, 9])
+def test_encode_png_is_lossless_and_standard(shape, level):
+    image = np.random.default_rng(sum(shape) + level).integers(0, 256, shape, dtype=np.uint8)
+    data = encode_png(image, level)
+    with Image.open(io.BytesIO(data)) as decoded:
+        assert (decoded.format, decoded.mode, decoded.size) == ("PNG", "RGB", shape[1::-1])
+        decoded.verify()  # chunk CRCs
+    assert np.array_equal(iio.imread(data, extension=".png"), image[:, :, :3])
+
+
+@pytest.mark.parametrize("level", [-1, 10, 1.5])
+def test_encode_png_rejects_bad_levels(level):
+    with pytest.raises(ValidationError, match="compress_level"):
+        encode_png(np.zeros((2, 2, 3), np.uint8), level)
 
 
 def test_png_size_rejects_damaged_and_foreign_files(tmp_path):

@@ -4,13 +4,18 @@ A PNG is first written to a temporary file in the destination's folder (``.NAME.
 then moved over the destination with :func:`os.replace`, which is atomic on POSIX and Windows
 when both paths are on the same file system. An interrupted write leaves at most a stale
 temporary file, which :func:`remove_stale_temporaries` deletes.
+
+PNGs are encoded by :func:`encode_png` (NumPy filtering + zlib), which holds Python's global
+interpreter lock only briefly, so a writer thread can encode while another thread renders.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import struct
 import tempfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +34,49 @@ def as_rgb8(image) -> np.ndarray:
             f"image: expected an (H, W, 3) uint8 array, got shape {array.shape} {array.dtype}"
         )
     return np.ascontiguousarray(array[:, :, :3])
+
+
+def encode_png(image, compress_level: int = 6) -> bytes:
+    """An (H, W, 3) uint8 image as the bytes of an 8-bit RGB PNG file (row 0 at the top).
+
+    Every row uses PNG's "Up" filter (the row above subtracted, modulo 256), which suits
+    rendered images, then zlib deflates the rows. NumPy and zlib both release the global
+    interpreter lock while they work; Pillow's encoder holds it for most of its time and is
+    several times slower at the same size.
+
+    Parameters
+    ----------
+    image : (H, W, 3) uint8 array
+    compress_level : int, 0..9, default 6
+        zlib level: 0 stores, 1 is fastest, 9 is smallest.
+
+    Returns
+    -------
+    bytes
+    """
+    pixels = as_rgb8(image)
+    if not isinstance(compress_level, int) or not 0 <= compress_level <= 9:
+        raise ValidationError(f"compress_level: expected an integer 0..9, got {compress_level!r}")
+    height, width, _ = pixels.shape
+    flat = pixels.reshape(height, 3 * width)
+    rows = np.empty((height, 1 + 3 * width), np.uint8)
+    rows[:, 0] = 2  # filter type Up
+    rows[0, 1:] = flat[0]  # the row above the first one is zero
+    np.subtract(flat[1:], flat[:-1], out=rows[1:, 1:])  # uint8: wraps modulo 256
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
+    return b"".join(
+        (
+            b"\x89PNG\r\n\x1a\n",
+            _chunk(b"IHDR", header),
+            _chunk(b"IDAT", zlib.compress(rows.data, compress_level)),
+            _chunk(b"IEND", b""),
+        )
+    )
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    crc = zlib.crc32(data, zlib.crc32(kind))
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
 
 
 def temporary_prefix(path: Path) -> str:
@@ -60,7 +108,7 @@ def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
         names the path and the system's reason. No partial file is left behind.
     """
     path = Path(path)
-    pixels = Image.fromarray(as_rgb8(image), "RGB")
+    data = encode_png(image, compress_level)
     fd = None
     temp = None
     try:
@@ -70,7 +118,7 @@ def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
         temp = Path(temp_name)
         with os.fdopen(fd, "wb") as stream:
             fd = None  # owned by the stream now
-            pixels.save(stream, format="PNG", compress_level=compress_level)
+            stream.write(data)
         os.replace(temp, path)
         temp = None
     except OSError as exc:
