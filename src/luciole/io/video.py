@@ -344,7 +344,7 @@ class PngSequenceWriter(FrameWriter):
     width, height, fps
         See :class:`FrameWriter` (fps is not stored in PNG files).
     compress_level : int, 0..9, default 1
-        zlib level; 1 is several times faster than 6 for about a fifth larger files.
+        zlib level; on rendered frames 1 is about 2.5 times faster than 6, files a third larger.
 
     Opening the writer deletes temporary files that an interrupted run left behind;
     :meth:`completed_frames` lists the frames already complete (an undamaged RGB PNG of the
