@@ -25,8 +25,12 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_colour, as_finite_scalar, as_finite_vector, normalize
+from luciole.math.vectors import as_finite_scalar, as_finite_vector, normalize
 from luciole.scene.node import Node
+from luciole.validated import colour_property, member_property, validated_property
+
+_ATTENUATION = ("constant", "linear", "quadratic")
+_CONE = ("inner_angle", "outer_angle")
 
 
 def _direction(value, name: str) -> np.ndarray:
@@ -45,32 +49,11 @@ class Light(Node):
         self.specular = specular
         self.enabled = True
 
-    @property
-    def ambient(self) -> np.ndarray:
-        """Ambient colour ``La`` (linear RGB; a scalar means grey)."""
-        return self._ambient.copy()
-
-    @ambient.setter
-    def ambient(self, value) -> None:
-        self._ambient = as_colour(value, f"{type(self).__name__}.ambient")
-
-    @property
-    def diffuse(self) -> np.ndarray:
-        """Diffuse colour ``Ld`` (linear RGB; may exceed 1 for a bright light)."""
-        return self._diffuse.copy()
-
-    @diffuse.setter
-    def diffuse(self, value) -> None:
-        self._diffuse = as_colour(value, f"{type(self).__name__}.diffuse")
-
-    @property
-    def specular(self) -> np.ndarray:
-        """Specular colour ``Ls`` (linear RGB)."""
-        return self._specular.copy()
-
-    @specular.setter
-    def specular(self, value) -> None:
-        self._specular = as_colour(value, f"{type(self).__name__}.specular")
+    ambient = colour_property("ambient", "Ambient colour ``La`` (linear RGB; a scalar means grey).")
+    diffuse = colour_property(
+        "diffuse", "Diffuse colour ``Ld`` (linear RGB; may exceed 1 for a bright light)."
+    )
+    specular = colour_property("specular", "Specular colour ``Ls`` (linear RGB).")
 
 
 class DirectionalLight(Light):
@@ -83,13 +66,13 @@ class DirectionalLight(Light):
         super().__init__(ambient, diffuse, specular, **kw)
         self.direction = direction
 
-    @property
-    def direction(self) -> np.ndarray:
-        return self._direction.copy()
-
-    @direction.setter
-    def direction(self, value) -> None:
-        self._direction = _direction(value, f"{type(self).__name__}.direction")
+    direction = validated_property(
+        "direction",
+        _direction,
+        "Direction of travel of the light's rays in its local space (3 numbers, not zero; "
+        "need not be unit length).",
+        copy=True,
+    )
 
     @property
     def world_direction(self) -> np.ndarray:
@@ -144,29 +127,24 @@ class PointLight(Light):
             )
         self._constant, self._linear, self._quadratic = values
 
-    @property
-    def constant(self) -> float:
-        return self._constant
-
-    @constant.setter
-    def constant(self, value: float) -> None:
-        self.set_attenuation(value, self._linear, self._quadratic)
-
-    @property
-    def linear(self) -> float:
-        return self._linear
-
-    @linear.setter
-    def linear(self, value: float) -> None:
-        self.set_attenuation(self._constant, value, self._quadratic)
-
-    @property
-    def quadratic(self) -> float:
-        return self._quadratic
-
-    @quadratic.setter
-    def quadratic(self, value: float) -> None:
-        self.set_attenuation(self._constant, self._linear, value)
+    constant = member_property(
+        "constant",
+        "set_attenuation",
+        _ATTENUATION,
+        "Constant term ``c`` of the attenuation ``1 / (c + l*d + q*d^2)``, >= 0.",
+    )
+    linear = member_property(
+        "linear",
+        "set_attenuation",
+        _ATTENUATION,
+        "Linear term ``l`` of the attenuation (per scene unit), >= 0.",
+    )
+    quadratic = member_property(
+        "quadratic",
+        "set_attenuation",
+        _ATTENUATION,
+        "Quadratic term ``q`` of the attenuation (per squared scene unit), >= 0.",
+    )
 
 
 class SpotLight(PointLight):
@@ -213,18 +191,15 @@ class SpotLight(PointLight):
             )
         self._inner_angle, self._outer_angle = inner, outer
 
-    @property
-    def inner_angle(self) -> float:
-        return self._inner_angle
-
-    @inner_angle.setter
-    def inner_angle(self, value: float) -> None:
-        self.set_cone(value, self._outer_angle)
-
-    @property
-    def outer_angle(self) -> float:
-        return self._outer_angle
-
-    @outer_angle.setter
-    def outer_angle(self, value: float) -> None:
-        self.set_cone(self._inner_angle, value)
+    inner_angle = member_property(
+        "inner_angle",
+        "set_cone",
+        _CONE,
+        "Half-angle (degrees) of the fully lit cone, in (0, 90], <= ``outer_angle``.",
+    )
+    outer_angle = member_property(
+        "outer_angle",
+        "set_cone",
+        _CONE,
+        "Half-angle (degrees) beyond which the spot gives no light, in (0, 90].",
+    )

@@ -6,12 +6,15 @@ the Phong model described in :mod:`luciole.lights`.
 
 from __future__ import annotations
 
-import numpy as np
-
 from luciole.animation.animatable import Animatable
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_colour, as_finite_scalar
 from luciole.presets import MATERIAL_TABLE
+from luciole.textures import as_texture
+from luciole.validated import (
+    colour_property,
+    scalar_property,
+    validated_property,
+)
 
 
 class Material(Animatable):
@@ -72,60 +75,23 @@ class PhongMaterial(Material):
             + ")"
         )
 
-    @property
-    def ambient(self) -> np.ndarray:
-        return self._ambient.copy()
+    ambient = colour_property("ambient", "Ambient coefficient ``Ka`` (linear RGB, >= 0).")
+    diffuse = colour_property("diffuse", "Diffuse coefficient ``Kd`` (linear RGB, >= 0).")
+    specular = colour_property("specular", "Specular coefficient ``Ks`` (linear RGB, >= 0).")
+    shininess = scalar_property("shininess", "Specular exponent ``s``, >= 0.", minimum=0)
 
-    @ambient.setter
-    def ambient(self, value) -> None:
-        self._ambient = as_colour(value, f"{type(self).__name__}.ambient")
-
-    @property
-    def diffuse(self) -> np.ndarray:
-        return self._diffuse.copy()
-
-    @diffuse.setter
-    def diffuse(self, value) -> None:
-        self._diffuse = as_colour(value, f"{type(self).__name__}.diffuse")
-
-    @property
-    def specular(self) -> np.ndarray:
-        return self._specular.copy()
-
-    @specular.setter
-    def specular(self, value) -> None:
-        self._specular = as_colour(value, f"{type(self).__name__}.specular")
-
-    @property
-    def shininess(self) -> float:
-        return self._shininess
-
-    @shininess.setter
-    def shininess(self, value: float) -> None:
-        s = as_finite_scalar(value, f"{type(self).__name__}.shininess")
-        if s < 0:
-            raise ValidationError(f"{type(self).__name__}.shininess: expected >= 0, got {s}")
-        self._shininess = s
-
-    @property
-    def texture(self):
-        """The diffuse map (:class:`luciole.Texture`) or ``None``; shared, not copied."""
-        return self._texture
-
-    @texture.setter
-    def texture(self, value) -> None:
-        from luciole.textures import as_texture
-
-        self._texture = as_texture(value, f"{type(self).__name__}.texture")
-
-    @property
-    def alpha_cutoff(self) -> float | None:
-        return self._alpha_cutoff
-
-    @alpha_cutoff.setter
-    def alpha_cutoff(self, value: float | None) -> None:
-        name = f"{type(self).__name__}.alpha_cutoff"
-        self._alpha_cutoff = None if value is None else unit_interval(value, name)
+    texture = validated_property(
+        "texture",
+        as_texture,
+        "The diffuse map (:class:`luciole.Texture`) or ``None``; shared, not copied.",
+    )
+    alpha_cutoff = scalar_property(
+        "alpha_cutoff",
+        "Texture alpha below which fragments are discarded, in [0, 1], or ``None`` (keep all).",
+        minimum=0,
+        maximum=1,
+        optional=True,
+    )
 
     def _copy_values(self) -> dict:
         """Constructor arguments that rebuild this material (used by :meth:`copy`)."""
@@ -144,14 +110,6 @@ class PhongMaterial(Material):
         values = self._copy_values()
         values.update(changes)
         return type(self)(**values)
-
-
-def unit_interval(value, name: str) -> float:
-    """``value`` as a float in [0, 1], or raise :class:`ValidationError` naming ``name``."""
-    number = as_finite_scalar(value, name)
-    if not 0.0 <= number <= 1.0:
-        raise ValidationError(f"{name}: expected a number in [0, 1], got {number}")
-    return number
 
 
 def preset(name: str) -> PhongMaterial:

@@ -10,10 +10,19 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.materials import Material, PhongMaterial, unit_interval
-from luciole.math.vectors import as_colour, as_finite_scalar
+from luciole.materials import Material, PhongMaterial
+from luciole.textures import as_texture
+from luciole.validated import (
+    colour_property,
+    flag_property,
+    member_property,
+    scalar_property,
+    validated_property,
+)
 
 MAX_TOON_BANDS = 8  # the size of the GLSL band arrays (passed to the shader as a #define)
+
+_BANDS = ("thresholds", "levels")
 
 
 class CartoonTextureMaterial(PhongMaterial):
@@ -70,16 +79,7 @@ class CartoonTextureMaterial(PhongMaterial):
             raise ValidationError("CartoonTextureMaterial.texture: cannot be None")
         PhongMaterial.texture.fset(self, value)
 
-    @property
-    def steps(self) -> float:
-        return self._steps
-
-    @steps.setter
-    def steps(self, value: float) -> None:
-        steps = as_finite_scalar(value, f"{type(self).__name__}.steps")
-        if steps < 1:
-            raise ValidationError(f"{type(self).__name__}.steps: expected >= 1, got {steps}")
-        self._steps = steps
+    steps = scalar_property("steps", "Posterize levels, >= 1 (fractions allowed).", minimum=1)
 
     def __repr__(self) -> str:
         return f"{super().__repr__()[:-1]}, steps={self._steps})"
@@ -173,37 +173,10 @@ class ToonMaterial(Material):
         )
 
     # -- colours -----------------------------------------------------------------------------
-    @property
-    def color(self) -> np.ndarray:
-        return self._color.copy()
-
-    @color.setter
-    def color(self, value) -> None:
-        self._color = as_colour(value, "ToonMaterial.color")
-
-    @property
-    def ambient(self) -> np.ndarray:
-        return self._ambient.copy()
-
-    @ambient.setter
-    def ambient(self, value) -> None:
-        self._ambient = as_colour(value, "ToonMaterial.ambient")
-
-    @property
-    def specular(self) -> np.ndarray:
-        return self._specular.copy()
-
-    @specular.setter
-    def specular(self, value) -> None:
-        self._specular = as_colour(value, "ToonMaterial.specular")
-
-    @property
-    def rim_color(self) -> np.ndarray:
-        return self._rim_color.copy()
-
-    @rim_color.setter
-    def rim_color(self, value) -> None:
-        self._rim_color = as_colour(value, "ToonMaterial.rim_color")
+    color = colour_property("color", "The lit colour ``Kd`` (linear RGB, >= 0).")
+    ambient = colour_property("ambient", "``Ka``, times each light's ambient colour (RGB, >= 0).")
+    specular = colour_property("specular", "``Ks`` of the hard-edged highlight (RGB, >= 0).")
+    rim_color = colour_property("rim_color", "Colour of the rim (linear RGB, >= 0).")
 
     # -- bands -------------------------------------------------------------------------------
     def set_bands(self, thresholds, levels) -> None:
@@ -228,75 +201,41 @@ class ToonMaterial(Material):
             raise ValidationError(f"ToonMaterial.levels: expected values >= 0, got {tuple(lv)}")
         self._thresholds, self._levels = t, lv
 
-    @property
-    def thresholds(self) -> np.ndarray:
-        return self._thresholds.copy()
+    thresholds = member_property(
+        "thresholds",
+        "set_bands",
+        _BANDS,
+        "Lower bounds of ``N.L`` of the bands, strictly decreasing, in [0, 1].",
+        copy=True,
+    )
+    levels = member_property(
+        "levels", "set_bands", _BANDS, "The level of each band (>= 0).", copy=True
+    )
+    shadow_level = scalar_property(
+        "shadow_level", "The level at or below the last threshold, >= 0.", minimum=0
+    )
 
-    @thresholds.setter
-    def thresholds(self, value) -> None:
-        self.set_bands(value, self._levels)
-
-    @property
-    def levels(self) -> np.ndarray:
-        return self._levels.copy()
-
-    @levels.setter
-    def levels(self, value) -> None:
-        self.set_bands(self._thresholds, value)
-
-    @property
-    def shadow_level(self) -> float:
-        return self._shadow_level
-
-    @shadow_level.setter
-    def shadow_level(self, value: float) -> None:
-        self._shadow_level = _non_negative(value, "ToonMaterial.shadow_level")
-
-    @property
-    def ramp(self):
-        """The ramp :class:`luciole.Texture` replacing the bands, or ``None``."""
-        return self._ramp
-
-    @ramp.setter
-    def ramp(self, value) -> None:
-        from luciole.textures import as_texture
-
-        self._ramp = as_texture(value, "ToonMaterial.ramp")
+    ramp = validated_property(
+        "ramp",
+        as_texture,
+        "The ramp :class:`luciole.Texture` replacing the bands, or ``None``.",
+    )
 
     # -- highlight and rim -------------------------------------------------------------------
-    @property
-    def shininess(self) -> float:
-        return self._shininess
-
-    @shininess.setter
-    def shininess(self, value: float) -> None:
-        self._shininess = _non_negative(value, "ToonMaterial.shininess")
-
-    @property
-    def specular_threshold(self) -> float:
-        return self._specular_threshold
-
-    @specular_threshold.setter
-    def specular_threshold(self, value: float) -> None:
-        self._specular_threshold = unit_interval(value, "ToonMaterial.specular_threshold")
-
-    @property
-    def rim(self) -> bool:
-        return self._rim
-
-    @rim.setter
-    def rim(self, value: bool) -> None:
-        if not isinstance(value, (bool, np.bool_)):
-            raise ValidationError(f"ToonMaterial.rim: expected True or False, got {value!r}")
-        self._rim = bool(value)
-
-    @property
-    def rim_threshold(self) -> float:
-        return self._rim_threshold
-
-    @rim_threshold.setter
-    def rim_threshold(self, value: float) -> None:
-        self._rim_threshold = unit_interval(value, "ToonMaterial.rim_threshold")
+    shininess = scalar_property("shininess", "Exponent of the highlight, >= 0.", minimum=0)
+    specular_threshold = scalar_property(
+        "specular_threshold",
+        "Specular term above which the highlight shows, in [0, 1].",
+        minimum=0,
+        maximum=1,
+    )
+    rim = flag_property("rim", "Whether the rim (``V.N <= rim_threshold``) is drawn.")
+    rim_threshold = scalar_property(
+        "rim_threshold",
+        "``V.N`` at or below which the rim colour shows, in [0, 1].",
+        minimum=0,
+        maximum=1,
+    )
 
     # -- diffuse map -------------------------------------------------------------------------
     texture = PhongMaterial.texture
@@ -333,10 +272,3 @@ def _numbers(value, name: str) -> np.ndarray:
     if not np.all(np.isfinite(array)):
         raise ValidationError(f"{name}: expected finite numbers, got {value!r}")
     return array
-
-
-def _non_negative(value, name: str) -> float:
-    number = as_finite_scalar(value, name)
-    if number < 0:
-        raise ValidationError(f"{name}: expected >= 0, got {number}")
-    return number
