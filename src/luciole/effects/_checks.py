@@ -1,4 +1,7 @@
-"""Validation helpers shared by the effect classes (pure Python, no GL)."""
+"""Validation helpers shared by the effect classes (pure Python, no GL).
+
+Each has the signature ``(value, name, ...)`` of a :mod:`luciole.validated` converter.
+"""
 
 from __future__ import annotations
 
@@ -32,16 +35,9 @@ def non_negative(value, name: str, upper: float | None = None) -> float:
     return v
 
 
-def choice(value, options: tuple[str, ...], name: str) -> str:
+def choice(value, name: str, options: tuple[str, ...]) -> str:
     """One of ``options`` (strings, case-sensitive)."""
     if not isinstance(value, str) or value not in options:
         known = ", ".join(repr(o) for o in options)
         raise ValidationError(f"{name}: expected one of {known}, got {value!r}")
     return value
-
-
-def flag(value, name: str) -> bool:
-    """A boolean (True/False, not a number or a string)."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValidationError(f"{name}: expected True or False, got {value!r}")
-    return bool(value)

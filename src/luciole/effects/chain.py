@@ -27,9 +27,8 @@ scene and its file) or else on ``renderer.effects`` (the renderer's default).
 from __future__ import annotations
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import flag, non_negative
-from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_scalar
+from luciole.effects._checks import non_negative
+from luciole.validated import flag_property, scalar_property, validated_property
 
 STAGES = ("scene", "hull_outlines", "screen_outlines", "fog", "custom", "output")
 
@@ -81,41 +80,17 @@ class PostChain(Animatable):
             f"depth_threshold={self._depth_threshold}, crease_angle={self._crease_angle})"
         )
 
-    @property
-    def outlines(self) -> bool:
-        return self._outlines
-
-    @outlines.setter
-    def outlines(self, value: bool) -> None:
-        self._outlines = flag(value, "PostChain.outlines")
-
-    @property
-    def fog(self) -> bool:
-        return self._fog
-
-    @fog.setter
-    def fog(self, value: bool) -> None:
-        self._fog = flag(value, "PostChain.fog")
-
-    @property
-    def depth_threshold(self) -> float:
-        """Relative inverse-depth ridge that makes an inner edge (>= 0)."""
-        return self._depth_threshold
-
-    @depth_threshold.setter
-    def depth_threshold(self, value: float) -> None:
-        self._depth_threshold = non_negative(value, "PostChain.depth_threshold")
-
-    @property
-    def crease_angle(self) -> float:
-        """Normal turn in degrees that makes a crease, in [0, 180]."""
-        return self._crease_angle
-
-    @crease_angle.setter
-    def crease_angle(self, value: float) -> None:
-        angle = as_finite_scalar(value, "PostChain.crease_angle")
-        if not 0.0 <= angle <= 180.0:
-            raise ValidationError(
-                f"PostChain.crease_angle: expected degrees in [0, 180], got {angle}"
-            )
-        self._crease_angle = angle
+    outlines = flag_property("outlines", "Whether the outline stages (2 and 3) may run.")
+    fog = flag_property("fog", "Whether the fog stage (4) may run.")
+    depth_threshold = validated_property(
+        "depth_threshold",
+        non_negative,
+        "Relative inverse-depth ridge that makes an inner edge (>= 0).",
+    )
+    crease_angle = scalar_property(
+        "crease_angle",
+        "Normal turn in degrees that makes a crease, in [0, 180].",
+        minimum=0,
+        maximum=180,
+        expected="degrees in [0, 180]",
+    )

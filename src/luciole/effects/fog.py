@@ -8,13 +8,17 @@
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import choice, colour, flag, non_negative
+from luciole.effects._checks import choice, colour, non_negative
 from luciole.errors import ValidationError
+from luciole.validated import flag_property, member_property, validated_property
 
 FOG_MODES = ("linear", "exp", "exp2")
+_RANGE = ("near", "far")
 
 
 class Fog(Animatable):
@@ -83,23 +87,10 @@ class Fog(Animatable):
             f"far={self._far}, density={self._density})"
         )
 
-    @property
-    def mode(self) -> str:
-        """``"linear"``, ``"exp"`` or ``"exp2"``."""
-        return self._mode
-
-    @mode.setter
-    def mode(self, value: str) -> None:
-        self._mode = choice(value, FOG_MODES, "Fog.mode")
-
-    @property
-    def color(self) -> np.ndarray:
-        """Fog colour (linear RGB)."""
-        return self._color.copy()
-
-    @color.setter
-    def color(self, value) -> None:
-        self._color = colour(value, "Fog.color")
+    mode = validated_property(
+        "mode", partial(choice, options=FOG_MODES), '``"linear"``, ``"exp"`` or ``"exp2"``.'
+    )
+    color = validated_property("color", colour, "Fog colour (linear RGB).", copy=True)
 
     def set_range(self, near: float, far: float) -> None:
         """Set the linear fog's start and end distances together (``0 <= near < far``)."""
@@ -109,40 +100,18 @@ class Fog(Animatable):
             raise ValidationError(f"Fog.far: must exceed Fog.near ({near}), got {far}")
         self._near, self._far = near, far
 
-    @property
-    def near(self) -> float:
-        """Distance where linear fog starts (scene units)."""
-        return self._near
-
-    @near.setter
-    def near(self, value: float) -> None:
-        self.set_range(value, self._far)
-
-    @property
-    def far(self) -> float:
-        """Distance where linear fog is complete (scene units)."""
-        return self._far
-
-    @far.setter
-    def far(self, value: float) -> None:
-        self.set_range(self._near, value)
-
-    @property
-    def density(self) -> float:
-        """Exponential fog density per scene unit, >= 0."""
-        return self._density
-
-    @density.setter
-    def density(self, value: float) -> None:
-        self._density = non_negative(value, "Fog.density")
-
-    @property
-    def fog_background(self) -> bool:
-        return self._fog_background
-
-    @fog_background.setter
-    def fog_background(self, value: bool) -> None:
-        self._fog_background = flag(value, "Fog.fog_background")
+    near = member_property(
+        "near", "set_range", _RANGE, "Distance where linear fog starts (scene units)."
+    )
+    far = member_property(
+        "far", "set_range", _RANGE, "Distance where linear fog is complete (scene units)."
+    )
+    density = validated_property(
+        "density", non_negative, "Exponential fog density per scene unit, >= 0."
+    )
+    fog_background = flag_property(
+        "fog_background", "Whether the background takes the fog colour (as if infinitely far)."
+    )
 
     def factor(self, z) -> np.ndarray:
         """The fraction of surface colour kept at view depth ``z`` (NumPy, any shape)."""

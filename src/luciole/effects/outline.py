@@ -8,10 +8,11 @@
 
 from __future__ import annotations
 
-import numpy as np
+from functools import partial
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import choice, colour, flag, non_negative
+from luciole.effects._checks import choice, colour, non_negative
+from luciole.validated import flag_property, validated_property
 
 OUTLINE_METHODS = ("hull", "screen")
 
@@ -76,40 +77,16 @@ class Outline(Animatable):
             f"method={self._method!r})"
         )
 
-    @property
-    def color(self) -> np.ndarray:
-        """Line colour (linear RGB)."""
-        return self._color.copy()
-
-    @color.setter
-    def color(self, value) -> None:
-        self._color = colour(value, "Outline.color")
-
-    @property
-    def width(self) -> float:
-        """Line width in pixels, in [0, 32]."""
-        return self._width
-
-    @width.setter
-    def width(self, value: float) -> None:
-        self._width = non_negative(value, "Outline.width", MAX_OUTLINE_WIDTH)
-
-    @property
-    def method(self) -> str:
-        """``"hull"`` or ``"screen"``."""
-        return self._method
-
-    @method.setter
-    def method(self, value: str) -> None:
-        self._method = choice(value, OUTLINE_METHODS, "Outline.method")
-
-    @property
-    def enabled(self) -> bool:
-        return self._enabled
-
-    @enabled.setter
-    def enabled(self, value: bool) -> None:
-        self._enabled = flag(value, "Outline.enabled")
+    color = validated_property("color", colour, "Line colour (linear RGB).", copy=True)
+    width = validated_property(
+        "width",
+        partial(non_negative, upper=MAX_OUTLINE_WIDTH),
+        "Line width in pixels, in [0, 32].",
+    )
+    method = validated_property(
+        "method", partial(choice, options=OUTLINE_METHODS), '``"hull"`` or ``"screen"``.'
+    )
+    enabled = flag_property("enabled", "Whether the outline is drawn.")
 
     @property
     def visible(self) -> bool:

@@ -16,6 +16,13 @@ from luciole.effects._checks import colour, non_negative
 from luciole.effects.fog import Fog
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.validated import validated_property
+
+
+def _fog(value, name: str) -> Fog | None:
+    if value is not None and not isinstance(value, Fog):
+        raise ValidationError(f"{name}: expected a Fog or None, got {type(value).__name__}")
+    return value
 
 
 class UnderwaterFog(Animatable):
@@ -75,57 +82,23 @@ class UnderwaterFog(Animatable):
     def __repr__(self) -> str:
         return (
             f"UnderwaterFog(level={self._level}, absorption={tuple(self._absorption.tolist())}, "
-            f"scatter_color={tuple(self._scatter.tolist())}, density={self._density})"
+            f"scatter_color={tuple(self._scatter_color.tolist())}, density={self._density})"
         )
 
-    @property
-    def level(self) -> float:
-        """World-space height of the water surface."""
-        return self._level
-
-    @level.setter
-    def level(self, value: float) -> None:
-        self._level = as_finite_scalar(value, "UnderwaterFog.level")
-
-    @property
-    def absorption(self) -> np.ndarray:
-        """Per-channel absorption coefficients per metre (RGB, >= 0)."""
-        return self._absorption.copy()
-
-    @absorption.setter
-    def absorption(self, value) -> None:
-        self._absorption = colour(value, "UnderwaterFog.absorption")
-
-    @property
-    def scatter_color(self) -> np.ndarray:
-        """Colour the view fades into (linear RGB)."""
-        return self._scatter.copy()
-
-    @scatter_color.setter
-    def scatter_color(self, value) -> None:
-        self._scatter = colour(value, "UnderwaterFog.scatter_color")
-
-    @property
-    def density(self) -> float:
-        """Scattering coefficient per metre, >= 0."""
-        return self._density
-
-    @density.setter
-    def density(self, value: float) -> None:
-        self._density = non_negative(value, "UnderwaterFog.density")
-
-    @property
-    def above(self) -> Fog | None:
-        """Fog used above the water, or None."""
-        return self._above
-
-    @above.setter
-    def above(self, value: Fog | None) -> None:
-        if value is not None and not isinstance(value, Fog):
-            raise ValidationError(
-                f"UnderwaterFog.above: expected a Fog or None, got {type(value).__name__}"
-            )
-        self._above = value
+    level = validated_property(
+        "level", as_finite_scalar, "World-space height of the water surface."
+    )
+    absorption = validated_property(
+        "absorption",
+        colour,
+        "Per-channel absorption coefficients per metre (RGB, >= 0).",
+        copy=True,
+    )
+    scatter_color = validated_property(
+        "scatter_color", colour, "Colour the view fades into (linear RGB).", copy=True
+    )
+    density = validated_property("density", non_negative, "Scattering coefficient per metre, >= 0.")
+    above = validated_property("above", _fog, "Fog used above the water, or None.")
 
     def is_underwater(self, camera_position) -> bool:
         """Whether a camera at world-space ``camera_position`` is below the surface."""
@@ -136,4 +109,6 @@ class UnderwaterFog(Animatable):
         """The equation above in NumPy (see :func:`luciole.reference.fog.underwater_color`)."""
         from luciole.reference.fog import underwater_color
 
-        return underwater_color(colour_in, distance, self._absorption, self._scatter, self._density)
+        return underwater_color(
+            colour_in, distance, self._absorption, self._scatter_color, self._density
+        )
