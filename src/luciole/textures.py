@@ -15,6 +15,7 @@ when :attr:`Texture.version` changes.
 from __future__ import annotations
 
 import itertools
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -22,12 +23,38 @@ import numpy as np
 from luciole.animation.animatable import Animatable
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_vector
+from luciole.validated import validated_property
 
 WRAP_MODES = ("repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border")
 FILTERS = ("nearest", "linear", "mipmap")
 COLORSPACES = ("linear", "srgb")
 
 _ids = itertools.count(1)
+
+
+def _rgba_float(color, name: str) -> np.ndarray:
+    """RGB or RGBA in [0, 1] as 4 floats (alpha 1 when omitted)."""
+    try:
+        c = np.asarray(color, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{name}: expected 3 or 4 numbers in [0, 1], got {color!r}") from None
+    if c.size == 3:
+        c = np.append(c, 1.0)
+    c = as_finite_vector(c, 4, name)
+    if np.any((c < 0) | (c > 1)):
+        raise ValidationError(f"{name}: expected values in [0, 1], got {tuple(c.tolist())}")
+    return c
+
+
+def _uv_pair(value, name: str) -> np.ndarray:
+    """Two finite numbers (one number is used for both)."""
+    return as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
+
+
+def _choice(value, name: str, options: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value.lower() not in options:
+        raise ValidationError(f"{name}: expected one of {', '.join(options)}; got {value!r}")
+    return value.lower()
 
 
 class Texture(Animatable):
@@ -141,66 +168,53 @@ class Texture(Animatable):
         return bool(np.any(self._image[..., 3] < 255))
 
     # -- sampling state ----------------------------------------------------------------------
-    @property
-    def wrap(self) -> str:
-        return self._wrap
-
-    @wrap.setter
-    def wrap(self, value: str) -> None:
-        self._wrap = _choice(value, WRAP_MODES, f"{self._label()}.wrap")
-
-    @property
-    def filter(self) -> str:
-        return self._filter
-
-    @filter.setter
-    def filter(self, value: str) -> None:
-        self._filter = _choice(value, FILTERS, f"{self._label()}.filter")
-
-    @property
-    def colorspace(self) -> str:
-        return self._colorspace
-
-    @colorspace.setter
-    def colorspace(self, value: str) -> None:
-        self._colorspace = _choice(value, COLORSPACES, f"{self._label()}.colorspace")
-
-    @property
-    def border_color(self) -> np.ndarray:
-        return self._border_color.copy()
-
-    @border_color.setter
-    def border_color(self, value) -> None:
-        name = f"{self._label()}.border_color"
-        color = _rgba_float(value, name)
-        if np.any((color < 0) | (color > 1)):
-            raise ValidationError(f"{name}: expected RGBA values in [0, 1], got {tuple(color)}")
-        self._border_color = color
-
-    @property
-    def uv_scale(self) -> np.ndarray:
-        return self._uv_scale.copy()
-
-    @uv_scale.setter
-    def uv_scale(self, value) -> None:
-        name = f"{self._label()}.uv_scale"
-        self._uv_scale = as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
-
-    @property
-    def uv_offset(self) -> np.ndarray:
-        return self._uv_offset.copy()
-
-    @uv_offset.setter
-    def uv_offset(self, value) -> None:
-        name = f"{self._label()}.uv_offset"
-        self._uv_offset = as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
-
     def _label(self) -> str:
         if self.name:
             return f"Texture {self.name!r}"
         if getattr(self, "path", None) is not None:
             return f"Texture {str(self.path)!r}"
         return "Texture"
+
+    wrap = validated_property(
+        "wrap",
+        partial(_choice, options=WRAP_MODES),
+        'What coordinates outside [0, 1] read: ``"repeat"``, ``"mirrored_repeat"``, '
+        '``"clamp_to_edge"`` or ``"clamp_to_border"``.',
+        label=_label,
+    )
+    filter = validated_property(
+        "filter",
+        partial(_choice, options=FILTERS),
+        '``"nearest"``, ``"linear"`` (bilinear) or ``"mipmap"`` (trilinear).',
+        label=_label,
+    )
+    colorspace = validated_property(
+        "colorspace",
+        partial(_choice, options=COLORSPACES),
+        '``"linear"`` or ``"srgb"`` (8-bit values decoded with the sRGB transfer function).',
+        label=_label,
+    )
+    border_color = validated_property(
+        "border_color",
+        _rgba_float,
+        'Linear RGBA in [0, 1] read outside [0, 1] with ``wrap="clamp_to_border"``.',
+        copy=True,
+        label=_label,
+    )
+    uv_scale = validated_property(
+        "uv_scale",
+        _uv_pair,
+        "Scale of the texture transform ``st = uv * uv_scale + uv_offset`` (2 numbers).",
+        copy=True,
+        label=_label,
+    )
+    uv_offset = validated_property(
+        "uv_offset",
+        _uv_pair,
+        "Offset of the texture transform ``st = uv * uv_scale + uv_offset`` (2 numbers).",
+        copy=True,
+        label=_label,
+    )
 
 
 def as_texture(value, name: str) -> Texture | None:
@@ -251,20 +265,6 @@ def ramp(colors, **texture_options) -> Texture:
     return Texture(np.stack(rows)[None, :, :], **texture_options)
 
 
-def _rgba_float(color, name: str) -> np.ndarray:
-    """RGB or RGBA in [0, 1] as 4 floats (alpha 1 when omitted)."""
-    try:
-        c = np.asarray(color, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise ValidationError(f"{name}: expected 3 or 4 numbers in [0, 1], got {color!r}") from None
-    if c.size == 3:
-        c = np.append(c, 1.0)
-    c = as_finite_vector(c, 4, name)
-    if np.any((c < 0) | (c > 1)):
-        raise ValidationError(f"{name}: expected values in [0, 1], got {tuple(c.tolist())}")
-    return c
-
-
 def _rgba_unorm(color, name: str) -> np.ndarray:
     return np.round(_rgba_float(color, name) * 255.0).astype(np.uint8)
 
@@ -284,9 +284,3 @@ def _rgba8(source, label: str) -> np.ndarray:
         alpha = np.full(array.shape[:2] + (1,), 255, np.uint8)
         array = np.concatenate([array, alpha], axis=2)
     return np.array(array, dtype=np.uint8, order="C", copy=True)
-
-
-def _choice(value, options: tuple[str, ...], name: str) -> str:
-    if not isinstance(value, str) or value.lower() not in options:
-        raise ValidationError(f"{name}: expected one of {', '.join(options)}; got {value!r}")
-    return value.lower()
