@@ -11,17 +11,41 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.math.transforms import look_at_rotation, orthographic, perspective
-from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.math.vectors import as_finite_vector
 from luciole.scene.node import Node
+from luciole.validated import bounded_scalar, member_property, scalar_property
+
+_CLIP = ("near", "far")
+
+
+def _positive(value, name: str) -> float:
+    return bounded_scalar(value, name, minimum=0, exclusive_minimum=True)
 
 
 class Camera(Node):
-    """Base camera: clip planes, optional fixed aspect, view matrix from the world matrix."""
+    """Base camera: clip planes, optional fixed aspect, view matrix from the world matrix.
+
+    Parameters
+    ----------
+    position : 3 floats, default (0, 0, 5)
+        The camera's place in its parent's space (its ``translation``).
+    target : 3 floats or None, default (0, 0, 0)
+        A point to look at, in the parent's space (see :meth:`look_at`); ``None`` keeps the
+        node's rotation (the ``rotation`` keyword, or looking along -Z).
+    up : 3 floats, default (0, 1, 0)
+        The direction that appears upward when looking at ``target``.
+    near, far : float, 0 < near < far, default 0.1 and 100.0
+        Distances of the clip planes along the viewing axis (scene units).
+    aspect : float > 0 or None, default None
+        Width / height of the view; ``None`` takes the render size's.
+    **kw
+        :class:`~luciole.scene.node.Node` keywords (``name``, ``rotation``, ...).
+    """
 
     def __init__(
         self,
         position=(0.0, 0.0, 5.0),
-        target=None,
+        target=(0.0, 0.0, 0.0),
         up=(0.0, 1.0, 0.0),
         near: float = 0.1,
         far: float = 100.0,
@@ -31,42 +55,28 @@ class Camera(Node):
         kw.setdefault("translation", position)
         super().__init__(**kw)
         self.set_clip(near, far)
-        self.aspect = None if aspect is None else self._positive(aspect, "aspect")
+        self.aspect = None if aspect is None else _positive(aspect, "aspect")
         if target is not None:
             self.look_at(target, up)
 
-    @staticmethod
-    def _positive(value, name: str) -> float:
-        v = as_finite_scalar(value, name)
-        if v <= 0:
-            raise ValidationError(f"{name}: expected > 0, got {v}")
-        return v
-
     def set_clip(self, near: float, far: float) -> None:
-        near = self._positive(near, f"{type(self).__name__}.near")
-        far = self._positive(far, f"{type(self).__name__}.far")
+        """Set both clip distances at once, checked together (``0 < near < far``)."""
+        near = _positive(near, f"{type(self).__name__}.near")
+        far = _positive(far, f"{type(self).__name__}.far")
         if far <= near:
             raise ValidationError(f"{type(self).__name__}: far ({far}) must exceed near ({near})")
         self._near, self._far = near, far
 
-    @property
-    def near(self) -> float:
-        return self._near
-
-    @near.setter
-    def near(self, value: float) -> None:
-        self.set_clip(value, self._far)
-
-    @property
-    def far(self) -> float:
-        return self._far
-
-    @far.setter
-    def far(self, value: float) -> None:
-        self.set_clip(self._near, value)
+    near = member_property(
+        "near", "set_clip", _CLIP, "Distance of the near clip plane (scene units, > 0)."
+    )
+    far = member_property(
+        "far", "set_clip", _CLIP, "Distance of the far clip plane (scene units, > near)."
+    )
 
     @property
     def position(self) -> np.ndarray:
+        """The camera's position relative to its parent (the same as ``translation``)."""
         return self.translation
 
     @position.setter
@@ -90,65 +100,52 @@ class Camera(Node):
         return np.linalg.inv(rigid)
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
+        """View-to-clip 4x4 matrix for ``aspect`` (used when :attr:`aspect` is ``None``)."""
         raise NotImplementedError
 
 
 class PerspectiveCamera(Camera):
-    """Perspective camera with a vertical field of view ``fov`` in degrees, in (0, 180)."""
+    """Perspective camera with a vertical field of view ``fov`` in degrees, in (0, 180).
 
-    def __init__(
-        self,
-        fov: float = 45.0,
-        position=(0.0, 0.0, 5.0),
-        target=(0.0, 0.0, 0.0),
-        up=(0.0, 1.0, 0.0),
-        near: float = 0.1,
-        far: float = 100.0,
-        aspect: float | None = None,
-        **kw,
-    ):
-        super().__init__(position, target, up, near, far, aspect, **kw)
+    ``PerspectiveCamera(fov=45.0, position, target, up, near, far, aspect, **kw)``: the
+    parameters after ``fov`` are those of :class:`Camera`, with the same defaults.
+    """
+
+    def __init__(self, fov: float = 45.0, *args, **kw):
+        super().__init__(*args, **kw)
         self.fov = fov
 
-    @property
-    def fov(self) -> float:
-        return self._fov
-
-    @fov.setter
-    def fov(self, value: float) -> None:
-        v = as_finite_scalar(value, "PerspectiveCamera.fov")
-        if not 0.0 < v < 180.0:
-            raise ValidationError(f"PerspectiveCamera.fov: expected degrees in (0, 180), got {v}")
-        self._fov = v
+    fov = scalar_property(
+        "fov",
+        "Vertical field of view in degrees, in (0, 180).",
+        minimum=0,
+        maximum=180,
+        exclusive_minimum=True,
+        exclusive_maximum=True,
+        expected="degrees in (0, 180)",
+    )
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         return perspective(self._fov, self.aspect or aspect, self._near, self._far)
 
 
 class OrthographicCamera(Camera):
-    """Orthographic camera showing ``height`` world units vertically (width from aspect)."""
+    """Orthographic camera showing ``height`` world units vertically (width from aspect).
 
-    def __init__(
-        self,
-        height: float = 10.0,
-        position=(0.0, 0.0, 5.0),
-        target=(0.0, 0.0, 0.0),
-        up=(0.0, 1.0, 0.0),
-        near: float = 0.1,
-        far: float = 100.0,
-        aspect: float | None = None,
-        **kw,
-    ):
-        super().__init__(position, target, up, near, far, aspect, **kw)
+    ``OrthographicCamera(height=10.0, position, target, up, near, far, aspect, **kw)``: the
+    parameters after ``height`` are those of :class:`Camera`, with the same defaults.
+    """
+
+    def __init__(self, height: float = 10.0, *args, **kw):
+        super().__init__(*args, **kw)
         self.height = height
 
-    @property
-    def height(self) -> float:
-        return self._height
-
-    @height.setter
-    def height(self, value: float) -> None:
-        self._height = self._positive(value, "OrthographicCamera.height")
+    height = scalar_property(
+        "height",
+        "Height of the view in world units, > 0.",
+        minimum=0,
+        exclusive_minimum=True,
+    )
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         half_h = self._height / 2.0

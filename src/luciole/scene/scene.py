@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from luciole.errors import ValidationError
-from luciole.math.vectors import as_colour, as_finite_scalar
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
+from luciole.validated import colour_property, scalar_property
 
 
 class Scene(Node):
@@ -28,25 +25,17 @@ class Scene(Node):
         self.fog = None
         self.camera: Camera | None = None
 
-    @property
-    def background(self) -> np.ndarray:
-        return self._background.copy()
-
-    @background.setter
-    def background(self, value) -> None:
-        self._background = as_colour(value, "Scene.background", non_negative=False)
-
-    @property
-    def duration(self) -> float | None:
-        return self._duration
-
-    @duration.setter
-    def duration(self, value: float | None) -> None:
-        if value is not None:
-            value = as_finite_scalar(value, "Scene.duration")
-            if value <= 0:
-                raise ValidationError(f"Scene.duration: expected > 0 seconds, got {value}")
-        self._duration = value
+    background = colour_property(
+        "background", "Background colour (linear RGB; any finite values).", non_negative=False
+    )
+    duration = scalar_property(
+        "duration",
+        "Scene-wide loop length in seconds (> 0), or ``None`` for no loop.",
+        minimum=0,
+        exclusive_minimum=True,
+        expected="> 0 seconds",
+        optional=True,
+    )
 
     def meshes(self) -> list[Mesh]:
         """Visible meshes (a hidden node hides its subtree)."""
