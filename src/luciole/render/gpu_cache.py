@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import weakref
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import moderngl
 import numpy as np
@@ -11,8 +13,18 @@ import numpy as np
 from luciole.geometry.geometry import Geometry
 
 
+class VertexData(Protocol):
+    """What a cache uploads for a geometry: interleaved vertices and triangle indices."""
+
+    indices: np.ndarray
+
+    def interleaved(self) -> np.ndarray: ...
+
+
 @dataclass
 class GpuGeometry:
+    """One geometry's buffers as uploaded, and a vertex array per program (by GL name)."""
+
     version: int
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer
@@ -20,18 +32,50 @@ class GpuGeometry:
     owner: weakref.ref
     vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
 
-    def release(self) -> None:
+    def forget_programs(self) -> None:
         for vao in self.vaos.values():
             vao.release()
+        self.vaos.clear()
+
+    def release(self) -> None:
+        self.forget_programs()
         self.vbo.release()
         self.ibo.release()
 
 
 class GeometryCache:
-    """Vertex/index buffers and vertex arrays of every geometry drawn with this context."""
+    """Vertex/index buffers and vertex arrays of every geometry drawn with this context.
 
-    def __init__(self, ctx: moderngl.Context):
+    A geometry is uploaded on first use, again when its ``version`` changes, and freed by
+    :meth:`collect_garbage` once it no longer exists (entries hold only a weak reference).
+
+    Parameters
+    ----------
+    ctx : moderngl.Context
+    layout, attributes : str and tuple of str
+        The moderngl buffer format of one interleaved vertex and the attribute names it
+        feeds, by default ``"3f 3f 2f"`` for ``a_position``, ``a_normal``, ``a_uv``.
+    prepare : callable ``Geometry -> VertexData``, optional
+        What to upload for a geometry (default: the geometry itself); the outline pass
+        uploads a welded copy with smoothed normals.
+    skip_errors : bool, default True
+        Let programs that do not read every attribute use the vertex arrays.
+    """
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        *,
+        layout: str = "3f 3f 2f",
+        attributes: tuple[str, ...] = ("a_position", "a_normal", "a_uv"),
+        prepare: Callable[[Geometry], VertexData] | None = None,
+        skip_errors: bool = True,
+    ):
         self.ctx = ctx
+        self._layout = layout
+        self._attributes = attributes
+        self._prepare = prepare
+        self._skip_errors = skip_errors
         self._entries: dict[int, GpuGeometry] = {}
         self.uploads = 0  # how many times geometry data was sent to the GPU (for tests/stats)
 
@@ -43,21 +87,21 @@ class GeometryCache:
             entry = self._entries[geometry.id] = self._upload(geometry)
         vao = entry.vaos.get(program.glo)
         if vao is None:
-            vao = self.ctx.vertex_array(
+            vao = entry.vaos[program.glo] = self.ctx.vertex_array(
                 program,
-                [(entry.vbo, "3f 3f 2f", "a_position", "a_normal", "a_uv")],
+                [(entry.vbo, self._layout, *self._attributes)],
                 index_buffer=entry.ibo,
                 index_element_size=4,
-                skip_errors=True,  # programs that do not read every attribute
+                skip_errors=self._skip_errors,
             )
-            entry.vaos[program.glo] = vao
         return vao
 
     def _upload(self, geometry: Geometry) -> GpuGeometry:
         self.uploads += 1
-        vbo = self.ctx.buffer(geometry.interleaved().tobytes())
-        ibo = self.ctx.buffer(np.ascontiguousarray(geometry.indices, np.uint32).tobytes())
-        return GpuGeometry(geometry.version, vbo, ibo, geometry.indices.size, weakref.ref(geometry))
+        data = geometry if self._prepare is None else self._prepare(geometry)
+        vbo = self.ctx.buffer(data.interleaved().tobytes())
+        ibo = self.ctx.buffer(np.ascontiguousarray(data.indices, np.uint32).tobytes())
+        return GpuGeometry(geometry.version, vbo, ibo, data.indices.size, weakref.ref(geometry))
 
     def collect_garbage(self) -> None:
         """Free the buffers of geometries that no longer exist."""
@@ -67,9 +111,7 @@ class GeometryCache:
     def forget_all_programs(self) -> None:
         """Drop every vertex array (after programs were rebuilt: their ids may be reused)."""
         for entry in self._entries.values():
-            for vao in entry.vaos.values():
-                vao.release()
-            entry.vaos.clear()
+            entry.forget_programs()
 
     def release(self) -> None:
         for entry in self._entries.values():

@@ -10,16 +10,14 @@ framebuffer, so it is multisampled, depth-tested and fogged like any surface.
 
 from __future__ import annotations
 
-import weakref
-from dataclasses import dataclass, field
-
 import moderngl
 import numpy as np
 
 from luciole.effects import Outline
 from luciole.geometry.geometry import Geometry
 from luciole.render.frame_state import DrawItem
-from luciole.render.passes.hull_mesh import weld_for_outline
+from luciole.render.gpu_cache import GeometryCache
+from luciole.render.passes.hull_mesh import HullMesh, weld_for_outline
 from luciole.render.programs import ProgramCache
 
 HULL_VERTEX = "outline_hull.vert"
@@ -30,19 +28,8 @@ def _matrix_bytes(m: np.ndarray) -> bytes:
     return np.ascontiguousarray(m.T, np.float32).tobytes()
 
 
-@dataclass
-class _GpuHull:
-    version: int
-    vbo: moderngl.Buffer
-    ibo: moderngl.Buffer
-    owner: weakref.ref
-    vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
-
-    def release(self) -> None:
-        for vao in self.vaos.values():
-            vao.release()
-        self.vbo.release()
-        self.ibo.release()
+def _welded(geometry: Geometry) -> HullMesh:
+    return weld_for_outline(geometry.positions, geometry.normals, geometry.indices)
 
 
 class HullOutlines:
@@ -51,8 +38,18 @@ class HullOutlines:
     def __init__(self, ctx: moderngl.Context, programs: ProgramCache):
         self.ctx = ctx
         self.programs = programs
-        self._hulls: dict[int, _GpuHull] = {}
-        self.uploads = 0  # welded meshes built and uploaded (for tests and stats)
+        self._hulls = GeometryCache(
+            ctx,
+            layout="3f 3f",
+            attributes=("a_position", "a_smooth_normal"),
+            prepare=_welded,
+            skip_errors=False,
+        )
+
+    @property
+    def uploads(self) -> int:
+        """Welded meshes built and uploaded (for tests and stats)."""
+        return self._hulls.uploads
 
     def draw(self, items: list[tuple[DrawItem, Outline]], view_projection: np.ndarray,
              viewport: tuple[int, int]) -> None:  # fmt: skip
@@ -74,45 +71,16 @@ class HullOutlines:
             )
             program["u_width"].value = float(outline.width)
             program["u_outline_color"].value = tuple(float(c) for c in outline.color)
-            self._vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
+            self._hulls.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
         ctx.cull_face = "back"
         ctx.enable_only(moderngl.DEPTH_TEST)
 
-    def _vertex_array(self, geometry: Geometry, program: moderngl.Program):
-        hull = self._hulls.get(geometry.id)
-        if hull is None or hull.version != geometry.version:
-            if hull is not None:
-                hull.release()
-            hull = self._hulls[geometry.id] = self._upload(geometry)
-        vao = hull.vaos.get(program.glo)
-        if vao is None:
-            vao = hull.vaos[program.glo] = self.ctx.vertex_array(
-                program,
-                [(hull.vbo, "3f 3f", "a_position", "a_smooth_normal")],
-                index_buffer=hull.ibo,
-                index_element_size=4,
-            )
-        return vao
-
-    def _upload(self, geometry: Geometry) -> _GpuHull:
-        self.uploads += 1
-        welded = weld_for_outline(geometry.positions, geometry.normals, geometry.indices)
-        vbo = self.ctx.buffer(welded.interleaved().tobytes())
-        ibo = self.ctx.buffer(np.ascontiguousarray(welded.indices, np.uint32).tobytes())
-        return _GpuHull(geometry.version, vbo, ibo, weakref.ref(geometry))
-
     def collect_garbage(self) -> None:
         """Free the hulls of geometries that no longer exist."""
-        for key in [k for k, h in self._hulls.items() if h.owner() is None]:
-            self._hulls.pop(key).release()
+        self._hulls.collect_garbage()
 
     def forget_programs(self) -> None:
-        for hull in self._hulls.values():
-            for vao in hull.vaos.values():
-                vao.release()
-            hull.vaos.clear()
+        self._hulls.forget_all_programs()
 
     def release(self) -> None:
-        for hull in self._hulls.values():
-            hull.release()
-        self._hulls.clear()
+        self._hulls.release()
