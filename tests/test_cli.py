@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +12,7 @@ import pytest
 from typer.testing import CliRunner
 
 import luciole
-from luciole.cli import app
+from cli_helpers import flat, run_cli, write_scene
 from luciole.io.images import read_png
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "practical6.toml"
@@ -41,43 +40,29 @@ def runner():
     return CliRunner()
 
 
-def flat(text: str) -> str:
-    """``text`` without rich's panel borders and line wrapping."""
-    return " ".join(text.replace("\u2502", " ").split())
-
-
-def run(runner: CliRunner, *args: str):
-    result = runner.invoke(app, list(args))
-    assert "Traceback" not in result.output, result.output
-    assert not isinstance(result.exception, Exception) or isinstance(
-        result.exception, SystemExit
-    ), repr(result.exception)
-    return result
-
-
 @pytest.fixture
 def small_scene(tmp_path) -> Path:
-    path = tmp_path / "small.toml"
-    path.write_text(textwrap.dedent(SMALL_SCENE), encoding="utf-8")
-    return path
+    return write_scene(tmp_path, "small.toml", SMALL_SCENE)
 
 
 # -- no GPU needed -----------------------------------------------------------------------------
 def test_version(runner):
-    result = run(runner, "--version")
+    result = run_cli(runner, "--version")
     assert result.exit_code == 0
     assert result.output.strip() == f"luciole {luciole.__version__}"
 
 
 def test_help_lists_commands(runner):
-    result = run(runner, "--help")
+    result = run_cli(runner, "--help")
     assert result.exit_code == 0
     assert "render" in result.output and "info" in result.output
 
 
 @pytest.mark.parametrize("size", ["0x10", "10x0", "abc", "12x", "-4x4", "1.5x2"])
 def test_bad_size_is_a_usage_error(runner, small_scene, tmp_path, size):
-    result = run(runner, "render", str(small_scene), "-o", str(tmp_path / "x.png"), "--size", size)
+    result = run_cli(
+        runner, "render", str(small_scene), "-o", str(tmp_path / "x.png"), "--size", size
+    )
     assert result.exit_code == 2, result.output
     message = flat(result.output)
     assert "Invalid value for '--size'" in message and "WIDTHxHEIGHT" in message, message
@@ -95,13 +80,15 @@ def test_bad_size_is_a_usage_error(runner, small_scene, tmp_path, size):
     ],
 )
 def test_other_usage_errors(runner, small_scene, args, mentions):
-    result = run(runner, "render", str(small_scene), *args)
+    result = run_cli(runner, "render", str(small_scene), *args)
     assert result.exit_code == 2, result.output
     assert mentions in result.output, result.output
 
 
 def test_missing_scene_file_is_a_clean_error(runner, tmp_path):
-    result = run(runner, "render", str(tmp_path / "nowhere.toml"), "-o", str(tmp_path / "x.png"))
+    result = run_cli(
+        runner, "render", str(tmp_path / "nowhere.toml"), "-o", str(tmp_path / "x.png")
+    )
     assert result.exit_code == 1
     assert "error:" in result.stderr
     assert "nowhere.toml: scene file not found" in result.stderr
@@ -110,7 +97,7 @@ def test_missing_scene_file_is_a_clean_error(runner, tmp_path):
 def test_invalid_scene_file_is_one_red_paragraph(runner, tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text('[[node]]\nname = "lamp"\ntype = "spot"\ninner_angle = 50\nouter_angle = 40\n')
-    result = run(runner, "render", str(path), "-o", str(tmp_path / "x.png"))
+    result = run_cli(runner, "render", str(path), "-o", str(tmp_path / "x.png"))
     assert result.exit_code == 1
     assert result.stdout == ""
     message = flat(result.stderr)
@@ -123,7 +110,7 @@ def test_invalid_scene_file_is_one_red_paragraph(runner, tmp_path):
 def test_error_text_with_brackets_is_printed_verbatim(runner, tmp_path):
     path = tmp_path / "bad.toml"
     path.write_text('[[node]]\ntype = "mesh"\ngeometry = { primitive = "box" }\nmaterial = "x"\n')
-    result = run(runner, "render", str(path))
+    result = run_cli(runner, "render", str(path))
     assert result.exit_code == 1
     assert "[materials.x]" in result.stderr  # not swallowed as rich markup
 
@@ -139,7 +126,7 @@ def test_python_dash_m_runs_the_cli():
 # -- rendering (headless OpenGL) ---------------------------------------------------------------
 def test_render_writes_png_in_a_new_folder(runner, small_scene, tmp_path):
     output = tmp_path / "new" / "deeper" / "out.png"
-    result = run(runner, "render", str(small_scene), "-o", str(output))
+    result = run_cli(runner, "render", str(small_scene), "-o", str(output))
     assert result.exit_code == 0, result.output
     assert f"wrote {output} (32x24" in " ".join(result.stdout.split())
     image = read_png(output)
@@ -153,7 +140,7 @@ def test_render_writes_png_in_a_new_folder(runner, small_scene, tmp_path):
 
 def test_size_samples_and_time_options(runner, small_scene, tmp_path):
     output = tmp_path / "opts.png"
-    result = run(runner, "render", str(small_scene), "-o", str(output), "--size", "20x10",
+    result = run_cli(runner, "render", str(small_scene), "-o", str(output), "--size", "20x10",
                  "--samples", "4", "--time", "1.5", "--quiet")  # fmt: skip
     assert result.exit_code == 0, result.output
     assert result.stdout == ""
@@ -162,21 +149,21 @@ def test_size_samples_and_time_options(runner, small_scene, tmp_path):
 
 def test_default_output_is_named_after_the_scene(runner, small_scene, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    result = run(runner, "render", str(small_scene), "--size", "8x8", "-q")
+    result = run_cli(runner, "render", str(small_scene), "--size", "8x8", "-q")
     assert result.exit_code == 0, result.output
     assert read_png(tmp_path / "small.png").shape == (8, 8, 3)
 
 
 def test_unwritable_output_is_a_clean_error(runner, small_scene, tmp_path):
     (tmp_path / "file").write_text("not a folder")
-    result = run(runner, "render", str(small_scene), "-o", str(tmp_path / "file" / "x.png"))
+    result = run_cli(runner, "render", str(small_scene), "-o", str(tmp_path / "file" / "x.png"))
     assert result.exit_code == 1
     assert "error:" in result.stderr and "file" in result.stderr
 
 
 def test_practical6_example_renders(runner, tmp_path):
     output = tmp_path / "p6.png"
-    result = run(runner, "render", str(EXAMPLE), "-o", str(output), "--size", "64x36")
+    result = run_cli(runner, "render", str(EXAMPLE), "-o", str(output), "--size", "64x36")
     assert result.exit_code == 0, result.output
     image = read_png(output).astype(int)
     assert image.shape == (36, 64, 3)
@@ -189,11 +176,11 @@ def test_practical6_example_renders(runner, tmp_path):
 
 
 def test_info_prints_the_context(runner):
-    result = run(runner, "info")
+    result = run_cli(runner, "info")
     assert result.exit_code == 0, result.output
     for label in ("OpenGL renderer", "OpenGL version", "OpenGL vendor", "GLSL version",
                   "context backend", luciole.__version__):  # fmt: skip
         assert label in result.stdout, result.stdout
-    details = json.loads(run(runner, "info", "--json").stdout)
+    details = json.loads(run_cli(runner, "info", "--json").stdout)
     assert set(details) >= {"luciole", "renderer", "version", "vendor", "glsl", "backend"}
     assert details["glsl"] != "?"
