@@ -123,7 +123,7 @@ class BuildContext:
         """The scene of a validated file, with ``scene.camera`` set."""
         scene_spec = spec.scene or schema.SceneSpec()
         with self.api(("scene",), scene_spec.model_fields_set):
-            self.scene = Scene(**_given(scene_spec, "background", "duration"))
+            self.scene = Scene(**given_keys(scene_spec, "background", "duration"))
         for name, material_spec in (spec.materials or {}).items():
             material = build_material(material_spec, self, ("materials", name))
             material.name = name
@@ -234,13 +234,13 @@ def _ancestors(node: Node):
 _CORE_SECTIONS = ("scene", "render", "camera", "materials", "geometries", "node")
 
 
-def _given(spec, *keys: str) -> dict[str, Any]:
+def given_keys(spec, *keys: str) -> dict[str, Any]:
     """The ``keys`` the file sets (the API's defaults apply to the rest)."""
     return {k: getattr(spec, k) for k in keys if getattr(spec, k) is not None}
 
 
 def _node_kwargs(spec) -> dict[str, Any]:
-    kwargs = _given(spec, "name", "translation", "rotation", "scale", "matrix")
+    kwargs = given_keys(spec, "name", "translation", "rotation", "scale", "matrix")
     if spec.matrix is not None:
         kwargs["matrix"] = np.array(spec.matrix)
     return kwargs | {"visible": spec.visible}
@@ -273,7 +273,7 @@ def _mesh(spec: schema.MeshNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
 
 
 def _light(cls, spec, ctx: BuildContext, loc: tuple, *keys: str):
-    kwargs = _node_kwargs(spec) | _given(spec, "ambient", "diffuse", "specular", *keys)
+    kwargs = _node_kwargs(spec) | given_keys(spec, "ambient", "diffuse", "specular", *keys)
     with ctx.api(loc, spec.model_fields_set):
         light = cls(**kwargs)
     light.enabled = spec.enabled
@@ -298,8 +298,8 @@ def _spot(spec: schema.SpotNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
 
 def _camera(spec, projection: str, node_kwargs: dict, ctx: BuildContext, loc: tuple) -> Camera:
     cls = PerspectiveCamera if projection == "perspective" else OrthographicCamera
-    kwargs = node_kwargs | _given(spec, "position", "target", "up", "near", "far", "aspect")
-    kwargs |= _given(spec, "fov" if cls is PerspectiveCamera else "height")
+    kwargs = node_kwargs | given_keys(spec, "position", "target", "up", "near", "far", "aspect")
+    kwargs |= given_keys(spec, "fov" if cls is PerspectiveCamera else "height")
     if spec.target is None and {"rotation", "matrix"} & spec.model_fields_set:
         kwargs["target"] = None  # the node's rotation orients the camera
     with ctx.api(loc, spec.model_fields_set):
@@ -328,7 +328,7 @@ def _phong(spec: schema.PhongMaterialSpec, ctx: BuildContext, loc: tuple) -> mat
             raise ctx.error((*loc, "preset"), message)
         base = materials.preset(spec.preset)
     with ctx.api(loc, spec.model_fields_set):
-        return base.copy(**_given(spec, "ambient", "diffuse", "specular", "shininess"))
+        return base.copy(**given_keys(spec, "ambient", "diffuse", "specular", "shininess"))
 
 
 @functools.singledispatch

@@ -41,7 +41,7 @@ from pydantic import PlainValidator
 
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.io import scene_schema as schema
-from luciole.io.scene_build import BuildContext, apply_section, build_node
+from luciole.io.scene_build import BuildContext, apply_section, build_node, given_keys
 from luciole.io.scene_values import Colour, Flag, Number, describe, fail
 
 
@@ -108,14 +108,10 @@ schema.register_node_kind("mesh", OutlinedMeshNodeSpec)
 
 
 # -- builders ------------------------------------------------------------------------------------
-def _given(spec, keys) -> dict[str, Any]:
-    return {k: getattr(spec, k) for k in keys if getattr(spec, k) is not None}
-
-
 def build_fog(spec: FogSpec, ctx: BuildContext, loc: tuple) -> Fog:
     keys = ("color", "near", "far", "density", "fog_background")
     with ctx.api(loc, spec.model_fields_set):
-        return Fog(spec.mode, **_given(spec, keys))
+        return Fog(spec.mode, **given_keys(spec, *keys))
 
 
 @apply_section.register
@@ -128,14 +124,14 @@ def _underwater(spec: UnderwaterSpec, ctx: BuildContext, loc: tuple) -> None:
     above = None if spec.above is None else build_fog(spec.above, ctx, (*loc, "above"))
     keys = ("level", "absorption", "scatter_color", "density")
     with ctx.api(loc, spec.model_fields_set):
-        ctx.scene.fog = UnderwaterFog(**_given(spec, keys), above=above)
+        ctx.scene.fog = UnderwaterFog(**given_keys(spec, *keys), above=above)
 
 
 @apply_section.register
 def _effects(spec: EffectsSpec, ctx: BuildContext, loc: tuple) -> None:
     keys = ("outlines", "fog", "depth_threshold", "crease_angle")
     with ctx.api(loc, spec.model_fields_set):
-        ctx.scene.effects = PostChain(**_given(spec, keys))
+        ctx.scene.effects = PostChain(**given_keys(spec, *keys))
 
 
 @build_node.register
@@ -144,5 +140,5 @@ def _outlined_mesh(spec: OutlinedMeshNodeSpec, ctx: BuildContext, loc: tuple):
     if spec.outline is not None:
         outline = spec.outline
         with ctx.api((*loc, "outline"), outline.model_fields_set):
-            mesh.outline = Outline(**_given(outline, ("color", "width", "method", "enabled")))
+            mesh.outline = Outline(**given_keys(outline, "color", "width", "method", "enabled"))
     return mesh

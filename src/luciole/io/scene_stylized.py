@@ -38,7 +38,7 @@ from pydantic import PlainValidator, model_validator
 
 from luciole import textures
 from luciole.io import scene_schema as schema
-from luciole.io.scene_build import BuildContext, build_material
+from luciole.io.scene_build import BuildContext, build_material, given_keys
 from luciole.io.scene_values import Colour, Flag, Number, Text, describe, fail, integer
 from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 
@@ -157,18 +157,14 @@ schema.register_material_kind("toon", ToonMaterialSpec)
 
 
 # -- builders ------------------------------------------------------------------------------------
-def _given(spec, keys) -> dict[str, Any]:
-    return {k: getattr(spec, k) for k in keys if getattr(spec, k) is not None}
-
-
 def build_texture(spec: TextureSpec, ctx: BuildContext, loc: tuple) -> textures.Texture:
     """The Texture of a texture table; image paths are relative to the scene file."""
-    options = _given(spec, ("wrap", "filter", "colorspace", "border_color", "uv_scale",
-                            "uv_offset"))  # fmt: skip
+    options = given_keys(spec, "wrap", "filter", "colorspace", "border_color", "uv_scale",
+                         "uv_offset")  # fmt: skip
     with ctx.api(loc, spec.model_fields_set):
         if spec.file is not None:
             return textures.Texture((ctx.base_dir / spec.file), **options)
-        checker = _given(spec, ("size", "colors"))
+        checker = given_keys(spec, "size", "colors")
         checker.setdefault("size", max(64, spec.checker))
         return textures.checker(spec.checker, **checker, **options)
 
@@ -199,14 +195,14 @@ def _cartoon(spec: CartoonTextureMaterialSpec, ctx: BuildContext, loc: tuple):
     with ctx.api(loc, spec.model_fields_set):
         return CartoonTextureMaterial(phong.ambient, phong.diffuse, phong.specular,
                                       phong.shininess, texture,
-                                      **_given(spec, ("steps", "alpha_cutoff")))  # fmt: skip
+                                      **given_keys(spec, "steps", "alpha_cutoff"))  # fmt: skip
 
 
 @build_material.register
 def _toon(spec: ToonMaterialSpec, ctx: BuildContext, loc: tuple):
-    values = _given(spec, ("color", "ambient", "thresholds", "levels", "shadow_level",
-                           "specular", "shininess", "specular_threshold", "rim",
-                           "rim_threshold", "rim_color", "alpha_cutoff"))  # fmt: skip
+    values = given_keys(spec, "color", "ambient", "thresholds", "levels", "shadow_level",
+                        "specular", "shininess", "specular_threshold", "rim",
+                        "rim_threshold", "rim_color", "alpha_cutoff")  # fmt: skip
     if spec.texture is not None:
         values["texture"] = build_texture(spec.texture, ctx, (*loc, "texture"))
     if isinstance(spec.ramp, TextureSpec):
