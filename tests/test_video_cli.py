@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import textwrap
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -10,7 +9,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from luciole.cli import app
+from cli_helpers import flat, run_cli, write_scene
 from luciole.io.images import read_png
 from luciole.io.scene_file import load_scene
 
@@ -31,24 +30,15 @@ position = [2, 1, 3]
 """
 
 
-def flat(text: str) -> str:
-    """``text`` without rich's panel borders and line wrapping."""
-    return " ".join(text.replace("\u2502", " ").split())
-
-
 def run(*args) -> tuple[int, str]:
-    result = CliRunner().invoke(app, ["video", *map(str, args)])
-    assert "Traceback" not in result.output, result.output
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise result.exception
+    """``luciole video *args``: the exit code and the flattened output."""
+    result = run_cli(CliRunner(), "video", *args)
     return result.exit_code, flat(result.output)
 
 
 @pytest.fixture
 def still(tmp_path) -> Path:
-    path = tmp_path / "still.toml"
-    path.write_text(textwrap.dedent(STILL_SCENE), encoding="utf-8")
-    return path
+    return write_scene(tmp_path, "still.toml", STILL_SCENE)
 
 
 def test_mp4_with_explicit_duration(still, tmp_path):
