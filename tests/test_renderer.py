@@ -208,3 +208,19 @@ def test_camera_outside_the_scene_is_animated_too(make_renderer):
         renderer.render(scene, camera, time=0.0).tolist()
         != renderer.render(scene, camera, time=1.0).tolist()
     )
+
+
+def test_renderers_on_different_contexts_take_turns(make_renderer):
+    """Each renderer makes its own context current, borrowed or owned, before touching GL."""
+    scene, _, camera = _scene()
+    borrowed = make_renderer(40, 30)
+    expected = borrowed.render(scene, camera)
+    owned = lc.Renderer(40, 30)  # creating it makes its new context current
+    try:
+        late = make_renderer(40, 30)  # built while the other context is current
+        for _ in range(2):
+            np.testing.assert_array_equal(owned.render(scene, camera), expected)
+            np.testing.assert_array_equal(borrowed.render(scene, camera), expected)
+            np.testing.assert_array_equal(late.render(scene, camera), expected)
+    finally:
+        owned.release()

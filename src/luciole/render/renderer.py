@@ -60,6 +60,7 @@ class Renderer:
         width, height = check_size(width, height)
         self._owns_ctx = ctx is None
         self.ctx = ctx if ctx is not None else create_context(backend)
+        self.ctx.mglo.__enter__()  # every resource below belongs to this context
         self.samples = check_samples(self.ctx, samples)
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
@@ -120,12 +121,11 @@ class Renderer:
 
     @contextlib.contextmanager
     def _current(self):
-        # A context this renderer created is made current before each call that touches GL,
-        # so several renderers (and windows) can take turns on one thread. The previous
+        # The renderer's context is made current before each call that touches GL, so
+        # several renderers, contexts and windows can take turns on one thread. The previous
         # context is deliberately not restored: read_async handles and code using self.ctx
         # directly after a call must find this one current.
-        if self._owns_ctx:
-            self.ctx.mglo.__enter__()
+        self.ctx.mglo.__enter__()
         yield
 
     def __exit__(self, *exc) -> None:
