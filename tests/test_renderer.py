@@ -8,6 +8,7 @@ import pytest
 import luciole as lc
 from luciole.errors import ShaderError, ValidationError
 from luciole.render.programs import build_program
+from luciole.render.renderer import Renderer
 from luciole.shaders.compose import compose
 
 
@@ -212,15 +213,24 @@ def test_camera_outside_the_scene_is_animated_too(make_renderer):
 
 def test_renderers_on_different_contexts_take_turns(make_renderer):
     """Each renderer makes its own context current, borrowed or owned, before touching GL."""
+    from luciole.render.context import create_context
+
     scene, _, camera = _scene()
-    borrowed = make_renderer(40, 30)
-    expected = borrowed.render(scene, camera)
-    owned = lc.Renderer(40, 30)  # creating it makes its new context current
+    first = make_renderer(40, 30)
+    expected = first.render(scene, camera)
+    other = create_context()  # now current
+    # Shift the new context's object names, so that drawing in the wrong context cannot pass
+    # by accident (fresh contexts hand out the same names).
+    junk = [other.texture((4, 4), 4) for _ in range(5)] + [other.buffer(b"1234") for _ in range(5)]
+    second = Renderer(40, 30, ctx=other)
+    owned = Renderer(40, 30)
     try:
-        late = make_renderer(40, 30)  # built while the other context is current
         for _ in range(2):
-            np.testing.assert_array_equal(owned.render(scene, camera), expected)
-            np.testing.assert_array_equal(borrowed.render(scene, camera), expected)
-            np.testing.assert_array_equal(late.render(scene, camera), expected)
+            for renderer in (second, first, owned):
+                np.testing.assert_array_equal(renderer.render(scene, camera), expected)
     finally:
-        owned.release()
+        for obj in junk:
+            obj.release()
+        for renderer in (second, owned):
+            renderer.release()
+        other.release()
