@@ -22,9 +22,9 @@ import numpy as np
 from baseline_phong import BaselineRenderer
 
 import luciole as lc
+from luciole.gl.context import create_context
+from luciole.gl.frame_state import build_frame_state
 from luciole.io.scene_file import load_scene
-from luciole.render.context import create_context
-from luciole.render.frame_state import build_frame_state
 
 ROOT = Path(__file__).resolve().parent.parent
 

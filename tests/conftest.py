@@ -13,7 +13,7 @@ ARTIFACTS = Path(__file__).resolve().parent / "_artifacts"
 @pytest.fixture(scope="session")
 def gl_context():
     """A headless OpenGL 3.3 core context shared by every GPU test."""
-    from luciole.render.context import create_context
+    from luciole.gl.context import create_context
 
     ctx = create_context()
     yield ctx
@@ -23,7 +23,7 @@ def gl_context():
 @pytest.fixture
 def make_renderer(gl_context):
     """Factory for renderers on the shared context; each is released after the test."""
-    from luciole.render.renderer import Renderer
+    from luciole.gl.renderer import Renderer
 
     made = []
 

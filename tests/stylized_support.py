@@ -6,9 +6,9 @@ import moderngl
 import numpy as np
 
 import luciole as lc
+from luciole.gl.frame_state import build_frame_state
 from luciole.reference import to_unorm8
 from luciole.reference.stylized import shade_material_surface
-from luciole.render.frame_state import build_frame_state
 
 FACING_CAMERA = lc.math.quat_from_axis_angle((1, 0, 0), 90)  # the XZ plane turned to face +Z
 

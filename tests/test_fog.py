@@ -7,9 +7,9 @@ import pytest
 
 import luciole as lc
 from luciole.errors import AnimationError, ValidationError
+from luciole.gl.passes.present import read_texture
 from luciole.math.transforms import orthographic, perspective
 from luciole.reference.fog import fog_factor, fog_image, linearize_depth
-from luciole.render.passes.present import read_texture
 
 
 # -- pure data -------------------------------------------------------------------------------

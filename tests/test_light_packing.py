@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.reference import spot_factor
-from luciole.render.light_packing import (
+from luciole.gl.light_packing import (
     LIGHT_LAYOUT,
     LIGHT_TEXELS,
     LIGHTS_PER_ROW,
@@ -15,6 +14,7 @@ from luciole.render.light_packing import (
     light_record_glsl,
     pack_lights,
 )
+from luciole.reference import spot_factor
 
 
 @pytest.mark.parametrize(

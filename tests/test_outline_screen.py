@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import luciole as lc
+from luciole.gl.passes.present import read_texture
+from luciole.gl.passes.screen_outline import outline_table
 from luciole.reference.outline import edge_pixels, screen_outline
-from luciole.render.passes.present import read_texture
-from luciole.render.passes.screen_outline import outline_table
 from outline_helpers import dilate, erode, flood_from_border
 
 WHITE = (1.0, 1.0, 1.0)

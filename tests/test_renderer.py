@@ -7,8 +7,8 @@ import pytest
 
 import luciole as lc
 from luciole.errors import ShaderError, ValidationError
-from luciole.render.programs import build_program
-from luciole.render.renderer import Renderer
+from luciole.gl.programs import build_program
+from luciole.gl.renderer import Renderer
 from luciole.shaders.compose import compose
 
 
@@ -213,7 +213,7 @@ def test_camera_outside_the_scene_is_animated_too(make_renderer):
 
 def test_renderers_on_different_contexts_take_turns(make_renderer):
     """Each renderer makes its own context current, borrowed or owned, before touching GL."""
-    from luciole.render.context import create_context
+    from luciole.gl.context import create_context
 
     scene, _, camera = _scene()
     first = make_renderer(40, 30)

@@ -142,7 +142,7 @@ def _animated_scene():
 
 
 def _render_reference(source, size, t):
-    from luciole.render.renderer import Renderer
+    from luciole.gl.renderer import Renderer
 
     if source == "animated":
         scene, camera = _animated_scene()

@@ -20,13 +20,11 @@ from luciole.errors import (
     ShaderError,
     ValidationError,
 )
+from luciole.gl.renderer import Renderer, render  # importing creates no GL context
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
 from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 from luciole.math.transforms import rotation, scaling, translation
-
-# Bound after the ``luciole.render`` package is imported, so ``lc.render`` is the function.
-from luciole.render.renderer import Renderer, render  # noqa: E402  (no GL context is created)
 from luciole.scene import (
     Camera,
     Mesh,

@@ -25,7 +25,7 @@ def gather() -> dict[str, str]:
     import moderngl
 
     from luciole import __version__
-    from luciole.render.renderer import Renderer
+    from luciole.gl.renderer import Renderer
 
     with Renderer(16, 16) as renderer:
         gl = renderer.info()

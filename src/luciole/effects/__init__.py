@@ -1,6 +1,6 @@
 """Stylized effects as pure data: outlines, fog, the underwater look, the post chain.
 
-The renderer (:mod:`luciole.render.passes`) turns them into GL passes; nothing here touches
+The renderer (:mod:`luciole.gl.passes`) turns them into GL passes; nothing here touches
 the GPU. Every numeric parameter is keyframable through :class:`~luciole.animation.Animatable`.
 """
 

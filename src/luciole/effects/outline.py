@@ -49,7 +49,7 @@ class Outline(Animatable):
         pixels, also along the contact with a surface it stands on) and the inner edges
         where the depth has a ridge or the normal turns by more than the chain's
         ``crease_angle`` (a line about ``width`` pixels wide, centred on the edge); see
-        :mod:`luciole.render.passes.screen_outline`. Works on open surfaces too.
+        :mod:`luciole.gl.passes.screen_outline`. Works on open surfaces too.
     enabled : bool, default True
 
     Both methods run in headless rendering, so they appear in images and videos alike.

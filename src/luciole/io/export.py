@@ -203,7 +203,7 @@ def export_video(
     spec = parse_output(output)
     own_renderer = renderer is None
     if own_renderer:
-        from luciole.render.renderer import Renderer
+        from luciole.gl.renderer import Renderer
 
         renderer = Renderer(width or 640, height or 480, samples=samples)
     try:

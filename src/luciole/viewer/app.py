@@ -62,7 +62,7 @@ class ViewerApp:
             self._restore_egl()
             raise
         self.ctx = self.window.ctx
-        from luciole.render.renderer import Renderer  # the same renderer as headless images
+        from luciole.gl.renderer import Renderer  # the same renderer as headless images
         from luciole.viewer.gl_overlay import OverlayPainter
 
         try:

@@ -1,6 +1,6 @@
 """What the window draws over the scene: text boxes and light gizmos (moderngl).
 
-The scene itself is always drawn by :class:`luciole.render.renderer.Renderer`; this module only
+The scene itself is always drawn by :class:`luciole.gl.renderer.Renderer`; this module only
 adds the viewer's own marks on top, after the scene picture has been copied to the screen.
 """
 

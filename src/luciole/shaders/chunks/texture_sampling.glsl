@@ -1,4 +1,4 @@
-// Sampling a luciole Texture through its mapping (uniform values from render/texture_cache.py).
+// Sampling a luciole Texture through its mapping (uniform values from gl/texture_cache.py).
 // st = uv * uv_scale + uv_offset is the texture-space coordinate before wrapping.
 // Wrap modes: repeat and clamp-to-edge are the GL texture's own; mirrored repeat is folded
 // here (moderngl only exposes repeat / clamp-to-edge flags; the fold 1 - |mod(st, 2) - 1|

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.render.light_packing import PackedLights, pack_lights
+from luciole.gl.light_packing import PackedLights, pack_lights
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene

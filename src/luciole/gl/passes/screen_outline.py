@@ -28,11 +28,11 @@ import moderngl
 import numpy as np
 
 from luciole.effects import Outline, PostChain
-from luciole.render.frame_state import FrameState
-from luciole.render.gpu_cache import GeometryCache
-from luciole.render.passes.fullscreen import FullscreenTriangle
-from luciole.render.passes.post_targets import SurfaceTargets, nearest
-from luciole.render.programs import ProgramCache
+from luciole.gl.frame_state import FrameState
+from luciole.gl.gpu_cache import GeometryCache
+from luciole.gl.passes.fullscreen import FullscreenTriangle
+from luciole.gl.passes.post_targets import SurfaceTargets, nearest
+from luciole.gl.programs import ProgramCache
 
 TABLE_COLUMNS = 256  # outline table texels per row (ids beyond wrap to further rows)
 SURFACE_VERTEX = "surface.vert"

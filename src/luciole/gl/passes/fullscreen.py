@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import moderngl
 
-from luciole.render.programs import ProgramCache
+from luciole.gl.programs import ProgramCache
 
 FULLSCREEN_VERTEX = "fullscreen.vert"
 

@@ -1,6 +1,6 @@
 """GPU programs of the textured Phong, cartoon texture and toon materials, and their uniforms.
 
-Registered in :mod:`luciole.render.material_programs` (which imports this module). Texture
+Registered in :mod:`luciole.gl.material_programs` (which imports this module). Texture
 units: 1 holds a material's diffuse map, 2 a toon ramp (0 holds the light records).
 """
 
@@ -9,13 +9,13 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from luciole.materials import PhongMaterial
-from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
-from luciole.render.material_programs import (
+from luciole.gl.material_programs import (
     MaterialProgram,
     bind_phong_coefficients,
     set_uniform,
 )
+from luciole.materials import PhongMaterial
+from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
 
 DIFFUSE_MAP_UNIT = 1
 RAMP_UNIT = 2

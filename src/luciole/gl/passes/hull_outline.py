@@ -15,10 +15,10 @@ import numpy as np
 
 from luciole.effects import Outline
 from luciole.geometry.geometry import Geometry
-from luciole.render.frame_state import DrawItem
-from luciole.render.gpu_cache import GeometryCache
-from luciole.render.passes.hull_mesh import HullMesh, weld_for_outline
-from luciole.render.programs import ProgramCache
+from luciole.gl.frame_state import DrawItem
+from luciole.gl.gpu_cache import GeometryCache
+from luciole.gl.passes.hull_mesh import HullMesh, weld_for_outline
+from luciole.gl.programs import ProgramCache
 
 HULL_VERTEX = "outline_hull.vert"
 HULL_FRAGMENT = "outline_hull.frag"

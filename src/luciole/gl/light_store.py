@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import moderngl
 
-from luciole.render.light_packing import LIGHT_RECORD_BYTES, PackedLights
+from luciole.gl.light_packing import LIGHT_RECORD_BYTES, PackedLights
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
 LIGHT_TEXTURE_UNIT = 0  # texture unit of the light records; materials use units >= 1

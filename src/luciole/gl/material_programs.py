@@ -75,6 +75,6 @@ PHONG_PROGRAM = MaterialProgram("surface.vert", "phong.frag", _bind_phong)
 register_material_program(PhongMaterial, PHONG_PROGRAM)
 
 # Textured Phong, cartoon texture and toon: their own module, which uses the names above.
-from luciole.render import stylized_programs  # noqa: E402
+from luciole.gl import stylized_programs  # noqa: E402
 
 stylized_programs.register(register_material_program, PHONG_PROGRAM)

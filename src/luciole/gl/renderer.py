@@ -9,17 +9,17 @@ import moderngl
 import numpy as np
 
 from luciole.effects.chain import PostChain
-from luciole.render.context import context_info, create_context
-from luciole.render.frame_state import FrameState, build_frame_state
-from luciole.render.gpu_cache import GeometryCache
-from luciole.render.light_packing import LIGHT_TEXELS
-from luciole.render.light_store import LightStore
-from luciole.render.material_programs import material_program, set_uniform
-from luciole.render.passes.chain import EffectChain
-from luciole.render.passes.plan import chain_settings
-from luciole.render.programs import ProgramCache
-from luciole.render.targets import SceneTarget, check_samples, check_size
-from luciole.render.texture_cache import TextureCache
+from luciole.gl.context import context_info, create_context
+from luciole.gl.frame_state import FrameState, build_frame_state
+from luciole.gl.gpu_cache import GeometryCache
+from luciole.gl.light_packing import LIGHT_TEXELS
+from luciole.gl.light_store import LightStore
+from luciole.gl.material_programs import material_program, set_uniform
+from luciole.gl.passes.chain import EffectChain
+from luciole.gl.passes.plan import chain_settings
+from luciole.gl.programs import ProgramCache
+from luciole.gl.targets import SceneTarget, check_samples, check_size
+from luciole.gl.texture_cache import TextureCache
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
@@ -224,7 +224,7 @@ class Renderer:
 
     def render_debug(self, scene: Scene, camera: Camera | None = None, *, time=None):
         """World position, normal and draw item of every pixel (see :mod:`.debug_targets`)."""
-        from luciole.render.debug_targets import render_debug_targets
+        from luciole.gl.debug_targets import render_debug_targets
 
         with self._current():
             return render_debug_targets(self, scene, camera, time=time)

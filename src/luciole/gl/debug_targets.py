@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from luciole.render.frame_state import FrameState, build_frame_state
+from luciole.gl.frame_state import FrameState, build_frame_state
 
 
 @dataclass
