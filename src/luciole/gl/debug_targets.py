@@ -13,6 +13,7 @@ import moderngl
 import numpy as np
 
 from luciole.gl.frame_state import FrameState, build_frame_state
+from luciole.gl.uniforms import matrix_bytes
 
 
 @dataclass
@@ -46,10 +47,10 @@ def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTar
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
-        program["u_view_projection"].write(_mat(frame.view_projection))
+        program["u_view_projection"].write(matrix_bytes(frame.view_projection))
         for index, item in enumerate(frame.draw_items):
-            program["u_model"].write(_mat(item.model))
-            program["u_normal_matrix"].write(_mat(item.normal_matrix))
+            program["u_model"].write(matrix_bytes(item.model))
+            program["u_normal_matrix"].write(matrix_bytes(item.normal_matrix))
             program["u_item_index"].value = float(index)
             renderer.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
         pos = _read(fbo, 0, width, height)
@@ -61,10 +62,6 @@ def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTar
         depth.release()
     item = np.rint(pos[..., 3]).astype(np.int64)
     return DebugTargets(pos[..., :3].copy(), nor[..., :3].copy(), item, frame)
-
-
-def _mat(m: np.ndarray) -> bytes:
-    return np.ascontiguousarray(m.T, np.float32).tobytes()
 
 
 def _read(fbo: moderngl.Framebuffer, attachment: int, width: int, height: int) -> np.ndarray:

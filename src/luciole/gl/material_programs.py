@@ -10,8 +10,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import moderngl
-import numpy as np
 
+from luciole.gl.uniforms import set_uniform
 from luciole.materials import Material, PhongMaterial
 
 Binder = Callable[[moderngl.Program, Material, object], None]
@@ -46,17 +46,6 @@ def material_program(material: Material) -> MaterialProgram:
             entry = _REGISTRY[cls]
             return entry if isinstance(entry, MaterialProgram) else entry(material)
     raise TypeError(f"no GPU program is registered for {type(material).__name__}")
-
-
-def set_uniform(program: moderngl.Program, name: str, value) -> None:
-    """Set ``name`` if the program uses it (unused uniforms are optimized away)."""
-    uniform = program.get(name, None)
-    if uniform is None:
-        return
-    if isinstance(value, np.ndarray):
-        uniform.write(np.ascontiguousarray(value, np.float32).tobytes())
-    else:
-        uniform.value = value
 
 
 def bind_phong_coefficients(program: moderngl.Program, material: PhongMaterial) -> None:

@@ -14,20 +14,16 @@ from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS
 from luciole.gl.light_store import LightStore
-from luciole.gl.material_programs import material_program, set_uniform
+from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
 from luciole.gl.programs import ProgramCache
 from luciole.gl.targets import SceneTarget, check_samples, check_size
 from luciole.gl.texture_cache import TextureCache
+from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
-
-
-def matrix_bytes(m: np.ndarray) -> bytes:
-    """A NumPy row-major matrix as the column-major float32 bytes GLSL expects."""
-    return np.ascontiguousarray(m.T, np.float32).tobytes()
 
 
 class Renderer:

@@ -9,11 +9,8 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from luciole.gl.material_programs import (
-    MaterialProgram,
-    bind_phong_coefficients,
-    set_uniform,
-)
+from luciole.gl.material_programs import MaterialProgram, bind_phong_coefficients
+from luciole.gl.uniforms import set_uniform
 from luciole.materials import PhongMaterial
 from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
 

@@ -24,7 +24,7 @@ import moderngl
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.gl.material_programs import set_uniform
+from luciole.gl.uniforms import set_uniform
 from luciole.textures import Texture
 
 GL_SRGB8_ALPHA8 = 0x8C43

@@ -19,13 +19,10 @@ from luciole.gl.frame_state import DrawItem
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.passes.hull_mesh import HullMesh, weld_for_outline
 from luciole.gl.programs import ProgramCache
+from luciole.gl.uniforms import matrix_bytes
 
 HULL_VERTEX = "outline_hull.vert"
 HULL_FRAGMENT = "outline_hull.frag"
-
-
-def _matrix_bytes(m: np.ndarray) -> bytes:
-    return np.ascontiguousarray(m.T, np.float32).tobytes()
 
 
 def _welded(geometry: Geometry) -> HullMesh:
@@ -56,7 +53,7 @@ class HullOutlines:
         """Draw the hulls of ``items`` into the bound framebuffer (depth test on, '<')."""
         ctx = self.ctx
         program = self.programs.get(HULL_VERTEX, HULL_FRAGMENT)
-        program["u_view_projection"].write(_matrix_bytes(view_projection))
+        program["u_view_projection"].write(matrix_bytes(view_projection))
         program["u_viewport"].value = tuple(float(v) for v in viewport)
         ctx.enable_only(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.depth_func = "<"
@@ -65,10 +62,8 @@ class HullOutlines:
             # A mirroring transform turns the winding over: cull the other side then.
             mirrored = np.linalg.det(item.model[:3, :3]) < 0.0
             ctx.cull_face = "back" if mirrored else "front"
-            program["u_model"].write(_matrix_bytes(item.model))
-            program["u_normal_matrix"].write(
-                np.ascontiguousarray(item.normal_matrix.T, np.float32).tobytes()
-            )
+            program["u_model"].write(matrix_bytes(item.model))
+            program["u_normal_matrix"].write(matrix_bytes(item.normal_matrix))
             program["u_width"].value = float(outline.width)
             program["u_outline_color"].value = tuple(float(c) for c in outline.color)
             self._hulls.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)

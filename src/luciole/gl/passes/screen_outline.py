@@ -33,6 +33,7 @@ from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.gl.passes.post_targets import SurfaceTargets, nearest
 from luciole.gl.programs import ProgramCache
+from luciole.gl.uniforms import matrix_bytes
 
 TABLE_COLUMNS = 256  # outline table texels per row (ids beyond wrap to further rows)
 SURFACE_VERTEX = "surface.vert"
@@ -40,10 +41,6 @@ SURFACE_FRAGMENT = "outline_surface.frag"
 
 # texture units of the passes (post passes own every unit; no light records are bound)
 COLOR_UNIT, DEPTH_UNIT, NORMAL_UNIT, DEPTH_ID_UNIT, TABLE_UNIT, EDGE_UNIT = range(6)
-
-
-def _matrix_bytes(m: np.ndarray) -> bytes:
-    return np.ascontiguousarray(m.T, np.float32).tobytes()
 
 
 def outline_table(count: int, outlines: dict[int, Outline]) -> np.ndarray:
@@ -122,13 +119,11 @@ class ScreenOutlines:
         framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        program["u_view_projection"].write(_matrix_bytes(frame.view_projection))
-        program["u_view"].write(_matrix_bytes(frame.view))
+        program["u_view_projection"].write(matrix_bytes(frame.view_projection))
+        program["u_view"].write(matrix_bytes(frame.view))
         for index, item in enumerate(frame.draw_items):
-            program["u_model"].write(_matrix_bytes(item.model))
-            program["u_normal_matrix"].write(
-                np.ascontiguousarray(item.normal_matrix.T, np.float32).tobytes()
-            )
+            program["u_model"].write(matrix_bytes(item.model))
+            program["u_normal_matrix"].write(matrix_bytes(item.normal_matrix))
             program["u_object_id"].value = float(index + 1)
             self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
 
