@@ -91,6 +91,7 @@ else:  # pragma: no cover
 EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
     "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
+    "luciole.io.scene_animation",  # [[animation]] keyframe tracks (after [fog], [effects])
 )
 
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
