@@ -15,9 +15,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,viewer]'
 	@touch $(STAMP)
 
+# The report's scene, then its exercise 5 (the swept white light): a 4 s MP4 and a poster frame.
 demo: $(STAMP)
 	@mkdir -p $(OUT)
 	$(VENV)/bin/luciole render examples/practical6.toml -o $(OUT)/practical6.png
+	$(VENV)/bin/luciole video examples/exercise5.toml -o $(OUT)/exercise5.mp4
+	$(VENV)/bin/luciole render examples/exercise5.toml -o $(OUT)/exercise5.png --time 0.5
 
 test: $(STAMP)
 	$(PY) -m pytest -q
