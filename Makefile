@@ -35,6 +35,7 @@ format: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_render.py
+	$(PY) benchmarks/bench_export.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info
