@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -54,3 +55,12 @@ def finite_option(value: float | None) -> float | None:
     if value is not None and not math.isfinite(value):
         raise typer.BadParameter(f"expected a finite number, got {value}")
     return value
+
+
+SamplesOption = Annotated[
+    int | None,
+    typer.Option(
+        min=0, metavar="N", help="MSAA samples (0 = off). Default: the scene file's samples."
+    ),
+]
+"""``--samples``, shared by the commands that render a scene file."""

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from luciole.cli.common import finite_option, reports_errors, size_option, stdout
+from luciole.cli.common import SamplesOption, finite_option, reports_errors, size_option, stdout
 from luciole.errors import ExportError
 
 
@@ -35,11 +35,7 @@ def render(
         typer.Option(callback=size_option, metavar="WxH",
                      help="Image size, e.g. 1280x720. Default: the scene file's size."),
     ] = None,
-    samples: Annotated[
-        int | None,
-        typer.Option(min=0, metavar="N",
-                     help="MSAA samples (0 = off). Default: the scene file's samples."),
-    ] = None,
+    samples: SamplesOption = None,
     time: Annotated[
         float | None,
         typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",

@@ -27,6 +27,7 @@ from rich.progress import (
 from rich.text import Text
 
 from luciole.cli.common import (
+    SamplesOption,
     finite_option,
     report_error,
     reports_errors,
@@ -108,11 +109,7 @@ def video(
                      help="Frame size, e.g. 1280x720 (even for MP4). Default: the scene "
                           "file's size."),
     ] = None,
-    samples: Annotated[
-        int | None,
-        typer.Option(min=0, metavar="N",
-                     help="MSAA samples (0 = off). Default: the scene file's samples."),
-    ] = None,
+    samples: SamplesOption = None,
     overwrite: Annotated[
         bool,
         typer.Option("--overwrite",

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from luciole.cli.common import finite_option, reports_errors, size_option
+from luciole.cli.common import SamplesOption, finite_option, reports_errors, size_option
 
 
 @reports_errors
@@ -20,11 +20,7 @@ def view(
         typer.Option(callback=size_option, metavar="WxH",
                      help="Window size, e.g. 1280x720. [default: the file's [render] size]"),
     ] = None,
-    samples: Annotated[
-        int | None,
-        typer.Option(min=0, metavar="N",
-                     help="MSAA samples (0 = off). [default: the file's [render] samples]"),
-    ] = None,
+    samples: SamplesOption = None,
     time: Annotated[
         float, typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
                             help="Animation time to start at.")
