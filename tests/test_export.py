@@ -275,3 +275,17 @@ def test_disk_full_is_an_export_error_and_keeps_earlier_frames(tmp_path, rendere
         f"frame_{k:05d}.png" for k in range(4)
     ]
     assert not list(tmp_path.glob(".frame_*.tmp"))
+
+
+def test_written_files_get_ordinary_permissions(tmp_path):
+    """Atomic writes go through mkstemp (owner-only); results get 0666 less the umask."""
+    import os
+
+    from luciole.io.images import write_png_atomic
+
+    umask = os.umask(0o022)
+    try:
+        path = write_png_atomic(tmp_path / "a.png", np.zeros((4, 6, 3), np.uint8))
+    finally:
+        os.umask(umask)
+    assert (path.stat().st_mode & 0o777) == 0o644

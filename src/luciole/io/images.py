@@ -84,6 +84,18 @@ def temporary_prefix(path: Path) -> str:
     return f".{path.name}."
 
 
+def publish(temp: Path, path: Path) -> None:
+    """Move a finished temporary file over ``path`` atomically, with ordinary permissions.
+
+    :func:`tempfile.mkstemp` creates files readable by their owner only; the result gets the
+    mode a plain ``open()`` would have given it (0666 less the umask).
+    """
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(temp, 0o666 & ~umask)
+    os.replace(temp, path)
+
+
 def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
     """Write ``image`` to ``path`` as an 8-bit RGB PNG, atomically.
 
@@ -119,7 +131,7 @@ def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
         with os.fdopen(fd, "wb") as stream:
             fd = None  # owned by the stream now
             stream.write(data)
-        os.replace(temp, path)
+        publish(temp, path)
         temp = None
     except OSError as exc:
         raise ExportError(f"cannot write {path}: {exc.strerror or exc}") from exc

@@ -36,6 +36,7 @@ from luciole.errors import ExportError, ValidationError
 from luciole.io.images import (
     as_rgb8,
     png_size,
+    publish,
     remove_stale_temporaries,
     temporary_prefix,
     write_png_atomic,
@@ -315,7 +316,7 @@ class GifWriter(FrameWriter):
         try:
             with stream:
                 stream.write(b";")  # GIF trailer
-            os.replace(self._temp, self.path)
+            publish(self._temp, self.path)
         except OSError as exc:
             with contextlib.suppress(OSError):
                 self._temp.unlink()
