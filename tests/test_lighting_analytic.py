@@ -157,3 +157,58 @@ def test_output_clamps_to_one(make_renderer):
     light = lc.DirectionalLight(direction=(0, -1, 0), diffuse=5.0, specular=0.0)
     image = _top_view(make_renderer, [light], lc.PhongMaterial(0.0, 1.0, 0.0))
     assert image.max() == 1.0 and image.min() == 1.0
+
+
+def test_sphere_matches_a_ray_traced_reference(make_renderer):
+    """A perspective view of a sphere under every kind of light against per-pixel ray
+    casting of the exact sphere (no GPU data involved): only tessellation separates them."""
+    from luciole.reference import shade_surface
+
+    width, height, centre, radius = 120, 90, np.array([0.3, 0.2, -0.5]), 1.2
+    lights = [
+        lc.DirectionalLight(direction=(-1, -2, -1), ambient=0.05, diffuse=(0.4, 0.3, 0.2)),
+        lc.PointLight(position=(2, 2, 3), diffuse=(0.2, 0.6, 0.3), specular=0.8, linear=0.2),
+        lc.SpotLight(
+            position=(-2, 3, 2),
+            direction=(2, -3, -2.5),
+            diffuse=(0.5, 0.2, 0.8),
+            specular=0.6,
+            quadratic=0.02,
+            inner_angle=8,
+            outer_angle=16,
+        ),  # fmt: skip
+    ]
+    material = lc.PhongMaterial(ambient=(0.2, 0.2, 0.3), diffuse=(0.9, 0.8, 0.7),
+                                specular=(0.6, 0.6, 0.6), shininess=24.0)  # fmt: skip
+    scene = lc.Scene(background=0.0)
+    scene.add(lc.Mesh(lc.geometry.sphere(radius), material, translation=centre))
+    for light in lights:
+        scene.add(light)
+    camera = lc.PerspectiveCamera(fov=40.0, position=(0.5, 1.0, 4.5), target=(0.2, 0.1, -0.4))
+    image = make_renderer(width, height).render(scene, camera).astype(np.float64) / 255.0
+
+    # Rays through the pixel centres, from the inverse of the camera's view-projection.
+    inverse = np.linalg.inv(camera.projection_matrix(width / height) @ camera.view_matrix)
+    cols, rows = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
+    ndc = np.stack(
+        [cols / width * 2 - 1, 1 - rows / height * 2, np.ones_like(cols), np.ones_like(cols)], -1
+    )
+    far = ndc @ inverse.T
+    eye = camera.world_position
+    direction = far[..., :3] / far[..., 3:] - eye
+    direction /= np.linalg.norm(direction, axis=-1, keepdims=True)
+    oc = eye - centre
+    b = np.sum(direction * oc, axis=-1)
+    disc = b * b - (oc @ oc - radius * radius)
+    hit = disc > 0
+    t = -b - np.sqrt(np.where(hit, disc, 0.0))
+    points = eye + t[..., None] * direction
+    expected = shade_surface(lights, material, points[hit], (points[hit] - centre) / radius, eye)
+
+    # Compare away from the silhouette (the polygon's edge differs from the circle's).
+    inner = hit & (disc > 0.05 * radius * radius)
+    diff = np.abs(image[hit] - expected)[inner[hit]]
+    assert inner.sum() > 2000
+    # Measured on llvmpipe: 99th percentile 0.9/255, mean 0.3/255, max 1.6/255; a 16 x 8
+    # sphere fails with a mean of 2.3/255.
+    assert diff.max() <= 3 / 255 and diff.mean() < 0.5 / 255

@@ -92,16 +92,16 @@ def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry
     return Geometry(positions, normals, np.concatenate(uvs), indices, name="box")
 
 
-def sphere(radius: float = 1.0, segments: int = 32, rings: int = 16) -> Geometry:
+def sphere(radius: float = 1.0, segments: int = 64, rings: int = 32) -> Geometry:
     """A UV sphere.
 
     Parameters
     ----------
     radius : float, > 0, default 1.0
         Radius (scene units).
-    segments : int, >= 3, default 32
+    segments : int, >= 3, default 64
         Number of slices around the Y axis (longitude).
-    rings : int, >= 2, default 16
+    rings : int, >= 2, default 32
         Number of stacks from the south pole to the north pole (latitude).
 
     Returns
