@@ -38,7 +38,12 @@ def time_frames(render, frames: int) -> list[float]:
     return times
 
 
-def compare(ctx, scene, camera, width, height, frames, rounds):
+def compare(ctx, scene, camera, width, height, budget_s, rounds):
+    """Median ms per frame of luciole and of the baseline, and their largest pixel difference.
+
+    Blocks of frames alternate between the two ``rounds`` times; each block is sized so
+    that both renderers spend about ``budget_s`` seconds per round (at least 2 frames).
+    """
     renderer = lc.Renderer(width, height, ctx=ctx)
     baseline = BaselineRenderer(ctx, width, height)
     frame = build_frame_state(scene, camera, width / height)
@@ -53,6 +58,8 @@ def compare(ctx, scene, camera, width, height, frames, rounds):
         return baseline.render(view_projection, eye)
 
     ours(), theirs()  # warm-up: compile, upload
+    probe = (time_frames(ours, 1)[0] + time_frames(theirs, 1)[0]) / 1000.0
+    frames = max(2, min(40, round(budget_s / probe)))
     luciole_ms, baseline_ms = [], []
     for _ in range(rounds):
         luciole_ms += time_frames(ours, frames)
@@ -85,7 +92,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer frames (a smoke run)")
     args = parser.parse_args(argv)
-    frames, rounds = (2, 2) if args.quick else (5, 4)
+    budget_s, rounds = (0.2, 2) if args.quick else (0.6, 5)
     ctx = create_context()
     info = lc.Renderer(8, 8, ctx=ctx).info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | backend {info['backend']}")
@@ -100,10 +107,7 @@ def main(argv=None) -> int:
         scene, camera = light_sweep_scene(count, rng)
         rows.append((f"light sweep: {count} point lights", scene, camera, 640, 360))
     for name, scene, camera, width, height in rows:
-        heavy = scene is not loaded.scene and len(scene.lights()) >= 256
-        ours, theirs, diff = compare(
-            ctx, scene, camera, width, height, max(1, frames // 2) if heavy else frames, rounds
-        )
+        ours, theirs, diff = compare(ctx, scene, camera, width, height, budget_s, rounds)
         print(
             f"{name:<34}{f'{width}x{height}':>10}{ours:>12.2f}{theirs:>13.2f}"
             f"{ours / theirs:>8.2f}{diff:>10d}"
