@@ -9,6 +9,7 @@ import moderngl
 import numpy as np
 
 from luciole.effects.chain import PostChain
+from luciole.errors import ValidationError
 from luciole.gl.context import context_info, create_context
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
@@ -25,6 +26,8 @@ from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
 
+OUTPUTS = ("linear", "srgb")
+
 
 class Renderer:
     """Draws scenes with one OpenGL context, keeping GPU resources between frames.
@@ -35,6 +38,10 @@ class Renderer:
         Size of the images in pixels.
     samples : int
         Multisample anti-aliasing: 0 (off, default), 2, 4, 8...
+    output : {"linear", "srgb"}
+        ``"linear"`` (default, the report's): the clamped linear colour is the image.
+        ``"srgb"``: shading and effects run on a float (RGBA16F) image, encoded to sRGB at
+        the end, for images meant to be looked at on a screen.
     ctx : moderngl.Context, optional
         An existing context (the viewer's window); by default a headless one is created
         (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
@@ -50,6 +57,7 @@ class Renderer:
         height: int = 480,
         *,
         samples: int = 0,
+        output: str = "linear",
         ctx: moderngl.Context | None = None,
         backend: str | None = None,
     ):
@@ -58,6 +66,9 @@ class Renderer:
         self.ctx = ctx if ctx is not None else create_context(backend)
         self.ctx.mglo.__enter__()  # every resource below belongs to this context
         self.samples = check_samples(self.ctx, samples)
+        if output not in OUTPUTS:
+            raise ValidationError(f"output: expected one of {', '.join(OUTPUTS)}, got {output!r}")
+        self.output = output
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
         self.textures = TextureCache(self.ctx)
@@ -67,7 +78,7 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
-        self._target = SceneTarget(self.ctx, width, height, self.samples)
+        self._target = self._new_target(width, height)
         self.last_frame: FrameState | None = None
 
     # -- size and lifetime -------------------------------------------------------------------
@@ -93,7 +104,10 @@ class Renderer:
         if (width, height) != self._target.size:
             with self._current():
                 self._target.release()
-                self._target = SceneTarget(self.ctx, width, height, self.samples)
+                self._target = self._new_target(width, height)
+
+    def _new_target(self, width: int, height: int) -> SceneTarget:
+        return SceneTarget(self.ctx, width, height, self.samples, self.output == "srgb")
 
     def release(self) -> None:
         """Free every GPU resource (and the context if this renderer created it)."""
@@ -162,7 +176,7 @@ class Renderer:
         """Draw like :meth:`render`, then copy the image into ``framebuffer`` (same size)."""
         with self._current():
             self.draw(scene, camera, time=time)
-            self.ctx.copy_framebuffer(framebuffer, self._target.resolved)
+            self.ctx.copy_framebuffer(framebuffer, self._target.final)
 
     def read(self) -> np.ndarray:
         """The last drawn image as (H, W, 3) uint8, row 0 at the top."""
@@ -211,6 +225,12 @@ class Renderer:
         self.effect_chain.post_process(frame, plan, target, settings)
         for post_pass in self.post_passes:
             post_pass.apply(self, frame)
+        if target.encoded is not None:
+            fullscreen = self.effect_chain.fullscreen
+            program = fullscreen.program("output_srgb.frag")
+            target.color.use(0)
+            set_uniform(program, "u_color", 0)
+            fullscreen.draw(program, target.encoded)
         self.last_frame = frame
         self._update_stats(frame, start)
         self.stats["effects"] = plan.stages
@@ -274,7 +294,7 @@ class Renderer:
         }
 
 
-_shared: dict[int, Renderer] = {}
+_shared: dict[tuple[int, str], Renderer] = {}
 
 
 def render(
@@ -285,15 +305,18 @@ def render(
     *,
     time: float | None = None,
     samples: int = 0,
+    output: str = "linear",
 ) -> np.ndarray:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
-    A renderer per ``samples`` value is kept and reused between calls, so repeated calls do
-    not recreate the context or recompile shaders.
+    ``samples`` and ``output`` are as for :class:`Renderer`. A renderer per combination of
+    the two is kept and reused between calls, so repeated calls do not recreate the context
+    or recompile shaders.
     """
     width, height = check_size(width, height)
-    renderer = _shared.get(samples)
+    renderer = _shared.get((samples, output))
     if renderer is None:
-        renderer = _shared[samples] = Renderer(width, height, samples=samples)
+        renderer = Renderer(width, height, samples=samples, output=output)
+        _shared[samples, output] = renderer
     renderer.resize(width, height)
     return renderer.render(scene, camera, time=time)

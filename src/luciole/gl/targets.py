@@ -11,22 +11,30 @@ from luciole.errors import ValidationError
 
 
 class SceneTarget:
-    """Where the scene pass draws: an RGBA8 colour texture and a depth texture.
+    """Where the scene pass draws: a colour texture and a depth texture.
 
     With ``samples > 1`` drawing goes to multisampled renderbuffers that :meth:`resolve`
-    blits into the textures.
+    blits into the textures. The colour is RGBA8 linear; with ``srgb_output`` it is RGBA16F
+    (so effects work on linear values without 8-bit banding) and the renderer encodes the
+    final image into ``encoded`` (RGBA8 sRGB). :attr:`final` is what is read back.
     """
 
-    def __init__(self, ctx: moderngl.Context, width: int, height: int, samples: int = 0):
+    def __init__(self, ctx: moderngl.Context, width: int, height: int, samples: int = 0,
+                 srgb_output: bool = False):  # fmt: skip
         self.ctx = ctx
         self.size = (width, height)
         self.samples = samples
-        self.color = ctx.texture((width, height), 4)
+        dtype = "f2" if srgb_output else "f1"
+        self.color = ctx.texture((width, height), 4, dtype=dtype)
         self.depth = ctx.depth_texture((width, height))
         self.resolved = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        self.encoded_color = self.encoded = None
+        if srgb_output:
+            self.encoded_color = ctx.texture((width, height), 4)
+            self.encoded = ctx.framebuffer(color_attachments=[self.encoded_color])
         self._ms_color = self._ms_depth = None
         if samples > 1:
-            self._ms_color = ctx.renderbuffer((width, height), 4, samples=samples)
+            self._ms_color = ctx.renderbuffer((width, height), 4, samples=samples, dtype=dtype)
             self._ms_depth = ctx.depth_renderbuffer((width, height), samples=samples)
             self.draw = ctx.framebuffer(
                 color_attachments=[self._ms_color], depth_attachment=self._ms_depth
@@ -36,14 +44,19 @@ class SceneTarget:
         self._pack_buffers: list = []  # two pixel-pack buffers for read_rgb_async
         self._pack_tickets = [0, 0]
 
+    @property
+    def final(self) -> moderngl.Framebuffer:
+        """The framebuffer holding the finished RGBA8 image (read back, copied to windows)."""
+        return self.encoded if self.encoded is not None else self.resolved
+
     def resolve(self) -> None:
         if self.draw is not self.resolved:
             self.ctx.copy_framebuffer(self.resolved, self.draw)
 
     def read_rgb(self) -> np.ndarray:
-        """The resolved colour as (H, W, 3) uint8, row 0 at the top."""
+        """The final colour as (H, W, 3) uint8, row 0 at the top."""
         width, height = self.size
-        data = self.resolved.read(components=3, alignment=1)
+        data = self.final.read(components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
 
     def read_rgb_async(self) -> PendingRead:
@@ -58,7 +71,7 @@ class SceneTarget:
             self._pack_buffers = [self.ctx.buffer(reserve=width * height * 3) for _ in range(2)]
         slot = self._pack_tickets.index(min(self._pack_tickets))
         self._pack_tickets[slot] = max(self._pack_tickets) + 1
-        self.resolved.read_into(self._pack_buffers[slot], components=3, alignment=1)
+        self.final.read_into(self._pack_buffers[slot], components=3, alignment=1)
         return PendingRead(self, slot, self._pack_tickets[slot])
 
     def release(self) -> None:
@@ -69,6 +82,9 @@ class SceneTarget:
             self.draw.release()
             self._ms_color.release()
             self._ms_depth.release()
+        if self.encoded is not None:
+            self.encoded.release()
+            self.encoded_color.release()
         self.resolved.release()
         self.color.release()
         self.depth.release()

@@ -61,7 +61,7 @@ class EffectChain:
         self.last_plan = plan
         if not plan.has_post:
             return
-        targets = self._post_targets(target.size)
+        targets = self._post_targets(target.size, target.color.dtype)
         color, depth = target.color, target.depth
         output = None
         if plan.screen:
@@ -72,11 +72,12 @@ class EffectChain:
             output = targets.second
         present(self.ctx, output, target.resolved)
 
-    def _post_targets(self, size: tuple[int, int]) -> PostTargets:
-        if self._targets is None or self._targets.size != size:
-            if self._targets is not None:
-                self._targets.release()
-            self._targets = PostTargets(self.ctx, size)
+    def _post_targets(self, size: tuple[int, int], dtype: str) -> PostTargets:
+        current = self._targets
+        if current is None or (current.size, current.dtype) != (size, dtype):
+            if current is not None:
+                current.release()
+            self._targets = PostTargets(self.ctx, size, dtype)
         return self._targets
 
     def collect_garbage(self) -> None:

@@ -13,17 +13,19 @@ def nearest(texture: moderngl.Texture) -> moderngl.Texture:
 
 
 class PostTargets:
-    """Two RGBA8 images to ping-pong between, plus an R32F depth the outline pass writes.
+    """Two images to ping-pong between (RGBA8, or RGBA16F for a float scene target), plus
+    an R32F depth the outline pass writes.
 
     ``first`` has two attachments (colour A, depth copy) so the screen-outline pass can hand
     the fog pass the depth of the lines it drew; ``second`` has colour B; ``first_color`` is
     colour A alone (to present it: blits need matching attachments).
     """
 
-    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]):
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], dtype: str = "f1"):
         self.size = size
-        self.color_a = nearest(ctx.texture(size, 4))
-        self.color_b = nearest(ctx.texture(size, 4))
+        self.dtype = dtype
+        self.color_a = nearest(ctx.texture(size, 4, dtype=dtype))
+        self.color_b = nearest(ctx.texture(size, 4, dtype=dtype))
         self.depth = nearest(ctx.texture(size, 1, dtype="f4"))
         self.first = ctx.framebuffer(color_attachments=[self.color_a, self.depth])
         self.second = ctx.framebuffer(color_attachments=[self.color_b])

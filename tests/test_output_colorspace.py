@@ -1,0 +1,65 @@
+"""The opt-in sRGB output: a float image shaded and post-processed linearly, encoded last."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import luciole as lc
+from conftest import assert_images_close
+from luciole.errors import ValidationError
+from luciole.reference.color import linear_to_srgb
+from luciole.reference.debug_shading import shade_debug_targets
+
+
+def _scene():
+    scene = lc.Scene(background=(0.02, 0.05, 0.1))
+    scene.add(lc.Mesh(lc.geometry.plane(8.0, 8.0), lc.materials.PEARL, translation=(0, -1, 0)))
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), lc.materials.JADE))
+    scene.add(lc.PointLight(position=(2, 3, 2), diffuse=0.9, specular=0.8, quadratic=0.05))
+    scene.add(lc.SpotLight(position=(-2, 3, 1), direction=(2, -3, -1), diffuse=(0.2, 0.3, 0.9),
+                           inner_angle=15, outer_angle=30))  # fmt: skip
+    return scene, lc.PerspectiveCamera(position=(0, 2, 6), target=(0, -0.3, 0))
+
+
+def test_linear_to_srgb_reference_values():
+    np.testing.assert_allclose(linear_to_srgb([0.0, 0.0031308, 0.5, 1.0, 2.0]),
+                               [0.0, 0.04045, 0.735357, 1.0, 1.0], atol=1e-5)  # fmt: skip
+
+
+def test_srgb_output_matches_the_reference(make_renderer):
+    renderer = make_renderer(96, 72, output="srgb")
+    scene, camera = _scene()
+    image = renderer.render(scene, camera)
+    expected = shade_debug_targets(renderer.render_debug(scene, camera), output="srgb")
+    # The float image is not quantized before encoding: no dark banding beyond 8-bit output.
+    assert_images_close("srgb_output", image, expected)
+
+
+def test_linear_output_is_the_default_and_unchanged(make_renderer):
+    scene, camera = _scene()
+    default = make_renderer(64, 48).render(scene, camera)
+    linear = make_renderer(64, 48, output="linear").render(scene, camera)
+    srgb = make_renderer(64, 48, output="srgb").render(scene, camera)
+    np.testing.assert_array_equal(default, linear)
+    assert (srgb.astype(int) >= linear.astype(int) - 1).all() and srgb.mean() > linear.mean() + 20
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_srgb_with_effects_readers_and_multisampling(make_renderer, samples):
+    scene, camera = _scene()
+    scene.meshes()[1].outline = lc.Outline(width=2.0, method="screen")
+    scene.fog = lc.Fog("exp", color=(0.5, 0.5, 0.6), density=0.08)
+    renderer = make_renderer(64, 48, samples=samples, output="srgb")
+    image = renderer.render(scene, camera)
+    assert renderer.read_async().result().tolist() == image.tolist()
+    window = renderer.ctx.simple_framebuffer((64, 48))
+    renderer.render_to(window, scene, camera)
+    copied = np.frombuffer(window.read(components=3, alignment=1), np.uint8)
+    np.testing.assert_array_equal(copied.reshape(48, 64, 3)[::-1], image)
+    window.release()
+
+
+def test_output_is_validated(make_renderer):
+    with pytest.raises(ValidationError, match="output: expected one of linear, srgb"):
+        make_renderer(8, 8, output="gamma")
