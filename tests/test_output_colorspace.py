@@ -28,10 +28,10 @@ def test_linear_to_srgb_reference_values():
 
 
 def test_srgb_output_matches_the_reference(make_renderer):
-    renderer = make_renderer(96, 72, output="srgb")
+    renderer = make_renderer(96, 72, colorspace="srgb")
     scene, camera = _scene()
     image = renderer.render(scene, camera)
-    expected = shade_debug_targets(renderer.render_debug(scene, camera), output="srgb")
+    expected = shade_debug_targets(renderer.render_debug(scene, camera), colorspace="srgb")
     # The float image is not quantized before encoding: no dark banding beyond 8-bit output.
     assert_images_close("srgb_output", image, expected)
 
@@ -39,8 +39,8 @@ def test_srgb_output_matches_the_reference(make_renderer):
 def test_linear_output_is_the_default_and_unchanged(make_renderer):
     scene, camera = _scene()
     default = make_renderer(64, 48).render(scene, camera)
-    linear = make_renderer(64, 48, output="linear").render(scene, camera)
-    srgb = make_renderer(64, 48, output="srgb").render(scene, camera)
+    linear = make_renderer(64, 48, colorspace="linear").render(scene, camera)
+    srgb = make_renderer(64, 48, colorspace="srgb").render(scene, camera)
     np.testing.assert_array_equal(default, linear)
     assert (srgb.astype(int) >= linear.astype(int) - 1).all() and srgb.mean() > linear.mean() + 20
 
@@ -50,7 +50,7 @@ def test_srgb_with_effects_readers_and_multisampling(make_renderer, samples):
     scene, camera = _scene()
     scene.meshes()[1].outline = lc.Outline(width=2.0, method="screen")
     scene.fog = lc.Fog("exp", color=(0.5, 0.5, 0.6), density=0.08)
-    renderer = make_renderer(64, 48, samples=samples, output="srgb")
+    renderer = make_renderer(64, 48, samples=samples, colorspace="srgb")
     image = renderer.render(scene, camera)
     assert renderer.read_async().result().tolist() == image.tolist()
     window = renderer.ctx.simple_framebuffer((64, 48))
@@ -61,5 +61,43 @@ def test_srgb_with_effects_readers_and_multisampling(make_renderer, samples):
 
 
 def test_output_is_validated(make_renderer):
-    with pytest.raises(ValidationError, match="output: expected one of linear, srgb"):
-        make_renderer(8, 8, output="gamma")
+    with pytest.raises(ValidationError, match="colorspace: expected one of linear, srgb"):
+        make_renderer(8, 8, colorspace="gamma")
+
+
+def test_scene_files_and_the_cli_choose_the_colorspace(tmp_path):
+    from typer.testing import CliRunner
+
+    from cli_helpers import run_cli, write_scene
+    from luciole.errors import SceneFileError
+    from luciole.io.images import read_png
+    from luciole.io.scene_file import load_scene, loads_scene
+
+    text = """
+        [render]
+        size = "32x24"
+        colorspace = "srgb"
+        [camera]
+        position = [0, 0, 4]
+        [[node]]
+        type = "mesh"
+        geometry = { primitive = "sphere" }
+        [[node]]
+        type = "point"
+        position = [2, 2, 3]
+    """
+    path = write_scene(tmp_path, "s.toml", text)
+    loaded = load_scene(path)
+    assert loaded.colorspace == "srgb"
+    srgb = loaded.render()
+    linear = loaded.render(colorspace="linear")
+    assert srgb.mean() > linear.mean() + 10
+    result = run_cli(CliRunner(), "render", path, "-o", tmp_path / "a.png", "-q")
+    assert result.exit_code == 0
+    np.testing.assert_array_equal(read_png(tmp_path / "a.png"), srgb)
+    result = run_cli(
+        CliRunner(), "render", path, "-o", tmp_path / "b.png", "--colorspace", "linear"
+    )
+    np.testing.assert_array_equal(read_png(tmp_path / "b.png"), linear)
+    with pytest.raises(SceneFileError, match="render.colorspace"):
+        loads_scene(text.replace('"srgb"', '"gamma"'), path="bad.toml")

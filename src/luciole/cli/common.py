@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 import functools
 import math
 from typing import Annotated
@@ -64,3 +65,17 @@ SamplesOption = Annotated[
     ),
 ]
 """``--samples``, shared by the commands that render a scene file."""
+
+
+class Colorspace(str, enum.Enum):
+    """Choices of ``--colorspace``."""
+
+    linear = "linear"
+    srgb = "srgb"
+
+
+ColorspaceOption = Annotated[
+    Colorspace | None,
+    typer.Option(help="Colorspace of the output image. Default: the scene file's (linear)."),
+]
+"""``--colorspace``, shared by the commands that write images."""

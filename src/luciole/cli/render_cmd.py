@@ -8,7 +8,14 @@ from typing import Annotated
 
 import typer
 
-from luciole.cli.common import SamplesOption, finite_option, reports_errors, size_option, stdout
+from luciole.cli.common import (
+    ColorspaceOption,
+    SamplesOption,
+    finite_option,
+    reports_errors,
+    size_option,
+    stdout,
+)
 from luciole.errors import ExportError
 
 
@@ -36,6 +43,7 @@ def render(
                      help="Image size, e.g. 1280x720. Default: the scene file's size."),
     ] = None,
     samples: SamplesOption = None,
+    colorspace: ColorspaceOption = None,
     time: Annotated[
         float | None,
         typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
@@ -50,7 +58,9 @@ def render(
     start = clock.perf_counter()
     loaded = load_scene(scene_file)
     width, height = size or (loaded.width, loaded.height)
-    image = loaded.render(width, height, time=time, samples=samples)
+    image = loaded.render(
+        width, height, time=time, samples=samples, colorspace=colorspace and colorspace.value
+    )
     output = output or Path(scene_file.stem + ".png")
     try:
         output.parent.mkdir(parents=True, exist_ok=True)

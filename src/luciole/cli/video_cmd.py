@@ -27,6 +27,7 @@ from rich.progress import (
 from rich.text import Text
 
 from luciole.cli.common import (
+    ColorspaceOption,
     SamplesOption,
     finite_option,
     report_error,
@@ -110,6 +111,7 @@ def video(
                           "file's size."),
     ] = None,
     samples: SamplesOption = None,
+    colorspace: ColorspaceOption = None,
     overwrite: Annotated[
         bool,
         typer.Option("--overwrite",
@@ -140,6 +142,7 @@ def video(
             loaded.scene, loaded.camera, spec.path, fps=fps, duration=duration, start=start,
             width=width, height=height,
             samples=loaded.samples if samples is None else samples,
+            colorspace=colorspace.value if colorspace else loaded.colorspace,
             progress=progress, overwrite=overwrite, fingerprint=fingerprint,
         )  # fmt: skip
     except KeyboardInterrupt:

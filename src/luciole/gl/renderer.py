@@ -26,7 +26,7 @@ from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
 
-OUTPUTS = ("linear", "srgb")
+COLORSPACES = ("linear", "srgb")
 
 
 class Renderer:
@@ -38,10 +38,10 @@ class Renderer:
         Size of the images in pixels.
     samples : int
         Multisample anti-aliasing: 0 (off, default), 2, 4, 8...
-    output : {"linear", "srgb"}
-        ``"linear"`` (default, the report's): the clamped linear colour is the image.
-        ``"srgb"``: shading and effects run on a float (RGBA16F) image, encoded to sRGB at
-        the end, for images meant to be looked at on a screen.
+    colorspace : {"linear", "srgb"}
+        Of the output image. ``"linear"`` (default, the report's): the clamped linear colour
+        is the image. ``"srgb"``: shading and effects run on a float (RGBA16F) image, encoded
+        to sRGB at the end, for images meant to be looked at on a screen.
     ctx : moderngl.Context, optional
         An existing context (the viewer's window); by default a headless one is created
         (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
@@ -57,7 +57,7 @@ class Renderer:
         height: int = 480,
         *,
         samples: int = 0,
-        output: str = "linear",
+        colorspace: str = "linear",
         ctx: moderngl.Context | None = None,
         backend: str | None = None,
     ):
@@ -66,9 +66,11 @@ class Renderer:
         self.ctx = ctx if ctx is not None else create_context(backend)
         self.ctx.mglo.__enter__()  # every resource below belongs to this context
         self.samples = check_samples(self.ctx, samples)
-        if output not in OUTPUTS:
-            raise ValidationError(f"output: expected one of {', '.join(OUTPUTS)}, got {output!r}")
-        self.output = output
+        if colorspace not in COLORSPACES:
+            raise ValidationError(
+                f"colorspace: expected one of {', '.join(COLORSPACES)}, got {colorspace!r}"
+            )
+        self.colorspace = colorspace
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
         self.textures = TextureCache(self.ctx)
@@ -107,7 +109,7 @@ class Renderer:
                 self._target = self._new_target(width, height)
 
     def _new_target(self, width: int, height: int) -> SceneTarget:
-        return SceneTarget(self.ctx, width, height, self.samples, self.output == "srgb")
+        return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
 
     def release(self) -> None:
         """Free every GPU resource (and the context if this renderer created it)."""
@@ -305,18 +307,18 @@ def render(
     *,
     time: float | None = None,
     samples: int = 0,
-    output: str = "linear",
+    colorspace: str = "linear",
 ) -> np.ndarray:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
-    ``samples`` and ``output`` are as for :class:`Renderer`. A renderer per combination of
+    ``samples`` and ``colorspace`` are as for :class:`Renderer`. A renderer per combination of
     the two is kept and reused between calls, so repeated calls do not recreate the context
     or recompile shaders.
     """
     width, height = check_size(width, height)
-    renderer = _shared.get((samples, output))
+    renderer = _shared.get((samples, colorspace))
     if renderer is None:
-        renderer = Renderer(width, height, samples=samples, output=output)
-        _shared[samples, output] = renderer
+        renderer = Renderer(width, height, samples=samples, colorspace=colorspace)
+        _shared[samples, colorspace] = renderer
     renderer.resize(width, height)
     return renderer.render(scene, camera, time=time)

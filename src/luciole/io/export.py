@@ -138,6 +138,7 @@ def export_video(
     width: int | None = None,
     height: int | None = None,
     samples: int = 0,
+    colorspace: str = "linear",
     renderer=None,
     progress: Callable[[int, int], None] | None = None,
     overwrite: bool = False,
@@ -165,6 +166,8 @@ def export_video(
         Frame size in pixels; default the renderer's size, else 640 x 480.
     samples : int, default 0
         MSAA samples of the renderer created here (ignored when ``renderer`` is given).
+    colorspace : {"linear", "srgb"}, default "linear"
+        Of the frames, for the renderer created here (see :class:`luciole.Renderer`).
     renderer : Renderer, optional
         Reuse a renderer (it is resized); by default one is created and released.
     progress : callable(done, total), optional
@@ -205,12 +208,13 @@ def export_video(
     if own_renderer:
         from luciole.gl.renderer import Renderer
 
-        renderer = Renderer(width or 640, height or 480, samples=samples)
+        renderer = Renderer(width or 640, height or 480, samples=samples, colorspace=colorspace)
     try:
         if width or height:
             renderer.resize(width or renderer.width, height or renderer.height)
         width, height = renderer.size
         settings = {"width": width, "height": height, "samples": renderer.samples,
+                    "colorspace": renderer.colorspace,
                     "fps": fps, "start": float(times[0]), "fingerprint": fingerprint}  # fmt: skip
         began = _time.perf_counter()
         writer = open_writer(spec.path, width, height, fps, **(writer_options or {}))

@@ -107,14 +107,17 @@ class LoadedScene:
     height: int = DEFAULT_HEIGHT
     samples: int = 0
     path: Path | None = None
+    colorspace: str = "linear"
 
-    def render(self, width=None, height=None, *, time=None, samples=None) -> np.ndarray:
+    def render(self, width=None, height=None, *, time=None, samples=None,
+               colorspace=None) -> np.ndarray:  # fmt: skip
         """Render with :func:`luciole.render`; arguments left None come from the file."""
         import luciole
 
         return luciole.render(self.scene, self.camera, width or self.width,
                               height or self.height, time=time,
-                              samples=self.samples if samples is None else samples)  # fmt: skip
+                              samples=self.samples if samples is None else samples,
+                              colorspace=colorspace or self.colorspace)  # fmt: skip
 
 
 def load_scene(path: str | os.PathLike) -> LoadedScene:
@@ -156,7 +159,7 @@ def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene
     render = spec.render or schema.RenderSpec()
     width, height = render.size or (render.width or DEFAULT_WIDTH, render.height or DEFAULT_HEIGHT)
     return LoadedScene(scene, scene.camera, width, height, render.samples or 0,
-                       Path(path) if path is not None else None)  # fmt: skip
+                       Path(path) if path is not None else None, render.colorspace)  # fmt: skip
 
 
 def _parse_toml(text: str, name: str) -> dict:

@@ -379,12 +379,14 @@ class SceneSpec(Spec):
 
 
 class RenderSpec(Spec):
-    """``[render]``: image size (``width``/``height`` or ``size = "WxH"``) and MSAA samples."""
+    """``[render]``: image size (``width``/``height`` or ``size = "WxH"``), MSAA samples and
+    the output colorspace (``"linear"``, the default, or ``"srgb"``)."""
 
     width: integer(1) | None = None
     height: integer(1) | None = None
     size: Annotated[tuple[int, int], PlainValidator(parse_size)] | None = None
     samples: integer(0) | None = None
+    colorspace: Literal["linear", "srgb"] = "linear"
 
     @model_validator(mode="after")
     def _one_size_form(self):

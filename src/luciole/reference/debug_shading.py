@@ -8,12 +8,12 @@ from luciole.reference.color import linear_to_srgb
 from luciole.reference.phong import shade_surface, to_unorm8
 
 
-def shade_debug_targets(targets, output: str = "linear") -> np.ndarray:
+def shade_debug_targets(targets, colorspace: str = "linear") -> np.ndarray:
     """The expected lit image (H, W, 3) uint8 of some :class:`~.debug_targets.DebugTargets`.
 
     Each pixel covered by draw item ``i`` is shaded with that item's Phong material and all
-    the frame's lights; background pixels get the scene background. ``output="srgb"``
-    encodes the linear colour like a renderer with that output.
+    the frame's lights; background pixels get the scene background. ``colorspace="srgb"``
+    encodes the linear colour like a renderer with that colorspace.
     """
     frame = targets.frame
     height, width = targets.item.shape
@@ -30,4 +30,4 @@ def shade_debug_targets(targets, output: str = "linear") -> np.ndarray:
             targets.normal[mask].astype(np.float64),
             frame.camera_position,
         )
-    return to_unorm8(linear_to_srgb(image) if output == "srgb" else image)
+    return to_unorm8(linear_to_srgb(image) if colorspace == "srgb" else image)
