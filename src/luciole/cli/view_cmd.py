@@ -7,7 +7,13 @@ from typing import Annotated
 
 import typer
 
-from luciole.cli.common import SamplesOption, finite_option, reports_errors, size_option
+from luciole.cli.common import (
+    ColorspaceOption,
+    SamplesOption,
+    finite_option,
+    reports_errors,
+    size_option,
+)
 
 
 @reports_errors
@@ -21,6 +27,7 @@ def view(
                      help="Window size, e.g. 1280x720. [default: the file's [render] size]"),
     ] = None,
     samples: SamplesOption = None,
+    colorspace: ColorspaceOption = None,
     time: Annotated[
         float, typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
                             help="Animation time to start at.")
@@ -54,6 +61,7 @@ def view(
     state = ViewerState(time=time, playing=not paused, show_panel=not no_panel)
     app = ViewerApp(loaded.scene, loaded.camera, size=(width, height), scene_path=scene_file,
                     samples=loaded.samples if samples is None else samples, state=state,
+                    colorspace=colorspace.value if colorspace else loaded.colorspace,
                     fixed_dt=fixed_dt, screenshot_dir=screenshot_dir)  # fmt: skip
     for key in (keys or "").split(","):
         if key.strip():

@@ -28,6 +28,7 @@ def view(
     size: tuple[int, int] = (1280, 720),
     scene_path=None,
     samples: int = 0,
+    colorspace: str = "linear",
     time: float = 0.0,
     paused: bool = False,
     panel: bool = True,
@@ -48,6 +49,8 @@ def view(
         and reloaded on change (the current view is kept if you moved the camera).
     samples : int
         MSAA samples of the renderer (0 = off, default).
+    colorspace : {"linear", "srgb"}
+        Of the picture, as for :class:`luciole.Renderer` (default linear).
     time : float
         Starting animation time in seconds (default 0).
     paused : bool
@@ -65,7 +68,7 @@ def view(
 
     state = ViewerState(time=float(time), playing=not paused)
     app = ViewerApp(scene, camera, size=size, scene_path=scene_path, samples=samples,
-                    state=state, panel=panel)  # fmt: skip
+                    colorspace=colorspace, state=state, panel=panel)  # fmt: skip
     app.run()
 
 

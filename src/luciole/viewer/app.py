@@ -48,6 +48,7 @@ class ViewerApp:
 
     def __init__(self, scene, camera: Camera | None = None, *, size=(1280, 720),
                  scene_path=None, title: str | None = None, samples: int = 0,
+                 colorspace: str = "linear",
                  state: ViewerState | None = None, fixed_dt: float | None = None,
                  vsync: bool = True, panel: bool = True, hud: bool = True,
                  screenshot_dir=None):  # fmt: skip
@@ -66,7 +67,8 @@ class ViewerApp:
         from luciole.viewer.gl_overlay import OverlayPainter
 
         try:
-            self.renderer = Renderer(*self.window.buffer_size, samples=samples, ctx=self.ctx)
+            self.renderer = Renderer(*self.window.buffer_size, samples=samples,
+                                     colorspace=colorspace, ctx=self.ctx)  # fmt: skip
             self.overlay = OverlayPainter(self.ctx)
         except BaseException:
             self.window.destroy()
