@@ -234,3 +234,29 @@ def test_renderers_on_different_contexts_take_turns(make_renderer):
         for renderer in (second, owned):
             renderer.release()
         other.release()
+
+
+def test_alternating_textured_materials_keep_their_own_textures(make_renderer):
+    """Bindings are skipped only between consecutive draws of one material: alternating two
+    textured materials (one texture unit between them) must still show each its own."""
+    red = np.zeros((2, 2, 3), np.uint8)
+    red[..., 0] = 255
+    blue = np.zeros((2, 2, 3), np.uint8)
+    blue[..., 2] = 255
+    materials = [
+        lc.PhongMaterial(
+            ambient=1.0, diffuse=0.0, specular=0.0, texture=lc.Texture(t, filter="nearest")
+        )
+        for t in (red, blue)
+    ]
+    scene = lc.Scene(background=0.0)
+    up = lc.math.quat_from_axis_angle((1, 0, 0), 90)  # planes facing +Z, toward the camera
+    for i in range(6):
+        scene.add(lc.Mesh(lc.geometry.plane(0.8, 0.8), materials[i % 2],
+                          translation=(i - 2.5, 0, 0), rotation=up))  # fmt: skip
+    scene.add(lc.DirectionalLight(direction=(0, 0, -1), ambient=1.0, diffuse=0.0, specular=0.0))
+    camera = lc.OrthographicCamera(height=2.0, position=(0, 0, 5), target=(0, 0, 0))
+    image = make_renderer(120, 40).render(scene, camera)
+    for i in range(6):
+        colour = tuple(image[20, 10 + 20 * i])
+        assert colour == ((255, 0, 0) if i % 2 == 0 else (0, 0, 255)), (i, colour)

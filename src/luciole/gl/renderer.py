@@ -80,6 +80,7 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
+        self._lit_programs: dict = {}  # material spec -> (block variant, texture variant)
         self._target = self._new_target(width, height)
         self.last_frame: FrameState | None = None
 
@@ -152,6 +153,7 @@ class Renderer:
         """Recompile all programs from the .glsl files; on error the old ones stay in use."""
         with self._current():
             self.programs.reload()
+            self._lit_programs.clear()
             self.geometries.forget_all_programs()
             self.effect_chain.forget_programs()
 
@@ -255,19 +257,25 @@ class Renderer:
         view_projection = matrix_bytes(frame.view_projection)
         camera_position = frame.camera_position.astype(np.float32)
         lights = frame.lights
+        prepared: set[int] = set()  # programs whose per-frame uniforms are set
+        previous = None  # (program, material) of the last draw: its bindings still hold
         for item in frame.draw_items:
             material = item.mesh.material
             spec = material_program(material)
             program = self.lit_program(spec)
-            self.lights.bind(program)
+            if program.glo not in prepared:
+                prepared.add(program.glo)
+                self.lights.bind(program)
+                program["u_view_projection"].write(view_projection)
+                set_uniform(program, "u_camera_position", camera_position)
+                set_uniform(program, "u_directional_count", lights.directional_count)
+                set_uniform(program, "u_point_count", lights.point_count)
+                set_uniform(program, "u_spot_count", lights.spot_count)
             program["u_model"].write(matrix_bytes(item.model))
             set_uniform(program, "u_normal_matrix", item.normal_matrix.T)
-            program["u_view_projection"].write(view_projection)
-            set_uniform(program, "u_camera_position", camera_position)
-            set_uniform(program, "u_directional_count", lights.directional_count)
-            set_uniform(program, "u_point_count", lights.point_count)
-            set_uniform(program, "u_spot_count", lights.spot_count)
-            spec.bind(program, material, self)
+            if previous is None or previous[0] is not program or previous[1] is not material:
+                spec.bind(program, material, self)  # may use shared texture units: per change
+                previous = (program, material)
             self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
         ctx.wireframe = False
 
@@ -276,11 +284,13 @@ class Renderer:
 
         Both variants are compiled together, so switching storage never compiles.
         """
-        defines = dict(spec.defines)
-        variants = [
-            self.programs.get(spec.vertex, spec.fragment, defines | self.lights.defines(in_texture))
-            for in_texture in (False, True)
-        ]
+        variants = self._lit_programs.get(spec)
+        if variants is None:
+            defines = dict(spec.defines)
+            variants = self._lit_programs[spec] = tuple(
+                self.programs.get(spec.vertex, spec.fragment, defines | self.lights.defines(t))
+                for t in (False, True)
+            )
         return variants[self.lights.in_texture]
 
     def _update_stats(self, frame: FrameState, start: float) -> None:

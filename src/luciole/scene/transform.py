@@ -13,7 +13,7 @@ from luciole.math.vectors import as_finite_vector
 class Transform:
     """A ``T @ R @ S`` transform; ``rotation`` is a unit quaternion ``(x, y, z, w)``."""
 
-    __slots__ = ("_translation", "_rotation", "_scale")
+    __slots__ = ("_translation", "_rotation", "_scale", "_matrix")
 
     def __init__(self, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), scale=1.0):
         self.translation = translation
@@ -27,6 +27,7 @@ class Transform:
     @translation.setter
     def translation(self, value) -> None:
         self._translation = as_finite_vector(value, 3, "translation")
+        self._matrix = None
 
     @property
     def rotation(self) -> np.ndarray:
@@ -35,6 +36,7 @@ class Transform:
     @rotation.setter
     def rotation(self, value) -> None:
         self._rotation = quat_normalize(as_finite_vector(value, 4, "rotation (x, y, z, w)"))
+        self._matrix = None
 
     @property
     def scale(self) -> np.ndarray:
@@ -48,15 +50,19 @@ class Transform:
         if np.any(np.abs(s) < 1e-12):
             raise ValidationError(f"scale: expected non-zero factors, got {tuple(s.tolist())}")
         self._scale = s
+        self._matrix = None
 
     @property
     def matrix(self) -> np.ndarray:
         """The 4x4 matrix ``T @ R @ S``; setting it decomposes it (no shear allowed)."""
-        return compose_trs(self._translation, self._rotation, self._scale)
+        if self._matrix is None:  # composed once per change, not once per frame
+            self._matrix = compose_trs(self._translation, self._rotation, self._scale)
+        return self._matrix.copy()
 
     @matrix.setter
     def matrix(self, value) -> None:
         self._translation, self._rotation, self._scale = decompose_trs(value)
+        self._matrix = None
 
     @property
     def is_identity(self) -> bool:
