@@ -4,6 +4,7 @@
 
 1. The report's practical-6 scene (examples/practical6.toml) at 1280x720.
 2. A light sweep: 1, 8, 64, 256, 1024 point lights over the same meshes, at 640x360.
+3. 2000 small meshes (per-draw overhead: the Python side of both renderers), at 640x360.
 
 Each case renders and reads back full frames with both renderers on the same context,
 alternating blocks of frames so machine noise hits both alike, and reports the median
@@ -69,6 +70,22 @@ def compare(ctx, scene, camera, width, height, budget_s, rounds):
     return statistics.median(luciole_ms), statistics.median(baseline_ms), same
 
 
+def many_meshes_scene(count: int) -> tuple[lc.Scene, lc.Camera]:
+    """``count`` small boxes in a grid, four materials, the practical-6 lights: per-draw cost."""
+    scene = lc.Scene(background=0.8)
+    box = lc.geometry.box(0.12, 0.12, 0.12)
+    presets = [lc.materials.GOLD, lc.materials.JADE, lc.materials.RUBY, lc.materials.SILVER]
+    columns = 50
+    for i in range(count):
+        x, y = (i % columns) * 0.2 - 4.9, (i // columns) * 0.2 - 3.9
+        scene.add(lc.Mesh(box, presets[(i // 10) % 4], translation=(x, y, 0)))
+    scene.add(lc.DirectionalLight(direction=(0, -1, -1), diffuse=(0.3, 0.3, 0.1), specular=0.3))
+    scene.add(lc.PointLight(position=(-8, 5, 5), diffuse=(1, 0, 0), specular=(1, 0, 0), linear=0.5))
+    scene.add(lc.PointLight(position=(8, 5, 5), diffuse=(0, 0, 1), specular=(0, 0, 1), linear=0.5))
+    camera = lc.PerspectiveCamera(fov=45.0, position=(0, 0, 12), target=(0, 0, 0))
+    return scene, camera
+
+
 def light_sweep_scene(count: int, rng) -> tuple[lc.Scene, lc.Camera]:
     scene = lc.Scene(background=0.8)
     scene.add(
@@ -106,6 +123,8 @@ def main(argv=None) -> int:
     for count in (1, 8, 64, 256, 1024):
         scene, camera = light_sweep_scene(count, rng)
         rows.append((f"light sweep: {count} point lights", scene, camera, 640, 360))
+    scene, camera = many_meshes_scene(2000)
+    rows.append(("2000 meshes, 3 lights", scene, camera, 640, 360))
     for name, scene, camera, width, height in rows:
         ours, theirs, diff = compare(ctx, scene, camera, width, height, budget_s, rounds)
         print(

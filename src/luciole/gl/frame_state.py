@@ -54,7 +54,7 @@ def build_frame_state(scene: Scene, camera: Camera | None, aspect: float) -> Fra
         raise ValidationError("render: no camera given and the scene has no scene.camera")
     if not isinstance(camera, Camera):
         raise ValidationError(f"render: expected a Camera, got {type(camera).__name__}")
-    items = []
+    meshes, models = [], []
     stack = [(scene, np.eye(4))]
     while stack:  # one pass, parents before children: each world matrix computed once
         node, parent_world = stack.pop()
@@ -62,10 +62,12 @@ def build_frame_state(scene: Scene, camera: Camera | None, aspect: float) -> Fra
             continue
         world = parent_world @ node.transform.matrix
         if isinstance(node, Mesh) and node.geometry.triangle_count:
-            model = world @ node.geometry_transform.matrix
-            normal_matrix = np.linalg.inv(model[:3, :3]).T
-            items.append(DrawItem(node, model, normal_matrix))
+            meshes.append(node)
+            models.append(world @ node.geometry_transform.matrix)
         stack.extend((child, world) for child in reversed(node.children))
+    # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
+    normals = np.linalg.inv(np.stack(models)[:, :3, :3]).transpose(0, 2, 1) if models else []
+    items = [DrawItem(*drawn) for drawn in zip(meshes, models, normals, strict=True)]
     lights = scene.lights()
     view = camera.view_matrix
     return FrameState(
