@@ -101,3 +101,10 @@ def test_scene_files_and_the_cli_choose_the_colorspace(tmp_path):
     np.testing.assert_array_equal(read_png(tmp_path / "b.png"), linear)
     with pytest.raises(SceneFileError, match="render.colorspace"):
         loads_scene(text.replace('"srgb"', '"gamma"'), path="bad.toml")
+
+
+def test_srgb_decoding_inverts_encoding():
+    from luciole.reference.color import srgb_to_linear
+
+    values = np.linspace(0.0, 1.0, 1001)
+    np.testing.assert_allclose(srgb_to_linear(linear_to_srgb(values)), values, atol=1e-6)

@@ -12,6 +12,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from luciole.lights import DirectionalLight, PointLight, SpotLight
+from luciole.reference.color import srgb_to_linear
 from luciole.reference.phong import (
     attenuation,
     diffuse_factor,
@@ -30,15 +31,6 @@ def _unit(v):
 
 
 # -- colour ---------------------------------------------------------------------------------
-def srgb_to_linear(value):
-    """sRGB decoding (IEC 61966-2-1).
-
-    ``c / 12.92`` for ``c <= 0.04045``, else ``((c + 0.055) / 1.055) ** 2.4``.
-    """
-    c = np.asarray(value, np.float64)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-
-
 def posterize(value, steps):
     """``floor(value * steps) / steps``."""
     return np.floor(np.asarray(value, np.float64) * steps) / steps
