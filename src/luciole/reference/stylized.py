@@ -1,6 +1,6 @@
 """NumPy reference of the texture sampling, cartoon texture and toon shaders (float64).
 
-Names match the GLSL chunks (``texture_sampling``, ``posterize``, ``toon_lights``). Texture
+Names match the GLSL chunks (``texture_sampling``, ``posterize``, ``toon_response``). Texture
 sampling reproduces OpenGL at the base mipmap level: ``"mipmap"`` textures are sampled like
 ``"linear"`` ones, which is what the GPU does when a texture is magnified.
 """
@@ -14,20 +14,14 @@ import numpy as np
 from luciole.lights import DirectionalLight, PointLight, SpotLight
 from luciole.reference.color import srgb_to_linear
 from luciole.reference.phong import (
+    _dot,
+    _unit,
     attenuation,
     diffuse_factor,
     shade_surface,
     specular_factor,
     spot_factor,
 )
-
-
-def _dot(a, b):
-    return np.sum(a * b, axis=-1)
-
-
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
 # -- colour ---------------------------------------------------------------------------------
