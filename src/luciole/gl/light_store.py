@@ -9,9 +9,11 @@ from __future__ import annotations
 import moderngl
 
 from luciole.gl.light_packing import LIGHT_RECORD_BYTES, PackedLights
+from luciole.gl.uniforms import set_uniform
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
 LIGHT_TEXTURE_UNIT = 0  # texture unit of the light records; materials use units >= 1
+_COUNT_UNIFORMS = ("u_directional_count", "u_point_count", "u_spot_count")
 _BLOCK_CAP_BYTES = 65536  # do not assume more than the common limit, even where allowed
 
 
@@ -27,6 +29,7 @@ class LightStore:
         self._uploaded: tuple[bool, bytes] | None = None
         self.uploads = 0
         self.in_texture = False
+        self._counts = (0, 0, 0)
 
     def defines(self, in_texture: bool) -> dict[str, object]:
         """The preprocessor definitions of the light storage variant."""
@@ -37,6 +40,7 @@ class LightStore:
     def upload(self, lights: PackedLights) -> None:
         """Send ``lights`` to the block, or to the texture if they do not fit."""
         self.in_texture = lights.count > self.capacity
+        self._counts = (lights.directional_count, lights.point_count, lights.spot_count)
         data = lights.records.tobytes()
         if self._uploaded == (self.in_texture, data):
             return
@@ -55,7 +59,9 @@ class LightStore:
         self.uploads += 1
 
     def bind(self, program: moderngl.Program) -> None:
-        """Point ``program`` (of the current variant) at the records."""
+        """Point ``program`` (of the current variant) at the records and set its counts."""
+        for name, count in zip(_COUNT_UNIFORMS, self._counts, strict=True):
+            set_uniform(program, name, count)
         if self.in_texture:
             self._texture.use(LIGHT_TEXTURE_UNIT)
             program["u_lights"].value = LIGHT_TEXTURE_UNIT

@@ -256,7 +256,6 @@ class Renderer:
         ctx.wireframe = self.wireframe
         view_projection = matrix_bytes(frame.view_projection)
         camera_position = frame.camera_position.astype(np.float32)
-        lights = frame.lights
         prepared: set[int] = set()  # programs whose per-frame uniforms are set
         previous = None  # (program, material) of the last draw: its bindings still hold
         for item in frame.draw_items:
@@ -268,9 +267,6 @@ class Renderer:
                 self.lights.bind(program)
                 program["u_view_projection"].write(view_projection)
                 set_uniform(program, "u_camera_position", camera_position)
-                set_uniform(program, "u_directional_count", lights.directional_count)
-                set_uniform(program, "u_point_count", lights.point_count)
-                set_uniform(program, "u_spot_count", lights.spot_count)
             program["u_model"].write(matrix_bytes(item.model))
             set_uniform(program, "u_normal_matrix", item.normal_matrix.T)
             if previous is None or previous[0] is not program or previous[1] is not material:
