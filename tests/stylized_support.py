@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import moderngl
 import numpy as np
 
 import luciole as lc
-from luciole.gl.frame_state import build_frame_state
 from luciole.reference import to_unorm8
 from luciole.reference.stylized import shade_material_surface
 
@@ -26,37 +24,6 @@ def front_camera(height=2.0) -> lc.OrthographicCamera:
     return lc.OrthographicCamera(height=height, position=(0, 0, 5), target=(0, 0, 0))
 
 
-def render_uv_target(renderer, scene, camera):
-    """The interpolated uv of every pixel, (H, W, 2) float32, and the covered mask (H, W)."""
-    ctx = renderer.ctx
-    width, height = renderer.size
-    frame = build_frame_state(scene, camera, width / height)
-    program = renderer.programs.get("surface.vert", "debug_uv.frag")
-    color = ctx.texture((width, height), 4, dtype="f4")
-    depth = ctx.depth_texture((width, height))
-    fbo = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
-    try:
-        fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.enable_only(moderngl.DEPTH_TEST)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        program["u_view_projection"].write(_mat(frame.view_projection))
-        for item in frame.draw_items:
-            program["u_model"].write(_mat(item.model))
-            renderer.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
-        data = np.frombuffer(fbo.read(components=4, dtype="f4"), np.float32)
-    finally:
-        fbo.release()
-        color.release()
-        depth.release()
-    target = data.reshape(height, width, 4)[::-1]
-    return target[..., :2].copy(), target[..., 3] > 0.5
-
-
-def _mat(m) -> bytes:
-    return np.ascontiguousarray(np.asarray(m).T, np.float32).tobytes()
-
-
 def expected_image(renderer, scene, camera) -> np.ndarray:
     """The NumPy reference of ``renderer.render(scene, camera)`` from the GPU's debug targets.
 
@@ -64,7 +31,7 @@ def expected_image(renderer, scene, camera) -> np.ndarray:
     cut-outs have nothing behind the cut-out surface).
     """
     debug = renderer.render_debug(scene, camera)
-    uv, _ = render_uv_target(renderer, scene, camera)
+    uv = debug.uv
     frame = debug.frame
     image = np.empty(debug.item.shape + (3,), np.float64)
     image[:] = np.clip(frame.background, 0.0, 1.0)

@@ -16,11 +16,35 @@ from luciole.validated import (
     validated_property,
 )
 
+SIDES = ("front", "back", "both")
+
+
+def _side(value, where: str) -> str:
+    if value not in SIDES:
+        raise ValidationError(f"{where}: expected one of {', '.join(map(repr, SIDES))} or None, "
+                              f"got {value!r}")  # fmt: skip
+    return value
+
 
 class Material(Animatable):
-    """Base class of all materials."""
+    """Base class of all materials.
+
+    Every material has a ``side`` (three.js's vocabulary): which faces of a mesh are drawn.
+    """
 
     name: str | None = None
+    _side: str | None = None
+
+    side = validated_property(
+        "side",
+        _side,
+        'Which faces are drawn: ``"front"`` (counter-clockwise as seen), ``"back"``, '
+        '``"both"``, or ``None`` (default, automatic): back faces are culled only where '
+        "that cannot change the picture, i.e. on closed geometry (``Geometry.closed``) "
+        "that the camera is outside of; everything else is drawn on both sides. Back faces "
+        "are lit on the side the camera sees (their normal is flipped).",
+        optional=True,
+    )
 
 
 class PhongMaterial(Material):
@@ -44,6 +68,8 @@ class PhongMaterial(Material):
     alpha_cutoff : float in [0, 1], optional
         With a texture: fragments whose texture alpha is below it are discarded (cut-outs:
         leaves, lettering); ``None`` (default) keeps every fragment. Ignored without a texture.
+    side : {"front", "back", "both"} or None
+        Which faces are drawn (see :attr:`Material.side`); ``None``: automatic.
     """
 
     def __init__(
@@ -55,9 +81,11 @@ class PhongMaterial(Material):
         texture=None,
         alpha_cutoff: float | None = None,
         *,
+        side: str | None = None,
         name: str | None = None,
     ):
         self.name = name
+        self.side = side
         self.ambient = ambient
         self.diffuse = diffuse
         self.specular = specular
@@ -72,6 +100,7 @@ class PhongMaterial(Material):
             f"shininess={self._shininess}"
             + (f", texture={self._texture!r}" if self._texture is not None else "")
             + (f", alpha_cutoff={self._alpha_cutoff}" if self._alpha_cutoff is not None else "")
+            + (f", side={self._side!r}" if self._side is not None else "")
             + ")"
         )
 
@@ -102,6 +131,7 @@ class PhongMaterial(Material):
             shininess=self._shininess,
             texture=self._texture,
             alpha_cutoff=self._alpha_cutoff,
+            side=self._side,
             name=self.name,
         )
 

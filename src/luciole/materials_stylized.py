@@ -51,6 +51,8 @@ class CartoonTextureMaterial(PhongMaterial):
         Posterize levels; usually an integer (fractions are allowed so it can be animated).
     alpha_cutoff : float in [0, 1] or None, default 0.8
         Texels with alpha below it are discarded; 0 or ``None`` keeps every fragment.
+    side : {"front", "back", "both"} or None
+        Which faces are drawn (:attr:`luciole.materials.Material.side`); ``None``: automatic.
     """
 
     def __init__(
@@ -63,6 +65,7 @@ class CartoonTextureMaterial(PhongMaterial):
         steps: float = 8,
         alpha_cutoff: float | None = 0.8,
         *,
+        side: str | None = None,
         name: str | None = None,
     ):
         if texture is None:
@@ -70,7 +73,9 @@ class CartoonTextureMaterial(PhongMaterial):
                 "CartoonTextureMaterial: a texture is required (a luciole.Texture, an image "
                 "path or an (H, W, 3|4) uint8 array)"
             )
-        super().__init__(ambient, diffuse, specular, shininess, texture, alpha_cutoff, name=name)
+        super().__init__(
+            ambient, diffuse, specular, shininess, texture, alpha_cutoff, side=side, name=name
+        )
         self.steps = steps
 
     @PhongMaterial.texture.setter
@@ -127,6 +132,8 @@ class ToonMaterial(Material):
     texture : luciole.Texture, image path or array, optional
     alpha_cutoff : float in [0, 1], optional
         With a texture: texels with alpha below it are discarded.
+    side : {"front", "back", "both"} or None
+        Which faces are drawn (:attr:`luciole.materials.Material.side`); ``None``: automatic.
     """
 
     animation_setters = {"set_bands": ("thresholds", "levels")}
@@ -148,9 +155,11 @@ class ToonMaterial(Material):
         rim_color=(0.0, 0.0, 0.0),
         texture=None,
         alpha_cutoff: float | None = None,
+        side: str | None = None,
         name: str | None = None,
     ):
         self.name = name
+        self.side = side
         self.color = color
         self.ambient = ambient
         self.set_bands(thresholds, levels)
@@ -258,6 +267,7 @@ class ToonMaterial(Material):
             rim_color=self._rim_color,
             texture=self._texture,
             alpha_cutoff=self._alpha_cutoff,
+            side=self._side,
             name=self.name,
         )
         values.update(changes)

@@ -27,16 +27,25 @@ class Geometry:
 
     ``version`` grows whenever the arrays are replaced, so the renderer uploads a geometry
     again only after it changed.
+
+    ``closed`` says whether the surface is closed and consistently wound with its front faces
+    outward (a solid): the renderer culls back faces of closed geometry by default. ``None``
+    (default) detects it from the arrays on first use; primitives and loaded files set it.
     """
 
-    def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None):
+    def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None,
+                 closed: bool | None = None):  # fmt: skip
         self.name = name
         self.id = next(_ids)
         self.version = 0
-        self.set_arrays(positions, normals, uvs, indices)
+        self.set_arrays(positions, normals, uvs, indices, closed=closed)
 
-    def set_arrays(self, positions, normals=None, uvs=None, indices=None) -> None:
-        """Replace the arrays (validated); missing normals are computed, missing uvs are 0."""
+    def set_arrays(self, positions, normals=None, uvs=None, indices=None, *,
+                   closed: bool | None = None) -> None:  # fmt: skip
+        """Replace the arrays (validated); missing normals are computed, missing uvs are 0.
+
+        ``closed`` as for the constructor (``None``: detected again from the new arrays).
+        """
         positions = _array(positions, np.float32, 3, "positions")
         n = len(positions)
         if indices is None:
@@ -53,6 +62,31 @@ class Geometry:
         uvs = _array(uvs, np.float32, 2, "uvs", rows=n)
         self.positions, self.normals, self.uvs, self.indices = positions, normals, uvs, indices
         self.version += 1
+        self._closed = None if closed is None else bool(closed)
+        self._derived: dict = {}  # values computed from the arrays, for this version
+
+    @property
+    def closed(self) -> bool:
+        """Closed, consistently wound, front faces outward (see the class docstring)."""
+        if self._closed is None:
+            self._closed = is_closed(self.positions, self.indices)
+        return self._closed
+
+    @closed.setter
+    def closed(self, value: bool | None) -> None:
+        self._closed = None if value is None else bool(value)
+
+    @property
+    def bounding_sphere(self) -> tuple[np.ndarray, float]:
+        """``(centre, radius)`` of a sphere holding every vertex (centre of the bounds)."""
+        sphere = self._derived.get("sphere")
+        if sphere is None:
+            low, high = self.bounds.astype(np.float64)
+            centre = (low + high) / 2.0
+            offsets = self.positions.astype(np.float64) - centre
+            radius = float(np.sqrt((offsets * offsets).sum(axis=1).max())) if len(offsets) else 0.0
+            sphere = self._derived["sphere"] = (centre, radius)
+        return sphere
 
     def __repr__(self) -> str:
         label = f" {self.name!r}" if self.name else ""
@@ -105,6 +139,40 @@ def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     fallback = np.array([0.0, 1.0, 0.0])
     return np.where(length > 1e-20, normals / np.maximum(length, 1e-20), fallback)
+
+
+def is_closed(positions: np.ndarray, indices: np.ndarray) -> bool:
+    """Whether the triangles bound a solid with front (counter-clockwise) faces outward.
+
+    Vertices at the same position (within 1e-6 of the extent) are welded, so uv seams and
+    split normals do not open the surface; degenerate triangles (sphere poles) are ignored.
+    Closed means every directed edge appears once and its reverse once (watertight and
+    consistently wound), and the enclosed signed volume is positive (not inside out).
+    """
+    p = np.asarray(positions, np.float64)
+    tri = np.asarray(indices, np.int64).reshape(-1, 3)
+    if not len(tri):
+        return False
+    extent = float(np.ptp(p, axis=0).max()) or 1.0
+    grid = np.round(p / (extent * 1e-6)).astype(np.int64)
+    _, weld = np.unique(grid, axis=0, return_inverse=True)
+    welded = weld.reshape(-1)[tri]
+    a, b, c = welded.T
+    welded = welded[(a != b) & (b != c) & (a != c)]
+    if not len(welded):
+        return False
+    start = welded.reshape(-1)
+    end = np.roll(welded, -1, axis=1).reshape(-1)
+    n = int(weld.max()) + 1
+    edges = np.sort(start * n + end)
+    if np.any(edges[1:] == edges[:-1]):
+        return False  # an edge used twice in the same direction: inconsistent or non-manifold
+    reverse = end * n + start
+    found = np.searchsorted(edges, reverse)
+    if np.any(found >= len(edges)) or np.any(edges[found] != reverse):
+        return False  # an edge with no opposite: a hole or a boundary
+    v0, v1, v2 = (p[tri[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->", v0, np.cross(v1, v2))) > 0.0
 
 
 def welded_vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:

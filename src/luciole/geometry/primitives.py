@@ -51,7 +51,7 @@ def plane(
     x, z = (u - 0.5) * width, (0.5 - v) * depth
     positions = np.stack([x, np.zeros_like(x), z], axis=-1)
     normals = np.broadcast_to([0.0, 1.0, 0.0], positions.shape)
-    return _geometry(positions, normals, u, v, _grid_indices(nu, nv), "plane")
+    return _geometry(positions, normals, u, v, _grid_indices(nu, nv), "plane", closed=False)
 
 
 def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry:
@@ -89,7 +89,7 @@ def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry
         uvs.append(corners_uv)
         base = 4 * k
         indices += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
-    return Geometry(positions, normals, np.concatenate(uvs), indices, name="box")
+    return Geometry(positions, normals, np.concatenate(uvs), indices, name="box", closed=True)
 
 
 def sphere(radius: float = 1.0, segments: int = 64, rings: int = 32) -> Geometry:
@@ -123,7 +123,7 @@ def sphere(radius: float = 1.0, segments: int = 64, rings: int = 32) -> Geometry
     normals[-1] = [0.0, 1.0, 0.0]
     u = _centre_pole_u(u, nu)
     indices = _grid_indices(nu, nv, pole_bottom=True, pole_top=True)
-    return _geometry(normals * radius, normals, u, v, indices, "sphere")
+    return _geometry(normals * radius, normals, u, v, indices, "sphere", closed=True)
 
 
 def cylinder(
@@ -156,7 +156,7 @@ def cylinder(
     parts = [(positions, normals, np.stack([u, v], axis=-1), _grid_indices(n, 1))]
     if _flag(caps, "caps"):
         parts += [_cap(radius, height / 2, n, up=True), _cap(radius, -height / 2, n, up=False)]
-    return _merge(parts, "cylinder")
+    return _merge(parts, "cylinder", closed=len(parts) == 3)
 
 
 def cone(
@@ -200,7 +200,7 @@ def cone(
     parts = [_drop_unused(positions, normals, side_uv, _grid_indices(n, 1, pole_top=True))]
     if _flag(cap, "cap"):
         parts.append(_cap(radius, -height / 2, n, up=False))
-    return _merge(parts, "cone")
+    return _merge(parts, "cone", closed=len(parts) == 2)
 
 
 def torus(
@@ -246,7 +246,7 @@ def torus(
     normals = np.cos(beta)[..., None] * around
     normals[..., 1] = np.sin(beta)
     positions = major * around + minor * normals
-    return _geometry(positions, normals, u, v, _grid_indices(nu, nv), "torus")
+    return _geometry(positions, normals, u, v, _grid_indices(nu, nv), "torus", closed=True)
 
 
 # -- helpers ------------------------------------------------------------------------------------
@@ -337,7 +337,7 @@ def _cap(radius: float, y: float, n: int, up: bool):
     return positions, normals, uvs, tris
 
 
-def _merge(parts, name: str) -> Geometry:
+def _merge(parts, name: str, closed: bool) -> Geometry:
     positions, normals, uvs, indices, offset = [], [], [], [], 0
     for p, n, uv, tris in parts:
         p, n, uv = (np.reshape(a, (-1, a.shape[-1])) for a in (p, n, uv))
@@ -352,12 +352,13 @@ def _merge(parts, name: str) -> Geometry:
         np.concatenate(uvs),
         np.concatenate(indices),
         name=name,
+        closed=closed,
     )
 
 
-def _geometry(positions, normals, u, v, indices, name: str) -> Geometry:
+def _geometry(positions, normals, u, v, indices, name: str, closed: bool) -> Geometry:
     uvs = np.stack([u, v], axis=-1)
-    return _merge([_drop_unused(positions, normals, uvs, indices)], name)
+    return _merge([_drop_unused(positions, normals, uvs, indices)], name, closed)
 
 
 def _drop_unused(positions, normals, uvs, indices):

@@ -7,7 +7,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.gl import visibility
+from luciole.gl.batching import DrawBatch, build_batches, instance_records
 from luciole.gl.light_packing import PackedLights, pack_lights
+from luciole.gl.material_programs import material_program
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene
@@ -15,11 +18,16 @@ from luciole.scene.scene import Scene
 
 @dataclass
 class DrawItem:
-    """One mesh to draw: its world matrix (geometry transform included) and normal matrix."""
+    """One visible mesh: its world matrix (geometry transform included), normal matrix, the
+    view depth of its bounding sphere's centre, the GL face to cull (``"back"``, ``"front"``
+    or ``None``) and whether its matrix mirrors (turns the winding over)."""
 
     mesh: Mesh
     model: np.ndarray
     normal_matrix: np.ndarray
+    depth: float = 0.0
+    cull: str | None = None
+    mirrored: bool = False
 
 
 @dataclass
@@ -35,6 +43,8 @@ class FrameState:
     draw_items: list[DrawItem]
     lights: PackedLights
     light_objects: list = field(default_factory=list)
+    batches: list[DrawBatch] = field(default_factory=list)
+    culled_count: int = 0  # meshes outside the view frustum, not drawn
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -45,8 +55,19 @@ class FrameState:
         return sum(item.mesh.geometry.triangle_count for item in self.draw_items)
 
 
-def build_frame_state(scene: Scene, camera: Camera | None, aspect: float) -> FrameState:
-    """World matrices, draw items and packed lights of ``scene`` seen by ``camera``."""
+def build_frame_state(
+    scene: Scene,
+    camera: Camera | None,
+    aspect: float,
+    *,
+    frustum_culling: bool = True,
+    instancing: bool = True,
+) -> FrameState:
+    """World matrices, visible draw items, their batches and packed lights of ``scene``.
+
+    ``frustum_culling=False`` keeps meshes outside the view; ``instancing=False`` gives
+    every mesh a batch of its own (both for comparisons: the pictures are the same).
+    """
     if not isinstance(scene, Scene):
         raise ValidationError(f"render: expected a luciole Scene, got {type(scene).__name__}")
     camera = camera if camera is not None else scene.camera
@@ -65,19 +86,60 @@ def build_frame_state(scene: Scene, camera: Camera | None, aspect: float) -> Fra
             meshes.append(node)
             models.append(world @ node.geometry_transform.matrix)
         stack.extend((child, world) for child in reversed(node.children))
-    # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
-    normals = np.linalg.inv(np.stack(models)[:, :3, :3]).transpose(0, 2, 1) if models else []
-    items = [DrawItem(*drawn) for drawn in zip(meshes, models, normals, strict=True)]
-    lights = scene.lights()
     view = camera.view_matrix
+    projection = camera.projection_matrix(aspect)
+    items, culled = _visible_items(meshes, models, view, projection @ view, frustum_culling)
+    records = instance_records(
+        np.array([i.model for i in items]).reshape(-1, 4, 4),
+        np.array([i.normal_matrix for i in items]).reshape(-1, 3, 3),
+    )
+    batches = build_batches(items, records, material_program, instancing=instancing)
+    lights = scene.lights()
     return FrameState(
         scene=scene,
         camera=camera,
         view=view,
-        projection=camera.projection_matrix(aspect),
+        projection=projection,
         camera_position=camera.world_position,
         background=scene.background,
         draw_items=items,
         lights=pack_lights(lights),
         light_objects=lights,
+        batches=batches,
+        culled_count=culled,
     )
+
+
+def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
+                   view_projection: np.ndarray, frustum_culling: bool):  # fmt: skip
+    """The draw items of the meshes the camera may see, and how many were culled."""
+    if not meshes:
+        return [], 0
+    models = np.stack(models)
+    # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
+    normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
+    spheres = [mesh.geometry.bounding_sphere for mesh in meshes]
+    centres, radii = visibility.world_spheres(
+        models, np.array([c for c, _ in spheres]), np.array([r for _, r in spheres])
+    )
+    keep = np.ones(len(meshes), bool)
+    if frustum_culling:
+        keep = visibility.in_frustum(visibility.frustum_planes(view_projection), centres, radii)
+        # Hull outlines reach a few pixels past the mesh: outlined meshes are never culled.
+        keep |= np.array([getattr(mesh, "outline", None) is not None for mesh in meshes])
+    eye = np.linalg.inv(view)[:3, 3]
+    outside = visibility.camera_outside(
+        eye, visibility.near_reach(view_projection, eye), centres, radii
+    )
+    depths = -(centres @ view[2, :3] + view[2, 3])
+    mirrored = np.linalg.det(models[:, :3, :3]) < 0.0
+    items = []
+    for index in np.flatnonzero(keep):
+        mesh = meshes[index]
+        side = getattr(mesh.material, "side", None)
+        # Closedness is only needed (and detected on first use) for the automatic side.
+        closed = side is None and bool(outside[index]) and mesh.geometry.closed
+        cull = visibility.cull_faces(side, closed, bool(outside[index]))
+        items.append(DrawItem(mesh, models[index], normals[index], float(depths[index]), cull,
+                              bool(mirrored[index])))  # fmt: skip
+    return items, int(len(meshes) - keep.sum())

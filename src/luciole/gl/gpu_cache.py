@@ -11,6 +11,7 @@ import moderngl
 import numpy as np
 
 from luciole.geometry.geometry import Geometry
+from luciole.gl.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 
 
 class VertexData(Protocol):
@@ -30,7 +31,7 @@ class GpuGeometry:
     ibo: moderngl.Buffer
     index_count: int
     owner: weakref.ref
-    vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
+    vaos: dict[tuple[int, int], moderngl.VertexArray] = field(default_factory=dict)
 
     def forget_programs(self) -> None:
         for vao in self.vaos.values():
@@ -79,22 +80,43 @@ class GeometryCache:
         self._entries: dict[int, GpuGeometry] = {}
         self.uploads = 0  # how many times geometry data was sent to the GPU (for tests/stats)
 
-    def vertex_array(self, geometry: Geometry, program: moderngl.Program) -> moderngl.VertexArray:
+    def vertex_array(
+        self,
+        geometry: Geometry,
+        program: moderngl.Program,
+        instances: tuple[moderngl.Buffer, int] | None = None,
+    ) -> moderngl.VertexArray:
+        """The vertex array of ``geometry`` for ``program`` (uploading the geometry if needed).
+
+        ``instances`` is ``(buffer, token)`` of per-instance records
+        (:data:`luciole.gl.batching.INSTANCE_FORMAT`), from
+        :class:`luciole.gl.instances.InstanceBuffers`; the array is cached under the token.
+        """
         entry = self._entries.get(geometry.id)
         if entry is None or entry.version != geometry.version:
             if entry is not None:
                 entry.release()
             entry = self._entries[geometry.id] = self._upload(geometry)
-        vao = entry.vaos.get(program.glo)
+        key = (program.glo, 0 if instances is None else instances[1])
+        vao = entry.vaos.get(key)
         if vao is None:
-            vao = entry.vaos[program.glo] = self.ctx.vertex_array(
+            content = [(entry.vbo, self._layout, *self._attributes)]
+            if instances is not None:
+                content.append((instances[0], INSTANCE_FORMAT, *INSTANCE_ATTRIBUTES))
+            vao = entry.vaos[key] = self.ctx.vertex_array(
                 program,
-                [(entry.vbo, self._layout, *self._attributes)],
+                content,
                 index_buffer=entry.ibo,
                 index_element_size=4,
                 skip_errors=self._skip_errors,
             )
         return vao
+
+    def forget_instances(self, token: int) -> None:
+        """Drop the vertex arrays reading the instance buffer of ``token`` (being freed)."""
+        for entry in self._entries.values():
+            for key in [k for k in entry.vaos if k[1] == token]:
+                entry.vaos.pop(key).release()
 
     def _upload(self, geometry: Geometry) -> GpuGeometry:
         self.uploads += 1

@@ -19,6 +19,7 @@ from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
 from luciole.gl.programs import ProgramCache
+from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.targets import SceneTarget, check_samples, check_size
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
@@ -73,10 +74,13 @@ class Renderer:
         self.colorspace = colorspace
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
+        self.surfaces = SurfaceDraws(self.ctx, self.geometries)
+        self.frustum_culling = True  # skip meshes outside the view (never changes the image)
+        self.instancing = True  # one draw per (geometry, material) (never changes the image)
         self.textures = TextureCache(self.ctx)
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
-        self.effect_chain = EffectChain(self.ctx, self.programs, self.geometries)
+        self.effect_chain = EffectChain(self.ctx, self.programs, self.surfaces)
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
@@ -116,7 +120,7 @@ class Renderer:
         """Free every GPU resource (and the context if this renderer created it)."""
         with self._current():
             self._target.release()
-            self.geometries.release()
+            self.surfaces.release()
             self.textures.release()
             self.effect_chain.release()
             self.programs.release()
@@ -206,12 +210,13 @@ class Renderer:
 
     def _draw(self, scene: Scene, camera: Camera | None, time: float | None) -> FrameState:
         start = _time.perf_counter()
+        self.last_frame = None  # it holds the last frame's materials: let freed ones go
         if time is not None:
             from luciole.animation import evaluate_frame
 
             evaluate_frame(scene, camera, time)
         width, height = self._target.size
-        frame = build_frame_state(scene, camera, width / height)
+        frame = self.frame_state(scene, camera)
         self.lights.upload(frame.lights)
         target = self._target
         target.draw.use()
@@ -223,7 +228,7 @@ class Renderer:
         # 5. custom post passes; read() and render_to() take the target's colour.
         settings = chain_settings(scene, self.effects)
         plan = self.effect_chain.plan(frame, settings)
-        self._draw_items(frame)
+        draw_calls = self._draw_items(frame)
         self.effect_chain.draw_in_scene_pass(frame, plan, (width, height))
         target.resolve()
         self.effect_chain.post_process(frame, plan, target, settings)
@@ -237,10 +242,22 @@ class Renderer:
             fullscreen.draw(program, target.encoded)
         self.last_frame = frame
         self._update_stats(frame, start)
+        self.stats["draw_calls"] = draw_calls
         self.stats["effects"] = plan.stages
-        self.geometries.collect_garbage()
+        self.surfaces.end_frame()
         self.effect_chain.collect_garbage()
         return frame
+
+    def frame_state(self, scene: Scene, camera: Camera | None = None) -> FrameState:
+        """What this renderer would draw of ``scene`` now (visible meshes, batches, lights)."""
+        width, height = self._target.size
+        return build_frame_state(
+            scene,
+            camera,
+            width / height,
+            frustum_culling=self.frustum_culling,
+            instancing=self.instancing,
+        )
 
     def render_debug(self, scene: Scene, camera: Camera | None = None, *, time=None):
         """World position, normal and draw item of every pixel (see :mod:`.debug_targets`)."""
@@ -249,7 +266,7 @@ class Renderer:
         with self._current():
             return render_debug_targets(self, scene, camera, time=time)
 
-    def _draw_items(self, frame: FrameState) -> None:
+    def _draw_items(self, frame: FrameState) -> int:
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
@@ -258,22 +275,26 @@ class Renderer:
         camera_position = frame.camera_position.astype(np.float32)
         prepared: set[int] = set()  # programs whose per-frame uniforms are set
         previous = None  # (program, material) of the last draw: its bindings still hold
-        for item in frame.draw_items:
-            material = item.mesh.material
-            spec = material_program(material)
-            program = self.lit_program(spec)
+
+        def program_for(batch) -> moderngl.Program:
+            return self.lit_program(material_program(batch.material))
+
+        def before(program: moderngl.Program, batch) -> None:
+            nonlocal previous
             if program.glo not in prepared:
                 prepared.add(program.glo)
                 self.lights.bind(program)
                 program["u_view_projection"].write(view_projection)
                 set_uniform(program, "u_camera_position", camera_position)
-            program["u_model"].write(matrix_bytes(item.model))
-            set_uniform(program, "u_normal_matrix", item.normal_matrix.T)
+            material = batch.material
             if previous is None or previous[0] is not program or previous[1] is not material:
-                spec.bind(program, material, self)  # may use shared texture units: per change
+                # may use shared texture units: bound again on every change
+                material_program(material).bind(program, material, self)
                 previous = (program, material)
-            self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
+
+        draws = self.surfaces.draw(frame.batches, program_for, before)
         ctx.wireframe = False
+        return draws
 
     def lit_program(self, spec) -> moderngl.Program:
         """The program of a material spec, in the variant reading the current light storage.
@@ -295,6 +316,8 @@ class Renderer:
             "frame_ms": (_time.perf_counter() - start) * 1000.0,
             "triangles": frame.triangle_count,
             "meshes": len(frame.draw_items),
+            "culled_meshes": frame.culled_count,
+            "instances_bytes_written": self.surfaces.instances.bytes_written,
             "directional_lights": lights.directional_count,
             "point_lights": lights.point_count,
             "spot_lights": lights.spot_count,

@@ -328,7 +328,7 @@ def _phong(spec: schema.PhongMaterialSpec, ctx: BuildContext, loc: tuple) -> mat
             raise ctx.error((*loc, "preset"), message)
         base = materials.preset(spec.preset)
     with ctx.api(loc, spec.model_fields_set):
-        return base.copy(**given_keys(spec, "ambient", "diffuse", "specular", "shininess"))
+        return base.copy(**given_keys(spec, "ambient", "diffuse", "specular", "shininess", "side"))
 
 
 @functools.singledispatch

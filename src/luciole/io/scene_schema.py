@@ -170,6 +170,9 @@ MaterialTable = Annotated[
 
 
 # -- materials ----------------------------------------------------------------------------------
+Side = Literal["front", "back", "both"]  # luciole.materials.SIDES
+
+
 class PhongMaterialSpec(Spec):
     """``PhongMaterial``: a preset, optionally overridden, or the four values."""
 
@@ -179,6 +182,7 @@ class PhongMaterialSpec(Spec):
     diffuse: Colour | None = None
     specular: Colour | None = None
     shininess: Number | None = None
+    side: Side | None = None
 
 
 def _material_ref(value: Any):

@@ -149,6 +149,7 @@ class ToonMaterialSpec(schema.Spec):
     rim_color: Colour | None = None
     texture: TextureRef | None = None
     alpha_cutoff: Number | None = None
+    side: schema.Side | None = None
 
 
 schema.register_material_kind("phong", TexturedPhongMaterialSpec)
@@ -193,16 +194,16 @@ def _cartoon(spec: CartoonTextureMaterialSpec, ctx: BuildContext, loc: tuple):
     phong = _phong_values(spec, ctx, loc)
     texture = build_texture(spec.texture, ctx, (*loc, "texture"))
     with ctx.api(loc, spec.model_fields_set):
+        options = given_keys(spec, "steps", "alpha_cutoff", "side")
         return CartoonTextureMaterial(phong.ambient, phong.diffuse, phong.specular,
-                                      phong.shininess, texture,
-                                      **given_keys(spec, "steps", "alpha_cutoff"))  # fmt: skip
+                                      phong.shininess, texture, **options)  # fmt: skip
 
 
 @build_material.register
 def _toon(spec: ToonMaterialSpec, ctx: BuildContext, loc: tuple):
     values = given_keys(spec, "color", "ambient", "thresholds", "levels", "shadow_level",
                         "specular", "shininess", "specular_threshold", "rim",
-                        "rim_threshold", "rim_color", "alpha_cutoff")  # fmt: skip
+                        "rim_threshold", "rim_color", "alpha_cutoff", "side")  # fmt: skip
     if spec.texture is not None:
         values["texture"] = build_texture(spec.texture, ctx, (*loc, "texture"))
     if isinstance(spec.ramp, TextureSpec):

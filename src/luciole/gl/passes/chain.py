@@ -21,7 +21,6 @@ import moderngl
 
 from luciole.effects import PostChain
 from luciole.gl.frame_state import FrameState
-from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.passes.fog_pass import FogPass
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.gl.passes.hull_outline import HullOutlines
@@ -30,17 +29,18 @@ from luciole.gl.passes.post_targets import PostTargets
 from luciole.gl.passes.present import present
 from luciole.gl.passes.screen_outline import ScreenOutlines
 from luciole.gl.programs import ProgramCache
+from luciole.gl.surface_draws import SurfaceDraws
 
 
 class EffectChain:
     """The GL side of outlines, fog and the underwater look for one renderer."""
 
     def __init__(self, ctx: moderngl.Context, programs: ProgramCache,
-                 geometries: GeometryCache):  # fmt: skip
+                 surfaces: SurfaceDraws):  # fmt: skip
         self.ctx = ctx
         self.fullscreen = FullscreenTriangle(ctx, programs)
         self.hull = HullOutlines(ctx, programs)
-        self.screen = ScreenOutlines(ctx, programs, geometries, self.fullscreen)
+        self.screen = ScreenOutlines(ctx, programs, surfaces, self.fullscreen)
         self.fog = FogPass(self.fullscreen)
         self._targets: PostTargets | None = None
         self.last_plan: EffectPlan | None = None  # the plan of the last frame (for tools)

@@ -29,10 +29,10 @@ import numpy as np
 
 from luciole.effects import Outline, PostChain
 from luciole.gl.frame_state import FrameState
-from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.gl.passes.post_targets import SurfaceTargets, nearest
 from luciole.gl.programs import ProgramCache
+from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.uniforms import matrix_bytes
 
 TABLE_COLUMNS = 256  # outline table texels per row (ids beyond wrap to further rows)
@@ -57,10 +57,10 @@ class ScreenOutlines:
     """The three steps above, their targets and the outline table texture."""
 
     def __init__(self, ctx: moderngl.Context, programs: ProgramCache,
-                 geometries: GeometryCache, fullscreen: FullscreenTriangle):  # fmt: skip
+                 surfaces: SurfaceDraws, fullscreen: FullscreenTriangle):  # fmt: skip
         self.ctx = ctx
         self.programs = programs
-        self.geometries = geometries
+        self.surfaces = surfaces
         self.fullscreen = fullscreen
         self.targets: SurfaceTargets | None = None
         self._table: moderngl.Texture | None = None
@@ -121,11 +121,7 @@ class ScreenOutlines:
         ctx.depth_func = "<"
         program["u_view_projection"].write(matrix_bytes(frame.view_projection))
         program["u_view"].write(matrix_bytes(frame.view))
-        for index, item in enumerate(frame.draw_items):
-            program["u_model"].write(matrix_bytes(item.model))
-            program["u_normal_matrix"].write(matrix_bytes(item.normal_matrix))
-            program["u_object_id"].value = float(index + 1)
-            self.geometries.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
+        self.surfaces.draw(frame.batches, lambda batch: program)
 
     def _upload_table(self, count: int, outlines: dict[int, Outline]) -> None:
         table = outline_table(count, outlines)

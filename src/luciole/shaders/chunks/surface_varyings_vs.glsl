@@ -1,12 +1,17 @@
-// Vertex stage of every lit program: world-space position and normal, uv.
+// Vertex stage of every surface program (lit, debug targets, screen outlines): world-space
+// position and normal, uv, and the draw item. Meshes are drawn instanced: the model and
+// normal matrices and the item index are per-instance attributes (luciole.gl.batching).
 in vec3 a_position;
 in vec3 a_normal;
 in vec2 a_uv;
 
-uniform mat4 u_model;            // object -> world
-uniform mat3 u_normal_matrix;    // inverse transpose of u_model's upper 3x3
+in mat4 i_model;          // per instance: object -> world
+in mat3 i_normal_matrix;  // per instance: inverse transpose of i_model's upper 3x3
+in float i_item;          // per instance: index of the draw item in the frame
+
 uniform mat4 u_view_projection;  // world -> clip
 
 out vec3 v_world_position;
 out vec3 v_world_normal;
 out vec2 v_uv;
+flat out float v_item;

@@ -1,0 +1,69 @@
+"""Drawing a frame's batches: one instanced call per batch, with its face-culling state.
+
+Every pass that draws the scene's surfaces (the lit pass, debug targets, the screen-outline
+buffers) goes through :class:`SurfaceDraws`, so they rasterize exactly the same fragments.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import moderngl
+
+from luciole.gl.batching import DrawBatch
+from luciole.gl.gpu_cache import GeometryCache
+from luciole.gl.instances import InstanceBuffers
+
+
+class SurfaceDraws:
+    """The geometry cache and the instance buffers of one context, and the draw loop."""
+
+    def __init__(self, ctx: moderngl.Context, geometries: GeometryCache):
+        self.ctx = ctx
+        self.geometries = geometries
+        self.instances = InstanceBuffers(ctx, on_release=geometries.forget_instances)
+
+    def draw(
+        self,
+        batches: list[DrawBatch],
+        program_for: Callable[[DrawBatch], moderngl.Program],
+        before: Callable[[moderngl.Program, DrawBatch], None] | None = None,
+    ) -> int:
+        """Draw ``batches`` in order into the bound framebuffer; returns the draw calls.
+
+        ``program_for(batch)`` picks each batch's program, ``before(program, batch)`` sets
+        its uniforms. Face culling and winding are set per batch and restored after
+        (culling off, counter-clockwise front faces).
+        """
+        ctx = self.ctx
+        culling = None
+        for batch in batches:
+            program = program_for(batch)
+            if before is not None:
+                before(program, batch)
+            if batch.cull != culling:
+                if batch.cull is None:
+                    ctx.disable(moderngl.CULL_FACE)
+                else:
+                    if culling is None:
+                        ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = batch.cull
+                culling = batch.cull
+            # A mirroring matrix turns the winding over: its outward faces are clockwise.
+            ctx.front_face = "cw" if batch.mirrored else "ccw"
+            instances = self.instances.buffer(batch.key, batch.instances)
+            vao = self.geometries.vertex_array(batch.geometry, program, instances)
+            vao.render(moderngl.TRIANGLES, instances=batch.count)
+        if culling is not None:
+            ctx.disable(moderngl.CULL_FACE)
+        ctx.front_face = "ccw"
+        return len(batches)
+
+    def end_frame(self) -> None:
+        """Free what the last frames no longer use."""
+        self.instances.end_frame()
+        self.geometries.collect_garbage()
+
+    def release(self) -> None:
+        self.instances.release()
+        self.geometries.release()
