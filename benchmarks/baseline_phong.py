@@ -1,10 +1,16 @@
-"""A minimal hand-written moderngl Phong renderer: the baseline luciole is timed against.
+"""A hand-written moderngl Phong renderer: the baseline luciole is timed against.
 
 Written the way the LearnOpenGL "multiple lights" chapter does it: one program, one pass,
 one loop per light kind with run-time counts, the full classic Phong model per light
 (ambient, diffuse and specular colours, constant-linear-quadratic attenuation, soft spot
 cone), lights in std140 uniform blocks (one per kind), the same meshes, render size and
 read-back as luciole. No scene graph, no caches, no validation, no generality beyond this.
+
+And it does what the best simple code does on heavy scenes: meshes that share a geometry
+and a material are drawn with one instanced call (model and normal matrices per instance),
+back faces of closed meshes are culled, instances outside the view frustum are skipped
+(bounding spheres against the six planes, in NumPy), and opaque draws go front to back
+(instances sorted by distance every frame, groups by their nearest instance).
 """
 
 from __future__ import annotations
@@ -17,11 +23,12 @@ MAX_DIRECTIONAL, MAX_POINT, MAX_SPOT = 16, 1024, 16  # the point block is 64 KiB
 VERTEX = """
 #version 330 core
 in vec3 a_position; in vec3 a_normal;
-uniform mat4 u_model; uniform mat3 u_normal_matrix; uniform mat4 u_view_projection;
+in mat4 i_model; in mat3 i_normal_matrix;
+uniform mat4 u_view_projection;
 out vec3 v_position; out vec3 v_normal;
 void main() {
-    vec4 w = u_model * vec4(a_position, 1.0);
-    v_position = w.xyz; v_normal = u_normal_matrix * a_normal;
+    vec4 w = i_model * vec4(a_position, 1.0);
+    v_position = w.xyz; v_normal = i_normal_matrix * a_normal;
     gl_Position = u_view_projection * w;
 }
 """
@@ -124,20 +131,52 @@ class BaselineRenderer:
         ):
             self.program[name].binding = binding
             self.blocks.append(ctx.buffer(reserve=capacity * rows * 16))
-        self.meshes = []
+        self.groups, self._buffers = [], []
         self.counts = (0, 0, 0)
 
     def set_meshes(self, items) -> None:
-        """``items``: (Geometry, 4x4 model, PhongMaterial) triples, uploaded once."""
-        self.meshes = []
+        """``items``: (Geometry, 4x4 model, PhongMaterial) triples, uploaded once, grouped by
+        shared geometry and material into instanced draws."""
+        self.release_meshes()
+        groups: dict = {}
         for geometry, model, material in items:
+            groups.setdefault((id(geometry), id(material)), (geometry, material, []))[2].append(
+                model
+            )
+        for geometry, material, models in groups.values():
             vbo = self.ctx.buffer(np.hstack([geometry.positions, geometry.normals]).astype("f4"))
             ibo = self.ctx.buffer(geometry.indices.astype("u4"))
+            models = np.array(models)
+            normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
+            records = np.hstack(
+                [
+                    models.transpose(0, 2, 1).reshape(-1, 16),
+                    normals.transpose(0, 2, 1).reshape(-1, 9),
+                ]
+            ).astype("f4")
+            instances = self.ctx.buffer(reserve=records.nbytes)
             vao = self.ctx.vertex_array(
-                self.program, [(vbo, "3f 3f", "a_position", "a_normal")], ibo
-            )
-            normal = np.linalg.inv(model[:3, :3]).T
-            self.meshes.append((vao, model, normal, material))
+                self.program,
+                [(vbo, "3f 3f", "a_position", "a_normal"),
+                 (instances, "16f 9f/i", "i_model", "i_normal_matrix")],
+                ibo,
+            )  # fmt: skip
+            closed = geometry.closed  # the baseline knows its meshes: cull where it is safe
+            low, high = geometry.bounds
+            centre = (low + high) / 2
+            radius = np.linalg.norm(geometry.positions - centre, axis=1).max()
+            scale = np.linalg.norm(models[:, :3, :3], axis=1).max(axis=1)  # TRS: column norms
+            centres = models[:, :3, :3] @ centre + models[:, :3, 3]
+            spheres = (centres, radius * scale)
+            self.groups.append((vao, instances, records, spheres, closed, material))
+            self._buffers += [vbo, ibo, instances]
+
+    def release_meshes(self) -> None:
+        for vao, *_ in self.groups:
+            vao.release()
+        for buffer in self._buffers:
+            buffer.release()
+        self.groups, self._buffers = [], []
 
     def set_lights(self, lights) -> None:
         groups = light_records(lights)
@@ -156,13 +195,31 @@ class BaselineRenderer:
         p["u_view_projection"].write(view_projection.T.astype("f4").tobytes())
         p["u_camera"].value = tuple(camera_position)
         p["u_dir_count"].value, p["u_point_count"].value, p["u_spot_count"].value = self.counts
-        for vao, model, normal, material in self.meshes:
-            p["u_model"].write(model.T.astype("f4").tobytes())
-            p["u_normal_matrix"].write(normal.T.astype("f4").tobytes())
+        m = view_projection
+        planes = np.stack([m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] + m[2],
+                           m[3] - m[2]])  # fmt: skip
+        planes /= np.linalg.norm(planes[:, :3], axis=1, keepdims=True)
+        draws = []
+        for vao, instances, records, (centres, radii), closed, material in self.groups:
+            inside = np.all(centres @ planes[:, :3].T + planes[:, 3] >= -radii[:, None], axis=1)
+            visible = np.flatnonzero(inside)
+            if not len(visible):
+                continue
+            distance = np.linalg.norm(centres[visible] - camera_position, axis=1)
+            order = visible[np.argsort(distance)]
+            instances.write(records[order].tobytes())
+            draws.append((distance.min(), vao, len(order), closed, material))
+        draws.sort(key=lambda d: d[0])
+        for _, vao, count, closed, material in draws:
+            if closed:
+                self.ctx.enable(moderngl.CULL_FACE)
+            else:
+                self.ctx.disable(moderngl.CULL_FACE)
             p["u_ka"].value = tuple(material.ambient)
             p["u_kd"].value = tuple(material.diffuse)
             p["u_ks"].value = tuple(material.specular)
             p["u_shininess"].value = max(material.shininess, 1e-4)
-            vao.render()
+            vao.render(instances=count)
+        self.ctx.disable(moderngl.CULL_FACE)
         data = self.fbo.read(components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
