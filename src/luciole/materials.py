@@ -19,7 +19,7 @@ from luciole.validated import (
 SIDES = ("front", "back", "both")
 
 
-def _side(value, where: str) -> str:
+def _as_side(value, where: str) -> str:
     if value not in SIDES:
         raise ValidationError(f"{where}: expected one of {', '.join(map(repr, SIDES))} or None, "
                               f"got {value!r}")  # fmt: skip
@@ -37,7 +37,7 @@ class Material(Animatable):
 
     side = validated_property(
         "side",
-        _side,
+        _as_side,
         'Which faces are drawn: ``"front"`` (counter-clockwise as seen), ``"back"``, '
         '``"both"``, or ``None`` (default, automatic): back faces are culled only where '
         "that cannot change the picture, i.e. on closed geometry (``Geometry.closed``) "
