@@ -38,6 +38,7 @@ def _busy_scene():
         mirrored = (-1, 1, 1) if i % 5 == 0 else (1, 1, 1)
         parent.add(lc.Mesh(geometry, material, translation=(x, 0, z), scale=mirrored))
     scene.add(lc.Mesh(monkey, checker, translation=(0, 1.2, 0.5), scale=0.6))
+    scene.add(lc.Mesh(sphere, gold, translation=(1, 4, 12)))  # behind the camera
     outlined = scene.add(lc.Mesh(box, gold, translation=(2.5, 1.2, 0)))
     outlined.outline = lc.Outline(width=2, method="hull")
     screen = scene.add(lc.Mesh(sphere, jade, translation=(-2.5, 1.2, 0)))
@@ -49,7 +50,7 @@ def _busy_scene():
     return scene, camera
 
 
-@pytest.mark.parametrize("option", ["instancing", "frustum_culling"])
+@pytest.mark.parametrize("option", ["instancing", "frustum_culling", "sort_objects"])
 def test_turning_an_optimization_off_gives_the_same_image(make_renderer, option):
     scene, camera = _busy_scene()
     renderer = make_renderer(160, 120)
@@ -60,8 +61,8 @@ def test_turning_an_optimization_off_gives_the_same_image(make_renderer, option)
     np.testing.assert_array_equal(fast, slow)
     if option == "instancing":
         assert fast_stats["draw_calls"] < renderer.stats["draw_calls"] == renderer.stats["meshes"]
-    else:
-        assert renderer.stats["culled_meshes"] == 0
+    elif option == "frustum_culling":
+        assert fast_stats["culled_meshes"] > 0 == renderer.stats["culled_meshes"]
 
 
 def test_the_same_with_msaa_and_side_both_everywhere(make_renderer):

@@ -72,6 +72,7 @@ def build_batches(
     program_of: Callable[[object], Hashable],
     *,
     instancing: bool = True,
+    sort: bool = True,
 ) -> list[DrawBatch]:
     """The frame's draws, in order.
 
@@ -86,6 +87,9 @@ def build_batches(
         What groups materials by program (their program description).
     instancing : bool
         ``False`` draws every item on its own (same order rules), for comparisons.
+    sort : bool
+        ``False`` keeps the scene's order (batches by their first item, instances in scene
+        order; transparent ones still last), like three.js's ``sortObjects = false``.
     """
     if not items:
         return []
@@ -106,7 +110,8 @@ def build_batches(
     opaque = []
     for members in groups.values():
         members = np.array(members)
-        members = members[np.argsort(depths[members], kind="stable")]
+        if sort:
+            members = members[np.argsort(depths[members], kind="stable")]
         first = items[members[0]]
         program = program_of(first.mesh.material)
         near = depths[members[0]]
@@ -114,9 +119,10 @@ def build_batches(
         material_id = id(first.mesh.material)
         nearest_material[material_id] = min(nearest_material.get(material_id, np.inf), near)
         opaque.append((program, material_id, near, members))
-    opaque.sort(key=lambda g: (nearest_program[g[0]], nearest_material[g[1]], g[2]))
+    if sort:
+        opaque.sort(key=lambda g: (nearest_program[g[0]], nearest_material[g[1]], g[2]))
     batches = [_batch(items, records, members) for *_, members in opaque]
-    far_first = sorted(transparent, key=lambda i: -depths[i])
+    far_first = sorted(transparent, key=lambda i: -depths[i]) if sort else transparent
     batches += [_batch(items, records, np.array([i]), transparent=True) for i in far_first]
     return batches
 

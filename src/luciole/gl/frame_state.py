@@ -62,11 +62,13 @@ def build_frame_state(
     *,
     frustum_culling: bool = True,
     instancing: bool = True,
+    sort_objects: bool = True,
 ) -> FrameState:
     """World matrices, visible draw items, their batches and packed lights of ``scene``.
 
     ``frustum_culling=False`` keeps meshes outside the view; ``instancing=False`` gives
-    every mesh a batch of its own (both for comparisons: the pictures are the same).
+    every mesh a batch of its own (both for comparisons: the pictures are the same);
+    ``sort_objects=False`` draws in the scene's order (see :func:`build_batches`).
     """
     if not isinstance(scene, Scene):
         raise ValidationError(f"render: expected a luciole Scene, got {type(scene).__name__}")
@@ -93,7 +95,9 @@ def build_frame_state(
         np.array([i.model for i in items]).reshape(-1, 4, 4),
         np.array([i.normal_matrix for i in items]).reshape(-1, 3, 3),
     )
-    batches = build_batches(items, records, material_program, instancing=instancing)
+    batches = build_batches(
+        items, records, material_program, instancing=instancing, sort=sort_objects
+    )
     lights = scene.lights()
     return FrameState(
         scene=scene,

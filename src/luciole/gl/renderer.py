@@ -48,8 +48,13 @@ class Renderer:
         (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
 
     Meshes are uploaded once and again only when their geometry changes; light records are
-    re-uploaded only when they change. ``render`` returns (H, W, 3) uint8 linear RGB,
-    row 0 at the top.
+    re-uploaded only when they change. Every frame, meshes outside the view are skipped
+    (``frustum_culling``), back faces are culled where that cannot change the picture (see
+    :attr:`luciole.materials.Material.side`), opaque meshes are drawn front to back grouped
+    by program and material (``sort_objects``), and meshes sharing a geometry and a material
+    are drawn with one instanced call (``instancing``); each attribute can be set to
+    ``False`` for comparisons. ``stats`` describes the last frame. ``render`` returns
+    (H, W, 3) uint8 linear RGB, row 0 at the top.
     """
 
     def __init__(
@@ -77,6 +82,7 @@ class Renderer:
         self.surfaces = SurfaceDraws(self.ctx, self.geometries)
         self.frustum_culling = True  # skip meshes outside the view (never changes the image)
         self.instancing = True  # one draw per (geometry, material) (never changes the image)
+        self.sort_objects = True  # opaque front to back, grouped by program and material
         self.textures = TextureCache(self.ctx)
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
@@ -257,6 +263,7 @@ class Renderer:
             width / height,
             frustum_culling=self.frustum_culling,
             instancing=self.instancing,
+            sort_objects=self.sort_objects,
         )
 
     def render_debug(self, scene: Scene, camera: Camera | None = None, *, time=None):
