@@ -49,7 +49,10 @@ def _stats(stats: dict, window_ms: float) -> None:
     fps = 1000.0 / window_ms if window_ms > 0 else 0.0
     imgui.text(f"frame {window_ms:.2f} ms ({fps:.1f} fps)")
     imgui.text(f"scene pass {stats.get('frame_ms', 0):.2f} ms")
-    imgui.text(f"triangles {stats.get('triangles', 0):,}   meshes {stats.get('meshes', 0)}")
+    imgui.text(
+        f"triangles {stats.get('triangles', 0):,}   meshes {stats.get('meshes', 0)}"
+        f" (+{stats.get('culled_meshes', 0)} culled, {stats.get('draw_calls', 0)} draws)"
+    )
     imgui.text(
         "lights: directional {}  point {}  spot {}".format(
             stats.get("directional_lights", 0),
