@@ -154,8 +154,9 @@ def is_closed(positions: np.ndarray, indices: np.ndarray) -> bool:
     if not len(tri):
         return False
     extent = float(np.ptp(p, axis=0).max()) or 1.0
-    grid = np.round(p / (extent * 1e-6)).astype(np.int64)
-    _, weld = np.unique(grid, axis=0, return_inverse=True)
+    grid = np.round((p - p.min(axis=0)) / (extent * 1e-6)).astype(np.int64)  # < 2**20 each
+    keys = (grid[:, 0] << 42) | (grid[:, 1] << 21) | grid[:, 2]  # one sortable integer per point
+    _, weld = np.unique(keys, return_inverse=True)
     welded = weld.reshape(-1)[tri]
     a, b, c = welded.T
     welded = welded[(a != b) & (b != c) & (a != c)]
@@ -167,12 +168,14 @@ def is_closed(positions: np.ndarray, indices: np.ndarray) -> bool:
     edges = np.sort(start * n + end)
     if np.any(edges[1:] == edges[:-1]):
         return False  # an edge used twice in the same direction: inconsistent or non-manifold
-    reverse = end * n + start
-    found = np.searchsorted(edges, reverse)
-    if np.any(found >= len(edges)) or np.any(edges[found] != reverse):
+    # With no duplicate, every edge has its opposite exactly when both sets are equal.
+    if not np.array_equal(edges, np.sort(end * n + start)):
         return False  # an edge with no opposite: a hole or a boundary
     v0, v1, v2 = (p[tri[:, k]] for k in range(3))
-    return float(np.einsum("ij,ij->", v0, np.cross(v1, v2))) > 0.0
+    cross = np.stack([v1[:, 1] * v2[:, 2] - v1[:, 2] * v2[:, 1],
+                      v1[:, 2] * v2[:, 0] - v1[:, 0] * v2[:, 2],
+                      v1[:, 0] * v2[:, 1] - v1[:, 1] * v2[:, 0]], axis=1)  # fmt: skip
+    return float(np.einsum("ij,ij->", v0, cross)) > 0.0  # six times the signed volume
 
 
 def welded_vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
