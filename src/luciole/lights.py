@@ -11,16 +11,27 @@ Blinn-Phong)::
     colour   = La*Ka + diffuse*Ld*Kd + specular*Ls*Ks
 
 Point and spot lights multiply all three terms (ambient included) by the attenuation
-``1 / (constant + linear*d + quadratic*d^2)`` with ``d = |position - P|``. Spot lights
+``1 / (constant + linear*d + quadratic*d^2)`` with ``d = |position - P|``, and add nothing at
+all where ``d >= range`` (see :func:`automatic_range` for the default range). Spot lights
 multiply the diffuse and specular terms by the cone factor
 ``clamp((cos_theta - cos(outer)) / (cos(inner) - cos(outer)), 0, 1)`` with
 ``cos_theta = L . -direction``; with ``inner == outer`` it is a hard cut-off (1 inside, 0
 outside). The sum over all lights is clamped to [0, 1] (linear colour, no gamma).
 
 Positions and directions are in the light node's local space and follow its parents.
+
+**Ranges.** The attenuation never reaches zero, so without a range every light would have to
+be evaluated at every pixel. A point or spot light's ``range`` is the distance from which it
+adds nothing (``d >= range``; the formula is unchanged for ``d < range``): ``None`` (the
+default) means :func:`automatic_range`, where the light's strongest colour times its
+attenuation stays below half of one 8-bit step (:data:`AUTOMATIC_RANGE_THRESHOLD`, 1/510),
+and ``math.inf`` means never cut. The renderer uses the ranges to shade each pixel with only
+the lights that reach it (clustered shading).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -31,6 +42,57 @@ from luciole.validated import colour_property, member_property, validated_proper
 
 _ATTENUATION = ("constant", "linear", "quadratic")
 _CONE = ("inner_angle", "outer_angle")
+
+#: The automatic range ends where the light's strongest colour times its attenuation falls to
+#: half of one 8-bit step, so cutting the light there changes no pixel by more than that.
+AUTOMATIC_RANGE_THRESHOLD = 1.0 / 510.0
+
+
+def automatic_range(light: PointLight) -> float:
+    """The distance from which ``light`` adds less than :data:`AUTOMATIC_RANGE_THRESHOLD`.
+
+    With ``m`` the largest component of ``ambient``, ``diffuse`` and ``specular`` and
+    ``T = 1/510``, it is the smallest ``d >= 0`` with ``m / (c + l*d + q*d^2) <= T``::
+
+        K = m / T
+        range = 0                                       if c >= K (dim everywhere, m = 0 too)
+              = inf                                     if l = q = 0 and c < K
+              = 2*(K - c) / (l + sqrt(l^2 + 4*q*(K - c)))   otherwise (the positive root)
+
+    So a range of 0 means the light adds nothing anywhere, and ``linear = 0.5`` with a white
+    light gives about 1018 scene units. The bound holds per light: ``n`` lights cut this way
+    change a pixel by at most ``n / 510``. The ``range`` property (not ``None``) overrides it;
+    :attr:`PointLight.effective_range` gives whichever applies.
+    """
+    strongest = max(light._ambient.max(), light._diffuse.max(), light._specular.max())
+    return float(automatic_ranges(strongest, light._constant, light._linear, light._quadratic))
+
+
+def automatic_ranges(strongest, constant, linear, quadratic) -> np.ndarray:
+    """:func:`automatic_range` of many lights at once from their largest colour component and
+    attenuation coefficients (arrays that broadcast; the result is float64)."""
+    strongest, c, l, q = np.broadcast_arrays(
+        *(np.asarray(v, np.float64) for v in (strongest, constant, linear, quadratic))
+    )
+    excess = strongest / AUTOMATIC_RANGE_THRESHOLD - c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = 2.0 * excess / (l + np.sqrt(l * l + 4.0 * q * np.maximum(excess, 0.0)))
+    return np.where(excess <= 0.0, 0.0, np.where((l == 0.0) & (q == 0.0), np.inf, root))
+
+
+def _range(value, where: str) -> float:
+    if isinstance(value, (bool, np.bool_, str)):
+        raise ValidationError(f"{where}: {_RANGE_EXPECTED}, got {value!r}")
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{where}: {_RANGE_EXPECTED}, got {value!r}") from None
+    if math.isnan(number) or number < 0.0:
+        raise ValidationError(f"{where}: {_RANGE_EXPECTED}, got {number}")
+    return number
+
+
+_RANGE_EXPECTED = "expected a distance >= 0, math.inf (never cut) or None (automatic)"
 
 
 def _direction(value, name: str) -> np.ndarray:
@@ -84,7 +146,8 @@ class PointLight(Light):
     """A light at ``position`` (the node's translation) radiating in all directions.
 
     All three terms are scaled by ``1 / (constant + linear*d + quadratic*d^2)``; the three
-    coefficients are >= 0 and not all zero.
+    coefficients are >= 0 and not all zero. From ``d >= range`` on the light adds nothing;
+    ``range=None`` (the default) is :func:`automatic_range`, ``math.inf`` never cuts.
     """
 
     def __init__(
@@ -96,11 +159,13 @@ class PointLight(Light):
         constant: float = 1.0,
         linear: float = 0.0,
         quadratic: float = 0.0,
+        range: float | None = None,
         **kw,
     ):
         kw.setdefault("translation", position)
         super().__init__(ambient, diffuse, specular, **kw)
         self.set_attenuation(constant, linear, quadratic)
+        self.range = range
 
     @property
     def position(self) -> np.ndarray:
@@ -145,6 +210,19 @@ class PointLight(Light):
         _ATTENUATION,
         "Quadratic term ``q`` of the attenuation (per squared scene unit), >= 0.",
     )
+    range = validated_property(
+        "range",
+        _range,
+        "Distance (scene units) from which the light adds nothing (``d >= range``): a number "
+        ">= 0 (0: nowhere), ``math.inf`` (never cut) or ``None`` (default: "
+        ":func:`automatic_range`, recomputed from the current colours and attenuation).",
+        optional=True,
+    )
+
+    @property
+    def effective_range(self) -> float:
+        """``range``, or :func:`automatic_range` when it is ``None`` (scene units, may be inf)."""
+        return automatic_range(self) if self._range is None else self._range
 
 
 class SpotLight(PointLight):
@@ -152,7 +230,7 @@ class SpotLight(PointLight):
 
     ``inner_angle`` and ``outer_angle`` are half-angles from the axis in degrees, in (0, 90],
     ``inner_angle <= outer_angle``. Between them the light fades linearly in cosine; equal
-    angles give the report's hard cut-off.
+    angles give the report's hard cut-off. ``range`` is a point light's.
     """
 
     def __init__(
@@ -167,9 +245,12 @@ class SpotLight(PointLight):
         quadratic: float = 0.0,
         inner_angle: float = 20.0,
         outer_angle: float = 30.0,
+        range: float | None = None,
         **kw,
     ):
-        super().__init__(position, ambient, diffuse, specular, constant, linear, quadratic, **kw)
+        super().__init__(
+            position, ambient, diffuse, specular, constant, linear, quadratic, range, **kw
+        )
         self.direction = direction
         self.set_cone(inner_angle, outer_angle)
 

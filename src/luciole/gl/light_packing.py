@@ -6,13 +6,18 @@ directional or point light needs only the first four (the spot axis and cone com
 * records are sorted by kind (directional, point, spot) and the shader runs one loop per kind
   with run-time counts, each doing only that kind's work;
 * a directional light's ``position`` is the unit vector *to* the light (``-direction``);
+* ``range`` is the effective range (:attr:`~luciole.lights.PointLight.effective_range`),
+  :data:`INFINITE_RANGE` when the light is never cut (and for directional lights), read with
+  the position because the range test comes first;
 * the cone is ``clamp(dot(L, spot_axis) * cone_scale + cone_bias, 0, 1)``: the CPU turns the
   half-angles into ``scale = 1 / (cos_inner - cos_outer)`` and ``bias = -cos_outer * scale``
-  (a hard cut-off uses a transition :data:`HARD_EDGE` wide in cosine).
+  (a hard cut-off uses a transition :data:`HARD_EDGE` wide in cosine);
+* the last texel has three spare components for future per-light data.
 
 The records go to a std140 uniform block when they fit (fast on every driver), otherwise to
 an RGBA32F data texture read with ``texelFetch`` (unbounded): the shader is compiled for both
-and the renderer picks per frame, so the light count never causes a recompile.
+and the renderer picks per frame, so the light count never causes a recompile. Per frame the
+renderer may reorder the records within each kind (:mod:`luciole.gl.clusters`).
 """
 
 from __future__ import annotations
@@ -21,28 +26,38 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.lights import DirectionalLight, Light, PointLight, SpotLight, automatic_ranges
 from luciole.shaders.compose import GENERATED_CHUNKS
 
 # (field, texel, swizzle): the single source of truth for the record layout.
 LIGHT_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("position", 0, "xyz"),
-    ("constant", 0, "w"),
+    ("range", 0, "w"),
     ("ambient", 1, "xyz"),
-    ("linear", 1, "w"),
+    ("constant", 1, "w"),
     ("diffuse", 2, "xyz"),
-    ("quadratic", 2, "w"),
+    ("linear", 2, "w"),
     ("specular", 3, "xyz"),
-    ("cone_scale", 3, "w"),
+    ("quadratic", 3, "w"),
     ("spot_axis", 4, "xyz"),
-    ("cone_bias", 4, "w"),
+    ("cone_scale", 4, "w"),
+    ("cone_bias", 5, "x"),
 )
 LIGHT_TEXELS = 1 + max(texel for _, texel, _ in LIGHT_LAYOUT)
 LIGHT_RECORD_BYTES = LIGHT_TEXELS * 16
 LIGHTS_PER_ROW = 256  # data-texture layout: this many records per texture row
 HARD_EDGE = 1e-6  # width, in cosine, of a hard cut-off's transition
+#: The stored range of a light that is never cut: the largest float32, so ``d < range`` holds
+#: for every finite distance without relying on IEEE infinity in GLSL.
+INFINITE_RANGE = float(np.finfo(np.float32).max)
 _OFFSETS = {name: texel * 4 + "xyzw".index(sw[0]) for name, texel, sw in LIGHT_LAYOUT}
 _SIZES = {name: len(sw) for name, _, sw in LIGHT_LAYOUT}
+
+
+def field_slice(name: str) -> slice:
+    """The columns of field ``name`` in a record row (``records[:, field_slice("range")]``)."""
+    start = _OFFSETS[name]
+    return slice(start, start + _SIZES[name])
 
 
 @dataclass
@@ -89,36 +104,40 @@ def light_kind(light: Light) -> int:
 def pack_lights(lights: list[Light]) -> PackedLights:
     """Pack ``lights`` (world-space values taken now) into records sorted by kind."""
     lights = sorted(lights, key=light_kind)  # stable: scene order within a kind
+    kinds = [light_kind(light) for light in lights]
+    counts = [kinds.count(kind) for kind in (0, 1, 2)]
     records = np.zeros((len(lights), LIGHT_TEXELS * 4), np.float64)
-    counts = [0, 0, 0]
-    for row, light in zip(records, lights, strict=True):
-        _put(row, "ambient", light.ambient)
-        _put(row, "diffuse", light.diffuse)
-        _put(row, "specular", light.specular)
-        if isinstance(light, PointLight):
-            _put(row, "position", light.world_position)
-            _put(row, "constant", light.constant)
-            _put(row, "linear", light.linear)
-            _put(row, "quadratic", light.quadratic)
-            if isinstance(light, SpotLight):
-                counts[2] += 1
-                _put(row, "spot_axis", -light.world_direction)
-                scale, bias = cone_coefficients(light.inner_angle, light.outer_angle)
-                _put(row, "cone_scale", scale)
-                _put(row, "cone_bias", bias)
-            else:
-                counts[1] += 1
-        elif isinstance(light, DirectionalLight):
-            counts[0] += 1
-            _put(row, "position", -light.world_direction)
-        else:
-            raise TypeError(f"unsupported light type {type(light).__name__}")
+    # One NumPy assignment per field, not one per light and field: this runs every frame.
+    first_point, first_spot = counts[0], counts[0] + counts[1]
+    suns, lamps, spots = lights[:first_point], lights[first_point:], lights[first_spot:]
+
+    def put(name: str, first: int, values) -> None:
+        if values:
+            column = np.asarray(values, np.float64).reshape(len(values), -1)
+            records[first : first + len(values), field_slice(name)] = column
+
+    for name in ("ambient", "diffuse", "specular"):
+        put(name, 0, [getattr(light, name) for light in lights])
+    put("position", 0, [-light.world_direction for light in suns])
+    put("range", 0, [INFINITE_RANGE] * len(suns))
+    put("position", first_point, [light.world_position for light in lamps])
+    for name in ("constant", "linear", "quadratic"):
+        put(name, first_point, [getattr(light, name) for light in lamps])
+    if lamps:  # the automatic ranges in one vectorized call, from the columns just written
+        rows = records[first_point:]
+        given = np.array([np.nan if light.range is None else light.range for light in lamps])
+        colours = np.hstack([rows[:, field_slice(n)] for n in ("ambient", "diffuse", "specular")])
+        automatic = automatic_ranges(
+            colours.max(axis=1),
+            *(rows[:, _OFFSETS[n]] for n in ("constant", "linear", "quadratic")),
+        )
+        ranges = np.where(np.isnan(given), automatic, given)
+        rows[:, _OFFSETS["range"]] = np.minimum(ranges, INFINITE_RANGE)
+    put("spot_axis", first_spot, [-light.world_direction for light in spots])
+    cones = [cone_coefficients(light.inner_angle, light.outer_angle) for light in spots]
+    put("cone_scale", first_spot, [scale for scale, _ in cones])
+    put("cone_bias", first_spot, [bias for _, bias in cones])
     return PackedLights(records.astype(np.float32), *counts)
-
-
-def _put(row: np.ndarray, name: str, value) -> None:
-    start = _OFFSETS[name]
-    row[start : start + _SIZES[name]] = value
 
 
 def light_record_glsl() -> str:

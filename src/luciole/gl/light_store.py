@@ -2,23 +2,56 @@
 
 Every lit program is compiled in two variants, one per storage, at the same time, so a
 scene that grows past the block's capacity switches variant without compiling anything.
+
+Each frame the store also plans the lights for the camera (:func:`~luciole.gl.clusters.
+plan_lights`): records are reordered so that each kind's global lights come first and lights
+that reach nothing visible are left out, and when the per-cluster lists pay off they are
+uploaded (:mod:`~luciole.gl.cluster_textures`) and ``u_clustered`` is set. ``clustering =
+False`` loops every fragment over every light, in scene order, as before clusters.
 """
 
 from __future__ import annotations
 
-import moderngl
+import time
 
+import moderngl
+import numpy as np
+
+from luciole.gl.cluster_textures import ClusterTextures
+from luciole.gl.clusters import ClusterSettings, LightPlan, plan_lights
 from luciole.gl.light_packing import LIGHT_RECORD_BYTES, PackedLights
 from luciole.gl.uniforms import set_uniform
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
 LIGHT_TEXTURE_UNIT = 0  # texture unit of the light records; materials use units >= 1
-_COUNT_UNIFORMS = ("u_directional_count", "u_point_count", "u_spot_count")
+_COUNT_UNIFORMS = (
+    "u_directional_count",
+    "u_point_count",
+    "u_spot_count",
+    "u_global_point_count",
+    "u_global_spot_count",
+)
 _BLOCK_CAP_BYTES = 65536  # do not assume more than the common limit, even where allowed
 
 
 class LightStore:
-    """Uploads packed lights where the shaders read them; re-uploads only on change."""
+    """Uploads packed lights where the shaders read them; re-uploads only on change.
+
+    Attributes
+    ----------
+    clustering : bool, default True
+        Plan the lights per frame and use cluster lists when they are shorter than looping
+        over every light. False: every fragment loops over every light (for comparisons).
+    cluster_settings : ClusterSettings
+        Tile size, depth slices and the decision threshold.
+    stats : dict
+        Of the last upload: ``clustered`` (bool), ``cluster_grid`` ((tiles across, tiles up,
+        slices) or None), ``global_lights``, ``clustered_lights``, ``culled_lights`` (point
+        and spot lights looped by every fragment, listed in clusters, left out),
+        ``cluster_lights_max`` and ``cluster_lights_mean`` (list lengths over clusters),
+        ``cluster_indices`` (list entries), ``cluster_estimate`` (the expected list length
+        per pixel the decision used, or None) and ``cluster_ms`` (CPU time of the planning).
+    """
 
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
@@ -29,7 +62,11 @@ class LightStore:
         self._uploaded: tuple[bool, bytes] | None = None
         self.uploads = 0
         self.in_texture = False
-        self._counts = (0, 0, 0)
+        self._counts = (0, 0, 0, 0, 0)
+        self.clustering = True
+        self.cluster_settings = ClusterSettings()
+        self.clusters = ClusterTextures(ctx)
+        self.stats: dict = {}
 
     def defines(self, in_texture: bool) -> dict[str, object]:
         """The preprocessor definitions of the light storage variant."""
@@ -37,15 +74,43 @@ class LightStore:
             return {"LIGHTS_IN_TEXTURE": 1}
         return {"LIGHT_BLOCK_CAPACITY": self.capacity}
 
-    def upload(self, lights: PackedLights) -> None:
-        """Send ``lights`` to the block, or to the texture if they do not fit."""
-        self.in_texture = lights.count > self.capacity
-        self._counts = (lights.directional_count, lights.point_count, lights.spot_count)
-        data = lights.records.tobytes()
+    def upload(self, frame, viewport: tuple[int, int]) -> None:
+        """Send the lights of ``frame`` (a FrameState) for a ``viewport`` (width, height) in
+        pixels: the records to the block, or to the texture if they do not fit, and the
+        cluster lists when they are used."""
+        start = time.perf_counter()
+        lights: PackedLights = frame.lights
+        if self.clustering:
+            plan = plan_lights(
+                lights, frame.view, frame.projection, viewport, self.cluster_settings
+            )
+            if plan.lists is not None and not self.clusters.fits(plan.lists):
+                plan.lists = None  # beyond this context's texture size: loop over all
+            records = lights.records[plan.order]
+        else:
+            plan = LightPlan(
+                np.arange(lights.count), lights.point_count, lights.spot_count, 0, 0, 0
+            )
+            records = lights.records
+        self.clusters.upload(plan.lists, frame.view)
+        self._counts = (
+            lights.directional_count,
+            plan.point_count,
+            plan.spot_count,
+            plan.global_point_count,
+            plan.global_spot_count,
+        )
+        self._store_records(records)
+        self.stats = _stats(plan, (time.perf_counter() - start) * 1000.0)
+
+    def _store_records(self, records: np.ndarray) -> None:
+        count = len(records)
+        self.in_texture = count > self.capacity
+        data = np.ascontiguousarray(records).tobytes()
         if self._uploaded == (self.in_texture, data):
             return
         if self.in_texture:
-            rows = lights.texture_rows()
+            rows = PackedLights(records, 0, count, 0).texture_rows()
             height, width, _ = rows.shape
             if self._texture is None or self._texture.size != (width, height):
                 if self._texture is not None:
@@ -59,7 +124,8 @@ class LightStore:
         self.uploads += 1
 
     def bind(self, program: moderngl.Program) -> None:
-        """Point ``program`` (of the current variant) at the records and set its counts."""
+        """Point ``program`` (of the current variant) at the records, set its counts and
+        the cluster lookup's uniforms and textures."""
         for name, count in zip(_COUNT_UNIFORMS, self._counts, strict=True):
             set_uniform(program, name, count)
         if self.in_texture:
@@ -70,8 +136,30 @@ class LightStore:
             if block is not None:
                 block.binding = LIGHT_BLOCK_BINDING
             self._block.bind_to_uniform_block(LIGHT_BLOCK_BINDING)
+        self.clusters.bind(program)
 
     def release(self) -> None:
         self._block.release()
         if self._texture is not None:
             self._texture.release()
+        self.clusters.release()
+
+
+def _stats(plan: LightPlan, milliseconds: float) -> dict:
+    lists = plan.lists
+    counts = lists.counts() if lists is not None else None
+    return {
+        "clustered": lists is not None,
+        "cluster_grid": None if lists is None else (*lists.tiles, lists.slices),
+        "global_lights": plan.global_point_count + plan.global_spot_count,
+        "clustered_lights": plan.point_count
+        + plan.spot_count
+        - plan.global_point_count
+        - plan.global_spot_count,
+        "culled_lights": plan.culled_count,
+        "cluster_lights_max": 0 if counts is None else int(counts.max()),
+        "cluster_lights_mean": 0.0 if counts is None else float(counts.mean()),
+        "cluster_indices": 0 if lists is None else len(lists.indices),
+        "cluster_estimate": plan.estimate,
+        "cluster_ms": milliseconds,
+    }

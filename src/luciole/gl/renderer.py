@@ -223,7 +223,7 @@ class Renderer:
             evaluate_frame(scene, camera, time)
         width, height = self._target.size
         frame = self.frame_state(scene, camera)
-        self.lights.upload(frame.lights)
+        self.lights.upload(frame, (width, height))
         target = self._target
         target.draw.use()
         self.ctx.viewport = (0, 0, width, height)

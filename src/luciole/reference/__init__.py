@@ -7,6 +7,8 @@ These are the oracle the tests compare GPU images with; they are written from th
 from luciole.reference.phong import (
     attenuation,
     diffuse_factor,
+    point_falloff,
+    range_factor,
     shade_directional_light,
     shade_point_light,
     shade_spot_light,
@@ -19,6 +21,8 @@ from luciole.reference.phong import (
 __all__ = [
     "attenuation",
     "diffuse_factor",
+    "point_falloff",
+    "range_factor",
     "shade_directional_light",
     "shade_point_light",
     "shade_spot_light",

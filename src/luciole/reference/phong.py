@@ -24,6 +24,17 @@ def attenuation(distance, constant, linear, quadratic):
     return 1.0 / (constant + linear * d + quadratic * d * d)
 
 
+def range_factor(distance, light_range):
+    """1 where ``distance < light_range``, else 0: beyond its range a light adds nothing."""
+    return (np.asarray(distance, np.float64) < light_range).astype(np.float64)
+
+
+def point_falloff(light: PointLight, distance):
+    """The attenuation of a point or spot light, 0 from its effective range on."""
+    falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+    return falloff * range_factor(distance, light.effective_range)
+
+
 def spot_factor(cos_theta, cos_inner, cos_outer):
     """``clamp((cos_theta - cos_outer) / (cos_inner - cos_outer), 0, 1)``; hard when equal."""
     cos_theta = np.asarray(cos_theta, np.float64)
@@ -75,19 +86,24 @@ def _point_terms(light: PointLight, position):
 
 def shade_point_light(light: PointLight, material, position, normal, to_camera):
     to_light, distance = _point_terms(light, position)
-    falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+    falloff = point_falloff(light, distance)
     ones = np.ones(np.shape(position)[:-1])
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, ones)
 
 
 def shade_spot_light(light: SpotLight, material, position, normal, to_camera):
     to_light, distance = _point_terms(light, position)
-    falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+    falloff = point_falloff(light, distance)
     cos_theta = _dot(to_light, -light.world_direction)
     spot = spot_factor(
         cos_theta, np.cos(np.radians(light.inner_angle)), np.cos(np.radians(light.outer_angle))
     )
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, spot)
+
+
+def _reaches_any(light: PointLight, position) -> bool:
+    distance = np.linalg.norm(light.world_position - position.reshape(-1, 3), axis=-1)
+    return bool(distance.size) and float(distance.min()) < light.effective_range
 
 
 def shade_surface(lights, material, position, normal, camera_position, *, clamp=True):
@@ -100,6 +116,8 @@ def shade_surface(lights, material, position, normal, camera_position, *, clamp=
     to_camera = _unit(np.asarray(camera_position, np.float64) - position)
     color = np.zeros(position.shape, np.float64)
     for light in lights:
+        if isinstance(light, PointLight) and not _reaches_any(light, position):
+            continue  # adds exactly nothing: skipping it only saves time
         if isinstance(light, SpotLight):
             color += shade_spot_light(light, material, position, normal, to_camera)
         elif isinstance(light, PointLight):

@@ -16,8 +16,8 @@ from luciole.reference.color import srgb_to_linear
 from luciole.reference.phong import (
     _dot,
     _unit,
-    attenuation,
     diffuse_factor,
+    point_falloff,
     shade_surface,
     specular_factor,
     spot_factor,
@@ -164,7 +164,7 @@ def shade_toon_light(light, material, position, normal, to_camera, tint=1.0):
         offset = light.world_position - position
         distance = np.linalg.norm(offset, axis=-1)
         to_light = offset / distance[..., None]
-        falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
+        falloff = point_falloff(light, distance)
         spot = np.ones(shape)
         if isinstance(light, SpotLight):
             spot = spot_factor(

@@ -8,6 +8,7 @@
 #include "attenuation"
 #include "cone_factor"
 #include "phong_terms"
+#include "cluster_lookup"
 #include "light_response"
 #include "phong_response"
 #include "light_loop"

@@ -10,6 +10,7 @@
 #include "phong_terms"
 #include "texture_sampling"
 #include "toon_material"
+#include "cluster_lookup"
 #include "light_response"
 #include "toon_response"
 #include "light_loop"
