@@ -34,6 +34,8 @@ from pathlib import Path
 import bench_scenes
 import numpy as np
 from baseline_phong import BaselineRenderer
+from peer_scene import describe_frame
+from peers import PeerUnavailableError, available_peers, open_peer
 
 import luciole as lc
 from luciole.gl.context import create_context
@@ -52,20 +54,26 @@ def time_frames(render, frames: int) -> list[float]:
     return times
 
 
-def alternate(renderers: dict, budget_s: float, rounds: int) -> dict[str, float]:
+def alternate(renderers: dict, budget_s: float, rounds: int):
     """Median ms per frame of each ``name -> render()``, blocks of frames taking turns.
 
-    Each block is sized so that every renderer spends about ``budget_s`` seconds per round
-    (at least 2 frames, at most 40).
+    A value may also be a timer, an object whose ``time_frames(n)`` renders ``n`` frames and
+    returns their times (a peer in its own process times itself). Each block is sized so
+    that every renderer spends about ``budget_s`` seconds per round (2 to 40 frames).
+    Returns ``(medians, samples)``.
     """
-    for render in renderers.values():
-        render()  # warm-up: compile, upload
-    probe = sum(time_frames(render, 1)[0] for render in renderers.values()) / 1000.0
-    frames = max(2, min(40, round(budget_s * len(renderers) / probe)))
-    times: dict[str, list[float]] = {name: [] for name in renderers}
+    timers = {
+        name: (r.time_frames if hasattr(r, "time_frames") else lambda n, r=r: time_frames(r, n))
+        for name, r in renderers.items()
+    }
+    for timer in timers.values():
+        timer(1)  # warm-up: compile, upload
+    probe = sum(timer(1)[0] for timer in timers.values()) / 1000.0
+    frames = max(2, min(40, round(budget_s * len(timers) / probe)))
+    times: dict[str, list[float]] = {name: [] for name in timers}
     for _ in range(rounds):
-        for name, render in renderers.items():
-            times[name] += time_frames(render, frames)
+        for name, timer in timers.items():
+            times[name] += timer(frames)
     return {name: statistics.median(t) for name, t in times.items()}, times
 
 
@@ -88,39 +96,36 @@ def against_baseline(ctx, scene, camera, width, height, peers, budget_s, rounds)
         "baseline": lambda: baseline.render(view_projection, eye),
     }
     made = []
-    for name, peer_class in peers.items():
+    if peers:
+        description = describe_frame(scene, camera, width, height)
+    for name in peers:
         try:
-            peer = peer_class(width, height)
-            peer.set_scene(items, every.light_objects, camera)
-        except Exception as exc:  # a peer that cannot draw this scene gets a note, not a crash
-            print(f"#   {name}: skipped on this scene ({type(exc).__name__}: {exc})")
+            handle = open_peer(name, description)
+        except PeerUnavailableError as exc:  # a case past a peer's limits: a note, no crash
+            print(f"#   {name} on this scene: {exc}")
             continue
-        made.append(peer)
-        renderers[name] = peer.render
+        made.append(handle)
+        renderers[name] = handle
     medians, samples = alternate(renderers, budget_s, rounds)
     diff = int(np.abs(renderer.render(scene, camera).astype(int) - renderers["baseline"]()).max())
     stats = dict(renderer.stats)
-    for peer in made:
-        peer.release()
+    for handle in made:
+        handle.release()
     baseline.release_meshes()
     renderer.release()
     return medians, samples, diff, stats
 
 
-def load_peers(enabled: bool) -> dict:
+def load_peers(enabled: bool) -> list[str]:
+    """The names of the peers that can run here (a line for each one that cannot)."""
     if not enabled:
-        return {}
-    try:
-        import peers
-    except ImportError as exc:
-        print(f"# peers: not available ({exc})")
-        return {}
-    found = {}
-    for name, entry in peers.available_peers().items():
+        return []
+    found = []
+    for name, entry in available_peers().items():
         if isinstance(entry, str):
             print(f"# {name}: not timed ({entry})")
         else:
-            found[name] = entry
+            found.append(name)
     return found
 
 
@@ -134,8 +139,7 @@ def main(argv=None) -> int:
     ctx = create_context()
     info = lc.Renderer(8, 8, ctx=ctx).info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | backend {info['backend']}")
-    peers = load_peers(not args.no_peers)
-    peer_names = list(peers)
+    peer_names = load_peers(not args.no_peers)
 
     def selected(name: str) -> bool:
         return args.only is None or args.only in name
@@ -160,7 +164,7 @@ def main(argv=None) -> int:
             continue
         scene, camera = build()
         medians, samples, diff, _ = against_baseline(
-            ctx, scene, camera, width, height, peers if with_peers else {}, budget_s, rounds
+            ctx, scene, camera, width, height, peer_names if with_peers else [], budget_s, rounds
         )
         ours, theirs = medians["luciole"], medians["baseline"]
         line = f"{name:<40}{f'{width}x{height}':>10}{ours:>10.1f}{theirs:>10.1f}"
@@ -170,21 +174,17 @@ def main(argv=None) -> int:
                      else f"{'-':>10}{'-':>7}")  # fmt: skip
         print(line + f"{diff:>6d}")
         sys.stdout.flush()
-    ranged_rows(ctx, budget_s, rounds, selected)
+    ranged_rows(ctx, budget_s, rounds, selected, peer_names)
     print("ratio = luciole / other median ms per frame (render + read-back); lower is better.")
     print("± = half the interquartile range of luciole's frame times over its median.")
     print("diff = largest 8-bit channel difference between luciole's and the baseline's image.")
     return 0
 
 
-def ranged_rows(ctx, budget_s, rounds, selected) -> None:
-    """Ranged lights: luciole against itself with 8 ranged lights on the same scene."""
+def ranged_rows(ctx, budget_s, rounds, selected, peer_names) -> None:
+    """Ranged lights: luciole against itself with 8 ranged lights on the same scene, and the
+    peers on the 1024- and 4096-light scenes."""
     if not selected("ranged lights"):
-        return
-    try:
-        lc.PointLight(range=1.0)
-    except TypeError:
-        print("# ranged lights: this luciole has no light range yet")
         return
     width, height = 1280, 720
     cases = {
@@ -193,18 +193,39 @@ def ranged_rows(ctx, budget_s, rounds, selected) -> None:
         "4096 ranged": bench_scenes.ranged_lights(4096),
         "1024 range=inf": bench_scenes.ranged_lights(1024, math.inf),
     }
-    renderers = {}
+    renderers, made = {}, []
     for name, (scene, camera) in cases.items():
         renderer = lc.Renderer(width, height, ctx=ctx)
         renderers[name] = lambda r=renderer, s=scene, c=camera: r.render(s, c)
+        made.append(renderer)
+    handles = []
+    for case in ("1024 ranged", "4096 ranged"):
+        scene, camera = cases[case]
+        for peer in peer_names:
+            try:
+                handle = open_peer(peer, describe_frame(scene, camera, width, height))
+            except PeerUnavailableError as exc:
+                print(f"#   {peer} on {case} lights: {exc}")
+                continue
+            handles.append(handle)
+            renderers[f"{peer}: {case}"] = handle
     medians, samples = alternate(renderers, budget_s, rounds)
     reference = medians["8 ranged"]
-    for name, ms in medians.items():
+    for name in cases:
+        ms = medians[name]
         label = f"ranged lights: {name}"
-        print(f"{label:<40}{f'{width}x{height}':>10}{ms:>10.1f}{'(8 ranged)':>10}"
-              f"{ms / reference:>7.2f}{spread(samples[name]):>6.0%}")  # fmt: skip
+        line = (f"{label:<40}{f'{width}x{height}':>10}{ms:>10.1f}{'8 ranged':>10}"
+                f"{ms / reference:>7.2f}{spread(samples[name]):>6.0%}")  # fmt: skip
+        for peer in peer_names:
+            theirs = medians.get(f"{peer}: {name}")
+            line += f"{theirs:>10.1f}{ms / theirs:>7.2f}" if theirs else f"{'-':>10}{'-':>7}"
+        print(line)
     inf, finite = medians["1024 range=inf"], medians["1024 ranged"]
     print(f"# 1024 lights: range=inf / automatic range = {inf / finite:.1f}x")
+    for handle in handles:
+        handle.release()
+    for renderer in made:
+        renderer.release()
 
 
 if __name__ == "__main__":
