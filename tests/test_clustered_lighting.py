@@ -146,14 +146,14 @@ def test_clustered_image_equals_the_unclustered_one_with_multisampling(make_rend
     assert np.abs(clustered.astype(int) - everything).max() <= 1
 
 
-@pytest.mark.parametrize("count", [300, 800], ids=["block", "data-texture"])
+@pytest.mark.parametrize("count", [300, 800], ids=["fewer-than-the-block-holds", "more"])
 def test_many_ranged_lights_match_the_reference_with_clusters(make_renderer, count):
     scene = _floor_scene(_ranged_lights(count, seed=count, spread=12.0))
     scene.remove(next(n for n in scene.children if isinstance(n.material, lc.ToonMaterial)))
     camera = lc.PerspectiveCamera(**PERSPECTIVE)
     renderer, image = _render(make_renderer, scene, camera, size=(112, 64))
     assert renderer.lights.stats["clustered"]
-    assert renderer.lights.in_texture == (count > renderer.lights.capacity)
+    assert renderer.lights.in_texture  # the listed lights' copies live in the data texture
     expected = shade_debug_targets(renderer.render_debug(scene, camera))
     assert_images_close(f"ranged_{count}", image, expected)
 

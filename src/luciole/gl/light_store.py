@@ -17,9 +17,9 @@ import time
 import moderngl
 import numpy as np
 
-from luciole.gl.cluster_textures import ClusterTextures
+from luciole.gl.cluster_textures import ClusterTextures, cluster_records
 from luciole.gl.clusters import ClusterSettings, LightPlan, plan_lights
-from luciole.gl.light_packing import LIGHT_RECORD_BYTES, PackedLights
+from luciole.gl.light_packing import LIGHT_RECORD_BYTES, LIGHTS_PER_ROW, PackedLights
 from luciole.gl.uniforms import set_uniform
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
@@ -76,36 +76,46 @@ class LightStore:
 
     def upload(self, frame, viewport: tuple[int, int]) -> None:
         """Send the lights of ``frame`` (a FrameState) for a ``viewport`` (width, height) in
-        pixels: the records to the block, or to the texture if they do not fit, and the
-        cluster lists when they are used."""
+        pixels: the records to the block, or to the texture if they do not fit, and with
+        cluster lists the records and the listed lights' copies to the texture."""
         start = time.perf_counter()
         lights: PackedLights = frame.lights
+        cells = None
         if self.clustering:
             plan = plan_lights(
                 lights, frame.view, frame.projection, viewport, self.cluster_settings
             )
-            if plan.lists is not None and not self.clusters.fits(plan.lists):
-                plan.lists = None  # beyond this context's texture size: loop over all
             records = lights.records[plan.order]
+            if plan.lists is not None:
+                stored, cells = cluster_records(records, plan.lists)
+                if self.clusters.fits(plan.lists) and self._texture_fits(len(stored)):
+                    records = stored
+                else:
+                    plan.lists = None  # beyond this context's textures: loop over all
         else:
             plan = LightPlan(
                 np.arange(lights.count), lights.point_count, lights.spot_count, 0, 0, 0
             )
             records = lights.records
-        self.clusters.upload(plan.lists, frame.view)
+        clustered = plan.lists is not None
+        self.clusters.upload(plan.lists, cells, frame.view)
+        # Without lists, every looped light is global: the shader's loops run over all.
         self._counts = (
             lights.directional_count,
             plan.point_count,
             plan.spot_count,
-            plan.global_point_count,
-            plan.global_spot_count,
+            plan.global_point_count if clustered else plan.point_count,
+            plan.global_spot_count if clustered else plan.spot_count,
         )
-        self._store_records(records)
+        self._store_records(records, in_texture=clustered or lights.count > self.capacity)
         self.stats = _stats(plan, (time.perf_counter() - start) * 1000.0)
 
-    def _store_records(self, records: np.ndarray) -> None:
+    def _texture_fits(self, count: int) -> bool:
+        return -(-count // LIGHTS_PER_ROW) <= self.clusters.max_size
+
+    def _store_records(self, records: np.ndarray, in_texture: bool) -> None:
         count = len(records)
-        self.in_texture = count > self.capacity
+        self.in_texture = in_texture
         data = np.ascontiguousarray(records).tobytes()
         if self._uploaded == (self.in_texture, data):
             return
@@ -159,7 +169,7 @@ def _stats(plan: LightPlan, milliseconds: float) -> dict:
         "culled_lights": plan.culled_count,
         "cluster_lights_max": 0 if counts is None else int(counts.max()),
         "cluster_lights_mean": 0.0 if counts is None else float(counts.mean()),
-        "cluster_indices": 0 if lists is None else len(lists.indices),
+        "cluster_indices": 0 if lists is None else len(lists.indices),  # = copied records
         "cluster_estimate": plan.estimate,
         "cluster_ms": milliseconds,
     }

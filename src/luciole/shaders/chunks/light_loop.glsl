@@ -4,9 +4,15 @@
 // Records are sorted by kind (light_packing) and each kind has its own loop doing only its
 // own work; counts are uniforms, so no light count is compiled in. A point or spot light adds
 // nothing from its range on (distance >= range).
-// With clusters (u_clustered), each kind's global lights (infinite range, or reaching the
-// whole view) are looped over directly and the ranged ones come from the fragment's cluster
-// list; otherwise every light of the kind is looped over. Both sum in record order.
+//
+// The two storages loop differently, each the fastest way for the frames that use it:
+// * uniform block (a few hundred lights, not clustered): every fragment loops over every
+//   light, with the range test folded into the attenuation (no branch);
+// * data texture (more lights, or cluster lists this frame): a fragment's lights of a kind
+//   are the kind's global ones, then its cluster's list (cluster_lookup), and each loop first
+//   skips, in a tight inner loop, the lights out of range. A SIMD driver such as llvmpipe runs
+//   both sides of every branch but leaves a loop as soon as no fragment of the batch needs
+//   another pass: out-of-range lights then cost a range test, not a shading.
 // LIGHT_MATERIAL names the material struct, light_response() its per-light weights, so one
 // loop serves every lit material.
 // Needs: light_record, attenuation, cone_factor, cluster_lookup, light_response and a
@@ -24,68 +30,115 @@ void add_light(inout LightSums sums, Light light, LIGHT_MATERIAL material, vec3 
     sums.specular += (lit * response.specular) * light.specular;
 }
 
+// A point light `offset` (surfel to light, world space) away; `in_range` 0 or 1.
 void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
-                     vec3 surfel_position, vec3 surfel_normal, vec3 surfel_to_camera) {
-    vec3 offset = light.position.xyz - surfel_position;
-    float distance_to_light = length(offset);
-    if (distance_to_light < light.range) {
-        float falloff = attenuation(distance_to_light, light.constant, light.linear,
-                                    light.quadratic);
-        add_light(sums, light, material, surfel_normal, offset / distance_to_light,
-                  surfel_to_camera, falloff, falloff);
-    }
+                     vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
+                     float distance_squared, float in_range) {
+    float distance_to_light = sqrt(distance_squared);
+    float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
+                                           light.quadratic);
+    add_light(sums, light, material, surfel_normal, offset / distance_to_light,
+              surfel_to_camera, falloff, falloff);
 }
 
 void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
-                    vec3 surfel_position, vec3 surfel_normal, vec3 surfel_to_camera) {
-    vec3 offset = light.position.xyz - surfel_position;
-    float distance_to_light = length(offset);
-    if (distance_to_light < light.range) {
-        vec3 surfel_to_light = offset / distance_to_light;
-        float falloff = attenuation(distance_to_light, light.constant, light.linear,
-                                    light.quadratic);
-        float lit = falloff * cone_factor(dot(surfel_to_light, light.spot_axis),
-                                          light.cone_scale, light.cone_bias);
-        add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera,
-                  falloff, lit);
+                    vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
+                    float distance_squared, float in_range) {
+    float distance_to_light = sqrt(distance_squared);
+    vec3 surfel_to_light = offset / distance_to_light;
+    float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
+                                           light.quadratic);
+    float lit = falloff * cone_factor(dot(surfel_to_light, light.spot_axis), light.cone_scale,
+                                      light.cone_bias);
+    add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
+              lit);
+}
+
+void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material, vec3 surfel_normal,
+                            vec3 surfel_to_camera) {
+    for (int i = 0; i < u_directional_count; ++i) {
+        Light light = fetch_light(i);  // position.xyz is the unit vector to the light
+        add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,
+                  1.0, 1.0);
     }
+}
+
+#ifdef LIGHTS_IN_TEXTURE
+// Advances k to the next of the fragment's `total` lights of a kind whose range holds the
+// surfel and returns true, or false past the last; `offset` is surfel to light.
+bool next_in_range(inout int k, int total, int first_global, int global_count,
+                   int first_listed, vec3 surfel_position, out int slot,
+                   out vec4 position_range, out vec3 offset, out float distance_squared) {
+    slot = 0;
+    position_range = vec4(0.0);
+    offset = vec3(0.0);
+    distance_squared = 0.0;
+    while (k < total) {
+        slot = light_slot(k, first_global, global_count, first_listed);
+        ++k;
+        position_range = light_position_range(slot);
+        offset = position_range.xyz - surfel_position;
+        distance_squared = dot(offset, offset);
+        if (distance_squared < position_range.w * position_range.w) {
+            return true;
+        }
+    }
+    return false;
 }
 
 LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
+    add_directional_lights(sums, material, surfel_normal, surfel_to_camera);
     int first_point = u_directional_count;
     int first_spot = first_point + u_point_count;
-    for (int i = 0; i < first_point; ++i) {
-        Light light = fetch_light(i);  // position.xyz is the unit vector to the light
-        add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,
-                  1.0, 1.0);
+    Cluster cluster = find_cluster(surfel_position);
+    int slot;
+    vec4 position_range;
+    vec3 offset;
+    float distance_squared;
+    int k = 0;
+    int point_total = u_global_point_count + cluster.point_count;
+    while (next_in_range(k, point_total, first_point, u_global_point_count, cluster.first,
+                         surfel_position, slot, position_range, offset, distance_squared)) {
+        Light light = fetch_light_rest(slot, position_range);
+        add_point_light(sums, light, material, surfel_normal, surfel_to_camera,
+                        offset, distance_squared, 1.0);
     }
-    // Without clusters: every light of each kind, and an empty cluster.
-    int point_end = first_spot;
-    int spot_end = first_spot + u_spot_count;
-    Cluster cluster = Cluster(0, 0, 0);
-    if (u_clustered) {
-        point_end = first_point + u_global_point_count;
-        spot_end = first_spot + u_global_spot_count;
-        cluster = find_cluster(surfel_position);
-    }
-    for (int i = first_point; i < point_end; ++i) {
-        add_point_light(sums, fetch_light(i), material, surfel_position, surfel_normal,
-                        surfel_to_camera);
-    }
-    for (int k = 0; k < cluster.point_count; ++k) {
-        add_point_light(sums, fetch_light(cluster_light(cluster.first + k)), material,
-                        surfel_position, surfel_normal, surfel_to_camera);
-    }
-    for (int i = first_spot; i < spot_end; ++i) {
-        add_spot_light(sums, fetch_light(i), material, surfel_position, surfel_normal,
-                       surfel_to_camera);
-    }
+    k = 0;
+    int spot_total = u_global_spot_count + cluster.spot_count;
     int first_listed_spot = cluster.first + cluster.point_count;
-    for (int k = 0; k < cluster.spot_count; ++k) {
-        add_spot_light(sums, fetch_light(cluster_light(first_listed_spot + k)), material,
-                       surfel_position, surfel_normal, surfel_to_camera);
+    while (next_in_range(k, spot_total, first_spot, u_global_spot_count, first_listed_spot,
+                         surfel_position, slot, position_range, offset, distance_squared)) {
+        Light light = fetch_light_rest(slot, position_range);
+        add_spot_light(sums, light, material, surfel_normal, surfel_to_camera,
+                       offset, distance_squared, 1.0);
     }
     return sums;
 }
+#else
+LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
+                        vec3 surfel_to_camera) {
+    LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
+    add_directional_lights(sums, material, surfel_normal, surfel_to_camera);
+    int first_point = u_directional_count;
+    int first_spot = first_point + u_point_count;
+    for (int i = first_point; i < first_spot; ++i) {
+        Light light = fetch_light(i);
+        vec3 offset = light.position - surfel_position;
+        float distance_squared = dot(offset, offset);
+        float in_range = float(distance_squared < light.range * light.range);
+        add_point_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
+                        distance_squared, in_range);
+    }
+    for (int i = first_spot; i < first_spot + u_spot_count; ++i) {
+        Light light = fetch_light(i);
+        vec3 offset = light.position - surfel_position;
+        float distance_squared = dot(offset, offset);
+        float in_range = float(distance_squared < light.range * light.range);
+        add_spot_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
+                       distance_squared, in_range);
+    }
+    return sums;
+}
+#endif
