@@ -179,7 +179,8 @@ def test_interrupted_mp4_is_closed_and_playable(tmp_path, renderer):
     with pytest.raises(KeyboardInterrupt):
         export_video(scene, camera, path, fps=30.0, renderer=renderer,
                      progress=stop_after(5))  # fmt: skip
-    decoded = iio.imread(path)
+    assert not path.exists()  # only a finished file is published
+    decoded = iio.imread(path.with_name("cut.partial.mp4"))
     assert 5 <= len(decoded) < 60 and decoded.shape[1:] == (H, W, 3)
 
 

@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import enum
+import fnmatch
 import functools
 import math
+import re
+from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
 from rich.text import Text
 
-from luciole.errors import LucioleError
+from luciole.errors import LucioleError, ValidationError
 from luciole.io.scene_values import parse_size
 
 # soft_wrap: never break a long path or key in the middle when the terminal is narrow.
@@ -39,6 +42,23 @@ def reports_errors(command):
             raise typer.Exit(130) from None
 
     return wrapper
+
+
+def check_not_input(output, scene_file) -> None:
+    """Refuse to write ``output`` (a file, or a frame pattern) over the scene file being read.
+
+    Compared by resolved path, whatever the extensions: ``luciole render scene.png -o
+    scene.png`` (a TOML file under a .png name) must not destroy its own input.
+    """
+    source, target = Path(scene_file).resolve(), Path(output).resolve()
+    same = source == target
+    if "%" in target.name and source.parent == target.parent:  # frame pattern
+        same = fnmatch.fnmatch(source.name, re.sub(r"%0?\d*d", "*", target.name))
+    if same:
+        raise ValidationError(
+            f"output {output}: that is the scene file being read ({scene_file}); "
+            "choose another output name"
+        )
 
 
 def size_option(value: str | None) -> tuple[int, int] | None:

@@ -11,6 +11,7 @@ import typer
 from luciole.cli.common import (
     ColorspaceOption,
     SamplesOption,
+    check_not_input,
     finite_option,
     reports_errors,
     size_option,
@@ -56,12 +57,13 @@ def render(
     from luciole.io.scene_file import load_scene
 
     start = clock.perf_counter()
+    output = output or Path(scene_file.stem + ".png")
+    check_not_input(output, scene_file)
     loaded = load_scene(scene_file)
     width, height = size or (loaded.width, loaded.height)
     image = loaded.render(
         width, height, time=time, samples=samples, colorspace=colorspace and colorspace.value
     )
-    output = output or Path(scene_file.stem + ".png")
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

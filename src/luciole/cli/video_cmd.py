@@ -29,6 +29,7 @@ from rich.text import Text
 from luciole.cli.common import (
     ColorspaceOption,
     SamplesOption,
+    check_not_input,
     finite_option,
     report_error,
     reports_errors,
@@ -85,7 +86,7 @@ def video(
         typer.Argument(metavar="SCENE.toml", help="Scene file to animate.", show_default=False),
     ],
     output: Annotated[
-        Path | None,
+        str | None,  # a str, not a Path: "take.2/" keeps the slash that makes it a folder
         typer.Option("--output", "-o", metavar="OUT",
                      help="NAME.mp4, NAME.gif, a folder DIR/ or DIR/NAME_%05d.png for numbered "
                           "PNG frames; folders are created. Default: SCENE.mp4 here."),
@@ -124,10 +125,11 @@ def video(
     """Render SCENE.toml's animation to a video, a GIF or numbered PNG frames."""
     from luciole.io.export import default_duration, export_video
     from luciole.io.scene_file import load_scene
-    from luciole.io.video import parse_output
+    from luciole.io.video import parse_output, partial_path
 
-    output = output or Path(scene_file.stem + ".mp4")
+    output = output or scene_file.stem + ".mp4"
     spec = parse_output(output)  # an unknown extension is reported before the scene loads
+    check_not_input(spec.path, scene_file)
 
     loaded = load_scene(scene_file)
     width, height = size or (loaded.width, loaded.height)
@@ -148,8 +150,14 @@ def video(
     except KeyboardInterrupt:
         if display is not None:
             display.stop()
-        hint = "; run the same command again to resume" if spec.kind == "png" else ""
-        report_error(f"interrupted: the frames written so far are in {spec.path}{hint}")
+        if spec.kind == "png":
+            where = f"are in {spec.path}; run the same command again to resume"
+        else:
+            kept = partial_path(spec.path)
+            before = "left as it was" if spec.path.exists() else "not written"
+            where = f"are in {kept}" if kept.exists() else "were not kept"
+            where += f" ({spec.path} was {before})"
+        report_error(f"interrupted: the frames written so far {where}")
         raise typer.Exit(130) from None
     finally:
         if display is not None:

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from luciole.errors import ExportError, ValidationError
+from luciole.errors import ExportError, LucioleError, ValidationError
 from luciole.io.video import FrameWriter, PngSequenceWriter, open_writer, parse_output
 
 MANIFEST_NAME = ".luciole-export.json"
@@ -196,7 +196,10 @@ def export_video(
     ValidationError
         Bad fps, duration, start, size, readback or output path (the message names it).
     ExportError
-        Writing failed; the frames written so far are kept (an MP4 is closed and playable).
+        Writing failed. An MP4 or GIF is published only when finished: after any failure or
+        interrupt the target keeps its previous content, and the frames written so far are
+        in ``NAME.partial.mp4`` (closed and playable; deleted when the writer itself failed),
+        named in the message.
     """
     fps = check_positive(fps, "fps")
     duration = default_duration(scene) if duration is None else check_positive(duration, "duration")
@@ -231,11 +234,17 @@ def export_video(
 
 
 def _run(renderer, scene, camera, times, todo, writer, readback, queue_size, progress) -> None:
-    """The render loop (GL thread) feeding the writer thread; always closes the writer."""
+    """The render loop (GL thread) feeding the writer thread; always closes the writer.
+
+    A finished MP4 or GIF is published over the target; one that stops early (an error, an
+    interrupt) is not: the target keeps its previous content and the frames written so far
+    go to :func:`~luciole.io.video.partial_path`, named in the error.
+    """
     total = len(times)
     skipped = total - len(todo)
     pipeline = _WriterThread(writer, queue_size)
     pending = None  # (index, image or read handle) drawn but not yet queued
+    finished = False
     try:
         if progress is not None:
             progress(skipped, total)
@@ -252,21 +261,40 @@ def _run(renderer, scene, camera, times, todo, writer, readback, queue_size, pro
         if pending is not None:
             frame, pending = pending, None
             pipeline.put(*frame)
-    finally:
-        # Also on errors and KeyboardInterrupt: write what was rendered, then close the file.
+        finished = True
+    except BaseException as exc:
+        # Also on errors and KeyboardInterrupt: write what was rendered, keep it apart.
         with contextlib.suppress(ExportError):
             if pending is not None and pipeline.error is None:
                 pipeline.put(*pending)
         pipeline.finish()
-        try:
-            writer.close()
-        except ExportError as exc:
-            if pipeline.error is None:
-                pipeline.error = exc
+        kept = writer.abort(keep=pipeline.error is None)
+        if pipeline.error is not None:
+            raise _as_export_error(pipeline.error, writer) from pipeline.error
+        if kept is not None:
+            note = _partial_note(writer, kept)
+            if isinstance(exc, LucioleError):
+                raise type(exc)(f"{exc}; {note}") from exc
+            if hasattr(exc, "add_note"):  # Python 3.11+
+                exc.add_note(note)
+        raise
+    finally:
+        if finished:
+            pipeline.finish()
+            try:
+                writer.close()
+            except ExportError as exc:
+                if pipeline.error is None:
+                    pipeline.error = exc
     if pipeline.error is not None:
         raise _as_export_error(pipeline.error, writer) from pipeline.error
     if progress is not None:
         progress(total, total)
+
+
+def _partial_note(writer: FrameWriter, kept: Path) -> str:
+    before = "left as it was" if writer.path.exists() else "not written"
+    return f"{writer.path} was {before}; the {writer.frames_written} frames written are in {kept}"
 
 
 class _WriterThread:

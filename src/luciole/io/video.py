@@ -13,9 +13,12 @@ path without a suffix)
 ========================================  ==================================================
 
 Every writer takes (H, W, 3) uint8 frames, row 0 at the top, through :meth:`FrameWriter.write`
-and finishes the file in :meth:`FrameWriter.close` (also on errors and interrupts, so an
-interrupted MP4 is still playable). Failures raise :class:`luciole.errors.ExportError` naming
-the file.
+and finishes the file in :meth:`FrameWriter.close`. MP4 and GIF files are written to a
+temporary file beside the target (``.NAME.XXXX.tmp``) and moved over it only when finished, so
+an existing file is never replaced by a partial one: :meth:`FrameWriter.abort` (called on
+errors and interrupts, and by ``with`` when its block raises) finishes the partial file as
+``NAME.partial.mp4`` (still playable) or deletes it, and leaves ``NAME.mp4`` as it was.
+Failures raise :class:`luciole.errors.ExportError` naming the file.
 """
 
 from __future__ import annotations
@@ -164,11 +167,42 @@ class FrameWriter:
     def close(self) -> None:
         """Finish the output; safe to call twice."""
 
+    def abort(self, keep: bool = True) -> Path | None:
+        """Stop without publishing: the target is left as it was before this writer.
+
+        With ``keep`` the frames written so far are finished into :func:`partial_path`
+        (which is returned), else they are deleted; None when nothing was kept. PNG
+        sequences keep their complete frames either way (each one is already published).
+        """
+        self.close()
+        return None
+
     def __enter__(self) -> FrameWriter:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *exc) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def partial_path(path) -> Path:
+    """Where an unfinished MP4 or GIF export is kept: ``NAME.partial.mp4`` beside ``NAME.mp4``."""
+    path = Path(path)
+    return path.with_name(f"{path.stem}.partial{path.suffix}")
+
+
+def _keep_or_delete(temp: Path, path: Path, keep: bool) -> Path | None:
+    """Move the unfinished ``temp`` of ``path`` to its partial path (``keep``) or delete it."""
+    if keep:
+        target = partial_path(path)
+        with contextlib.suppress(OSError):
+            publish(temp, target)
+            return target
+    with contextlib.suppress(OSError):
+        temp.unlink()
+    return None
 
 
 class Mp4Writer(FrameWriter):
@@ -200,6 +234,17 @@ class Mp4Writer(FrameWriter):
         super().__init__(path, width, height, fps)
         import imageio_ffmpeg
 
+        remove_stale_temporaries(self.path.parent, self.path.name)
+        try:
+            fd, name = tempfile.mkstemp(
+                prefix=temporary_prefix(self.path), suffix=".tmp", dir=self.path.parent
+            )
+        except OSError as exc:
+            raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
+        os.close(fd)
+        self._temp = Path(name)  # ffmpeg writes here; close() moves it over self.path
+        self._finished = False
+
         rate = Fraction(self.fps).limit_denominator(1001000)
         command = [
             imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-hide_banner", "-loglevel", "error",
@@ -208,7 +253,7 @@ class Mp4Writer(FrameWriter):
             "-vf", "scale=out_color_matrix=bt709:out_range=tv",
             "-c:v", "libx264", "-preset", preset, "-crf", str(int(crf)), "-pix_fmt", "yuv420p",
             "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "bt709",
-            "-color_range", "tv", str(self.path),
+            "-color_range", "tv", "-f", "mp4", str(self._temp),
         ]  # fmt: skip
         self._log = tempfile.TemporaryFile()  # noqa: SIM115 (closed in close())
         group = (
@@ -223,6 +268,8 @@ class Mp4Writer(FrameWriter):
             )  # fmt: skip
         except OSError as exc:
             self._log.close()
+            with contextlib.suppress(OSError):
+                self._temp.unlink()
             raise ExportError(f"cannot start ffmpeg to write {self.path}: {exc}") from exc
 
     def _write(self, index: int, frame: np.ndarray) -> None:
@@ -232,30 +279,58 @@ class Mp4Writer(FrameWriter):
             raise self._failure(f"while writing frame {index}") from exc
 
     def close(self) -> None:
+        if self._finish():
+            try:
+                publish(self._temp, self.path)
+            except OSError as exc:
+                with contextlib.suppress(OSError):
+                    self._temp.unlink()
+                raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
+
+    def abort(self, keep: bool = True) -> Path | None:
+        try:
+            finished = self._finish()
+        except ExportError:
+            finished = False  # ffmpeg failed: what it wrote is not a playable file
+        if finished:
+            return _keep_or_delete(self._temp, self.path, keep and self.frames_written > 0)
+        with contextlib.suppress(OSError):
+            self._temp.unlink()
+        return None
+
+    def _finish(self) -> bool:
+        """Close ffmpeg's input and wait; True the first time, when the file is complete."""
+        if self._finished:
+            return False
         process = self._process
         if process.stdin is None or process.stdin.closed:
-            return
+            return False
         with contextlib.suppress(OSError):
             process.stdin.close()
         code = process.wait()
         if code != 0:
             raise self._failure("while finishing the file")
         self._log.close()
+        self._finished = True
+        return True
 
     def _failure(self, when: str) -> ExportError:
         process = self._process
         with contextlib.suppress(OSError):
             process.stdin.close()
         code = process.wait()
+        with contextlib.suppress(OSError):
+            self._temp.unlink()  # never published: the target keeps its previous content
         self._log.seek(0)
         log = self._log.read().decode(errors="replace").strip().splitlines()
         self._log.close()
         # ffmpeg's first lines name the cause; the later ones are its consequences.
         reason = " | ".join(re.sub(r"\[[^]]* @ 0x[0-9a-f]+\] ", "", line) for line in log[:2])
         reason = reason or "no message"
+        kept = f"; {self.path} was left as it was" if self.path.exists() else ""
         return ExportError(
             f"ffmpeg failed {when} of {self.path} (exit code {code}): {reason}; "
-            f"{self.frames_written} frames had been sent to it"
+            f"{self.frames_written} frames had been sent to it{kept}"
         )
 
 
@@ -321,6 +396,17 @@ class GifWriter(FrameWriter):
             with contextlib.suppress(OSError):
                 self._temp.unlink()
             raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
+
+    def abort(self, keep: bool = True) -> Path | None:
+        stream, self._stream = self._stream, None
+        if stream is None:
+            return None
+        try:
+            with stream:
+                stream.write(b";")  # a valid GIF of the frames so far
+        except OSError:
+            keep = False
+        return _keep_or_delete(self._temp, self.path, keep)
 
 
 def _changed_box(previous: np.ndarray | None, frame: np.ndarray) -> tuple[int, int, int, int]:
