@@ -11,6 +11,7 @@ from luciole.gl.light_packing import (
     LIGHT_TEXELS,
     LIGHTS_PER_ROW,
     cone_coefficients,
+    field_slice,
     light_record_glsl,
     pack_lights,
 )
@@ -65,3 +66,39 @@ def test_generated_glsl_names_every_field():
     glsl = light_record_glsl()
     for name, texel, sw in LIGHT_LAYOUT:
         assert f"light.{name} = t{texel}.{sw};" in glsl
+
+
+def test_packing_matches_each_lights_own_world_values():
+    """The batched packing (world matrices per parent, stored values) agrees with the
+    per-light properties, for lights under nested, rotated and scaled parents."""
+    rng = np.random.default_rng(1)
+    scene = lc.Scene()
+    rig = scene.add(
+        lc.Node(translation=(1, 2, 3), rotation=lc.math.quat_from_axis_angle((0, 1, 1), 40))
+    )
+    sub = rig.add(lc.Node(translation=(0, 1, 0), scale=(2.0, 1.0, 0.5)))
+    for k in range(60):
+        parent = (scene, rig, sub)[k % 3]
+        if k % 3 == 0:
+            parent.add(lc.DirectionalLight(direction=rng.normal(size=3)))
+        elif k % 3 == 1:
+            parent.add(lc.PointLight(position=rng.normal(size=3), linear=0.3, diffuse=0.4))
+        else:
+            parent.add(
+                lc.SpotLight(position=rng.normal(size=3), direction=rng.normal(size=3), range=3)
+            )
+    packed = pack_lights(scene.lights())
+    lights = (
+        [lt for lt in scene.lights() if type(lt) is lc.DirectionalLight]
+        + [lt for lt in scene.lights() if type(lt) is lc.PointLight]
+        + [lt for lt in scene.lights() if type(lt) is lc.SpotLight]
+    )
+    for row, light in zip(packed.records, lights, strict=True):
+        if isinstance(light, lc.PointLight):
+            np.testing.assert_allclose(
+                row[field_slice("position")], light.world_position, rtol=1e-6
+            )
+            assert row[field_slice("range")][0] == pytest.approx(light.effective_range, rel=1e-6)
+        if isinstance(light, (lc.DirectionalLight, lc.SpotLight)):
+            name = "position" if isinstance(light, lc.DirectionalLight) else "spot_axis"
+            np.testing.assert_allclose(row[field_slice(name)], -light.world_direction, atol=1e-6)

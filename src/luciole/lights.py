@@ -80,6 +80,33 @@ def automatic_ranges(strongest, constant, linear, quadratic) -> np.ndarray:
     return np.where(excess <= 0.0, 0.0, np.where((l == 0.0) & (q == 0.0), np.inf, root))
 
 
+def stacked(lights, name: str) -> np.ndarray:
+    """The stored value of property ``name`` of every light, stacked (float64).
+
+    For per-frame packing of many lights: the same values as the getters, without their
+    per-light copies.
+    """
+    return np.array([getattr(light, f"_{name}") for light in lights], np.float64)
+
+
+def world_matrices(lights) -> np.ndarray:
+    """The lights' local-to-world matrices, (n, 4, 4): each parent's world matrix is computed
+    once for all its lights (the same products as ``light.world_matrix``)."""
+    parents: dict[int, np.ndarray] = {}
+    worlds = np.empty((len(lights), 4, 4))
+    locals_ = np.array([light.transform.matrix for light in lights]).reshape(-1, 4, 4)
+    for row, light in enumerate(lights):
+        parent = light.parent
+        if parent is None:
+            worlds[row] = np.eye(4)
+            continue
+        key = id(parent)
+        if key not in parents:
+            parents[key] = parent.world_matrix
+        worlds[row] = parents[key]
+    return worlds @ locals_
+
+
 def _range(value, where: str) -> float:
     if isinstance(value, (bool, np.bool_, str)):
         raise ValidationError(f"{where}: {_RANGE_EXPECTED}, got {value!r}")

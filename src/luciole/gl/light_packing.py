@@ -26,7 +26,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight, automatic_ranges
+from luciole.lights import (
+    DirectionalLight,
+    Light,
+    PointLight,
+    SpotLight,
+    automatic_ranges,
+    stacked,
+    world_matrices,
+)
 from luciole.shaders.compose import GENERATED_CHUNKS
 
 # (field, texel, swizzle): the single source of truth for the record layout.
@@ -108,24 +116,34 @@ def pack_lights(lights: list[Light]) -> PackedLights:
     kinds = [light_kind(light) for light in lights]
     counts = [kinds.count(kind) for kind in (0, 1, 2)]
     records = np.zeros((len(lights), LIGHT_TEXELS * 4), np.float64)
-    # One NumPy assignment per field, not one per light and field: this runs every frame.
+    if not lights:
+        return PackedLights(records.astype(np.float32), *counts)
+    # Whole columns at once (this runs every frame for every light): world matrices batched
+    # per parent, stored values without the getters' copies.
     first_point, first_spot = counts[0], counts[0] + counts[1]
-    suns, lamps, spots = lights[:first_point], lights[first_point:], lights[first_spot:]
-
-    def put(name: str, first: int, values) -> None:
-        if values:
-            column = np.asarray(values, np.float64).reshape(len(values), -1)
-            records[first : first + len(values), field_slice(name)] = column
-
+    worlds = world_matrices(lights)
     for name in ("ambient", "diffuse", "specular"):
-        put(name, 0, [getattr(light, name) for light in lights])
-    put("position", 0, [-light.world_direction for light in suns])
-    put("range", 0, [INFINITE_RANGE] * len(suns))
-    put("position", first_point, [light.world_position for light in lamps])
-    for name in ("constant", "linear", "quadratic"):
-        put(name, first_point, [getattr(light, name) for light in lamps])
-    if lamps:  # the automatic ranges in one vectorized call, from the columns just written
+        records[:, field_slice(name)] = stacked(lights, name)
+    aimed = [k for k, kind in enumerate(kinds) if kind != 1]  # directional and spot lights
+    if aimed:
+        axes = np.einsum(
+            "nij,nj->ni", worlds[aimed, :3, :3], stacked([lights[k] for k in aimed], "direction")
+        )
+        lengths = np.linalg.norm(axes, axis=1, keepdims=True)
+        for k in np.flatnonzero(lengths[:, 0] < 1e-12):
+            lights[aimed[k]].world_direction  # noqa: B018 - raises the ValidationError
+        axes /= lengths  # the world direction of travel
+        towards = np.zeros((len(lights), 3))
+        towards[aimed] = -axes
+        records[:first_point, field_slice("position")] = towards[:first_point]
+        records[first_spot:, field_slice("spot_axis")] = towards[first_spot:]
+    records[:first_point, field_slice("range")] = INFINITE_RANGE
+    lamps = lights[first_point:]
+    if lamps:
         rows = records[first_point:]
+        rows[:, field_slice("position")] = worlds[first_point:, :3, 3]
+        for name in ("constant", "linear", "quadratic"):
+            rows[:, _OFFSETS[name]] = stacked(lamps, name)
         given = np.array([np.nan if light.range is None else light.range for light in lamps])
         colours = np.hstack([rows[:, field_slice(n)] for n in ("ambient", "diffuse", "specular")])
         automatic = automatic_ranges(
@@ -134,10 +152,10 @@ def pack_lights(lights: list[Light]) -> PackedLights:
         )
         ranges = np.where(np.isnan(given), automatic, given)
         rows[:, _OFFSETS["range"]] = np.minimum(ranges, INFINITE_RANGE)
-    put("spot_axis", first_spot, [-light.world_direction for light in spots])
-    cones = [cone_coefficients(light.inner_angle, light.outer_angle) for light in spots]
-    put("cone_scale", first_spot, [scale for scale, _ in cones])
-    put("cone_bias", first_spot, [bias for _, bias in cones])
+    for row, light in enumerate(lights[first_spot:], start=first_spot):
+        scale, bias = cone_coefficients(light.inner_angle, light.outer_angle)
+        records[row, _OFFSETS["cone_scale"]] = scale
+        records[row, _OFFSETS["cone_bias"]] = bias
     return PackedLights(records.astype(np.float32), *counts)
 
 
