@@ -287,12 +287,13 @@ def _directional(spec: schema.DirectionalNodeSpec, ctx: BuildContext, loc: tuple
 
 @build_node.register
 def _point(spec: schema.PointNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
-    return _light(PointLight, spec, ctx, loc, "position", "constant", "linear", "quadratic")
+    keys = ("position", "constant", "linear", "quadratic", "range")
+    return _light(PointLight, spec, ctx, loc, *keys)
 
 
 @build_node.register
 def _spot(spec: schema.SpotNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
-    keys = ("position", "direction", "constant", "linear", "quadratic")
+    keys = ("position", "direction", "constant", "linear", "quadratic", "range")
     return _light(SpotLight, spec, ctx, loc, *keys, "inner_angle", "outer_angle")
 
 

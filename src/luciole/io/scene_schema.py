@@ -30,6 +30,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from luciole.io.scene_values import (
     Colour,
     Flag,
+    LightRange,
     Matrix4,
     Name,
     Number,
@@ -314,6 +315,7 @@ class PointNodeSpec(LightNodeSpec):
     constant: Number | None = None
     linear: Number | None = None
     quadratic: Number | None = None
+    range: LightRange = None  # a distance, inf, or "auto" / omitted (None): automatic
 
     @model_validator(mode="after")
     def _one_position(self):

@@ -196,6 +196,20 @@ def parse_size(value: Any) -> tuple[int, int]:
     return width, height
 
 
+_RANGE_FORMS = 'a distance >= 0, inf (never cut) or "auto" (the automatic range)'
+
+
+def _light_range(value: Any) -> float | None:
+    """A light's ``range``: a number >= 0 (TOML's ``inf`` included) or ``"auto"`` (None)."""
+    if value == "auto":
+        return None
+    if not _is_number(value):
+        fail(f"expected {_RANGE_FORMS}, got {describe(value)}" + suggest(value, ["auto"]))
+    if math.isnan(value) or value < 0:
+        fail(f"expected {_RANGE_FORMS}, got {toml_repr(value)}")
+    return float(value)
+
+
 _NUMBER_SCHEMA = {"type": "number"}
 _ARRAY3 = {"type": "array", "items": _NUMBER_SCHEMA, "minItems": 3, "maxItems": 3}
 _NUMBER_OR_ARRAY3 = {"anyOf": [_NUMBER_SCHEMA, _ARRAY3]}
@@ -209,3 +223,8 @@ Matrix4 = Annotated[tuple, PlainValidator(_matrix), WithJsonSchema({"type": "arr
 Text = Annotated[str, PlainValidator(_text), WithJsonSchema({"type": "string"})]
 Name = Annotated[str, PlainValidator(_name), WithJsonSchema({"type": "string", "minLength": 1})]
 Flag = Annotated[bool, PlainValidator(_flag), WithJsonSchema({"type": "boolean"})]
+LightRange = Annotated[
+    Any,
+    PlainValidator(_light_range),
+    WithJsonSchema({"anyOf": [_NUMBER_SCHEMA, {"const": "auto"}]}),
+]
