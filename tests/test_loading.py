@@ -301,7 +301,7 @@ def test_directory_is_not_a_mesh(tmp_path):
         ("broken.gltf", b'{"asset": ', "not valid JSON"),
         ("broken.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n", "cannot read PLY"),
         ("points.obj", b"v 0 0 0\nv 1 0 0\n", "no triangles"),
-        ("empty.stl", b"", "no triangles|cannot read"),
+        ("empty.stl", b"", "not an STL file"),
     ],
 )
 def test_corrupt_or_empty_files_raise_resource_error_with_path_and_reason(

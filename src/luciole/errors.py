@@ -36,3 +36,12 @@ class ExportError(LucioleError):
 
     The message names the file; frames written before the failure are kept.
     """
+
+
+class LucioleWarning(UserWarning):
+    """Base class of luciole's warnings: a setting that works but loses part of the picture."""
+
+
+class PrecisionWarning(LucioleWarning):
+    """A value the GPU can hold, but with too little precision to draw what it describes
+    (a perspective camera whose far / near ratio exceeds the depth buffer's resolution)."""

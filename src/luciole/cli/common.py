@@ -7,6 +7,7 @@ import fnmatch
 import functools
 import math
 import re
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -14,7 +15,7 @@ import typer
 from rich.console import Console
 from rich.text import Text
 
-from luciole.errors import LucioleError, ValidationError
+from luciole.errors import LucioleError, LucioleWarning, ValidationError
 from luciole.io.scene_values import parse_size
 
 # soft_wrap: never break a long path or key in the middle when the terminal is narrow.
@@ -27,13 +28,22 @@ def report_error(message: str) -> None:
     stderr.print(Text("error: ", style="bold red") + Text(message, style="red"))
 
 
+def report_warning(message, category, *_args, **_kwargs) -> None:
+    """Print a warning in yellow on stderr, one paragraph (no file and line of luciole's code)."""
+    label = "warning: " if issubclass(category, LucioleWarning) else f"{category.__name__}: "
+    stderr.print(Text(label, style="bold yellow") + Text(str(message), style="yellow"))
+
+
 def reports_errors(command):
-    """Decorate a command so a LucioleError ends it with a message and exit status 1."""
+    """Decorate a command so a LucioleError ends it with a message and exit status 1, and
+    warnings are printed as one yellow paragraph each."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
         try:
-            return command(*args, **kwargs)
+            with warnings.catch_warnings():
+                warnings.showwarning = report_warning
+                return command(*args, **kwargs)
         except LucioleError as exc:
             report_error(str(exc))
             raise typer.Exit(1) from None

@@ -7,6 +7,7 @@ import itertools
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.math.vectors import FLOAT32_MAX
 
 _ids = itertools.count(1)
 
@@ -124,7 +125,16 @@ def _array(value, dtype, columns: int, name: str, rows: int | None = None) -> np
     if rows is not None and len(array) != rows:
         raise ValidationError(f"{name}: expected {rows} rows (one per vertex), got {len(array)}")
     if dtype == np.float32 and not np.all(np.isfinite(array)):
-        raise ValidationError(f"{name}: expected finite numbers (found NaN or infinity)")
+        bad = int(np.flatnonzero(~np.isfinite(array).all(axis=1))[0])
+        raise ValidationError(
+            f"{name}: expected finite numbers, row {bad} is {tuple(array[bad].tolist())}"
+        )
+    if dtype == np.float32 and array.size and float(np.abs(array).max()) > FLOAT32_MAX:
+        bad = int(np.flatnonzero((np.abs(array) > FLOAT32_MAX).any(axis=1))[0])
+        raise ValidationError(
+            f"{name}: row {bad} is {tuple(array[bad].tolist())}, beyond what the GPU can "
+            f"represent (float32 holds magnitudes up to {FLOAT32_MAX:.3g})"
+        )
     return np.ascontiguousarray(array, dtype=dtype)
 
 

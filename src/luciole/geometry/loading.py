@@ -9,6 +9,8 @@ from __future__ import annotations
 import io
 import json
 import os
+import re
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -160,18 +162,57 @@ def _read(path) -> tuple[Path, list[_Shape]]:
 def _check_text(path: Path, file_type: str, data: bytes) -> bytes:
     """Catch text-format problems that trimesh reports obscurely (or needs extra packages for)."""
     if file_type == "obj":
+        zero = _OBJ_ZERO_INDEX.search(data)
+        if zero is not None:
+            line = data.count(b"\n", 0, zero.start()) + 1
+            text = zero[0].decode("latin-1").strip()
+            raise ResourceError(
+                f"{path}:{line}: face {text!r} uses index 0; OBJ counts vertices from 1 "
+                "(and from -1 backwards)"
+            )
         try:
             data.decode("utf-8")
         except UnicodeDecodeError:
             # numbers and keywords are ASCII; only names and comments can be in another
             # encoding, and Latin-1 decodes any byte
             data = data.decode("latin-1").encode("utf-8")
+    elif file_type == "stl":
+        _check_stl(path, data)
     elif file_type == "gltf":
         try:
             json.loads(data)
         except (UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise ResourceError(f"{path}: cannot read GLTF file (not valid JSON: {exc})") from None
     return data
+
+
+# A face (or line/point) element with a vertex, uv or normal index of 0 (or -0).
+_OBJ_ZERO_INDEX = re.compile(
+    rb"(?m)^[ \t]*[fpl][ \t][^\n#]*?(?<=[ \t/])-?0+(?=[ \t/\r\n#]|$)[^\n]*"
+)
+
+
+def _check_stl(path: Path, data: bytes) -> None:
+    """A binary STL has 84 + 50 n bytes; an ASCII one starts with ``solid`` and is text."""
+    if len(data) >= 84:
+        (count,) = struct.unpack_from("<I", data, 80)
+        if len(data) == 84 + 50 * count:
+            return
+    head = data[:1024].lstrip()
+    if head[:5].lower() == b"solid":
+        try:
+            data.decode("ascii")
+            return
+        except UnicodeDecodeError:
+            pass
+    size = len(data)
+    stated = (
+        f"; its header announces {count} triangles ({84 + 50 * count} bytes)" if size >= 84 else ""
+    )
+    raise ResourceError(
+        f"{path}: not an STL file: neither binary STL (84 + 50 bytes per triangle, the file "
+        f"has {size} bytes{stated}) nor ASCII STL (text starting with 'solid')"
+    )
 
 
 def _shapes(scene, trimesh):

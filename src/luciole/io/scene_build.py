@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import re
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,7 @@ import numpy as np
 
 import luciole.geometry as geometry_module
 from luciole import materials
-from luciole.errors import ResourceError, SceneFileError, ValidationError
+from luciole.errors import LucioleWarning, ResourceError, SceneFileError, ValidationError
 from luciole.io import scene_schema as schema
 from luciole.io.scene_values import suggest
 from luciole.lights import DirectionalLight, PointLight, SpotLight
@@ -84,6 +85,23 @@ def scene_file_error(name: str, raw: Any, errors: list[tuple[tuple, str]]) -> Sc
 _API_KEY = re.compile(r"^(?:[A-Za-z_]\w*\.)?([A-Za-z_]\w*)[^:\n]*?:\s+(.*)$", re.DOTALL)
 
 
+# The API's name of a value -> the scene-file key that sets it, where they differ.
+_FILE_KEYS = {"translation": "position"}
+
+
+def _locate(loc: tuple, message: str, keys) -> tuple[tuple, str]:
+    """``(loc, message)`` with the key the API's message names appended to ``loc``."""
+    match = _API_KEY.match(message)
+    if keys and match:
+        key = match[1] if match[1] in keys else _FILE_KEYS.get(match[1])
+        if key in keys:
+            return (*loc, key), match[2]
+    if keys:  # a rule on several keys: point at the first the file sets
+        named = [k for k in re.findall(r"[a-z_]+", message) if k in keys and k != "type"]
+        return ((*loc, named[0]) if named else loc), message
+    return loc, message
+
+
 # -- building -----------------------------------------------------------------------------------
 class BuildContext:
     """State shared while building one file: named nodes, materials and geometries."""
@@ -108,16 +126,17 @@ class BuildContext:
         key is appended to ``loc``.
         """
         try:
-            yield
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", LucioleWarning)
+                yield
         except (ValidationError, ResourceError) as exc:
-            message = str(exc)
-            match = _API_KEY.match(message)
-            if keys and match and match[1] in keys:
-                loc, message = (*loc, match[1]), match[2]
-            elif keys:  # a rule on several keys: point at the first the file sets
-                named = [k for k in re.findall(r"[a-z_]+", message) if k in keys and k != "type"]
-                loc = (*loc, named[0]) if named else loc
-            raise self.error(loc, message) from None
+            raise self.error(*_locate(loc, str(exc), keys)) from None
+        for warning in caught:  # again, naming the file and the key
+            message = str(warning.message)
+            if issubclass(warning.category, LucioleWarning):
+                where, message = _locate(loc, message, keys)
+                message = f"{self.name}: {key_path(where)}: {message}"
+            warnings.warn(message, warning.category, stacklevel=3)
 
     def build(self, spec) -> Scene:
         """The scene of a validated file, with ``scene.camera`` set."""

@@ -6,6 +6,16 @@ import numpy as np
 
 from luciole.errors import ValidationError
 
+#: The largest magnitude a value may have: what a float32 (the GPU's float) can hold.
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def _beyond_float32(name: str, value) -> ValidationError:
+    return ValidationError(
+        f"{name}: {value!r} is beyond what the GPU can represent (float32 holds magnitudes up "
+        f"to {FLOAT32_MAX:.3g}; it would become infinity)"
+    )
+
 
 def as_finite_vector(value, size: int, name: str) -> np.ndarray:
     """Return ``value`` as a float64 vector of ``size`` finite numbers.
@@ -13,7 +23,8 @@ def as_finite_vector(value, size: int, name: str) -> np.ndarray:
     Raises
     ------
     ValidationError
-        If the value has another length, is not numeric, or holds NaN or infinity.
+        If the value has another length, is not numeric, or holds NaN or infinity, or a
+        magnitude beyond :data:`FLOAT32_MAX` (finite in float64, infinite on the GPU).
     """
     try:
         array = np.asarray(value, dtype=np.float64).reshape(-1)
@@ -23,17 +34,21 @@ def as_finite_vector(value, size: int, name: str) -> np.ndarray:
         raise ValidationError(f"{name}: expected {size} numbers, got {array.size} ({value!r})")
     if not np.all(np.isfinite(array)):
         raise ValidationError(f"{name}: expected finite numbers, got {value!r} (NaN or infinity)")
+    if np.any(np.abs(array) > FLOAT32_MAX):
+        raise _beyond_float32(name, tuple(array.tolist()))
     return array
 
 
 def as_finite_scalar(value, name: str) -> float:
-    """Return ``value`` as a finite float, or raise :class:`ValidationError`."""
+    """``value`` as a finite float within float32 range, or raise :class:`ValidationError`."""
     try:
         number = float(value)
     except (TypeError, ValueError):
         raise ValidationError(f"{name}: expected a number, got {value!r}") from None
     if not np.isfinite(number):
         raise ValidationError(f"{name}: expected a finite number, got {value!r}")
+    if abs(number) > FLOAT32_MAX:
+        raise _beyond_float32(name, number)
     return number
 
 

@@ -7,15 +7,20 @@ comes from the render size unless ``aspect`` is given.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
-from luciole.errors import ValidationError
+from luciole.errors import PrecisionWarning, ValidationError
 from luciole.math.transforms import look_at_rotation, orthographic, perspective
 from luciole.math.vectors import as_finite_vector
 from luciole.scene.node import Node
 from luciole.validated import bounded_scalar, member_property, scalar_property
 
 _CLIP = ("near", "far")
+#: Perspective depth is ``1 - near / d`` for ``far >> near``; a 24-bit depth buffer (and the
+#: float32 clip coordinates) cannot tell it from the cleared 1.0 once ``near / d < 2**-24``.
+DEPTH_RESOLUTION = 2.0**-24
 
 
 def _positive(value, name: str) -> float:
@@ -124,6 +129,21 @@ class PerspectiveCamera(Camera):
         exclusive_maximum=True,
         expected="degrees in (0, 180)",
     )
+
+    def set_clip(self, near: float, far: float) -> None:
+        """As :meth:`Camera.set_clip`; warns (:class:`~luciole.errors.PrecisionWarning`) when
+        ``far / near`` exceeds the depth buffer's resolution, so that surfaces beyond
+        ``near / 2**-24`` (about ``1.7e7 * near``) could not be drawn."""
+        super().set_clip(near, far)
+        reach = self._near / DEPTH_RESOLUTION
+        if self._far > reach:
+            warnings.warn(
+                f"{type(self).__name__}: near = {self._near:g} with far = {self._far:g}: the "
+                f"depth buffer cannot draw surfaces farther than {reach:.3g} (about 1.7e7 x "
+                f"near); raise near (e.g. to {self._far * 1e-4:g}) or lower far",
+                PrecisionWarning,
+                stacklevel=3,
+            )
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         return perspective(self._fov, self.aspect or aspect, self._near, self._far)
