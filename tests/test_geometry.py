@@ -269,7 +269,7 @@ def test_monkey_is_upright_and_faces_plus_z():
 def test_monkey_returns_independent_geometry():
     a, b = lc.geometry.monkey(), lc.geometry.monkey()
     assert a is not b and a.id != b.id
-    a.positions[:] = 0.0
+    a.positions = np.zeros_like(a.positions)
     assert np.abs(b.positions).max() > 1.0
     assert np.abs(lc.geometry.monkey().positions).max() > 1.0
 

@@ -12,6 +12,52 @@ from luciole.math.vectors import FLOAT32_MAX
 _ids = itertools.count(1)
 
 
+class FrozenArray(np.ndarray):
+    """A read-only NumPy array whose item assignment explains what to do instead.
+
+    The arrays of a :class:`Geometry` are these: writing into one in place would bypass the
+    validation (NaN, float32 range) and the GPU re-upload, so it raises
+    :class:`~luciole.errors.ValidationError` naming the attribute. Arrays computed from them
+    (``g.positions * 2``) are ordinary writable arrays.
+    """
+
+    _owner_name = "array"
+
+    def __setitem__(self, key, value) -> None:
+        if self.flags.writeable:
+            super().__setitem__(key, value)
+            return
+        raise ValidationError(
+            f"{self._owner_name} is read-only: assign a whole new array "
+            f"({self._owner_name} = new) or call set_arrays(), which validate it and upload "
+            "it again; write into a copy (.copy()) to compute one"
+        )
+
+    # ``g.positions += d`` computes a new array, which the attribute's setter then validates
+    # (the in-place form of a read-only array would fail with NumPy's terse message).
+    def __iadd__(self, other):
+        return self + other if not self.flags.writeable else super().__iadd__(other)
+
+    def __isub__(self, other):
+        return self - other if not self.flags.writeable else super().__isub__(other)
+
+    def __imul__(self, other):
+        return self * other if not self.flags.writeable else super().__imul__(other)
+
+    def __itruediv__(self, other):
+        return self / other if not self.flags.writeable else super().__itruediv__(other)
+
+    def __array_finalize__(self, obj) -> None:
+        self._owner_name = getattr(obj, "_owner_name", "array")
+
+
+def _frozen(array: np.ndarray, name: str) -> FrozenArray:
+    frozen = array.view(FrozenArray)
+    frozen._owner_name = f"Geometry.{name}"
+    frozen.flags.writeable = False
+    return frozen
+
+
 class Geometry:
     """An indexed triangle mesh.
 
@@ -27,7 +73,10 @@ class Geometry:
         Counter-clockwise triangles (front faces).
 
     ``version`` grows whenever the arrays are replaced, so the renderer uploads a geometry
-    again only after it changed.
+    again only after it changed. The arrays are read-only (:class:`FrozenArray`): assign a
+    new one (``g.positions = p``, validated like the constructor's and uploaded again) or
+    call :meth:`set_arrays`. Assigning ``positions`` or ``indices`` recomputes normals that
+    were computed (not given); given normals and uvs are kept when the vertex count stays.
 
     ``closed`` says whether the surface is closed and consistently wound with its front faces
     outward (a solid): the renderer culls back faces of closed geometry by default. ``None``
@@ -57,14 +106,72 @@ class Geometry:
         if indices.size and (indices.min() < 0 or indices.max() >= n):
             raise ValidationError(f"indices: expected values in [0, {n}), got {indices.max()}")
         indices = _array(indices, np.uint32, 3, "indices")
+        normals_given = normals
         normals = vertex_normals(positions, indices) if normals is None else normals
         normals = _array(normals, np.float32, 3, "normals", rows=n)
         uvs = np.zeros((n, 2), np.float32) if uvs is None else uvs
         uvs = _array(uvs, np.float32, 2, "uvs", rows=n)
-        self.positions, self.normals, self.uvs, self.indices = positions, normals, uvs, indices
+        self._computed_normals = normals_given is None
+        self._positions, self._normals = (
+            _frozen(positions, "positions"),
+            _frozen(normals, "normals"),
+        )
+        self._uvs, self._indices = _frozen(uvs, "uvs"), _frozen(indices, "indices")
         self.version += 1
         self._closed = None if closed is None else bool(closed)
         self._derived: dict = {}  # values computed from the arrays, for this version
+
+    # -- the arrays: read-only, replaced through set_arrays ---------------------------------
+    @property
+    def positions(self) -> FrozenArray:
+        """(N, 3) float32 vertex positions (read-only; assign a new array to change them)."""
+        return self._positions
+
+    @positions.setter
+    def positions(self, value) -> None:
+        self._replace(positions=value)
+
+    @property
+    def normals(self) -> FrozenArray:
+        """(N, 3) float32 unit vertex normals (read-only; assign a new array)."""
+        return self._normals
+
+    @normals.setter
+    def normals(self, value) -> None:
+        self._replace(normals=value)
+
+    @property
+    def uvs(self) -> FrozenArray:
+        """(N, 2) float32 texture coordinates (read-only; assign a new array)."""
+        return self._uvs
+
+    @uvs.setter
+    def uvs(self, value) -> None:
+        self._replace(uvs=value)
+
+    @property
+    def indices(self) -> FrozenArray:
+        """(M, 3) uint32 counter-clockwise triangles (read-only; assign a new array)."""
+        return self._indices
+
+    @indices.setter
+    def indices(self, value) -> None:
+        self._replace(indices=value)
+
+    def _replace(self, **new) -> None:
+        """:meth:`set_arrays` with one array replaced and the others kept where they fit."""
+        positions = new.get("positions", self._positions)
+        count = len(np.asarray(positions).reshape(-1, 3)) if "positions" in new else None
+        same_count = count is None or count == len(self._positions)
+        keep_normals = not self._computed_normals and same_count
+        geometry_changed = "positions" in new or "indices" in new
+        self.set_arrays(
+            positions,
+            new.get("normals", self._normals if keep_normals else None),
+            new.get("uvs", self._uvs if same_count else None),
+            new.get("indices", self._indices),
+            closed=None if geometry_changed else self._closed,
+        )
 
     @property
     def closed(self) -> bool:
