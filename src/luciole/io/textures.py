@@ -16,11 +16,19 @@ pixel values are taken as they are stored (sRGB files should use ``colorspace="s
 
 from __future__ import annotations
 
+import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from luciole.errors import ResourceError
+
+#: The largest texture image read, per side (GL drivers commonly allow 16384; the GPU's own
+#: limit is checked again on upload) and in pixels (Pillow's decompression-bomb threshold,
+#: 89.5 M pixels, about 358 MB as RGBA8): checked from the file's header, before decoding.
+MAX_IMAGE_SIDE = 16384
+MAX_IMAGE_PIXELS = 89_478_485
 
 _CONVERTIBLE = frozenset(
     {"RGBA", "RGB", "RGBX", "RGBa", "L", "LA", "La", "1", "P", "PA", "CMYK", "YCbCr"}
@@ -43,8 +51,9 @@ def load_image(path) -> np.ndarray:
     Raises
     ------
     ResourceError
-        If the file is missing, is not an image Pillow can read, or has an unsupported mode;
-        the message names the path.
+        If the file is missing, is not an image Pillow can read, has an unsupported mode, or
+        is larger than :data:`MAX_IMAGE_SIDE` / :data:`MAX_IMAGE_PIXELS` (a decompression
+        bomb or an oversized photo, refused before it is decoded); the message names the path.
     """
     from PIL import Image, UnidentifiedImageError
 
@@ -53,10 +62,19 @@ def load_image(path) -> np.ndarray:
         where = "is a folder, not an image file" if path.is_dir() else "does not exist"
         raise ResourceError(f"texture image {str(path)!r} {where}")
     try:
-        with Image.open(path) as image:
+        with warnings.catch_warnings():
+            # the size is checked below, from the header; Pillow's own guard would only warn
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            image = Image.open(path)
+        with image:
+            _check_size(path, *image.size)
             image.seek(0)
             image.load()
             return image_to_rgba(image, str(path))
+    except Image.DecompressionBombError as error:  # refused by Pillow inside open()
+        found = re.search(r"\((\d+) pixels\)", str(error))
+        pixels = f"{int(found[1]) / 1e6:.0f} M pixels" if found else "too many pixels"
+        raise ResourceError(_too_large(path, pixels)) from None
     except UnidentifiedImageError:
         raise ResourceError(
             f"texture image {str(path)!r}: not an image format Pillow can read "
@@ -64,6 +82,19 @@ def load_image(path) -> np.ndarray:
         ) from None
     except (OSError, SyntaxError, ValueError) as error:  # truncated or corrupt files
         raise ResourceError(f"texture image {str(path)!r} could not be read: {error}") from None
+
+
+def _check_size(path: Path, width: int, height: int) -> None:
+    if max(width, height) > MAX_IMAGE_SIDE or width * height > MAX_IMAGE_PIXELS:
+        raise ResourceError(_too_large(path, f"{width} x {height} pixels"))
+
+
+def _too_large(path: Path, size: str) -> str:
+    return (
+        f"texture image {str(path)!r} is {size}: larger than luciole reads "
+        f"({MAX_IMAGE_SIDE} pixels on a side, {MAX_IMAGE_PIXELS / 1e6:.1f} M pixels in all; "
+        "a guard against decompression bombs and images no GPU could hold); downscale it"
+    )
 
 
 def image_to_rgba(image, label: str = "image") -> np.ndarray:
