@@ -37,6 +37,7 @@ from luciole.cli.common import (
     stderr,
     stdout,
 )
+from luciole.errors import LucioleError
 
 
 class _FramesPerSecond(ProgressColumn):
@@ -123,7 +124,7 @@ def video(
     ] = False,
 ) -> None:  # fmt: skip
     """Render SCENE.toml's animation to a video, a GIF or numbered PNG frames."""
-    from luciole.io.export import default_duration, export_video
+    from luciole.io.export import default_duration, export_video, frame_count
     from luciole.io.scene_file import load_scene
     from luciole.io.video import parse_output, partial_path
 
@@ -134,6 +135,7 @@ def video(
     loaded = load_scene(scene_file)
     width, height = size or (loaded.width, loaded.height)
     duration = duration if duration is not None else default_duration(loaded.scene)
+    frame_count(fps, duration)  # refused before anything starts when there are too many
     fingerprint = hashlib.sha256(Path(scene_file).read_bytes()).hexdigest()
     show = not quiet and stderr.is_terminal
     display, progress = _progress_bar(f"{spec.path.name}") if show else (None, None)
@@ -147,6 +149,9 @@ def video(
             colorspace=colorspace.value if colorspace else loaded.colorspace,
             progress=progress, overwrite=overwrite, fingerprint=fingerprint,
         )  # fmt: skip
+    except LucioleError as exc:
+        from_file = {"samples": samples is None, "size": size is None}
+        raise loaded.attribute(exc, from_file=from_file) from exc
     except KeyboardInterrupt:
         if display is not None:
             display.stop()

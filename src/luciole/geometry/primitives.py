@@ -21,7 +21,11 @@ from luciole.errors import ValidationError
 from luciole.geometry.geometry import Geometry
 from luciole.math.vectors import as_finite_scalar
 
-__all__ = ["box", "cone", "cylinder", "plane", "sphere", "torus"]
+__all__ = ["MAX_VERTICES", "box", "cone", "cylinder", "plane", "sphere", "torus"]
+
+#: The most vertices a primitive may have (2**24, a 4096 x 4096 grid: about 0.5 GB on the GPU
+#: and 2 GB while it is built); more segments are refused before any memory is taken.
+MAX_VERTICES = 2**24
 
 
 def plane(
@@ -47,6 +51,7 @@ def plane(
         _count(width_segments, "width_segments", 1),
         _count(depth_segments, "depth_segments", 1),
     )
+    _check_grid(nu, nv, "width_segments", "depth_segments")
     u, v = _grid_uv(nu, nv)
     x, z = (u - 0.5) * width, (0.5 - v) * depth
     positions = np.stack([x, np.zeros_like(x), z], axis=-1)
@@ -114,6 +119,7 @@ def sphere(radius: float = 1.0, segments: int = 64, rings: int = 32) -> Geometry
     """
     radius = _size(radius, "radius")
     nu, nv = _count(segments, "segments", 3), _count(rings, "rings", 2)
+    _check_grid(nu, nv, "segments", "rings")
     u, v = _grid_uv(nu, nv)
     theta = np.pi * (1.0 - v)  # polar angle from +Y
     normals = np.stack(
@@ -149,6 +155,7 @@ def cylinder(
     """
     radius, height = _size(radius, "radius"), _size(height, "height")
     n = _count(segments, "segments", 3)
+    _check_grid(n, 3, "segments", None)
     u, v = _grid_uv(n, 1)
     normals = np.stack([_sin_phi(u), np.zeros_like(u), _cos_phi(u)], axis=-1)
     positions = normals * radius
@@ -185,6 +192,7 @@ def cone(
     """
     radius, height = _size(radius, "radius"), _size(height, "height")
     n = _count(segments, "segments", 3)
+    _check_grid(n, 3, "segments", None)
     u, v = _grid_uv(n, 1)
     slant = np.hypot(height, radius)
     phi_u = _centre_pole_u(u, n, bottom=False)  # the apex row takes the facet-middle angle
@@ -240,6 +248,7 @@ def torus(
         )
     nu = _count(major_segments, "major_segments", 3)
     nv = _count(minor_segments, "minor_segments", 3)
+    _check_grid(nu, nv, "major_segments", "minor_segments")
     u, v = _grid_uv(nu, nv)
     beta = 2.0 * np.pi * v + np.pi
     around = np.stack([_sin_phi(u), np.zeros_like(u), _cos_phi(u)], axis=-1)
@@ -267,6 +276,17 @@ def _count(value, name: str, minimum: int) -> int:
     if value < minimum:
         raise ValidationError(f"{name}: expected an integer >= {minimum}, got {value}")
     return int(value)
+
+
+def _check_grid(nu: int, nv: int, u_name: str, v_name: str | None) -> None:
+    """Refuse a grid of more than :data:`MAX_VERTICES` vertices, naming its segment counts."""
+    count = (nu + 1) * (nv + 1)
+    if count > MAX_VERTICES:
+        given = f"{u_name} = {nu}" + (f" and {v_name} = {nv}" if v_name else "")
+        raise ValidationError(
+            f"{u_name}: {given} make {count:,} vertices, more than a primitive may have "
+            f"({MAX_VERTICES:,}, e.g. 4096 x 4096 segments); use fewer segments"
+        )
 
 
 def _flag(value, name: str) -> bool:

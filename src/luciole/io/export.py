@@ -34,6 +34,9 @@ from luciole.errors import ExportError, LucioleError, ValidationError
 from luciole.io.video import FrameWriter, PngSequenceWriter, open_writer, parse_output
 
 MANIFEST_NAME = ".luciole-export.json"
+#: The most frames one export renders (about 9 hours at 30 frames/s); more is refused before
+#: anything starts (``--duration 1e12`` or ``--fps 1e7`` are mistakes, not plans).
+MAX_FRAMES = 1_000_000
 READBACKS = ("sync", "pbo")
 DEFAULT_READBACK = "sync"  # measured faster or equal on Mesa llvmpipe; see bench_export.py
 
@@ -93,9 +96,16 @@ def check_finite(value, name: str) -> float:
 
 
 def frame_count(fps: float, duration: float) -> int:
-    """``N = round(duration * fps)``, halves up; at least 1 or :class:`ValidationError`."""
+    """``N = round(duration * fps)``, halves up; 1 to :data:`MAX_FRAMES`, or
+    :class:`ValidationError`."""
     fps, duration = check_positive(fps, "fps"), check_positive(duration, "duration")
-    count = math.floor(duration * fps + 0.5)
+    total = duration * fps + 0.5
+    if not math.isfinite(total) or total >= MAX_FRAMES + 1:
+        raise ValidationError(
+            f"duration: {duration:g} s at {fps:g} frames/s is {duration * fps:.3g} frames, "
+            f"more than one export renders ({MAX_FRAMES:,}); lower --duration or --fps"
+        )
+    count = math.floor(total)
     if count < 1:
         raise ValidationError(
             f"duration: {duration:g} s at {fps:g} frames/s gives no frame; "
@@ -203,7 +213,7 @@ def export_video(
     """
     fps = check_positive(fps, "fps")
     duration = default_duration(scene) if duration is None else check_positive(duration, "duration")
-    times = frame_times(fps, duration, start)
+    times = _FrameTimes(frame_count(fps, duration), fps, check_finite(start, "start"))
     if readback not in READBACKS:
         raise ValidationError(f"readback: expected one of {READBACKS}, got {readback!r}")
     spec = parse_output(output)
@@ -214,7 +224,7 @@ def export_video(
         renderer = Renderer(width or 640, height or 480, samples=samples, colorspace=colorspace)
     try:
         if width or height:
-            renderer.resize(width or renderer.width, height or renderer.height)
+            _resize(renderer, width or renderer.width, height or renderer.height)
         width, height = renderer.size
         settings = {"width": width, "height": height, "samples": renderer.samples,
                     "colorspace": renderer.colorspace,
@@ -224,16 +234,45 @@ def export_video(
         done = set()
         if isinstance(writer, PngSequenceWriter):
             done = _resume_state(writer, settings, len(times), overwrite)
-        todo = [k for k in range(len(times)) if k not in done]
-        _run(renderer, scene, camera, times, todo, writer, readback, queue_size, progress)
-        return ExportResult(spec.path, spec.kind, len(times), len(todo), len(done),
-                            _time.perf_counter() - began, width, height, fps)  # fmt: skip
+        todo = (k for k in range(len(times)) if k not in done)  # never a list of N frames
+        _run(renderer, scene, camera, times, todo, len(done), writer, readback, queue_size,
+             progress)  # fmt: skip
+        seconds = _time.perf_counter() - began
+        return ExportResult(spec.path, spec.kind, len(times), len(times) - len(done),
+                            len(done), seconds, width, height, fps)  # fmt: skip
     finally:
         if own_renderer:
             renderer.release()
 
 
-def _run(renderer, scene, camera, times, todo, writer, readback, queue_size, progress) -> None:
+class _FrameTimes:
+    """``start + k / fps`` for ``k < count``, computed when asked (as :func:`frame_times`)."""
+
+    def __init__(self, count: int, fps: float, start: float):
+        self.count, self.fps, self.start = count, float(fps), float(start)
+
+    def __len__(self) -> int:
+        return self.count
+
+    def __getitem__(self, k: int) -> float:
+        return self.start + k / self.fps
+
+
+def _resize(renderer, width: int, height: int) -> None:
+    """``renderer.resize``, refusing what the driver cannot allocate with a clear message."""
+    import moderngl
+
+    from luciole.gl.context import check_target, target_failure
+
+    check_target(renderer.ctx, width, height, renderer.samples)
+    try:
+        renderer.resize(width, height)
+    except moderngl.Error as exc:
+        raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
+
+
+def _run(renderer, scene, camera, times, todo, skipped, writer, readback, queue_size,
+         progress) -> None:  # fmt: skip
     """The render loop (GL thread) feeding the writer thread; always closes the writer.
 
     A finished MP4 or GIF is published over the target; one that stops early (an error, an
@@ -241,7 +280,6 @@ def _run(renderer, scene, camera, times, todo, writer, readback, queue_size, pro
     go to :func:`~luciole.io.video.partial_path`, named in the error.
     """
     total = len(times)
-    skipped = total - len(todo)
     pipeline = _WriterThread(writer, queue_size)
     pending = None  # (index, image or read handle) drawn but not yet queued
     finished = False

@@ -454,11 +454,23 @@ class PngSequenceWriter(FrameWriter):
 
     def completed_frames(self, count: int) -> set[int]:
         size = (self.width, self.height)
-        return {k for k in range(count) if png_size(self.frame_path(k)) == size}
+        return {k for k in self.existing_frames(count) if png_size(self.frame_path(k)) == size}
 
     def existing_frames(self, count: int) -> set[int]:
-        """Indices in ``range(count)`` whose file exists, complete or not."""
-        return {k for k in range(count) if self.frame_path(k).exists()}
+        """Indices in ``range(count)`` whose file exists, complete or not (one folder listing,
+        not one look-up per frame)."""
+        try:
+            names = os.listdir(self.folder)
+        except OSError:
+            return set()
+        head, _, tail = _PLACEHOLDER.split(self.pattern, maxsplit=1)
+        number = re.compile(re.escape(head) + r"(\d+)" + re.escape(tail))
+        found = set()
+        for name in names:
+            match = number.fullmatch(name)
+            if match and int(match[1]) < count and name == self.pattern % int(match[1]):
+                found.add(int(match[1]))
+        return found
 
     def _write(self, index: int, frame: np.ndarray) -> None:
         write_png_atomic(self.frame_path(index), frame, compress_level=self.compress_level)
