@@ -61,8 +61,9 @@ def render(
     check_not_input(output, scene_file)
     loaded = load_scene(scene_file)
     width, height = size or (loaded.width, loaded.height)
+    given = size or (None, None)  # None: the file's, so errors name its [render] key
     image = loaded.render(
-        width, height, time=time, samples=samples, colorspace=colorspace and colorspace.value
+        *given, time=time, samples=samples, colorspace=colorspace and colorspace.value
     )
     try:
         output.parent.mkdir(parents=True, exist_ok=True)

@@ -6,7 +6,7 @@ import os
 
 import moderngl
 
-from luciole.errors import ContextError
+from luciole.errors import ContextError, ValidationError
 
 REQUIRED_VERSION = 330
 
@@ -53,3 +53,38 @@ def _glsl_from_gl(version_code: int) -> str:
     # moderngl's ctx.info has no GL_SHADING_LANGUAGE_VERSION; since OpenGL 3.3 the core GLSL
     # version is numbered like the GL version (4.5 -> GLSL 4.50).
     return f"{version_code // 100}.{version_code % 100:02d}"
+
+
+def check_target(ctx: moderngl.Context, width: int, height: int, samples: int = 0) -> None:
+    """Refuse a render size the driver cannot give a framebuffer, before allocating one.
+
+    Checked against ``GL_MAX_TEXTURE_SIZE`` and ``GL_MAX_VIEWPORT_DIMS`` (and
+    ``GL_MAX_RENDERBUFFER_SIZE`` with multisampling); the message starts ``render size:``.
+    """
+    info = ctx.info
+    limits = [("GL_MAX_TEXTURE_SIZE", info.get("GL_MAX_TEXTURE_SIZE"))]
+    if samples > 1:
+        limits.append(("GL_MAX_RENDERBUFFER_SIZE", info.get("GL_MAX_RENDERBUFFER_SIZE")))
+    viewport = info.get("GL_MAX_VIEWPORT_DIMS")
+    for name, limit in limits + [("GL_MAX_VIEWPORT_DIMS", viewport)]:
+        most = min(limit) if isinstance(limit, tuple) else limit
+        if isinstance(most, int) and max(width, height) > most:
+            raise ValidationError(
+                f"render size: {width} x {height} is larger than this OpenGL driver allows "
+                f"({name} = {most}); lower the size"
+            )
+
+
+def target_failure(
+    ctx: moderngl.Context, error: Exception, width: int, height: int, samples: int
+) -> ValidationError:
+    """The error for a framebuffer the driver refused (``error``, moderngl's) at this size."""
+    per_pixel = 8 * max(samples, 1) + (8 if samples > 1 else 0)  # colour + depth, resolved
+    gigabytes = width * height * per_pixel / 1e9
+    renderer = ctx.info.get("GL_RENDERER", "this OpenGL driver")
+    with_samples = f" with {samples} samples" if samples > 1 else ""
+    return ValidationError(
+        f"render size: {width} x {height}{with_samples} needs about {gigabytes:.1f} GB of "
+        f"framebuffer memory, which {renderer} could not allocate ({error}); lower the size "
+        "or the samples"
+    )

@@ -113,6 +113,13 @@ class BuildContext:
         self.materials: dict[str, materials.Material] = {}
         self.geometries: dict[str, geometry_module.Geometry] = {}
         self._geometry_cache: dict[Any, geometry_module.Geometry] = {}
+        # id(object) -> (object, key path) of what the file built, for errors found later
+        self.origins: dict[int, tuple[Any, tuple]] = {}
+
+    def record(self, obj, loc: tuple):
+        """Remember that ``obj`` comes from the key at ``loc``; returns ``obj``."""
+        self.origins[id(obj)] = (obj, loc)
+        return obj
 
     def error(self, loc: tuple, message: str) -> SceneFileError:
         """A SceneFileError for the key at ``loc``."""

@@ -71,13 +71,13 @@ import importlib
 import os
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from pydantic import ValidationError as PydanticValidationError
 
-from luciole.errors import SceneFileError
+from luciole.errors import LucioleError, SceneFileError
 from luciole.io import scene_schema as schema
 from luciole.io.scene_build import BuildContext, scene_file_error
 from luciole.scene import Camera, Scene
@@ -99,7 +99,12 @@ DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
 
 @dataclass
 class LoadedScene:
-    """What a scene file describes: the scene, the camera to render it with and the image."""
+    """What a scene file describes: the scene, the camera to render it with and the image.
+
+    ``origins`` maps the ``[render]`` keys the file set (``"samples"``, ``"size"``) and the
+    objects it built (by ``id``: textures...) to their key paths, so errors found only when
+    rendering (:meth:`attribute`) still name the file and the key.
+    """
 
     scene: Scene
     camera: Camera
@@ -108,16 +113,55 @@ class LoadedScene:
     samples: int = 0
     path: Path | None = None
     colorspace: str = "linear"
+    origins: dict = field(default_factory=dict)
 
     def render(self, width=None, height=None, *, time=None, samples=None,
                colorspace=None) -> np.ndarray:  # fmt: skip
-        """Render with :func:`luciole.render`; arguments left None come from the file."""
+        """Render with :func:`luciole.render`; arguments left None come from the file.
+
+        Raises
+        ------
+        SceneFileError
+            For a value of the file that fails only at render time (samples beyond the
+            driver's, a texture larger than the GPU's): it names the file and the key.
+        """
         import luciole
 
-        return luciole.render(self.scene, self.camera, width or self.width,
-                              height or self.height, time=time,
-                              samples=self.samples if samples is None else samples,
-                              colorspace=colorspace or self.colorspace)  # fmt: skip
+        from_file = {"samples": samples is None, "size": width is None and height is None}
+        try:
+            return luciole.render(self.scene, self.camera, width or self.width,
+                                  height or self.height, time=time,
+                                  samples=self.samples if samples is None else samples,
+                                  colorspace=colorspace or self.colorspace)  # fmt: skip
+        except LucioleError as exc:
+            raise self.attribute(exc, from_file=from_file, time=time) from exc
+
+    def attribute(self, error: LucioleError, *, from_file=None, time=None) -> LucioleError:
+        """``error`` (raised while rendering this scene) as one naming the file and the key.
+
+        ``from_file`` says which of ``"samples"`` and ``"size"`` came from the file (the
+        others were given by the caller, e.g. ``--samples``). Errors naming a texture the
+        file built get that texture's key; other errors get the file name and the time.
+        """
+        if isinstance(error, SceneFileError) or self.path is None:
+            return error
+        from_file = from_file or {"samples": True, "size": True}
+        message = str(error)
+        loc = None
+        for key, prefix in (("samples", "samples:"), ("size", "render size:")):
+            if message.startswith(prefix):
+                if not (from_file.get(key) and key in self.origins):
+                    return error  # the caller's value (--samples...), named by the message
+                loc, message = self.origins[key], message[len(prefix) :].strip()
+        for obj, where in self.origins.get("objects", {}).values():
+            label = getattr(obj, "_label", None)
+            if loc is None and label is not None and label() != "Texture" and label() in message:
+                loc = where
+        if loc is not None:
+            return scene_file_error(os.fspath(self.path), {}, [(loc, message)])
+        at = f" at t = {time:g} s" if time is not None else ""
+        attributed = type(error)(f"{os.fspath(self.path)}: while rendering{at}: {message}")
+        return attributed
 
 
 def load_scene(path: str | os.PathLike) -> LoadedScene:
@@ -155,11 +199,18 @@ def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene
         errors = [(tuple(e["loc"]), e["msg"]) for e in exc.errors()]
         raise scene_file_error(name, raw, errors) from None
     base_dir = Path(path).resolve().parent if path is not None else Path.cwd()
-    scene = BuildContext(name, base_dir, raw).build(spec)
+    context = BuildContext(name, base_dir, raw)
+    scene = context.build(spec)
     render = spec.render or schema.RenderSpec()
     width, height = render.size or (render.width or DEFAULT_WIDTH, render.height or DEFAULT_HEIGHT)
+    origins: dict = {"objects": context.origins}
+    if render.samples is not None:
+        origins["samples"] = ("render", "samples")
+    if render.size is not None or render.width is not None:
+        origins["size"] = ("render", "size" if render.size is not None else "width")
     return LoadedScene(scene, scene.camera, width, height, render.samples or 0,
-                       Path(path) if path is not None else None, render.colorspace)  # fmt: skip
+                       Path(path) if path is not None else None, render.colorspace,
+                       origins)  # fmt: skip
 
 
 def _parse_toml(text: str, name: str) -> dict:

@@ -164,10 +164,10 @@ def build_texture(spec: TextureSpec, ctx: BuildContext, loc: tuple) -> textures.
                          "uv_offset")  # fmt: skip
     with ctx.api(loc, spec.model_fields_set):
         if spec.file is not None:
-            return textures.Texture((ctx.base_dir / spec.file), **options)
+            return ctx.record(textures.Texture((ctx.base_dir / spec.file), **options), loc)
         checker = given_keys(spec, "size", "colors")
         checker.setdefault("size", max(64, spec.checker))
-        return textures.checker(spec.checker, **checker, **options)
+        return ctx.record(textures.checker(spec.checker, **checker, **options), loc)
 
 
 def _phong_values(spec, ctx: BuildContext, loc: tuple):
