@@ -8,13 +8,9 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.gl.clusters import (
-    ClusterSettings,
-    bounding_spheres,
-    plan_lights,
-    view_volume,
-)
+from luciole.gl.clusters import ClusterSettings, bounding_spheres, plan_lights
 from luciole.gl.light_packing import field_slice, pack_lights
+from luciole.gl.view_volume import view_volume
 from luciole.reference.phong import spot_factor
 
 VIEWPORT = (320, 180)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from luciole.gl.clusters import ClusterLists
+from luciole.gl.cluster_grid import ClusterLists
 from luciole.gl.uniforms import set_uniform
 
 CLUSTER_CELLS_UNIT = 3  # texture units: 0 light records, 1 and 2 materials

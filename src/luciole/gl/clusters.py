@@ -24,6 +24,9 @@ never changes an image.
 When the lists would not be clearly shorter than the all-lights loop (estimated per tile
 before they are built, from the rectangles each light covers), :func:`plan_lights` returns
 no lists and the frame loops over all uncut lights: no shader is recompiled either way.
+
+The grid and the lists are :mod:`luciole.gl.cluster_grid`'s, the view volume
+:mod:`luciole.gl.view_volume`'s; none of the three imports moderngl.
 """
 
 from __future__ import annotations
@@ -32,7 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from luciole.gl.cluster_grid import ClusterGrid, ClusterLists, Spheres
 from luciole.gl.light_packing import INFINITE_RANGE, PackedLights, field_slice
+from luciole.gl.view_volume import holds, misses, view_volume
 
 # The CPU's tests are made with spheres grown by this fraction of (radius + distances), so that
 # float32 rounding on the GPU (view depth, slice, interpolated position) cannot put a fragment
@@ -48,107 +53,23 @@ class ClusterSettings:
     ----------
     tile_size : int, default 64
         Tile width and height in pixels.
-    slices : int, default 24
+    slices : int, default 32
         Depth slices between the nearest and farthest depth the clustered lights reach.
-    max_list_fraction : float, default 0.5
-        Use the lists only when the estimated mean list length per pixel is at most this
-        fraction of the number of lights the all-lights loop would run over (a listed light
-        costs an index fetch more than a looped one, and the lookup costs about one light).
+    max_list_fraction : float, default 0.7
+        Use the lists only when the estimated list length per pixel is at most this fraction
+        of the number of lights the all-lights loop would run over, when that loop reads the
+        uniform block (a listed light, read from the data texture, costs more than a looped
+        one). Measured on llvmpipe with 64 lights: lists at 0.65 of them were 13 % faster,
+        at 0.89 1.6x slower.
+    max_list_fraction_unblocked : float, default 0.95
+        The same when the lights do not fit the block: then both ways read the data texture
+        and skip out-of-range lights, and shorter lists are faster.
     """
 
     tile_size: int = 64
-    slices: int = 24
-    max_list_fraction: float = 0.5
-
-
-@dataclass(frozen=True)
-class ViewVolume:
-    """The camera's view volume in view space ``(x, y, depth)``, depth along the view axis.
-
-    A pixel column boundary at NDC ``n`` lies at ``x = (n - x_offset) / x_scale`` times the
-    depth for a perspective camera, and at that ``x`` for an orthographic one (same for y).
-    """
-
-    perspective: bool
-    near: float
-    far: float
-    x_scale: float
-    x_offset: float
-    y_scale: float
-    y_offset: float
-
-    def edges(self, ndc: np.ndarray, axis: int) -> np.ndarray:
-        """Slope (perspective) or coordinate (orthographic) of NDC values along x or y."""
-        scale, offset = (
-            (self.x_scale, self.x_offset) if axis == 0 else (self.y_scale, self.y_offset)
-        )
-        return (np.asarray(ndc, np.float64) - offset) / scale
-
-    def ndc(self, coordinate: np.ndarray, depth: np.ndarray, axis: int) -> np.ndarray:
-        """NDC of view-space ``coordinate`` at ``depth`` along x (0) or y (1)."""
-        scale, offset = (
-            (self.x_scale, self.x_offset) if axis == 0 else (self.y_scale, self.y_offset)
-        )
-        return (coordinate / depth if self.perspective else coordinate) * scale + offset
-
-    def corners(self) -> np.ndarray:
-        """The 8 corners of the volume, (8, 3) view-space ``(x, y, depth)``."""
-        out = []
-        for depth in (self.near, self.far):
-            for nx in (-1.0, 1.0):
-                for ny in (-1.0, 1.0):
-                    x, y = self.edges(nx, 0), self.edges(ny, 1)
-                    if self.perspective:
-                        x, y = x * depth, y * depth
-                    out.append((x, y, depth))
-        return np.array(out, np.float64)
-
-
-def view_volume(projection: np.ndarray) -> ViewVolume | None:
-    """The view volume of an OpenGL perspective or orthographic matrix; None for others."""
-    p = np.asarray(projection, np.float64)
-    if np.allclose(p[3], (0, 0, -1, 0)) and p[0, 1] == p[1, 0] == p[0, 3] == p[1, 3] == 0:
-        near, far = p[2, 3] / (p[2, 2] - 1.0), p[2, 3] / (p[2, 2] + 1.0)
-        # ndc_x = (P00 x + P02 z) / -z with depth = -z: P00 * x / depth - P02
-        volume = ViewVolume(True, near, far, p[0, 0], -p[0, 2], p[1, 1], -p[1, 2])
-    elif np.allclose(p[3], (0, 0, 0, 1)) and p[0, 1] == p[1, 0] == p[0, 2] == p[1, 2] == 0:
-        near, far = (p[2, 3] + 1.0) / p[2, 2], (p[2, 3] - 1.0) / p[2, 2]
-        volume = ViewVolume(False, near, far, p[0, 0], p[0, 3], p[1, 1], p[1, 3])
-    else:
-        return None
-    usable = np.isfinite([near, far]).all() and 0.0 < near < far
-    return volume if usable and volume.x_scale > 0 and volume.y_scale > 0 else None
-
-
-@dataclass
-class ClusterLists:
-    """Per-cluster light lists of one frame, laid out as the shader reads them.
-
-    ``cells`` is (slices * tiles_y, tiles_x, 4) uint32: the first index of the cluster's list
-    in ``indices``, its point-light count, its spot-light count, 0. The cluster of tile
-    ``(tx, ty)`` (from the bottom-left) and slice ``s`` is ``cells[s * tiles_y + ty, tx]``.
-    ``indices`` holds record indices. The slice of view depth ``d`` is
-    ``floor(f(d) * depth_scale + depth_bias)``, ``f = log`` for a perspective camera (else the
-    identity); slices outside ``[0, slices)`` have no clustered lights.
-    """
-
-    tile_size: int
-    tiles: tuple[int, int]
-    slices: int
-    logarithmic: bool
-    depth_scale: float
-    depth_bias: float
-    cells: np.ndarray
-    indices: np.ndarray
-
-    @property
-    def cluster_count(self) -> int:
-        return self.tiles[0] * self.tiles[1] * self.slices
-
-    def counts(self) -> np.ndarray:
-        """Lights listed per cluster, (slices, tiles_y, tiles_x)."""
-        per_cell = self.cells[..., 1].astype(np.int64) + self.cells[..., 2]
-        return per_cell.reshape(self.slices, self.tiles[1], self.tiles[0])
+    slices: int = 32
+    max_list_fraction: float = 0.7
+    max_list_fraction_unblocked: float = 0.95
 
 
 @dataclass
@@ -169,14 +90,6 @@ class LightPlan:
     culled_count: int
     lists: ClusterLists | None = None
     estimate: float | None = None
-
-
-@dataclass
-class _Spheres:
-    """Bounding spheres in view space: centre (n, 3) as (x, y, depth), radius (n,)."""
-
-    centre: np.ndarray
-    radius: np.ndarray
 
 
 def bounding_spheres(records: np.ndarray, spot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -216,8 +129,13 @@ def plan_lights(
     projection: np.ndarray,
     viewport: tuple[int, int],
     settings: ClusterSettings = ClusterSettings(),  # noqa: B008 - frozen, never mutated
+    block_capacity: int | None = None,
 ) -> LightPlan:
-    """Partition the lights for this view and build cluster lists when they pay off."""
+    """Partition the lights for this view and build cluster lists when they pay off.
+
+    ``block_capacity`` is how many records the uniform block holds (None: no limit): past
+    it, the all-lights loop would read the data texture too (see :class:`ClusterSettings`).
+    """
     first_point = lights.directional_count
     first_spot = first_point + lights.point_count
     volume = view_volume(projection)
@@ -234,8 +152,8 @@ def plan_lights(
     grown = radius + _MARGIN * (
         radius + np.linalg.norm(centre, axis=1) + np.abs(world_centre).max(axis=1)
     )
-    culled = (ranges <= 0.0) | _misses(volume, centre, grown)
-    everywhere = (ranges >= INFINITE_RANGE) | _holds(volume, centre, radius)
+    culled = (ranges <= 0.0) | misses(volume, centre, grown)
+    everywhere = (ranges >= INFINITE_RANGE) | holds(volume, centre, radius)
     group = np.where(culled & ~everywhere, 2, np.where(everywhere, 0, 1))  # 0 global 1 listed 2 cut
     order, counts = [np.arange(first_point)], []
     for kind in kinds:
@@ -261,232 +179,16 @@ def plan_lights(
     new_index = np.empty(lights.count, np.int64)
     new_index[order] = np.arange(len(order))
     members = np.flatnonzero(listed)
-    spheres = _Spheres(centre[members], grown[members])
+    spheres = Spheres(centre[members], grown[members])
     record = new_index[members + first_point]
     is_spot = spot[members]
-    grid = _Grid.for_lights(volume, viewport, settings, spheres)
+    grid = ClusterGrid.for_lights(volume, viewport, settings, spheres)
     pairs = grid.slice_rectangles(spheres)
     estimate = grid.estimate_list_length(pairs)
     plan.estimate = estimate
-    if estimate > settings.max_list_fraction * len(members):
+    in_block = block_capacity is None or lights.count <= block_capacity
+    fraction = settings.max_list_fraction if in_block else settings.max_list_fraction_unblocked
+    if estimate > fraction * len(members):
         return plan
     plan.lists = grid.build(spheres, pairs, record, is_spot)
     return plan
-
-
-def _misses(volume: ViewVolume, centre: np.ndarray, radius: np.ndarray) -> np.ndarray:
-    """Spheres wholly outside the volume (beyond one of its six planes)."""
-    x, y, depth = centre.T
-    outside = (depth + radius < volume.near) | (depth - radius > volume.far)
-    for axis, coordinate in ((0, x), (1, y)):
-        low, high = volume.edges(-1.0, axis), volume.edges(1.0, axis)
-        if volume.perspective:  # side planes through the eye: coordinate = slope * depth
-            outside |= (coordinate - low * depth) / np.hypot(1.0, low) < -radius
-            outside |= (high * depth - coordinate) / np.hypot(1.0, high) < -radius
-        else:
-            outside |= (coordinate + radius < low) | (coordinate - radius > high)
-    return outside
-
-
-def _holds(volume: ViewVolume, centre: np.ndarray, radius: np.ndarray) -> np.ndarray:
-    """Spheres that contain the whole volume (all 8 corners of the convex volume)."""
-    corners = volume.corners()
-    distance = np.linalg.norm(centre[:, None, :] - corners[None], axis=2).max(axis=1)
-    return distance < radius
-
-
-@dataclass
-class _Pairs:
-    """(light, slice) pairs with the tile rectangle the light may touch in that slice."""
-
-    light: np.ndarray
-    slice: np.ndarray
-    x0: np.ndarray
-    x1: np.ndarray
-    y0: np.ndarray
-    y1: np.ndarray
-
-    @property
-    def areas(self) -> np.ndarray:
-        return (self.x1 - self.x0 + 1) * (self.y1 - self.y0 + 1)
-
-
-@dataclass
-class _Grid:
-    """The tiles and slices of one frame, with the view-space bounds of their cells."""
-
-    volume: ViewVolume
-    viewport: tuple[int, int]
-    tile_size: int
-    tiles: tuple[int, int]
-    slices: int
-    bounds: np.ndarray  # slices + 1 depths
-    x_edges: np.ndarray  # tiles_x + 1 slopes or coordinates
-    y_edges: np.ndarray
-
-    @classmethod
-    def for_lights(cls, volume, viewport, settings, spheres: _Spheres) -> _Grid:
-        width, height = viewport
-        size = int(settings.tile_size)
-        tiles = (-(-width // size), -(-height // size))
-        depth, radius = spheres.centre[:, 2], spheres.radius
-        nearest = max(volume.near, float((depth - radius).min()))
-        farthest = min(volume.far, float((depth + radius).max()))
-        farthest = max(farthest, nearest * (1.0 + 1e-3), nearest + 1e-6)
-        slices = max(1, int(settings.slices))
-        steps = np.linspace(0.0, 1.0, slices + 1)
-        if volume.perspective:
-            bounds = nearest * (farthest / nearest) ** steps
-        else:
-            bounds = nearest + (farthest - nearest) * steps
-        bounds[0], bounds[-1] = nearest, farthest
-
-        def edges(count: int, pixels: int, axis: int) -> np.ndarray:
-            at = np.minimum(np.arange(count + 1) * size, pixels)
-            return volume.edges(2.0 * at / pixels - 1.0, axis)
-
-        return cls(
-            volume,
-            (width, height),
-            size,
-            tiles,
-            slices,
-            bounds,
-            edges(tiles[0], width, 0),
-            edges(tiles[1], height, 1),
-        )
-
-    @property
-    def logarithmic(self) -> bool:
-        return self.volume.perspective
-
-    def depth_map(self) -> tuple[float, float]:
-        """``(scale, bias)`` with ``slice = floor(f(depth) * scale + bias)``."""
-        first, last = self.bounds[0], self.bounds[-1]
-        if self.logarithmic:
-            scale = self.slices / np.log(last / first)
-            return float(scale), float(-np.log(first) * scale)
-        scale = self.slices / (last - first)
-        return float(scale), float(-first * scale)
-
-    def slice_of(self, depth: np.ndarray) -> np.ndarray:
-        scale, bias = self.depth_map()
-        mapped = np.log(depth) if self.logarithmic else depth
-        return np.clip(np.floor(mapped * scale + bias), 0, self.slices - 1).astype(np.int64)
-
-    def _tile(self, ndc: np.ndarray, axis: int) -> np.ndarray:
-        pixels = (ndc + 1.0) * 0.5 * self.viewport[axis]
-        return np.floor(pixels / self.tile_size)
-
-    def slice_rectangles(self, spheres: _Spheres) -> _Pairs:
-        """Every (light, slice) the light's sphere reaches, with its tile rectangle there.
-
-        In a slice the sphere lies in the box ``centre +- r_s`` (x and y) times the slice's
-        depths it spans, ``r_s`` its largest cross-section radius in the slice; the box's
-        projection bounds the tiles (for a perspective camera x / depth is extreme at the
-        box's corners, as depth > 0).
-        """
-        x, y, depth = spheres.centre.T
-        radius = spheres.radius
-        first = self.slice_of(np.maximum(depth - radius, self.bounds[0]))
-        last = self.slice_of(np.minimum(depth + radius, self.bounds[-1]))
-        span = last - first + 1
-        light = np.repeat(np.arange(len(radius)), span)
-        slices = first[light] + np.arange(len(light)) - np.repeat(np.cumsum(span) - span, span)
-        lo, hi = self.bounds[slices], self.bounds[slices + 1]
-        d, r = depth[light], radius[light]
-        gap = np.maximum(np.maximum(lo - d, d - hi), 0.0)
-        section = np.sqrt(np.maximum(r * r - gap * gap, 0.0))
-        near, far = np.maximum(lo, d - r), np.minimum(hi, d + r)
-        rect = []
-        for axis, coordinate in ((0, x[light]), (1, y[light])):
-            low, high = coordinate - section, coordinate + section
-            ndc = [self.volume.ndc(c, z, axis) for c in (low, high) for z in (near, far)]
-            first_tile = self._tile(np.minimum(ndc[0], ndc[1]), axis)
-            last_tile = self._tile(np.maximum(ndc[2], ndc[3]), axis)
-            rect.append((first_tile, last_tile))
-        (x0, x1), (y0, y1) = rect
-        tiles_x, tiles_y = self.tiles
-        keep = (x1 >= 0) & (x0 <= tiles_x - 1) & (y1 >= 0) & (y0 <= tiles_y - 1)
-
-        def clip(values, count):
-            return np.clip(values[keep], 0, count - 1).astype(np.int64)
-
-        return _Pairs(
-            light[keep],
-            slices[keep],
-            clip(x0, tiles_x),
-            clip(x1, tiles_x),
-            clip(y0, tiles_y),
-            clip(y1, tiles_y),
-        )
-
-    def estimate_list_length(self, pairs: _Pairs) -> float:
-        """Mean over tiles of the longest list in the tile's column of slices (an upper bound
-        of the lights a fragment there loops over), from the rectangles alone."""
-        tiles_x, tiles_y = self.tiles
-        shape = (self.slices, tiles_y + 1, tiles_x + 1)
-        corners = np.zeros(shape, np.int64).reshape(-1)
-        for ys, xs, sign in (
-            (pairs.y0, pairs.x0, 1),
-            (pairs.y0, pairs.x1 + 1, -1),
-            (pairs.y1 + 1, pairs.x0, -1),
-            (pairs.y1 + 1, pairs.x1 + 1, 1),
-        ):
-            flat = (pairs.slice * shape[1] + ys) * shape[2] + xs
-            corners += sign * np.bincount(flat, minlength=corners.size)
-        counts = corners.reshape(shape).cumsum(axis=1).cumsum(axis=2)[:, :tiles_y, :tiles_x]
-        return float(counts.max(axis=0).mean())
-
-    def build(self, spheres: _Spheres, pairs: _Pairs, record, is_spot) -> ClusterLists:
-        """Expand the rectangles into clusters, keep those whose bounding box the sphere
-        meets, and sort them into per-cluster lists (points, then spots, record order)."""
-        tiles_x, tiles_y = self.tiles
-        width = pairs.x1 - pairs.x0 + 1
-        area = pairs.areas
-        owner = np.repeat(np.arange(len(area)), area)
-        offset = np.arange(len(owner)) - np.repeat(np.cumsum(area) - area, area)
-        column = pairs.x0[owner] + offset % width[owner]
-        row = pairs.y0[owner] + offset // width[owner]
-        slices = pairs.slice[owner]
-        light = pairs.light[owner]
-        touches = self._sphere_meets_cell(spheres, light, slices, column, row)
-        light, cluster = light[touches], ((slices * tiles_y + row) * tiles_x + column)[touches]
-        # Stable: within a cluster, lights stay in generation order, which is record order.
-        by_cluster = np.argsort(cluster, kind="stable")
-        cluster, light = cluster[by_cluster], light[by_cluster]
-        total = self.slices * tiles_y * tiles_x
-        spots = is_spot[light]
-        point_count = np.bincount(cluster[~spots], minlength=total)
-        spot_count = np.bincount(cluster[spots], minlength=total)
-        first = np.cumsum(point_count + spot_count) - point_count - spot_count
-        cells = np.zeros((total, 4), np.uint32)
-        cells[:, 0], cells[:, 1], cells[:, 2] = first, point_count, spot_count
-        scale, bias = self.depth_map()
-        return ClusterLists(
-            self.tile_size,
-            self.tiles,
-            self.slices,
-            self.logarithmic,
-            scale,
-            bias,
-            cells.reshape(self.slices * tiles_y, tiles_x, 4),
-            record[light].astype(np.uint32),
-        )
-
-    def _sphere_meets_cell(self, spheres, light, slices, column, row) -> np.ndarray:
-        """Whether each light's sphere meets the view-space bounding box of a cluster."""
-        lo, hi = self.bounds[slices], self.bounds[slices + 1]
-        centre, radius = spheres.centre[light], spheres.radius[light]
-        distance = np.maximum(np.maximum(lo - centre[:, 2], centre[:, 2] - hi), 0.0) ** 2
-        for axis, index in ((0, column), (1, row)):
-            edges = self.x_edges if axis == 0 else self.y_edges
-            a, b = edges[index], edges[index + 1]
-            if self.volume.perspective:  # the cell spans slope * depth for depth in [lo, hi]
-                low = np.minimum(a * lo, a * hi)
-                high = np.maximum(b * lo, b * hi)
-            else:
-                low, high = a, b
-            c = centre[:, axis]
-            distance += np.maximum(np.maximum(low - c, c - high), 0.0) ** 2
-        return distance <= radius * radius

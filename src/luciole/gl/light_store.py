@@ -83,7 +83,7 @@ class LightStore:
         cells = None
         if self.clustering:
             plan = plan_lights(
-                lights, frame.view, frame.projection, viewport, self.cluster_settings
+                lights, frame.view, frame.projection, viewport, self.cluster_settings, self.capacity
             )
             records = lights.records[plan.order]
             if plan.lists is not None:
