@@ -174,19 +174,31 @@ class BuildContext:
         return self.scene
 
     def tree(self, spec, loc: tuple) -> Node:
-        """Build a node and its nested children; record its name."""
-        node = build_node(spec, self, loc)
-        if spec.name is not None:
-            if spec.name in self.nodes:
-                raise self.error((*loc, "name"), f"duplicate node name {spec.name!r}")
-            self.nodes[spec.name] = node
-        for i, child_spec in enumerate(spec.children):
-            child_loc = (*loc, "children", i)
-            if child_spec.parent is not None:
-                raise self.error((*child_loc, "parent"), "'parent' is for top-level [[node]] "
-                                 "tables; this node is already nested in its parent")  # fmt: skip
-            node.add(self.tree(child_spec, child_loc))
-        return node
+        """Build a node and its nested children (any depth: an explicit stack, no recursion);
+        record their names."""
+        root = None
+        stack = [(spec, loc, None)]
+        while stack:
+            spec, loc, parent = stack.pop()
+            node = build_node(spec, self, loc)
+            if spec.name is not None:
+                if spec.name in self.nodes:
+                    raise self.error((*loc, "name"), f"duplicate node name {spec.name!r}")
+                self.nodes[spec.name] = node
+            if parent is None:
+                root = node
+            else:
+                parent.add(node)
+            children = []
+            for i, child_spec in enumerate(spec.children):
+                child_loc = (*loc, "children", i)
+                if child_spec.parent is not None:
+                    raise self.error((*child_loc, "parent"), "'parent' is for top-level "
+                                     "[[node]] tables; this node is already nested in its "
+                                     "parent")  # fmt: skip
+                children.append((child_spec, child_loc, node))
+            stack.extend(reversed(children))
+        return root
 
     def named(self, name: str, loc: tuple) -> Node:
         if name not in self.nodes:

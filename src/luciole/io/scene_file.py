@@ -73,8 +73,10 @@ import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from pydantic import TypeAdapter
 from pydantic import ValidationError as PydanticValidationError
 
 from luciole.errors import LucioleError, SceneFileError
@@ -193,11 +195,7 @@ def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene
     name = os.fspath(path) if path is not None else "<scene>"
     raw = _parse_toml(text, name)
     _load_extensions()
-    try:
-        spec = schema.scene_file_model().model_validate(raw)
-    except PydanticValidationError as exc:
-        errors = [(tuple(e["loc"]), e["msg"]) for e in exc.errors()]
-        raise scene_file_error(name, raw, errors) from None
+    spec = _validate(raw, name)
     base_dir = Path(path).resolve().parent if path is not None else Path.cwd()
     context = BuildContext(name, base_dir, raw)
     scene = context.build(spec)
@@ -211,6 +209,59 @@ def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene
     return LoadedScene(scene, scene.camera, width, height, render.samples or 0,
                        Path(path) if path is not None else None, render.colorspace,
                        origins)  # fmt: skip
+
+
+_NODE_ENTRY = TypeAdapter(schema.NodeEntry)
+
+
+def _validate(raw: dict, name: str):
+    """The file's model, with nested ``children`` validated one table at a time.
+
+    pydantic validates nested tables recursively, which overflows Python's stack past about
+    150 levels; here each node table is validated without its ``children`` (walked with an
+    explicit stack) and the tree is put together afterwards, so hierarchies of any depth
+    load. All errors of the file are still reported together.
+    """
+    nodes = raw.get("node")
+    if not isinstance(nodes, list):
+        return _validate_model(raw, name)
+    errors: list[tuple[tuple, str]] = []
+    tables: dict[tuple, Any] = {}  # loc -> validated node spec, children not yet attached
+    kids: dict[tuple, list[tuple]] = {}  # loc -> locs of its children
+    order: list[tuple] = []
+    stack = [(("node", i), table) for i, table in reversed(list(enumerate(nodes)))]
+    while stack:
+        loc, table = stack.pop()
+        children = table.get("children") if isinstance(table, dict) else None
+        if isinstance(children, list):
+            table = {k: v for k, v in table.items() if k != "children"}
+            kids[loc] = [(*loc, "children", i) for i in range(len(children))]
+            stack.extend(zip(reversed(kids[loc]), reversed(children), strict=True))
+        try:
+            tables[loc] = _NODE_ENTRY.validate_python(table)
+            order.append(loc)
+        except PydanticValidationError as exc:
+            errors += [((*loc, *e["loc"]), e["msg"]) for e in exc.errors()]
+    rest = {k: v for k, v in raw.items() if k != "node"}
+    try:
+        spec = schema.scene_file_model().model_validate(rest)
+    except PydanticValidationError as exc:
+        errors = [(tuple(e["loc"]), e["msg"]) for e in exc.errors()] + errors
+    if errors:
+        raise scene_file_error(name, raw, errors)
+    for loc in reversed(order):  # children before their parents
+        if loc in kids:
+            children = [tables[child] for child in kids[loc]]
+            tables[loc] = tables[loc].model_copy(update={"children": children})
+    return spec.model_copy(update={"node": [tables[("node", i)] for i in range(len(nodes))]})
+
+
+def _validate_model(raw: dict, name: str):
+    try:
+        return schema.scene_file_model().model_validate(raw)
+    except PydanticValidationError as exc:
+        errors = [(tuple(e["loc"]), e["msg"]) for e in exc.errors()]
+        raise scene_file_error(name, raw, errors) from None
 
 
 def _parse_toml(text: str, name: str) -> dict:
