@@ -150,6 +150,8 @@ class Track:
         time = self._check_time(time, "evaluation time")
         if len(self) == 0:
             return None
+        if not self._derived:
+            self._derive()
         local = interp.loop_time(self._times, time, self._loop)
         if self.kind == "rotation":
             return interp.sample_rotations(
@@ -179,12 +181,29 @@ class Track:
         return time, self._check_value(index, time, value)
 
     def add_key(self, time: float, value) -> None:
-        """Insert a key at its place in time order (keys may be added in any order)."""
+        """Insert a key at its place in time order (keys may be added in any order).
+
+        Keys added in time order are appended into spare capacity (amortized O(1), so adding
+        n keys one by one is O(n), not O(n^2)); the derived tangents are computed once, when
+        the track is next evaluated.
+        """
         time, stored = self.check_key(time, value)
-        index = int(np.searchsorted(self._times, time))
-        self._set_keys(
-            np.insert(self._times, index, time), np.insert(self._values, index, stored, axis=0)
-        )
+        count = len(self._times)
+        if count and time < self._times[-1]:
+            index = int(np.searchsorted(self._times, time))
+            self._set_keys(
+                np.insert(self._times, index, time), np.insert(self._values, index, stored, axis=0)
+            )
+            return
+        spare = self._spare  # (times buffer, values buffer, the view of them in use)
+        if spare is None or spare[2] is not self._times or spare[0].shape[0] == count:
+            capacity = max(8, 2 * count)
+            spare = (np.empty(capacity), np.empty((capacity, self._values.shape[1])))
+            spare[0][:count], spare[1][:count] = self._times, self._values
+        spare[0][count], spare[1][count] = time, stored
+        times, values = spare[0][: count + 1], spare[1][: count + 1]
+        self._set_keys(times, values)
+        self._spare = (spare[0], spare[1], times)
 
     # -- validation --------------------------------------------------------------------------
     def _check_time(self, time, what: str) -> float:
@@ -267,7 +286,13 @@ class Track:
 
     def _set_keys(self, times: np.ndarray, values: np.ndarray) -> None:
         self._times, self._values = times, values
-        # Derived once per key change, so evaluating stays cheap.
+        self._spare = None  # add_key's buffers, when these arrays are views of them
+        self._derived = False  # tangents and controls: computed by the next evaluation
+
+    def _derive(self) -> None:
+        """Tangents (vectors) or aligned quaternions and controls (rotations), once per change."""
+        times, values = self._times, self._values
+        self._derived = True
         self._tangents = self._aligned = self._controls = None
         if len(times) < 2:
             if self.kind == "rotation":

@@ -13,6 +13,7 @@ the Y axis the angle ``phi = 2 pi u + pi`` runs from the back (``-Z``, the textu
 
 from __future__ import annotations
 
+import functools
 import numbers
 
 import numpy as np
@@ -75,6 +76,13 @@ def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry
         (side faces with ``+Y`` up; the top with ``-Z`` up; the bottom with ``+Z`` up).
     """
     half = np.array([_size(width, "width"), _size(height, "height"), _size(depth, "depth")]) / 2
+    corners, normals, uvs, indices = _unit_box()
+    return Geometry(corners * half, normals, uvs, indices, name="box", closed=True)
+
+
+@functools.cache
+def _unit_box() -> tuple[np.ndarray, ...]:
+    """Corners (in [-1, 1]), normals, uvs and indices of the box, computed once."""
     # (outward normal, texture right, texture up) with right x up = normal, so CCW from outside.
     faces = [
         ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
@@ -89,12 +97,15 @@ def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry
     for k, (n, right, up) in enumerate(faces):
         n, right, up = (np.array(a, dtype=np.float64) for a in (n, right, up))
         for s, t in corners_uv:
-            positions.append((n + (2 * s - 1) * right + (2 * t - 1) * up) * half)
+            positions.append(n + (2 * s - 1) * right + (2 * t - 1) * up)
             normals.append(n)
         uvs.append(corners_uv)
         base = 4 * k
         indices += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
-    return Geometry(positions, normals, np.concatenate(uvs), indices, name="box", closed=True)
+    arrays = (np.array(positions), np.array(normals), np.concatenate(uvs), np.array(indices))
+    for array in arrays:
+        array.setflags(write=False)
+    return arrays
 
 
 def sphere(radius: float = 1.0, segments: int = 64, rings: int = 32) -> Geometry:

@@ -354,6 +354,9 @@ def _unknown_property(spec: AnimationSpec, label: str, valid: list[str]) -> str:
             f"{suggest(spec.property, valid)} (animatable: {', '.join(valid)})")  # fmt: skip
 
 
+_KEY_INDEX = re.compile(r"\bkey (\d+) \(t=")
+
+
 def _add_property_track(spec: AnimationSpec, ctx: BuildContext, loc: tuple, obj, label: str):
     valid = animatable_properties(obj)
     if spec.property not in valid:
@@ -361,13 +364,20 @@ def _add_property_track(spec: AnimationSpec, ctx: BuildContext, loc: tuple, obj,
     name = canonical_property(obj, spec.property)
     _already_animated(ctx, loc, obj, label, name)
     with _animation_api(ctx, (*loc, "property")):
-        track = Track(obj, spec.property, interpolation=spec.interpolation, loop=spec.loop)
+        Track(obj, spec.property, interpolation=spec.interpolation, loop=spec.loop)
     shape, where = resolve_property(obj, name), f"{label}'s {spec.property}"
-    for i, (time, value) in enumerate(zip(spec.times, spec.values, strict=True)):
-        value_loc = (*loc, "values", i)
-        stored = _stored_value(ctx, value_loc, shape.kind, shape.size, value, where)
-        with _animation_api(ctx, value_loc):
-            track.add_key(time, stored)
+    stored = [
+        _stored_value(ctx, (*loc, "values", i), shape.kind, shape.size, value, where)
+        for i, value in enumerate(spec.values)
+    ]
+    try:  # all keys at once: one pass, whatever their number
+        track = Track(obj, spec.property, spec.times, stored, interpolation=spec.interpolation,
+                      loop=spec.loop)  # fmt: skip
+    except AnimationError as exc:
+        key = _KEY_INDEX.search(str(exc))
+        key_loc = (*loc, "times" if "strictly increasing" in str(exc) else "values")
+        with _animation_api(ctx, (*key_loc, int(key[1])) if key else loc):
+            raise
     obj.add_track(track)
     _record(ctx, obj, {name}, {t: (*loc, "values", i) for i, t in enumerate(spec.times)})
 

@@ -70,7 +70,6 @@ import functools
 import importlib
 import os
 import re
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -84,10 +83,10 @@ from luciole.io import scene_schema as schema
 from luciole.io.scene_build import BuildContext, scene_file_error
 from luciole.scene import Camera, Scene
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
+try:  # tomli's mypyc-compiled wheels parse twice as fast as tomllib, with the same messages
     import tomli as tomllib
+except ImportError:  # pragma: no cover
+    import tomllib
 
 # Modules that register extra sections or node kinds when imported: one line per module.
 EXTENSIONS: tuple[str, ...] = (
@@ -97,6 +96,10 @@ EXTENSIONS: tuple[str, ...] = (
 )
 
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
+#: The largest scene file read by default (about 30,000 mesh nodes, a few seconds to load):
+#: big data belongs in mesh files (OBJ, glTF, PLY, STL), which load in compiled code.
+#: ``load_scene(path, max_bytes=None)`` lifts the limit.
+MAX_SCENE_FILE_BYTES = 10_000_000
 
 
 @dataclass
@@ -166,17 +169,29 @@ class LoadedScene:
         return attributed
 
 
-def load_scene(path: str | os.PathLike) -> LoadedScene:
+def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FILE_BYTES
+               ) -> LoadedScene:  # fmt: skip
     """Read, validate and build the scene file at ``path`` (UTF-8 TOML).
+
+    ``max_bytes`` (default :data:`MAX_SCENE_FILE_BYTES`, 10 MB; None: no limit) refuses
+    larger files before reading them.
 
     Raises
     ------
     SceneFileError
-        If the file cannot be read, is not valid TOML, does not match the schema, holds a
-        value the API rejects, or names a mesh file that is missing or unreadable.
+        If the file cannot be read, is larger than ``max_bytes``, is not valid TOML, does not
+        match the schema, holds a value the API rejects, or names a mesh file that is missing
+        or unreadable.
     """
     name = os.fspath(path)
     try:
+        size = Path(path).stat().st_size
+        if max_bytes is not None and size > max_bytes:
+            raise SceneFileError(
+                f"{name}: the scene file is {size / 1e6:.1f} MB, more than scene files may be "
+                f"({max_bytes / 1e6:g} MB: about 30,000 nodes); put large meshes in mesh files "
+                "(geometry = {file = ...}), or load it with load_scene(path, max_bytes=None)"
+            )
         data = Path(path).read_bytes()
     except FileNotFoundError:
         raise SceneFileError(f"{name}: scene file not found") from None

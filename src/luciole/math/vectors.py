@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from luciole.errors import ValidationError
@@ -26,6 +28,17 @@ def as_finite_vector(value, size: int, name: str) -> np.ndarray:
         If the value has another length, is not numeric, or holds NaN or infinity, or a
         magnitude beyond :data:`FLOAT32_MAX` (finite in float64, infinite on the GPU).
     """
+    if type(value) is np.ndarray and value.size == size and value.dtype.kind in "fiu":
+        value = value.ravel().tolist()
+    if type(value) in (tuple, list) and len(value) == size:
+        # The common case in plain Python, ~5x faster than NumPy's reductions on 3 numbers;
+        # anything unusual (NaN, out of range, nested) takes the general path below.
+        try:
+            numbers = [float(v) for v in value]
+        except (TypeError, ValueError):
+            numbers = None
+        if numbers is not None and all(-FLOAT32_MAX <= x <= FLOAT32_MAX for x in numbers):
+            return np.array(numbers)
     try:
         array = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError):
@@ -45,7 +58,7 @@ def as_finite_scalar(value, name: str) -> float:
         number = float(value)
     except (TypeError, ValueError):
         raise ValidationError(f"{name}: expected a number, got {value!r}") from None
-    if not np.isfinite(number):
+    if not math.isfinite(number):
         raise ValidationError(f"{name}: expected a finite number, got {value!r}")
     if abs(number) > FLOAT32_MAX:
         raise _beyond_float32(name, number)
@@ -63,9 +76,9 @@ def normalize(vector, name: str = "vector") -> np.ndarray:
 
 def as_colour(value, name: str, *, non_negative: bool = True) -> np.ndarray:
     """An RGB triple (linear) from three numbers or one grey value."""
-    if np.ndim(value) == 0:
+    if isinstance(value, (int, float)) or np.ndim(value) == 0:
         value = (value, value, value)
     c = as_finite_vector(value, 3, name)
-    if non_negative and np.any(c < 0):
+    if non_negative and (c[0] < 0 or c[1] < 0 or c[2] < 0):
         raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c.tolist())}")
     return c
