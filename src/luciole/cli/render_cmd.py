@@ -29,7 +29,8 @@ def _png_path(value: Path | None) -> Path | None:
 @reports_errors
 def render(
     scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE.toml", help="Scene file to render.", show_default=False)
+        Path, typer.Argument(metavar="SCENE", show_default=False,
+                       help="Scene file (.toml) or Python scene script (.py) to render.")
     ],
     output: Annotated[
         Path | None,
@@ -52,7 +53,7 @@ def render(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
 ) -> None:  # fmt: skip
-    """Render SCENE.toml headless (OpenGL 3.3 on EGL) and write a PNG."""
+    """Render SCENE (a .toml scene file or a .py scene script) headless and write a PNG."""
     from luciole.io.images import write_png_atomic
     from luciole.io.scene_file import load_scene
 

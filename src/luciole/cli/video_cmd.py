@@ -84,7 +84,8 @@ def _positive(value: float | None) -> float | None:
 def video(
     scene_file: Annotated[
         Path,
-        typer.Argument(metavar="SCENE.toml", help="Scene file to animate.", show_default=False),
+        typer.Argument(metavar="SCENE", show_default=False,
+                       help="Scene file (.toml) or Python scene script (.py) to animate."),
     ],
     output: Annotated[
         str | None,  # a str, not a Path: "take.2/" keeps the slash that makes it a folder
@@ -123,7 +124,7 @@ def video(
         bool, typer.Option("--quiet", "-q", help="No progress bar and no summary.")
     ] = False,
 ) -> None:  # fmt: skip
-    """Render SCENE.toml's animation to a video, a GIF or numbered PNG frames."""
+    """Render SCENE's animation (.toml or .py) to a video, a GIF or numbered PNG frames."""
     from luciole.io.export import default_duration, export_video, frame_count
     from luciole.io.scene_file import load_scene
     from luciole.io.video import parse_output, partial_path

@@ -19,7 +19,8 @@ from luciole.cli.common import (
 @reports_errors
 def view(
     scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE.toml", help="Scene file to view.", show_default=False)
+        Path, typer.Argument(metavar="SCENE", show_default=False,
+                       help="Scene file (.toml) or Python scene script (.py) to view.")
     ],
     size: Annotated[
         str | None,
@@ -45,7 +46,7 @@ def view(
     keys: Annotated[str | None, typer.Option(hidden=True)] = None,
     fixed_dt: Annotated[float | None, typer.Option(hidden=True)] = None,
 ) -> None:  # fmt: skip
-    """Open SCENE.toml in a window; the file and the shaders reload when they change.
+    """Open SCENE (.toml or .py) in a window; it and the shaders reload when they change.
 
     Keys: F1 help, F2 screenshot, F3 reload shaders, Space/F4 play-pause, F5 reset time,
     C camera mode (orbit, first person, fly), G light gizmos, F6 wireframe, Tab panel,

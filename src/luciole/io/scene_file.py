@@ -174,7 +174,8 @@ def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FIL
     """Read, validate and build the scene file at ``path`` (UTF-8 TOML).
 
     ``max_bytes`` (default :data:`MAX_SCENE_FILE_BYTES`, 10 MB; None: no limit) refuses
-    larger files before reading them.
+    larger files before reading them. A ``.py`` path is a Python scene script, run and
+    loaded by :func:`luciole.io.scene_script.load_script`.
 
     Raises
     ------
@@ -184,6 +185,10 @@ def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FIL
         or unreadable.
     """
     name = os.fspath(path)
+    if Path(name).suffix.lower() == ".py":
+        from luciole.io.scene_script import load_script
+
+        return load_script(path)
     try:
         size = Path(path).stat().st_size
         if max_bytes is not None and size > max_bytes:
