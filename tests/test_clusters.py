@@ -269,3 +269,21 @@ def test_spot_bounding_sphere_holds_its_cone():
         assert radius <= 4.0 * (1 + 1e-9)
     range_field = pack_lights([spot]).records[0, field_slice("range")]
     assert range_field == pytest.approx(4.0)
+
+
+def test_listed_lights_are_copies_of_their_records_after_the_records():
+    from luciole.gl.cluster_textures import cluster_records
+
+    camera = _perspective()
+    packed = pack_lights(_random_lights(np.random.default_rng(8), 50))
+    projection = camera.projection_matrix(VIEWPORT[0] / VIEWPORT[1])
+    plan = plan_lights(packed, camera.view_matrix, projection, VIEWPORT, SETTINGS)
+    records = packed.records[plan.order]
+    stored, cells = cluster_records(records, plan.lists)
+    np.testing.assert_array_equal(stored[: len(records)], records)
+    flat, original = cells.reshape(-1, 4), plan.lists.cells.reshape(-1, 4)
+    for cell, before in zip(flat, original, strict=True):
+        first, points, spots, _ = (int(v) for v in cell)
+        assert first == before[0] + len(records)
+        listed = plan.lists.indices[before[0] : before[0] + points + spots]
+        np.testing.assert_array_equal(stored[first : first + points + spots], records[listed])
