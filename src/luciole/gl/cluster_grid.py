@@ -214,9 +214,11 @@ class ClusterGrid:
         touches = self._sphere_meets_cell(spheres, light, slices, column, row)
         light, cluster = light[touches], ((slices * tiles_y + row) * tiles_x + column)[touches]
         # Stable: within a cluster, lights stay in generation order, which is record order.
-        by_cluster = np.argsort(cluster, kind="stable")
-        cluster, light = cluster[by_cluster], light[by_cluster]
         total = self.slices * tiles_y * tiles_x
+        # NumPy's stable sort is a radix sort for 16-bit keys: ten times faster here.
+        key = cluster.astype(np.uint16) if total <= np.iinfo(np.uint16).max + 1 else cluster
+        by_cluster = np.argsort(key, kind="stable")
+        cluster, light = cluster[by_cluster], light[by_cluster]
         spots = is_spot[light]
         point_count = np.bincount(cluster[~spots], minlength=total)
         spot_count = np.bincount(cluster[spots], minlength=total)
@@ -235,19 +237,30 @@ class ClusterGrid:
             record[light].astype(np.uint32),
         )
 
+    def _cell_bounds(self, axis: int) -> tuple[np.ndarray, np.ndarray]:
+        """Per (slice, column or row): the low and high view-space bound of the cells."""
+        edges = self.x_edges if axis == 0 else self.y_edges
+        a, b = edges[None, :-1], edges[None, 1:]
+        if not self.volume.perspective:
+            shape = (self.slices, len(edges) - 1)
+            return np.broadcast_to(a, shape), np.broadcast_to(b, shape)
+        lo, hi = self.bounds[:-1, None], self.bounds[1:, None]
+        # the cell spans slope * depth for depth in [lo, hi]
+        return np.minimum(a * lo, a * hi), np.maximum(b * lo, b * hi)
+
     def _sphere_meets_cell(self, spheres, light, slices, column, row) -> np.ndarray:
         """Whether each light's sphere meets the view-space bounding box of a cluster."""
-        lo, hi = self.bounds[slices], self.bounds[slices + 1]
-        centre, radius = spheres.centre[light], spheres.radius[light]
-        distance = np.maximum(np.maximum(lo - centre[:, 2], centre[:, 2] - hi), 0.0) ** 2
+        centre = spheres.centre[light]
+        depth = centre[:, 2]
+        gap = np.maximum(
+            np.maximum(self.bounds[slices] - depth, depth - self.bounds[slices + 1]), 0.0
+        )
+        distance = gap * gap
         for axis, index in ((0, column), (1, row)):
-            edges = self.x_edges if axis == 0 else self.y_edges
-            a, b = edges[index], edges[index + 1]
-            if self.volume.perspective:  # the cell spans slope * depth for depth in [lo, hi]
-                low = np.minimum(a * lo, a * hi)
-                high = np.maximum(b * lo, b * hi)
-            else:
-                low, high = a, b
+            low, high = self._cell_bounds(axis)
+            flat = slices * low.shape[1] + index
             c = centre[:, axis]
-            distance += np.maximum(np.maximum(low - c, c - high), 0.0) ** 2
+            gap = np.maximum(np.maximum(low.reshape(-1)[flat] - c, c - high.reshape(-1)[flat]), 0.0)
+            distance += gap * gap
+        radius = spheres.radius[light]
         return distance <= radius * radius
