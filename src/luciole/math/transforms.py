@@ -6,7 +6,7 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.math.quaternion import quat_from_axis_angle, quat_from_matrix, quat_to_matrix
-from luciole.math.vectors import normalize
+from luciole.math.vectors import FLOAT32_MAX, normalize
 
 
 def translation(x: float, y: float = None, z: float = None) -> np.ndarray:
@@ -45,9 +45,17 @@ def decompose_trs(matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     A negative determinant is folded into the X scale. Shear cannot be represented and is
     rejected.
     """
-    m = np.asarray(matrix, dtype=np.float64)
+    try:
+        m = np.asarray(matrix, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"matrix: expected a 4x4 matrix of numbers, got {matrix!r}") from None
     if m.shape != (4, 4) or not np.all(np.isfinite(m)):
         raise ValidationError(f"matrix: expected a finite 4x4 matrix, got shape {m.shape}")
+    if np.any(np.abs(m) > FLOAT32_MAX):
+        raise ValidationError(
+            f"matrix: holds {float(np.abs(m).max()):g}, beyond what the GPU can represent "
+            f"(float32 holds magnitudes up to {FLOAT32_MAX:.3g})"
+        )
     if not np.allclose(m[3], (0, 0, 0, 1), atol=1e-9):
         raise ValidationError("matrix: expected an affine matrix (last row 0, 0, 0, 1)")
     t = m[:3, 3].copy()

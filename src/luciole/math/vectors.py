@@ -65,6 +65,17 @@ def as_finite_scalar(value, name: str) -> float:
     return number
 
 
+def is_scalar(value) -> bool:
+    """Whether ``value`` is one number (or a 0-d array): the "one number means all three"
+    forms of colours and scales. False for anything else, ragged nests of lists included."""
+    if isinstance(value, (int, float)):
+        return True
+    try:
+        return np.ndim(value) == 0
+    except ValueError:  # a ragged nest of lists: as_finite_vector reports it
+        return False
+
+
 def normalize(vector, name: str = "vector") -> np.ndarray:
     """Return ``vector`` scaled to unit length; a zero-length vector is an error."""
     v = np.asarray(vector, dtype=np.float64)
@@ -76,7 +87,7 @@ def normalize(vector, name: str = "vector") -> np.ndarray:
 
 def as_colour(value, name: str, *, non_negative: bool = True) -> np.ndarray:
     """An RGB triple (linear) from three numbers or one grey value."""
-    if isinstance(value, (int, float)) or np.ndim(value) == 0:
+    if is_scalar(value):
         value = (value, value, value)
     c = as_finite_vector(value, 3, name)
     if non_negative and (c[0] < 0 or c[1] < 0 or c[2] < 0):

@@ -7,7 +7,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.math.quaternion import quat_normalize
 from luciole.math.transforms import compose_trs, decompose_trs
-from luciole.math.vectors import as_finite_vector
+from luciole.math.vectors import as_finite_vector, is_scalar
 
 
 class Transform:
@@ -44,7 +44,7 @@ class Transform:
 
     @scale.setter
     def scale(self, value) -> None:
-        if np.ndim(value) == 0:
+        if is_scalar(value):
             value = (value, value, value)
         s = as_finite_vector(value, 3, "scale")
         if np.any(np.abs(s) < 1e-12):
