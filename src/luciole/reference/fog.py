@@ -84,7 +84,10 @@ def fog_image(colour, depth, fog, near: float, far: float, projection) -> np.nda
     depth : (H, W) float
         Window depth in [0, 1], same order; 1 is the background.
     fog : Fog or UnderwaterFog
-        The fog that is active (the caller decides underwater or not).
+        The fog that is active (the caller decides underwater or not). Read by its values
+        only: one with ``absorption`` and ``scatter_color`` is the underwater look, else
+        ``mode``, ``color``, ``near``, ``far``, ``density`` and ``fog_background`` are used;
+        the oracle imports nothing of the effects it checks.
     near, far : float
         The camera's clip planes.
     projection : (4, 4) array
@@ -94,14 +97,12 @@ def fog_image(colour, depth, fog, near: float, far: float, projection) -> np.nda
     -------
     (H, W, 3) float64, not quantized.
     """
-    from luciole.effects.underwater import UnderwaterFog
-
     colour = np.asarray(colour, np.float64)
     depth = np.asarray(depth, np.float64)
     perspective = bool(projection[3, 3] == 0.0)
     background = depth >= 1.0
     z = linearize_depth(np.where(background, 0.5, depth), near, far, perspective)
-    if isinstance(fog, UnderwaterFog):
+    if _is_underwater(fog):
         height, width = depth.shape
         ndc_x = (np.arange(width) + 0.5) / width * 2.0 - 1.0
         ndc_y = (np.arange(height) + 0.5) / height * 2.0 - 1.0
@@ -113,3 +114,8 @@ def fog_image(colour, depth, fog, near: float, far: float, projection) -> np.nda
     out = apply_fog(colour, fog.color, f)
     out[background] = fog.color if fog.fog_background else colour[background]
     return out
+
+
+def _is_underwater(fog) -> bool:
+    """The underwater look is the fog with an absorption and a scatter colour."""
+    return hasattr(fog, "absorption") and hasattr(fog, "scatter_color")
