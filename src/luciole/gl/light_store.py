@@ -50,7 +50,8 @@ class LightStore:
         and spot lights looped by every fragment, listed in clusters, left out),
         ``cluster_lights_max`` and ``cluster_lights_mean`` (list lengths over clusters),
         ``cluster_indices`` (list entries), ``cluster_estimate`` (the expected list length
-        per pixel the decision used, or None) and ``cluster_ms`` (CPU time of the planning).
+        per pixel the decision used, or None) and ``cluster_ms`` (CPU time of this upload:
+        planning, lists, copies and texture writes).
     """
 
     def __init__(self, ctx: moderngl.Context):
