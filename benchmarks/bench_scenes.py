@@ -114,7 +114,12 @@ def ranged_lights(count: int, light_range: float | None = None, seed: int = 3):
 
 
 def light_sweep(count: int, seed: int = 1):
-    """Two monkeys on a box floor under ``count`` point lights (640 x 360: light-bound)."""
+    """Two monkeys on a box floor under ``count`` point lights (640 x 360: light-bound).
+
+    The lights are dim (``2 / count`` at most), so most are below the automatic range's cut
+    even at distance 0; they get ``range=math.inf``: this row times the light loop, every
+    light at every pixel, as the baseline does.
+    """
     rng = np.random.default_rng(seed)
     scene = lc.Scene(background=0.8)
     scene.add(
@@ -127,8 +132,12 @@ def light_sweep(count: int, seed: int = 1):
         colour = rng.uniform(0, 2.0 / count, 3)
         scene.add(
             lc.PointLight(
-                position=(x, rng.uniform(0.5, 4), z), diffuse=colour, specular=colour, linear=0.5
-            )
+                position=(x, rng.uniform(0.5, 4), z),
+                diffuse=colour,
+                specular=colour,
+                linear=0.5,
+                range=math.inf,
+            )  # fmt: skip
         )
     camera = lc.PerspectiveCamera(fov=45.0, position=(0, 3, 8), target=(0, 0, 0))
     return scene, camera

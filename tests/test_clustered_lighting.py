@@ -65,9 +65,9 @@ PERSPECTIVE = dict(fov=50.0, position=(0, 8, 14), target=(0, 0, 0))
 
 
 def _render(make_renderer, scene, camera, clustering=True, size=(160, 96), **kw):
-    renderer = make_renderer(*size, **kw)
+    renderer = make_renderer(*size, clustering=clustering, **kw)
     renderer.lights.cluster_settings = FINE
-    renderer.lights.clustering = clustering
+    assert renderer.lights.clustering is clustering
     image = renderer.render(scene, camera)
     return renderer, image
 
@@ -204,3 +204,13 @@ def test_stats_keys(make_renderer):
     assert stats["clustered"] and stats["cluster_grid"][:2] == (10, 6)
     assert stats["culled_lights"] >= 1
     assert stats["global_lights"] + stats["clustered_lights"] + stats["culled_lights"] == 31
+
+
+def test_renderer_stats_carry_the_light_stats(make_renderer):
+    camera = lc.PerspectiveCamera(**PERSPECTIVE)
+    renderer, _ = _render(make_renderer, _floor_scene(_ranged_lights(30)), camera)
+    assert renderer.stats.items() >= renderer.lights.stats.items()
+    assert renderer.stats["clustered"] is True
+    renderer.clustering = False
+    renderer.render(_floor_scene(_ranged_lights(30)), camera)
+    assert renderer.stats["clustered"] is False

@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import contextlib
+import threading
 import time as _time
 
 import moderngl
 import numpy as np
 
 from luciole.effects.chain import PostChain
-from luciole.errors import ValidationError
-from luciole.gl.context import context_info, create_context
+from luciole.errors import ContextError, RendererReleasedError, ValidationError
+from luciole.gl.context import check_target, context_info, create_context, target_failure
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS
@@ -46,6 +47,8 @@ class Renderer:
     ctx : moderngl.Context, optional
         An existing context (the viewer's window); by default a headless one is created
         (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
+    clustering : bool, default True
+        Clustered shading of ranged lights (:attr:`clustering`).
 
     Meshes are uploaded once and again only when their geometry changes; light records are
     re-uploaded only when they change. Every frame, meshes outside the view are skipped
@@ -66,16 +69,31 @@ class Renderer:
         colorspace: str = "linear",
         ctx: moderngl.Context | None = None,
         backend: str | None = None,
+        clustering: bool = True,
     ):
         width, height = check_size(width, height)
-        self._owns_ctx = ctx is None
-        self.ctx = ctx if ctx is not None else create_context(backend)
-        self.ctx.mglo.__enter__()  # every resource below belongs to this context
-        self.samples = check_samples(self.ctx, samples)
         if colorspace not in COLORSPACES:
             raise ValidationError(
                 f"colorspace: expected one of {', '.join(COLORSPACES)}, got {colorspace!r}"
             )
+        self._owns_ctx = ctx is None
+        self.ctx = ctx if ctx is not None else create_context(backend)
+        # One call at a time, from any thread (see _current); RLock: calls nest.
+        self._lock = threading.RLock()
+        self._nesting = 0
+        self._released = False
+        try:
+            with self._current():  # every resource below belongs to this context
+                self._setup(width, height, samples, colorspace)
+        except BaseException:
+            if self._owns_ctx:
+                self.ctx.release()
+            self._released = True
+            raise
+
+    def _setup(self, width: int, height: int, samples, colorspace: str) -> None:
+        self.samples = check_samples(self.ctx, samples)
+        check_target(self.ctx, width, height, self.samples)
         self.colorspace = colorspace
         self.programs = ProgramCache(self.ctx)
         self.geometries = GeometryCache(self.ctx)
@@ -90,9 +108,27 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
+        self.clustering = clustering
         self._lit_programs: dict = {}  # material spec -> (block variant, texture variant)
-        self._target = self._new_target(width, height)
+        try:
+            self._target = self._new_target(width, height)
+        except moderngl.Error as exc:  # e.g. 12000 x 12000 with 4 samples on llvmpipe
+            raise target_failure(self.ctx, exc, width, height, self.samples) from None
         self.last_frame: FrameState | None = None
+
+    @property
+    def clustering(self) -> bool:
+        """Clustered shading of ranged lights (default on; never changes the image).
+
+        Each frame the view is cut into screen tiles times depth slices, and each fragment
+        loops over the ranged lights listed for its cluster, when those lists are shorter
+        than all the lights (see ``luciole.gl.clusters``); ``False`` always loops over all.
+        """
+        return self.lights.clustering
+
+    @clustering.setter
+    def clustering(self, value: bool) -> None:
+        self.lights.clustering = bool(value)
 
     # -- size and lifetime -------------------------------------------------------------------
     @property
@@ -123,16 +159,29 @@ class Renderer:
         return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
 
     def release(self) -> None:
-        """Free every GPU resource (and the context if this renderer created it)."""
-        with self._current():
-            self._target.release()
-            self.surfaces.release()
-            self.textures.release()
-            self.effect_chain.release()
-            self.programs.release()
-            self.lights.release()
-        if self._owns_ctx:
-            self.ctx.release()
+        """Free every GPU resource (and the context if this renderer created it).
+
+        Calling it again does nothing; any other use afterwards raises
+        :class:`~luciole.errors.RendererReleasedError`.
+        """
+        with self._lock:
+            if self._released:
+                return
+            with self._current():
+                self._target.release()
+                self.surfaces.release()
+                self.textures.release()
+                self.effect_chain.release()
+                self.programs.release()
+                self.lights.release()
+            self._released = True
+            if self._owns_ctx:
+                self.ctx.release()
+
+    @property
+    def released(self) -> bool:
+        """Whether :meth:`release` was called (the renderer cannot draw any more)."""
+        return self._released
 
     def __enter__(self) -> Renderer:
         return self
@@ -144,12 +193,30 @@ class Renderer:
 
     @contextlib.contextmanager
     def _current(self):
-        # The renderer's context is made current before each call that touches GL, so
-        # several renderers, contexts and windows can take turns on one thread. The previous
-        # context is deliberately not restored: read_async handles and code using self.ctx
-        # directly after a call must find this one current.
-        self.ctx.mglo.__enter__()
-        yield
+        # Every call that touches GL runs here: one at a time (the lock, held by the calling
+        # thread), with the context made current on the calling thread, so a renderer gives
+        # correct images from any thread. A context can be current on one thread only, so
+        # a context this renderer created is released again when the outermost call ends
+        # (another thread's call could not make it current otherwise). A borrowed context
+        # (a window's) stays current: its owner decides. Several renderers, contexts and
+        # windows can also take turns on one thread.
+        with self._lock:
+            if self._released:
+                raise RendererReleasedError(
+                    "this Renderer was released (release() was called, or its with block "
+                    "ended); create a new one"
+                )
+            outermost = self._nesting == 0
+            self.ctx.mglo.__enter__()
+            self._nesting += 1
+            try:
+                yield
+            except moderngl.Error as exc:  # none escapes raw
+                raise ContextError(f"OpenGL error: {exc}") from exc
+            finally:
+                self._nesting -= 1
+                if outermost and self._owns_ctx:
+                    self.ctx.mglo.__exit__()
 
     def __exit__(self, *exc) -> None:
         self.release()
@@ -329,10 +396,12 @@ class Renderer:
             "point_lights": lights.point_count,
             "spot_lights": lights.spot_count,
             "light_texels": lights.count * LIGHT_TEXELS,
+            **self.lights.stats,
         }
 
 
 _shared: dict[tuple[int, str], Renderer] = {}
+_shared_lock = threading.Lock()  # guards _shared; each renderer has its own lock
 
 
 def render(
@@ -349,12 +418,20 @@ def render(
 
     ``samples`` and ``colorspace`` are as for :class:`Renderer`. A renderer per combination of
     the two is kept and reused between calls, so repeated calls do not recreate the context
-    or recompile shaders.
+    or recompile shaders. Safe from any thread: calls from several threads share that
+    renderer one at a time (resize and render together), each getting its own image.
     """
     width, height = check_size(width, height)
-    renderer = _shared.get((samples, colorspace))
-    if renderer is None:
-        renderer = Renderer(width, height, samples=samples, colorspace=colorspace)
-        _shared[samples, colorspace] = renderer
-    renderer.resize(width, height)
-    return renderer.render(scene, camera, time=time)
+    with _shared_lock:
+        renderer = _shared.get((samples, colorspace))
+        if renderer is None or renderer.released:
+            renderer = Renderer(width, height, samples=samples, colorspace=colorspace)
+            _shared[samples, colorspace] = renderer
+    with renderer._lock:  # resize and draw as one step: no other thread's size in between
+        if (width, height) != renderer.size:
+            check_target(renderer.ctx, width, height, renderer.samples)
+            try:
+                renderer.resize(width, height)
+            except ContextError as exc:
+                raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
+        return renderer.render(scene, camera, time=time)
