@@ -27,6 +27,10 @@ class ContextError(LucioleError):
     """No OpenGL 3.3 context could be created."""
 
 
+class RendererReleasedError(LucioleError, RuntimeError):
+    """A :class:`~luciole.Renderer` was used after ``release()`` (or after its ``with`` block)."""
+
+
 class AnimationError(LucioleError, ValueError):
     """A keyframe track is invalid; the message names the track and the key."""
 

@@ -84,14 +84,14 @@ class Renderer:
         self._released = False
         try:
             with self._current():  # every resource below belongs to this context
-                self._setup(width, height, samples, colorspace)
+                self._setup(width, height, samples, colorspace, clustering)
         except BaseException:
             if self._owns_ctx:
                 self.ctx.release()
             self._released = True
             raise
 
-    def _setup(self, width: int, height: int, samples, colorspace: str) -> None:
+    def _setup(self, width: int, height: int, samples, colorspace: str, clustering: bool):
         self.samples = check_samples(self.ctx, samples)
         check_target(self.ctx, width, height, self.samples)
         self.colorspace = colorspace
