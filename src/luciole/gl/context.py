@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import functools
 import os
 
 import moderngl
@@ -88,3 +91,40 @@ def target_failure(
         f"framebuffer memory, which {renderer} could not allocate ({error}); lower the size "
         "or the samples"
     )
+
+
+# -- which EGL context is current on this thread (to put it back after a call) ------------------
+_EGL_DRAW, _EGL_READ = 0x3059, 0x305A
+
+
+@functools.cache
+def _egl():
+    name = ctypes.util.find_library("EGL")
+    try:
+        egl = ctypes.CDLL(name or "libEGL.so.1")
+    except OSError:
+        return None
+    for fn in ("eglGetCurrentDisplay", "eglGetCurrentContext", "eglGetCurrentSurface"):
+        getattr(egl, fn).restype = ctypes.c_void_p
+    egl.eglGetCurrentSurface.argtypes = [ctypes.c_int32]
+    egl.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+    egl.eglMakeCurrent.restype = ctypes.c_uint32
+    return egl
+
+
+def current_egl_state() -> tuple | None:
+    """``(display, draw, read, context)`` current on this thread, or None (none, or no EGL)."""
+    egl = _egl()
+    if egl is None:
+        return None
+    context = egl.eglGetCurrentContext()
+    if not context:
+        return None
+    surfaces = egl.eglGetCurrentSurface(_EGL_DRAW), egl.eglGetCurrentSurface(_EGL_READ)
+    return (egl.eglGetCurrentDisplay(), *surfaces, context)
+
+
+def make_egl_current(state: tuple) -> bool:
+    """Make a state from :func:`current_egl_state` current again on this thread."""
+    egl = _egl()
+    return bool(egl is not None and egl.eglMakeCurrent(*state))

@@ -11,7 +11,14 @@ import numpy as np
 
 from luciole.effects.chain import PostChain
 from luciole.errors import ContextError, RendererReleasedError, ValidationError
-from luciole.gl.context import check_target, context_info, create_context, target_failure
+from luciole.gl.context import (
+    check_target,
+    context_info,
+    create_context,
+    current_egl_state,
+    make_egl_current,
+    target_failure,
+)
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS
@@ -77,13 +84,16 @@ class Renderer:
                 f"colorspace: expected one of {', '.join(COLORSPACES)}, got {colorspace!r}"
             )
         self._owns_ctx = ctx is None
-        self.ctx = ctx if ctx is not None else create_context(backend)
         # One call at a time, from any thread (see _current); RLock: calls nest.
         self._lock = threading.RLock()
         self._nesting = 0
         self._released = False
+        self._previous = None  # the EGL state current before the outermost call
+        previous = current_egl_state()  # creating a context makes it current: put it back
+        self.ctx = ctx if ctx is not None else create_context(backend)
+        self._egl_context = current_egl_state() if self._owns_ctx else None
         try:
-            with self._current():  # every resource below belongs to this context
+            with self._current(previous):  # every resource below belongs to this context
                 self._setup(width, height, samples, colorspace, clustering)
         except BaseException:
             if self._owns_ctx:
@@ -192,14 +202,16 @@ class Renderer:
         return self.lights.uploads
 
     @contextlib.contextmanager
-    def _current(self):
+    def _current(self, previous=False):
         # Every call that touches GL runs here: one at a time (the lock, held by the calling
         # thread), with the context made current on the calling thread, so a renderer gives
         # correct images from any thread. A context can be current on one thread only, so
-        # a context this renderer created is released again when the outermost call ends
-        # (another thread's call could not make it current otherwise). A borrowed context
-        # (a window's) stays current: its owner decides. Several renderers, contexts and
-        # windows can also take turns on one thread.
+        # when the outermost call ends, a context this renderer created is released again
+        # and whatever EGL context was current before on this thread is current again
+        # (another thread's call could not make it current otherwise, and code using its
+        # own context finds it as it left it). A borrowed context (a window's) stays
+        # current: its owner decides. Several renderers, contexts and windows can take
+        # turns on one thread.
         with self._lock:
             if self._released:
                 raise RendererReleasedError(
@@ -207,6 +219,8 @@ class Renderer:
                     "ended); create a new one"
                 )
             outermost = self._nesting == 0
+            if outermost and self._owns_ctx:
+                self._previous = current_egl_state() if previous is False else previous
             self.ctx.mglo.__enter__()
             self._nesting += 1
             try:
@@ -216,7 +230,16 @@ class Renderer:
             finally:
                 self._nesting -= 1
                 if outermost and self._owns_ctx:
-                    self.ctx.mglo.__exit__()
+                    self._put_back_previous()
+
+    def _put_back_previous(self) -> None:
+        """After the outermost call: release this renderer's own context, restore the one
+        that was current before (unless it was this one)."""
+        previous, self._previous = self._previous, None
+        mine = self._egl_context[3] if self._egl_context else None
+        if previous is not None and previous[3] != mine and make_egl_current(previous):
+            return
+        self.ctx.mglo.__exit__()
 
     def __exit__(self, *exc) -> None:
         self.release()
