@@ -194,6 +194,8 @@ class PointLight(Light):
         self.set_attenuation(constant, linear, quadratic)
         self.range = range
 
+    animation_aliases = {"position": "translation"}  # see luciole.animation.properties
+
     @property
     def position(self) -> np.ndarray:
         """The light's position relative to its parent (the same as ``translation``)."""

@@ -51,14 +51,18 @@ def object_label(target) -> str:
 
 
 def canonical_property(target, name: str) -> str:
-    """Resolve aliases: a point light's or camera's ``position`` is its ``translation``."""
-    if name == "position":
-        from luciole.lights import PointLight  # lazy: lights import the scene graph
-        from luciole.scene.camera import Camera
+    """Resolve aliases: a point light's or camera's ``position`` is its ``translation``.
 
-        for cls in (PointLight, Camera):
-            if isinstance(target, cls) and type(target).position is cls.position:
-                return "translation"
+    A class declares its aliases as ``animation_aliases = {"position": "translation"}``; an
+    alias holds while the property is the one that class defines (a subclass redefining
+    ``position`` as something else animates its own property). The animation package thus
+    needs no import of the classes it animates.
+    """
+    for cls in type(target).__mro__:
+        aliases = vars(cls).get("animation_aliases")
+        if aliases and name in aliases:
+            own = getattr(type(target), name, None) is vars(cls).get(name)
+            return aliases[name] if own else name
     return name
 
 
@@ -83,8 +87,9 @@ def resolve_property(target, name) -> PropertySpec:
         raise AnimationError(f"{where}: is a method, not a property that can be animated")
     elif attribute is None and name not in getattr(target, "__dict__", {}):
         raise AnimationError(f"{where}: {type(target).__name__} has no property {name!r}")
-    if _is_scene_duration(target, name):
-        raise AnimationError(f"{where}: the scene's loop length cannot itself be animated")
+    excluded = getattr(type(target), "animation_excluded", {})
+    if name in excluded:  # declared by the class (the scene's duration)
+        raise AnimationError(f"{where}: {excluded[name]}")
     current = getattr(target, name)
     if isinstance(current, (bool, np.bool_)) or current is None:
         raise AnimationError(f"{where}: holds {current!r}, not a number or a vector")
@@ -104,14 +109,6 @@ def resolve_property(target, name) -> PropertySpec:
     if name in ROTATION_PROPERTIES and array.size == 4:
         return PropertySpec(name, "rotation", 4)
     return PropertySpec(name, "vector", int(array.size))
-
-
-def _is_scene_duration(target, name: str) -> bool:
-    if name != "duration":
-        return False
-    from luciole.scene.scene import Scene  # lazy: the scene graph imports this package
-
-    return isinstance(target, Scene)
 
 
 def setter_groups(target) -> dict[str, tuple[str, ...]]:

@@ -79,6 +79,9 @@ class Camera(Node):
         "far", "set_clip", _CLIP, "Distance of the far clip plane (scene units, > near)."
     )
 
+    #: ``position`` is animated as ``translation`` (see luciole.animation.properties)
+    animation_aliases = {"position": "translation"}
+
     @property
     def position(self) -> np.ndarray:
         """The camera's position relative to its parent (the same as ``translation``)."""

@@ -18,6 +18,9 @@ class Scene(Node):
         Scene-wide loop length in seconds (the report loops every 4 s); None = no loop.
     """
 
+    #: properties that exist but cannot be animated, with the reason (luciole.animation)
+    animation_excluded = {"duration": "the scene's loop length cannot itself be animated"}
+
     def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None):
         super().__init__(name=name)
         self.background = background
