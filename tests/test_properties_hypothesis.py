@@ -18,7 +18,7 @@ import re
 import warnings
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import luciole as lc
@@ -410,6 +410,8 @@ def test_primitives(name, data):
     keywords(["wrap", "filter", "colorspace", "border_color", "uv_scale", "uv_offset"]),
 )
 @cases(100)
+@example(np.zeros((1, 1, 3), np.uint8), {"uv_scale": []})  # found by the long run
+@example(np.zeros((1, 1, 3), np.uint8), {"uv_offset": ""})
 def test_textures(source, kwargs):
     outcome(lambda: lc.Texture(source, **kwargs))
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from luciole.animation.animatable import Animatable
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_vector
+from luciole.math.vectors import as_finite_vector, is_scalar
 from luciole.validated import validated_property
 
 WRAP_MODES = ("repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border")
@@ -48,7 +48,9 @@ def _rgba_float(color, name: str) -> np.ndarray:
 
 def _uv_pair(value, name: str) -> np.ndarray:
     """Two finite numbers (one number is used for both)."""
-    return as_finite_vector(np.broadcast_to(np.asarray(value, float), (2,)), 2, name)
+    if is_scalar(value):
+        value = (value, value)
+    return as_finite_vector(value, 2, name)
 
 
 def _choice(value, name: str, options: tuple[str, ...]) -> str:
