@@ -158,3 +158,15 @@ def test_driver_limits_are_checked_before_allocating():
         check_target(SmallDriver(), 3000, 100, 4)
     with pytest.raises(ValidationError, match=r"GL_MAX_TEXTURE_SIZE = 4096"):
         check_target(SmallDriver(), 100, 5000, 0)
+
+
+def test_an_export_resized_beyond_the_driver_is_explained(monkeypatch, tmp_path):
+    from luciole.io.export import export_video
+
+    scene, camera = sweep_scene()
+    with lc.Renderer(W, H, samples=2) as renderer:
+        refuse_framebuffers(monkeypatch)
+        with pytest.raises(ValidationError, match=r"render size: 640 x 480 with 2 samples"):
+            export_video(scene, camera, tmp_path / "x.mp4", duration=1.0, width=640, height=480,
+                         renderer=renderer)  # fmt: skip
+    assert not list(tmp_path.iterdir())

@@ -262,12 +262,15 @@ def _resize(renderer, width: int, height: int) -> None:
     """``renderer.resize``, refusing what the driver cannot allocate with a clear message."""
     import moderngl
 
+    from luciole.errors import ContextError
     from luciole.gl.context import check_target, target_failure
 
+    if (width, height) == renderer.size:
+        return
     check_target(renderer.ctx, width, height, renderer.samples)
     try:
         renderer.resize(width, height)
-    except moderngl.Error as exc:
+    except (moderngl.Error, ContextError) as exc:  # the renderer reports GL errors so
         raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
 
 
