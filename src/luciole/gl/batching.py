@@ -96,9 +96,13 @@ def build_batches(
     depths = np.array([item.depth for item in items], np.float64)
     groups: dict[tuple, list[int]] = {}
     transparent: list[int] = []
+    blended: dict[int, bool] = {}  # is_transparent once per material
     for index, item in enumerate(items):
         material = item.mesh.material
-        if is_transparent(material):
+        see_through = blended.get(id(material))
+        if see_through is None:
+            see_through = blended[id(material)] = is_transparent(material)
+        if see_through:
             transparent.append(index)
             continue
         key = (id(item.mesh.geometry), id(material), item.cull, item.mirrored)

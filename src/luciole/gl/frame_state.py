@@ -11,6 +11,7 @@ from luciole.gl import visibility
 from luciole.gl.batching import DrawBatch, build_batches, instance_records
 from luciole.gl.light_packing import PackedLights, pack_lights
 from luciole.gl.material_programs import material_program
+from luciole.lights import Light
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene
@@ -52,7 +53,7 @@ class FrameState:
 
     @property
     def triangle_count(self) -> int:
-        return sum(item.mesh.geometry.triangle_count for item in self.draw_items)
+        return sum(batch.count * batch.geometry.triangle_count for batch in self.batches)
 
 
 def build_frame_state(
@@ -77,17 +78,7 @@ def build_frame_state(
         raise ValidationError("render: no camera given and the scene has no scene.camera")
     if not isinstance(camera, Camera):
         raise ValidationError(f"render: expected a Camera, got {type(camera).__name__}")
-    meshes, models = [], []
-    stack = [(scene, np.eye(4))]
-    while stack:  # one pass, parents before children: each world matrix computed once
-        node, parent_world = stack.pop()
-        if not node.visible:
-            continue
-        world = parent_world @ node.transform.matrix
-        if isinstance(node, Mesh) and node.geometry.triangle_count:
-            meshes.append(node)
-            models.append(world @ node.geometry_transform.matrix)
-        stack.extend((child, world) for child in reversed(node.children))
+    meshes, models, lights = _walk(scene)
     view = camera.view_matrix
     projection = camera.projection_matrix(aspect)
     items, culled = _visible_items(meshes, models, view, projection @ view, frustum_culling)
@@ -98,7 +89,6 @@ def build_frame_state(
     batches = build_batches(
         items, records, material_program, instancing=instancing, sort=sort_objects
     )
-    lights = scene.lights()
     return FrameState(
         scene=scene,
         camera=camera,
@@ -114,6 +104,40 @@ def build_frame_state(
     )
 
 
+def _walk(scene: Scene) -> tuple[list[Mesh], list[np.ndarray], list[Light]]:
+    """The visible meshes with triangles and their model matrices, and the lights of
+    :meth:`Scene.lights`, in scene order.
+
+    One pass, parents before children, each world matrix computed once; identity transforms
+    (the scene root, most geometry transforms) cost no multiplication.
+    """
+    meshes, models, lights = [], [], []
+    stack: list = [(scene, None)]
+    while stack:
+        node, parent_world = stack.pop()
+        if not node.visible:
+            continue
+        local = node.transform.composed_or_none()
+        if local is None:
+            world = parent_world
+        else:
+            world = local if parent_world is None else parent_world @ local
+        if isinstance(node, Mesh) and len(node.geometry.indices):
+            shape = node.geometry_transform.composed_or_none()
+            model = world if shape is None else (shape if world is None else world @ shape)
+            meshes.append(node)
+            models.append(_IDENTITY if model is None else model)
+        elif isinstance(node, Light) and node.enabled:
+            lights.append(node)
+        children = node.children
+        if children:
+            stack.extend((child, world) for child in reversed(children))
+    return meshes, models, lights
+
+
+_IDENTITY = np.eye(4)
+
+
 def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
                    view_projection: np.ndarray, frustum_culling: bool):  # fmt: skip
     """The draw items of the meshes the camera may see, and how many were culled."""
@@ -122,9 +146,12 @@ def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
     models = np.stack(models)
     # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
     normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
-    spheres = [mesh.geometry.bounding_sphere for mesh in meshes]
+    geometries = [mesh.geometry for mesh in meshes]
+    spheres = {id(g): g.bounding_sphere for g in geometries}  # once per shared geometry
     centres, radii = visibility.world_spheres(
-        models, np.array([c for c, _ in spheres]), np.array([r for _, r in spheres])
+        models,
+        np.array([spheres[id(g)][0] for g in geometries]),
+        np.array([spheres[id(g)][1] for g in geometries]),
     )
     keep = np.ones(len(meshes), bool)
     if frustum_culling:
@@ -134,16 +161,16 @@ def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
     eye = np.linalg.inv(view)[:3, 3]
     outside = visibility.camera_outside(
         eye, visibility.near_reach(view_projection, eye), centres, radii
-    )
-    depths = -(centres @ view[2, :3] + view[2, 3])
-    mirrored = np.linalg.det(models[:, :3, :3]) < 0.0
+    ).tolist()
+    depths = (-(centres @ view[2, :3] + view[2, 3])).tolist()
+    mirrored = (np.linalg.det(models[:, :3, :3]) < 0.0).tolist()
     items = []
-    for index in np.flatnonzero(keep):
+    for index in np.flatnonzero(keep).tolist():
         mesh = meshes[index]
         side = getattr(mesh.material, "side", None)
         # Closedness is only needed (and detected on first use) for the automatic side.
-        closed = side is None and bool(outside[index]) and mesh.geometry.closed
-        cull = visibility.cull_faces(side, closed, bool(outside[index]))
-        items.append(DrawItem(mesh, models[index], normals[index], float(depths[index]), cull,
-                              bool(mirrored[index])))  # fmt: skip
+        closed = side is None and outside[index] and geometries[index].closed
+        cull = visibility.cull_faces(side, closed, outside[index])
+        items.append(DrawItem(mesh, models[index], normals[index], depths[index], cull,
+                              mirrored[index]))  # fmt: skip
     return items, int(len(meshes) - keep.sum())

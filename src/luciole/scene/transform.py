@@ -9,11 +9,13 @@ from luciole.math.quaternion import quat_normalize
 from luciole.math.transforms import compose_trs, decompose_trs
 from luciole.math.vectors import as_finite_vector, is_scalar
 
+_IDENTITY = np.eye(4)
+
 
 class Transform:
     """A ``T @ R @ S`` transform; ``rotation`` is a unit quaternion ``(x, y, z, w)``."""
 
-    __slots__ = ("_translation", "_rotation", "_scale", "_matrix")
+    __slots__ = ("_translation", "_rotation", "_scale", "_matrix", "_identity")
 
     def __init__(self, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), scale=1.0):
         self.translation = translation
@@ -55,9 +57,20 @@ class Transform:
     @property
     def matrix(self) -> np.ndarray:
         """The 4x4 matrix ``T @ R @ S``; setting it decomposes it (no shear allowed)."""
+        return self.composed().copy()
+
+    def composed(self) -> np.ndarray | None:
+        """The cached ``T @ R @ S`` itself (not a copy: do not modify), for the renderer."""
         if self._matrix is None:  # composed once per change, not once per frame
             self._matrix = compose_trs(self._translation, self._rotation, self._scale)
-        return self._matrix.copy()
+            self._matrix.flags.writeable = False
+            self._identity = bool(np.array_equal(self._matrix, _IDENTITY))
+        return self._matrix
+
+    def composed_or_none(self) -> np.ndarray | None:
+        """:meth:`composed`, or ``None`` when it is exactly the identity (nothing to apply)."""
+        matrix = self.composed()
+        return None if self._identity else matrix
 
     @matrix.setter
     def matrix(self, value) -> None:
