@@ -129,3 +129,19 @@ def test_binary_and_ascii_stl_still_load(tmp_path):
     )
     assert load(ascii_stl).triangle_count == 1
     assert np.isfinite(load(ascii_stl).normals).all()
+
+
+@pytest.mark.parametrize(
+    "camera",
+    [
+        lambda: lc.PerspectiveCamera(fov=1e-300, position=(0, 0, 4)),
+        lambda: lc.PerspectiveCamera(aspect=1e-300, position=(0, 0, 4)),
+        lambda: lc.OrthographicCamera(height=1e-300, position=(0, 0, 4)),
+    ],
+)
+def test_projections_beyond_float32_are_refused_when_drawn(make_renderer, camera):
+    scene, _, _ = box_scene(0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # no overflow on the way either
+        with pytest.raises(ValidationError, match="projection beyond what the GPU can represent"):
+            make_renderer(8, 8).render(scene, camera())

@@ -13,7 +13,7 @@ import numpy as np
 
 from luciole.errors import PrecisionWarning, ValidationError
 from luciole.math.transforms import look_at_rotation, orthographic, perspective
-from luciole.math.vectors import as_finite_vector
+from luciole.math.vectors import FLOAT32_MAX, as_finite_vector
 from luciole.scene.node import Node
 from luciole.validated import bounded_scalar, member_property, scalar_property
 
@@ -149,7 +149,11 @@ class PerspectiveCamera(Camera):
             )
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
-        return perspective(self._fov, self.aspect or aspect, self._near, self._far)
+        with np.errstate(over="ignore", divide="ignore"):
+            matrix = perspective(self._fov, self.aspect or aspect, self._near, self._far)
+        return _representable(
+            self, matrix, f"fov = {self._fov:g}, aspect {self.aspect or aspect:g}"
+        )
 
 
 class OrthographicCamera(Camera):
@@ -173,4 +177,17 @@ class OrthographicCamera(Camera):
     def projection_matrix(self, aspect: float) -> np.ndarray:
         half_h = self._height / 2.0
         half_w = half_h * (self.aspect or aspect)
-        return orthographic(-half_w, half_w, -half_h, half_h, self._near, self._far)
+        with np.errstate(over="ignore", divide="ignore"):
+            matrix = orthographic(-half_w, half_w, -half_h, half_h, self._near, self._far)
+        what = f"height = {self._height:g}, aspect {self.aspect or aspect:g}"
+        return _representable(self, matrix, f"{what}, near {self._near:g}, far {self._far:g}")
+
+
+def _representable(camera, matrix: np.ndarray, what: str) -> np.ndarray:
+    """``matrix`` if the GPU can hold it (finite in float32), else :class:`ValidationError`."""
+    if not np.all(np.isfinite(matrix)) or np.abs(matrix).max() > FLOAT32_MAX:
+        raise ValidationError(
+            f"{type(camera).__name__}: {what} gives a projection beyond what the GPU can "
+            "represent (float32); use a wider view"
+        )
+    return matrix
