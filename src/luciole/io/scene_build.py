@@ -358,16 +358,18 @@ def build_material(spec, ctx: BuildContext, loc: tuple) -> materials.Material:
 
 @build_material.register
 def _phong(spec: schema.PhongMaterialSpec, ctx: BuildContext, loc: tuple) -> materials.Material:
-    base = materials.PhongMaterial()
-    if spec.preset is not None:
-        if spec.preset.lower() not in materials.MATERIAL_TABLE:
-            known = sorted(materials.MATERIAL_TABLE)
-            hint = suggest(spec.preset.lower(), known)
-            message = f"unknown preset {spec.preset!r}{hint} (known: {', '.join(known)})"
-            raise ctx.error((*loc, "preset"), message)
-        base = materials.preset(spec.preset)
+    values = given_keys(spec, "ambient", "diffuse", "specular", "shininess", "side")
+    if spec.preset is None:  # one construction, not a default material and its copy
+        with ctx.api(loc, spec.model_fields_set):
+            return materials.PhongMaterial(**values)
+    if spec.preset.lower() not in materials.MATERIAL_TABLE:
+        known = sorted(materials.MATERIAL_TABLE)
+        hint = suggest(spec.preset.lower(), known)
+        message = f"unknown preset {spec.preset!r}{hint} (known: {', '.join(known)})"
+        raise ctx.error((*loc, "preset"), message)
+    base = materials.preset(spec.preset)
     with ctx.api(loc, spec.model_fields_set):
-        return base.copy(**given_keys(spec, "ambient", "diffuse", "specular", "shininess", "side"))
+        return base.copy(**values)
 
 
 @functools.singledispatch
