@@ -170,3 +170,17 @@ def test_an_export_resized_beyond_the_driver_is_explained(monkeypatch, tmp_path)
             export_video(scene, camera, tmp_path / "x.mp4", duration=1.0, width=640, height=480,
                          renderer=renderer)  # fmt: skip
     assert not list(tmp_path.iterdir())
+
+
+def test_a_software_framebuffer_larger_than_free_memory_is_refused(monkeypatch):
+    from luciole.gl import context
+
+    class Llvmpipe:
+        info = {"GL_MAX_TEXTURE_SIZE": 16384, "GL_MAX_RENDERBUFFER_SIZE": 16384,
+                "GL_RENDERER": "llvmpipe (LLVM 15.0.6, 256 bits)"}  # fmt: skip
+
+    monkeypatch.setattr(context, "available_memory", lambda: 2 * 10**9)
+    context.check_target(Llvmpipe(), 4000, 4000, 4)  # 0.6 GB
+    with pytest.raises(ValidationError, match=r"12000 x 12000 with 4 samples needs about 5.8 GB"
+                                              r" .*more than the 2.0 GB available"):  # fmt: skip
+        context.check_target(Llvmpipe(), 12000, 12000, 4)

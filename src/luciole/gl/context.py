@@ -62,7 +62,9 @@ def check_target(ctx: moderngl.Context, width: int, height: int, samples: int = 
     """Refuse a render size the driver cannot give a framebuffer, before allocating one.
 
     Checked against ``GL_MAX_TEXTURE_SIZE`` and ``GL_MAX_VIEWPORT_DIMS`` (and
-    ``GL_MAX_RENDERBUFFER_SIZE`` with multisampling); the message starts ``render size:``.
+    ``GL_MAX_RENDERBUFFER_SIZE`` with multisampling), and, for a software renderer (llvmpipe),
+    whose framebuffers are this machine's memory, against the memory available; the message
+    starts ``render size:``.
     """
     info = ctx.info
     limits = [("GL_MAX_TEXTURE_SIZE", info.get("GL_MAX_TEXTURE_SIZE"))]
@@ -76,14 +78,40 @@ def check_target(ctx: moderngl.Context, width: int, height: int, samples: int = 
                 f"render size: {width} x {height} is larger than this OpenGL driver allows "
                 f"({name} = {most}); lower the size"
             )
+    renderer = str(info.get("GL_RENDERER", ""))
+    free = available_memory()
+    if free and any(name in renderer for name in _SOFTWARE_RENDERERS):
+        needed = framebuffer_bytes(width, height, samples)
+        if needed > free:  # a software renderer's framebuffers live in this machine's memory
+            raise ValidationError(
+                f"render size: {width} x {height}"
+                + (f" with {samples} samples" if samples > 1 else "")
+                + f" needs about {needed / 1e9:.1f} GB of framebuffer memory, more than the "
+                f"{free / 1e9:.1f} GB available to {renderer}; lower the size or the samples"
+            )
+
+
+_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "lavapipe", "SwiftShader")
+
+
+def framebuffer_bytes(width: int, height: int, samples: int = 0) -> int:
+    """Bytes of a scene target: colour and depth per sample, plus the resolved pair."""
+    return width * height * (8 * max(samples, 1) + (8 if samples > 1 else 0))
+
+
+def available_memory() -> int | None:
+    """Physical memory available now, in bytes (None where the system does not say)."""
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return None
 
 
 def target_failure(
     ctx: moderngl.Context, error: Exception, width: int, height: int, samples: int
 ) -> ValidationError:
     """The error for a framebuffer the driver refused (``error``, moderngl's) at this size."""
-    per_pixel = 8 * max(samples, 1) + (8 if samples > 1 else 0)  # colour + depth, resolved
-    gigabytes = width * height * per_pixel / 1e9
+    gigabytes = framebuffer_bytes(width, height, samples) / 1e9
     renderer = ctx.info.get("GL_RENDERER", "this OpenGL driver")
     with_samples = f" with {samples} samples" if samples > 1 else ""
     return ValidationError(
