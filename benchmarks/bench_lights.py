@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 
 import bench_scenes
+from peers import time_frames
 
 import luciole as lc
 from luciole.gl.clusters import ClusterSettings
@@ -27,15 +27,6 @@ WAYS = {
     "lists": ClusterSettings(max_list_fraction=1e9, max_list_fraction_unblocked=1e9),
     "all lights": ClusterSettings(max_list_fraction=0.0, max_list_fraction_unblocked=0.0),
 }
-
-
-def timed(render, frames: int) -> list[float]:
-    times = []
-    for _ in range(frames):
-        start = time.perf_counter()
-        render()
-        times.append((time.perf_counter() - start) * 1000.0)
-    return times
 
 
 def main(argv=None) -> int:
@@ -60,7 +51,9 @@ def main(argv=None) -> int:
         samples = {way: [] for way in WAYS}
         for _ in range(rounds):
             for way, renderer in renderers.items():
-                samples[way] += timed(lambda r=renderer, s=scene, c=camera: r.render(s, c), frames)
+                samples[way] += time_frames(
+                    lambda r=renderer, s=scene, c=camera: r.render(s, c), frames
+                )
         stats = renderers["chosen"].lights.stats
         estimate = stats["cluster_estimate"]
         seen = "-" if estimate is None else f"{estimate:.1f} / {stats['clustered_lights']}"

@@ -28,14 +28,13 @@ import argparse
 import math
 import statistics
 import sys
-import time
 from pathlib import Path
 
 import bench_scenes
 import numpy as np
 from baseline_phong import BaselineRenderer
 from peer_scene import describe_frame
-from peers import PeerUnavailableError, available_peers, open_peer
+from peers import PeerUnavailableError, available_peers, open_peer, time_frames
 
 import luciole as lc
 from luciole.gl.context import create_context
@@ -43,15 +42,6 @@ from luciole.gl.frame_state import build_frame_state
 from luciole.io.scene_file import load_scene
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def time_frames(render, frames: int) -> list[float]:
-    times = []
-    for _ in range(frames):
-        start = time.perf_counter()
-        render()
-        times.append((time.perf_counter() - start) * 1000.0)
-    return times
 
 
 def alternate(renderers: dict, budget_s: float, rounds: int):
