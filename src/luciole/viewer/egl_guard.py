@@ -9,42 +9,20 @@ so ``lc.render(...)``, ``lc.view(...)``, ``lc.render(...)`` works in one session
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 from collections.abc import Callable
 
-_EGL_DRAW = 0x3059
-_EGL_READ = 0x305A
-
-
-def _load_egl():
-    name = ctypes.util.find_library("EGL")
-    if name is None:
-        return None
-    try:
-        egl = ctypes.CDLL(name)
-    except OSError:
-        return None
-    for fn in ("eglGetCurrentDisplay", "eglGetCurrentContext", "eglGetCurrentSurface"):
-        getattr(egl, fn).restype = ctypes.c_void_p
-    egl.eglGetCurrentSurface.argtypes = [ctypes.c_int32]
-    egl.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
-    egl.eglMakeCurrent.restype = ctypes.c_uint32
-    return egl
+from luciole.gl.context import current_egl_state, make_egl_current
 
 
 def release_current_egl() -> Callable[[], None]:
     """Release this thread's current EGL context, if any; return a function restoring it."""
-    egl = _load_egl()
-    if egl is None:
+    state = current_egl_state()
+    if state is None or not state[0]:
         return lambda: None
-    display, context = egl.eglGetCurrentDisplay(), egl.eglGetCurrentContext()
-    if not display or not context:
-        return lambda: None
-    draw, read = egl.eglGetCurrentSurface(_EGL_DRAW), egl.eglGetCurrentSurface(_EGL_READ)
-    egl.eglMakeCurrent(display, None, None, None)
+    display = state[0]
+    make_egl_current((display, None, None, None))
 
     def restore() -> None:
-        egl.eglMakeCurrent(display, draw, read, context)
+        make_egl_current(state)
 
     return restore
