@@ -184,3 +184,15 @@ def test_a_software_framebuffer_larger_than_free_memory_is_refused(monkeypatch):
     with pytest.raises(ValidationError, match=r"12000 x 12000 with 4 samples needs about 5.8 GB"
                                               r" .*more than the 2.0 GB available"):  # fmt: skip
         context.check_target(Llvmpipe(), 12000, 12000, 4)
+
+
+def test_a_refused_resize_keeps_the_renderer_at_its_old_size(monkeypatch):
+    scene, camera = sweep_scene()
+    with lc.Renderer(W, H) as renderer:
+        before = renderer.render(scene, camera)
+        with monkeypatch.context() as patched:
+            refuse_framebuffers(patched)
+            with pytest.raises(lc.errors.ContextError, match="not complete"):
+                renderer.resize(W * 2, H * 2)
+        assert renderer.size == (W, H)
+        np.testing.assert_array_equal(renderer.render(scene, camera), before)

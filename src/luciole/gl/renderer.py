@@ -159,11 +159,13 @@ class Renderer:
         return self._target
 
     def resize(self, width: int, height: int) -> None:
+        """Change the image size; if the driver refuses the new size, the old one stays."""
         width, height = check_size(width, height)
         if (width, height) != self._target.size:
             with self._current():
+                target = self._new_target(width, height)  # before releasing the old one
                 self._target.release()
-                self._target = self._new_target(width, height)
+                self._target = target
 
     def _new_target(self, width: int, height: int) -> SceneTarget:
         return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
