@@ -81,10 +81,9 @@ def build_frame_state(
     meshes, models, lights = _walk(scene)
     view = camera.view_matrix
     projection = camera.projection_matrix(aspect)
-    items, culled = _visible_items(meshes, models, view, projection @ view, frustum_culling)
-    records = instance_records(
-        np.array([i.model for i in items]).reshape(-1, 4, 4),
-        np.array([i.normal_matrix for i in items]).reshape(-1, 3, 3),
+    eye = camera.world_position
+    items, records, culled = _visible_items(
+        meshes, models, view, projection @ view, eye, frustum_culling
     )
     batches = build_batches(
         items, records, material_program, instancing=instancing, sort=sort_objects
@@ -94,7 +93,7 @@ def build_frame_state(
         camera=camera,
         view=view,
         projection=projection,
-        camera_position=camera.world_position,
+        camera_position=eye,
         background=scene.background,
         draw_items=items,
         lights=pack_lights(lights),
@@ -139,10 +138,12 @@ _IDENTITY = np.eye(4)
 
 
 def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
-                   view_projection: np.ndarray, frustum_culling: bool):  # fmt: skip
-    """The draw items of the meshes the camera may see, and how many were culled."""
+                   view_projection: np.ndarray, eye: np.ndarray,
+                   frustum_culling: bool):  # fmt: skip
+    """The draw items of the meshes the camera may see, their instance records, and how
+    many meshes were culled."""
     if not meshes:
-        return [], 0
+        return [], instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3))), 0
     models = np.stack(models)
     # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
     normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
@@ -158,14 +159,14 @@ def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
         keep = visibility.in_frustum(visibility.frustum_planes(view_projection), centres, radii)
         # Hull outlines reach a few pixels past the mesh: outlined meshes are never culled.
         keep |= np.array([getattr(mesh, "outline", None) is not None for mesh in meshes])
-    eye = np.linalg.inv(view)[:3, 3]
     outside = visibility.camera_outside(
         eye, visibility.near_reach(view_projection, eye), centres, radii
     ).tolist()
     depths = (-(centres @ view[2, :3] + view[2, 3])).tolist()
     mirrored = (np.linalg.det(models[:, :3, :3]) < 0.0).tolist()
+    kept = np.flatnonzero(keep)
     items = []
-    for index in np.flatnonzero(keep).tolist():
+    for index in kept.tolist():
         mesh = meshes[index]
         side = getattr(mesh.material, "side", None)
         # Closedness is only needed (and detected on first use) for the automatic side.
@@ -173,4 +174,4 @@ def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
         cull = visibility.cull_faces(side, closed, outside[index])
         items.append(DrawItem(mesh, models[index], normals[index], depths[index], cull,
                               mirrored[index]))  # fmt: skip
-    return items, int(len(meshes) - keep.sum())
+    return items, instance_records(models[kept], normals[kept]), int(len(meshes) - len(kept))

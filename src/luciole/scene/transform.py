@@ -59,7 +59,7 @@ class Transform:
         """The 4x4 matrix ``T @ R @ S``; setting it decomposes it (no shear allowed)."""
         return self.composed().copy()
 
-    def composed(self) -> np.ndarray | None:
+    def composed(self) -> np.ndarray:
         """The cached ``T @ R @ S`` itself (not a copy: do not modify), for the renderer."""
         if self._matrix is None:  # composed once per change, not once per frame
             self._matrix = compose_trs(self._translation, self._rotation, self._scale)
