@@ -193,6 +193,21 @@ def partial_path(path) -> Path:
     return path.with_name(f"{path.stem}.partial{path.suffix}")
 
 
+def _publish_finished(temp: Path, path: Path) -> None:
+    """Move the finished ``temp`` over ``path``; on failure delete it and say why."""
+    try:
+        publish(temp, path)
+    except OSError as exc:
+        _discard(temp, path, exc)
+
+
+def _discard(temp: Path, path: Path, exc: OSError):
+    """Delete ``temp`` and raise the ExportError of ``path`` for ``exc``."""
+    with contextlib.suppress(OSError):
+        temp.unlink()
+    raise ExportError(f"cannot write {path}: {exc.strerror or exc}") from exc
+
+
 def _keep_or_delete(temp: Path, path: Path, keep: bool) -> Path | None:
     """Move the unfinished ``temp`` of ``path`` to its partial path (``keep``) or delete it."""
     if keep:
@@ -280,12 +295,7 @@ class Mp4Writer(FrameWriter):
 
     def close(self) -> None:
         if self._finish():
-            try:
-                publish(self._temp, self.path)
-            except OSError as exc:
-                with contextlib.suppress(OSError):
-                    self._temp.unlink()
-                raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
+            _publish_finished(self._temp, self.path)
 
     def abort(self, keep: bool = True) -> Path | None:
         try:
@@ -391,11 +401,9 @@ class GifWriter(FrameWriter):
         try:
             with stream:
                 stream.write(b";")  # GIF trailer
-            publish(self._temp, self.path)
         except OSError as exc:
-            with contextlib.suppress(OSError):
-                self._temp.unlink()
-            raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
+            _discard(self._temp, self.path, exc)
+        _publish_finished(self._temp, self.path)
 
     def abort(self, keep: bool = True) -> Path | None:
         stream, self._stream = self._stream, None
