@@ -70,12 +70,15 @@ def _contribution(light: Light, material, normal, to_light, to_camera, spot):
     return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
 
 
-def shade_directional_light(light: DirectionalLight, material, position, normal, to_camera):
+def shade_directional_light(
+    light: DirectionalLight, material, position, normal, to_camera, visibility=1.0
+):
+    """One directional light; ``visibility`` (0 shadowed .. 1 lit, broadcasting over the
+    points) scales its diffuse and specular terms, never its ambient one."""
     direction = light.world_direction
     to_light = np.broadcast_to(-direction, np.shape(position))
-    return _contribution(
-        light, material, normal, to_light, to_camera, np.ones(np.shape(position)[:-1])
-    )
+    lit = np.broadcast_to(np.asarray(visibility, np.float64), np.shape(position)[:-1])
+    return _contribution(light, material, normal, to_light, to_camera, lit)
 
 
 def _point_terms(light: PointLight, position):
@@ -84,20 +87,23 @@ def _point_terms(light: PointLight, position):
     return offset / distance[..., None], distance
 
 
-def shade_point_light(light: PointLight, material, position, normal, to_camera):
+def shade_point_light(light: PointLight, material, position, normal, to_camera, visibility=1.0):
+    """One point light; ``visibility`` as for :func:`shade_directional_light`."""
     to_light, distance = _point_terms(light, position)
     falloff = point_falloff(light, distance)
-    ones = np.ones(np.shape(position)[:-1])
-    return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, ones)
+    lit = np.broadcast_to(np.asarray(visibility, np.float64), np.shape(position)[:-1])
+    return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, lit)
 
 
-def shade_spot_light(light: SpotLight, material, position, normal, to_camera):
+def shade_spot_light(light: SpotLight, material, position, normal, to_camera, visibility=1.0):
+    """One spot light; ``visibility`` multiplies the cone factor (diffuse and specular)."""
     to_light, distance = _point_terms(light, position)
     falloff = point_falloff(light, distance)
     cos_theta = _dot(to_light, -light.world_direction)
     spot = spot_factor(
         cos_theta, np.cos(np.radians(light.inner_angle)), np.cos(np.radians(light.outer_angle))
     )
+    spot = spot * np.asarray(visibility, np.float64)
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, spot)
 
 
@@ -106,24 +112,33 @@ def _reaches_any(light: PointLight, position) -> bool:
     return bool(distance.size) and float(distance.min()) < light.effective_range
 
 
-def shade_surface(lights, material, position, normal, camera_position, *, clamp=True):
+def shade_surface(
+    lights, material, position, normal, camera_position, *, clamp=True, visibility=None
+):
     """Sum of every light on surface points (linear RGB), clamped to [0, 1] by default.
 
     ``position`` and ``normal`` are world-space (..., 3) arrays; normals are renormalized.
+    ``visibility``, if given, has one entry per light: the fraction of that light reaching
+    each point (0 in its shadow, 1 lit; a scalar or an array over the points), which scales
+    the light's diffuse and specular terms and leaves its ambient term alone.
     """
     position = np.asarray(position, np.float64)
     normal = _unit(np.asarray(normal, np.float64))
     to_camera = _unit(np.asarray(camera_position, np.float64) - position)
+    lights = list(lights)
+    visibility = [1.0] * len(lights) if visibility is None else list(visibility)
+    if len(visibility) != len(lights):
+        raise ValueError(f"visibility: {len(visibility)} entries for {len(lights)} lights")
     color = np.zeros(position.shape, np.float64)
-    for light in lights:
+    for light, lit in zip(lights, visibility, strict=True):
         if isinstance(light, PointLight) and not _reaches_any(light, position):
             continue  # adds exactly nothing: skipping it only saves time
         if isinstance(light, SpotLight):
-            color += shade_spot_light(light, material, position, normal, to_camera)
+            color += shade_spot_light(light, material, position, normal, to_camera, lit)
         elif isinstance(light, PointLight):
-            color += shade_point_light(light, material, position, normal, to_camera)
+            color += shade_point_light(light, material, position, normal, to_camera, lit)
         elif isinstance(light, DirectionalLight):
-            color += shade_directional_light(light, material, position, normal, to_camera)
+            color += shade_directional_light(light, material, position, normal, to_camera, lit)
         else:
             raise TypeError(f"no reference for {type(light).__name__}")
     return np.clip(color, 0.0, 1.0) if clamp else color

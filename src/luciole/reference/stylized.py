@@ -115,15 +115,24 @@ def kept_by_cutoff(texel, alpha_cutoff) -> np.ndarray:
     return alpha >= alpha_cutoff
 
 
-def shade_textured_phong(lights, material, position, normal, camera_position, texel):
-    """Textured Phong colour (clamped) at points whose texture colour is ``texel``."""
+def shade_textured_phong(
+    lights, material, position, normal, camera_position, texel, visibility=None
+):
+    """Textured Phong colour (clamped) at points whose texture colour is ``texel``
+    (``visibility`` per light as for :func:`~luciole.reference.phong.shade_surface`)."""
     per_point = textured_phong_material(material, texel)
-    return shade_surface(lights, per_point, position, normal, camera_position)
+    return shade_surface(
+        lights, per_point, position, normal, camera_position, visibility=visibility
+    )
 
 
-def shade_cartoon_texture(lights, material, position, normal, camera_position, texel):
+def shade_cartoon_texture(
+    lights, material, position, normal, camera_position, texel, visibility=None
+):
     """The report's cartoon texture colour: ``clamp(cartoon(tex).rgb * light, 0, 1)``."""
-    light = shade_surface(lights, material, position, normal, camera_position, clamp=False)
+    light = shade_surface(
+        lights, material, position, normal, camera_position, clamp=False, visibility=visibility
+    )
     return np.clip(cartoon_texture_color(texel, material.steps)[..., :3] * light, 0.0, 1.0)
 
 
@@ -157,17 +166,19 @@ def toon_contribution(light, material, normal, to_light, to_camera, spot, tint=1
     return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
 
 
-def shade_toon_light(light, material, position, normal, to_camera, tint=1.0):
-    """One light of any kind on a toon surface, with attenuation and the spot cone."""
+def shade_toon_light(light, material, position, normal, to_camera, tint=1.0, visibility=1.0):
+    """One light of any kind on a toon surface, with attenuation and the spot cone;
+    ``visibility`` (0 shadowed .. 1 lit) scales the banded diffuse and the highlight."""
     shape = np.shape(position)[:-1]
+    lit = np.broadcast_to(np.asarray(visibility, np.float64), shape)
     if isinstance(light, (PointLight, SpotLight)):
         offset = light.world_position - position
         distance = np.linalg.norm(offset, axis=-1)
         to_light = offset / distance[..., None]
         falloff = point_falloff(light, distance)
-        spot = np.ones(shape)
+        spot = lit
         if isinstance(light, SpotLight):
-            spot = spot_factor(
+            spot = lit * spot_factor(
                 _dot(to_light, -light.world_direction),
                 np.cos(np.radians(light.inner_angle)),
                 np.cos(np.radians(light.outer_angle)),
@@ -176,7 +187,7 @@ def shade_toon_light(light, material, position, normal, to_camera, tint=1.0):
         return falloff[..., None] * contribution
     if isinstance(light, DirectionalLight):
         to_light = np.broadcast_to(-light.world_direction, np.shape(position))
-        return toon_contribution(light, material, normal, to_light, to_camera, np.ones(shape), tint)
+        return toon_contribution(light, material, normal, to_light, to_camera, lit, tint)
     raise TypeError(f"no reference for {type(light).__name__}")
 
 
@@ -185,18 +196,23 @@ def rim_mask(normal, to_camera, threshold) -> np.ndarray:
     return _dot(normal, to_camera) <= threshold
 
 
-def shade_toon_surface(lights, material, position, normal, camera_position, texel=None):
+def shade_toon_surface(
+    lights, material, position, normal, camera_position, texel=None, visibility=None
+):
     """Toon colour (clamped) over every light, then the rim colour where the rim applies.
 
-    ``texel`` (..., 4) is the diffuse map's colour at each point, when the material has one.
+    ``texel`` (..., 4) is the diffuse map's colour at each point, when the material has one;
+    ``visibility`` per light as for :func:`~luciole.reference.phong.shade_surface`.
     """
     position = np.asarray(position, np.float64)
     normal = _unit(np.asarray(normal, np.float64))
     to_camera = _unit(np.asarray(camera_position, np.float64) - position)
     tint = 1.0 if texel is None else np.asarray(texel, np.float64)[..., :3]
+    lights = list(lights)
+    visibility = [1.0] * len(lights) if visibility is None else list(visibility)
     color = np.zeros(position.shape, np.float64)
-    for light in lights:
-        color += shade_toon_light(light, material, position, normal, to_camera, tint)
+    for light, lit in zip(lights, visibility, strict=True):
+        color += shade_toon_light(light, material, position, normal, to_camera, tint, lit)
     if material.rim:
         rim = rim_mask(normal, to_camera, material.rim_threshold)
         color[rim] = material.rim_color
@@ -204,11 +220,15 @@ def shade_toon_surface(lights, material, position, normal, camera_position, texe
 
 
 # -- any material ---------------------------------------------------------------------------
-def shade_material_surface(material, lights, position, normal, camera_position, uv):
+def shade_material_surface(
+    material, lights, position, normal, camera_position, uv, visibility=None
+):
     """Colour (clamped, linear) and kept mask of points of any luciole surface material.
 
     ``uv`` (..., 2) are the points' texture coordinates. Points the material's alpha cut-out
-    discards are False in the mask (what is behind them shows).
+    discards are False in the mask (what is behind them shows). ``visibility``: one entry per
+    light, the fraction of it reaching each point (see
+    :func:`~luciole.reference.phong.shade_surface`); ``None`` lights every point fully.
     """
     from luciole.materials import PhongMaterial
     from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
@@ -218,14 +238,15 @@ def shade_material_surface(material, lights, position, normal, camera_position, 
     kept = np.ones(np.shape(position)[:-1], bool)
     if texel is not None:
         kept = kept_by_cutoff(texel, material.alpha_cutoff)
+    args = (lights, material, position, normal, camera_position)
     if isinstance(material, CartoonTextureMaterial):
-        color = shade_cartoon_texture(lights, material, position, normal, camera_position, texel)
+        color = shade_cartoon_texture(*args, texel, visibility)
     elif isinstance(material, ToonMaterial):
-        color = shade_toon_surface(lights, material, position, normal, camera_position, texel)
+        color = shade_toon_surface(*args, texel, visibility)
     elif isinstance(material, PhongMaterial) and texel is not None:
-        color = shade_textured_phong(lights, material, position, normal, camera_position, texel)
+        color = shade_textured_phong(*args, texel, visibility)
     elif isinstance(material, PhongMaterial):
-        color = shade_surface(lights, material, position, normal, camera_position)
+        color = shade_surface(*args, visibility=visibility)
     else:
         raise TypeError(f"no reference for {type(material).__name__}")
     return color, kept
