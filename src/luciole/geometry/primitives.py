@@ -80,18 +80,22 @@ def box(width: float = 1.0, height: float = 1.0, depth: float = 1.0) -> Geometry
     return Geometry(corners * half, normals, uvs, indices, name="box", closed=True)
 
 
+#: The box's faces, +X, -X, +Y, -Y, +Z, -Z: (outward normal, texture right, texture up) with
+#: right x up = normal, so counter-clockwise from outside.
+BOX_FACES = (
+    ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
+    ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
+    ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
+    ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
+    ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
+    ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
+)
+
+
 @functools.cache
 def _unit_box() -> tuple[np.ndarray, ...]:
     """Corners (in [-1, 1]), normals, uvs and indices of the box, computed once."""
-    # (outward normal, texture right, texture up) with right x up = normal, so CCW from outside.
-    faces = [
-        ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
-        ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-        ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
-        ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
-        ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
-        ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-    ]
+    faces = BOX_FACES
     corners_uv = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     positions, normals, uvs, indices = [], [], [], []
     for k, (n, right, up) in enumerate(faces):

@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from luciole.geometry.primitives import BOX_FACES
 from luciole.math.quaternion import quat_normalize
 from luciole.math.transforms import compose_trs
 from luciole.math.vectors import as_finite_vector
@@ -194,15 +195,8 @@ class Plane(Shape):
         return plane(self.width, self.depth, width_segments, depth_segments)
 
 
-#: The box's faces as in ``luciole.geometry.box``: (outward normal, texture right, texture up).
-_BOX_FACES = np.array([
-    ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
-    ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-    ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
-    ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
-    ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
-    ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-], np.float64)  # fmt: skip
+#: The box's faces in the primitive's order: (outward normal, texture right, texture up).
+_BOX_FACES = np.array(BOX_FACES, np.float64)
 
 
 class Box(Shape):
