@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.viewer.gizmos import light_gizmos, scene_bounds
+from luciole.scene.framing import scene_bounds
+from luciole.viewer.gizmos import light_gizmos
 from luciole.viewer.text import fitted_text_image, text_image
 
 

@@ -20,8 +20,9 @@ import numpy as np
 from luciole.animation import animation_duration, evaluate_scene
 from luciole.errors import LucioleError, ShaderError
 from luciole.scene.camera import Camera, PerspectiveCamera
+from luciole.scene.framing import scene_bounds
 from luciole.viewer.controllers import make_controller, pose_from_camera
-from luciole.viewer.gizmos import light_gizmos, scene_bounds
+from luciole.viewer.gizmos import light_gizmos
 from luciole.viewer.state import (
     Command,
     ViewerState,

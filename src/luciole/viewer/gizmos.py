@@ -1,4 +1,4 @@
-"""Light gizmos and scene bounds as plain arrays (pure NumPy; the window draws them).
+"""Light gizmos as plain arrays (pure NumPy; the window draws them).
 
 Each enabled light gets a marker point in its colour; spot and directional lights also get a
 line showing where they shine. Directional lights have no position: their marker sits
@@ -27,27 +27,6 @@ class Gizmos:
     point_colours: np.ndarray
     lines: np.ndarray
     line_colours: np.ndarray
-
-
-def scene_bounds(scene) -> tuple[np.ndarray, float]:
-    """Centre and radius (world units) of the visible meshes' world bounding box.
-
-    A scene without meshes gives the origin and radius 1.
-    """
-    corners = []
-    for mesh in scene.meshes():
-        positions = mesh.geometry.positions
-        if len(positions) == 0:
-            continue
-        lo, hi = positions.min(axis=0), positions.max(axis=0)
-        box = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])])  # fmt: skip
-        corners.append((mesh.geometry_world_matrix @ box.T).T[:, :3])
-    if not corners:
-        return np.zeros(3), 1.0
-    points = np.concatenate(corners)
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    return (lo + hi) / 2.0, max(float(np.linalg.norm(hi - lo)) / 2.0, 1e-3)
 
 
 def _display_colour(light) -> np.ndarray:
