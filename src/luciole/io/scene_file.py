@@ -106,9 +106,26 @@ MAX_SCENE_FILE_BYTES = 10_000_000
 class LoadedScene:
     """What a scene file describes: the scene, the camera to render it with and the image.
 
-    ``origins`` maps the ``[render]`` keys the file set (``"samples"``, ``"size"``) and the
-    objects it built (by ``id``: textures...) to their key paths, so errors found only when
-    rendering (:meth:`attribute`) still name the file and the key.
+    Returned by :func:`luciole.load_scene` (TOML files and Python scene scripts alike).
+
+    Attributes
+    ----------
+    scene : Scene
+        The built scene (its ``scene.camera`` is :attr:`camera` for TOML files).
+    camera : Camera
+        The file's ``[camera]`` (a script's camera, or its scene's first camera node).
+    width, height : int
+        The image size of ``[render]`` (default 640 x 480); also :attr:`size`.
+    samples : int
+        MSAA samples of ``[render]`` (0: off).
+    path : Path or None
+        The file read (None for :func:`loads_scene` without a path).
+    colorspace : {"linear", "srgb"}
+        The output encoding of ``[render]``.
+    origins : dict
+        Maps the ``[render]`` keys the file set (``"samples"``, ``"size"``) and the objects
+        it built (by ``id``: textures...) to their key paths, so errors found only when
+        rendering (:meth:`attribute`) still name the file and the key.
     """
 
     scene: Scene
@@ -119,6 +136,19 @@ class LoadedScene:
     path: Path | None = None
     colorspace: str = "linear"
     origins: dict = field(default_factory=dict)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """``(width, height)`` of the image the file asks for, in pixels."""
+        return self.width, self.height
+
+    @property
+    def duration(self) -> float | None:
+        """Seconds of animation: ``[scene] duration`` (the loop length) when set, else the
+        last keyframe time; None when nothing is animated."""
+        from luciole.animation import animation_duration
+
+        return animation_duration(self.scene) or None
 
     def render(self, width=None, height=None, *, time=None, samples=None,
                colorspace=None) -> np.ndarray:  # fmt: skip
@@ -176,6 +206,17 @@ def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FIL
     ``max_bytes`` (default :data:`MAX_SCENE_FILE_BYTES`, 10 MB; None: no limit) refuses
     larger files before reading them. A ``.py`` path is a Python scene script, run and
     loaded by :func:`luciole.io.scene_script.load_script`.
+
+    >>> loaded = lc.load_scene("examples/exercise5.toml")  # doctest: +SKIP
+    >>> loaded.scene, loaded.camera, loaded.size, loaded.duration  # doctest: +SKIP
+    (<Scene ...>, <PerspectiveCamera ...>, (1280, 720), 4.0)
+    >>> image = loaded.render(time=0.5)  # the file's size, samples and colorspace  # doctest: +SKIP
+
+    Returns
+    -------
+    LoadedScene
+        The scene, its camera, the animation's :attr:`~LoadedScene.duration` and the
+        ``[render]`` settings (size, samples, colorspace).
 
     Raises
     ------
