@@ -21,10 +21,12 @@ from luciole.errors import (
     ValidationError,
 )
 from luciole.gl.renderer import Renderer, render  # importing creates no GL context
+from luciole.io.scene_file import LoadedScene, load_scene
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
 from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 from luciole.math.transforms import rotation, scaling, translation
+from luciole.notebook import SceneView, show
 from luciole.scene import (
     Camera,
     Mesh,
@@ -48,6 +50,7 @@ __all__ = [
     "DirectionalLight",
     "Fog",
     "Light",
+    "LoadedScene",
     "LucioleError",
     "Material",
     "Mesh",
@@ -61,6 +64,7 @@ __all__ = [
     "Renderer",
     "ResourceError",
     "Scene",
+    "SceneView",
     "SceneFileError",
     "ShaderError",
     "SpotLight",
@@ -74,11 +78,13 @@ __all__ = [
     "animation_duration",
     "evaluate_scene",
     "geometry",
+    "load_scene",
     "materials",
     "math",
     "render",
     "rotation",
     "scaling",
+    "show",
     "textures",
     "translation",
     "view",

@@ -1,0 +1,235 @@
+"""``lc.show``: a scene as a notebook output (interactive page, still image or looping video).
+
+Jupyter shows the value of a cell's last line through its ``_repr_*_`` methods; :func:`show`
+returns a :class:`SceneView` that holds everything already rendered, so a saved notebook
+shows the same output without a kernel, and errors are raised by the call, not by display.
+"""
+
+from __future__ import annotations
+
+import base64
+import functools
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.notebook import media
+
+#: Below the canvas, the exported page has its controls (play/pause, time slider).
+CONTROLS_HEIGHT = 48
+
+
+@dataclass(frozen=True, repr=False)
+class SceneView:
+    """What :func:`luciole.show` returns: a rendered scene that notebooks display.
+
+    Attributes
+    ----------
+    image : (H, W, 3) uint8 array
+        The still frame (the PNG fallback, the video's poster).
+    size : (width, height)
+        In pixels (CSS pixels for the interactive page).
+    time : float or None
+        The animation time of :attr:`image`, in seconds.
+    page : str or None
+        The interactive web page (``lc.export_html``'s HTML), when there is one.
+    mp4 : bytes or None
+        The looping video, for ``show(..., duration=...)``.
+    """
+
+    image: np.ndarray
+    size: tuple[int, int]
+    time: float | None = None
+    page: str | None = None
+    mp4: bytes | None = None
+    label: str = "scene"
+
+    @functools.cached_property
+    def png(self) -> bytes:
+        """:attr:`image` as PNG file bytes (encoded once)."""
+        return media.png_bytes(self.image)
+
+    @property
+    def html(self) -> str:
+        """The HTML output: the video, else the page over the still image, else the image."""
+        width, height = self.size
+        if self.mp4 is not None:
+            return media.video_tag(self.mp4, self.png, width, height)
+        if self.page is not None:
+            return media.page_over_image(self.page, self.png, width, height,
+                                         height + CONTROLS_HEIGHT, self.label)  # fmt: skip
+        return media.image_tag(self.png, width, height, self.label)
+
+    def _repr_png_(self) -> bytes:
+        return self.png
+
+    def _repr_html_(self) -> str | None:
+        # None (no HTML output) for a still: Jupyter then shows the PNG alone.
+        return self.html if self.page is not None or self.mp4 is not None else None
+
+    def _repr_mimebundle_(self, include=None, exclude=None) -> dict:
+        """``image/png`` always (for GitHub, nbviewer's static views, PDF), ``text/html``
+        for the interactive page or the video, and ``text/plain``."""
+        bundle = {"image/png": base64.b64encode(self.png).decode("ascii"), "text/plain": repr(self)}
+        html = self._repr_html_()
+        if html is not None:
+            bundle["text/html"] = html
+        return bundle
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the view to ``path``: ``.png`` (the still), ``.mp4`` (the video) or
+        ``.html`` (the interactive page, or the HTML output when there is none)."""
+        path = Path(path)
+        suffix = path.suffix.lower()
+        if suffix == ".png":
+            path.write_bytes(self.png)
+        elif suffix == ".mp4" and self.mp4 is not None:
+            path.write_bytes(self.mp4)
+        elif suffix in (".html", ".htm"):
+            path.write_text(self.page if self.page is not None else self.html, encoding="utf-8")
+        else:
+            kinds = ".png, .html" + (", .mp4" if self.mp4 is not None else "")
+            raise ValidationError(f"{path}: a SceneView saves as {kinds}")
+        return path
+
+    def __repr__(self) -> str:
+        width, height = self.size
+        kind = "video" if self.mp4 is not None else "page" if self.page is not None else "image"
+        at = f" at t = {self.time:g} s" if self.time is not None else ""
+        return f"<luciole {kind} of {self.label}, {width} x {height}{at}>"
+
+
+def show(
+    scene,
+    camera=None,
+    size=(640, 360),
+    *,
+    time: float | None = None,
+    interactive: bool = True,
+    duration: float | None = None,
+    fps: float = 30.0,
+    samples: int = 4,
+) -> SceneView:
+    """Show ``scene`` in a notebook: an interactive page, a still image or a looping video.
+
+    Put it on a cell's last line (or pass it to ``IPython.display.display``). The output
+    holds the scene's web page (``lc.export_html``: orbit with the mouse, play/pause and a
+    time slider for animations) in an iframe, over a PNG of the same view; renderers that
+    run no scripts (GitHub, nbviewer's static view, PDF export) show the PNG. Everything is
+    embedded: the saved notebook needs no kernel and no network to show it.
+
+    Parameters
+    ----------
+    scene : Scene, LoadedScene or path
+        A scene, what :func:`luciole.load_scene` returned, or a scene file's path.
+    camera : Camera, optional
+        None: a loaded scene file's own camera; for a :class:`~luciole.Scene`, a 45-degree
+        perspective camera framing everything the scene draws
+        (:func:`luciole.scene.framing.frame_scene`; over the whole animation for animated
+        scenes).
+    size : (width, height), default (640, 360)
+        Pixels of the image (CSS pixels of the page's canvas).
+    time : float, optional
+        Seconds: the time of the still image (default 0 for animated scenes).
+    interactive : bool, default True
+        False: the still image only (a smaller notebook).
+    duration : float, optional
+        Seconds: show a looping, muted MP4 of the animation from ``time`` (default 0)
+        instead of the page, rendered here at ``fps``. Width and height must be even.
+    fps : float, default 30
+        Frames per second of the video.
+    samples : int, default 4
+        MSAA samples of the still and the video (a loaded file's ``[render] samples`` wins).
+
+    Returns
+    -------
+    SceneView
+        Displayed by Jupyter; also ``.image``, ``.png``, ``.html``, ``.save(path)``.
+
+    Raises
+    ------
+    ValidationError
+        A bad size, time, duration or fps, or an odd size for a video.
+    SceneFileError
+        A scene file path that does not load.
+    """
+    from luciole.io.scene_file import LoadedScene, load_scene
+
+    width, height = _check_size(size)
+    colorspace = "linear"
+    if isinstance(scene, (str, os.PathLike)):
+        scene = load_scene(scene)
+    if isinstance(scene, LoadedScene):
+        loaded = scene
+        scene, colorspace, samples = loaded.scene, loaded.colorspace, loaded.samples or samples
+        camera = camera if camera is not None else loaded.camera
+    label = f"Scene {scene.name!r}" if getattr(scene, "name", None) else type(scene).__name__
+    animated = _animated(scene)
+    still_time = _check_time(time, "time") if time is not None else (0.0 if animated else None)
+    if camera is None:
+        from luciole.scene.framing import animation_samples, frame_scene
+
+        camera = frame_scene(scene, width / height, times=animation_samples(scene))
+    from luciole.gl.renderer import render
+
+    image = render(scene, camera, width, height, time=still_time, samples=samples,
+                   colorspace=colorspace)  # fmt: skip
+    if duration is not None:
+        seconds = _check_time(duration, "duration")
+        if width % 2 or height % 2:
+            raise ValidationError(
+                f"show: a video (duration=) needs an even width and height (H.264), got "
+                f"{width} x {height}; use e.g. size=({width + width % 2}, {height + height % 2})"
+            )
+        mp4 = media.mp4_bytes(scene, camera, width, height, duration=seconds, fps=fps,
+                              start=still_time or 0.0, samples=samples,
+                              colorspace=colorspace)  # fmt: skip
+        return SceneView(image, (width, height), still_time, mp4=mp4, label=label)
+    page = _web_page(scene, camera, width, height) if interactive else None
+    return SceneView(image, (width, height), still_time, page=page, label=label)
+
+
+def _web_page(scene, camera, width: int, height: int) -> str | None:
+    """The exported page's HTML, or None while ``lc.export_html`` is not available."""
+    import luciole
+
+    export_html = getattr(luciole, "export_html", None)
+    if export_html is None:
+        return None
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="luciole-show-") as folder:
+        path = Path(folder) / "view.html"
+        export_html(scene, camera, path, size=(width, height))
+        return path.read_text(encoding="utf-8")
+
+
+def _animated(scene) -> bool:
+    from luciole.animation import animation_duration
+
+    return bool(animation_duration(scene))
+
+
+def _check_size(size) -> tuple[int, int]:
+    from luciole.gl.targets import check_size
+
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise ValidationError(f"show: size must be (width, height), got {size!r}") from None
+    return check_size(width, height)
+
+
+def _check_time(value, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(f"show: {name} must be a number of seconds, got {value!r}") from None
+    if not math.isfinite(number) or (name == "duration" and number <= 0):
+        expected = "> 0" if name == "duration" else "finite"
+        raise ValidationError(f"show: {name} must be {expected} seconds, got {value!r}")
+    return number
