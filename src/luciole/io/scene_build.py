@@ -301,7 +301,7 @@ def _mesh(spec: schema.MeshNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
     geometry = ctx.geometry(spec.geometry, (*loc, "geometry"))
     material = ctx.material(spec.material, (*loc, "material"))
     with ctx.api(loc, spec.model_fields_set):
-        mesh = Mesh(geometry, material, **_node_kwargs(spec))
+        mesh = Mesh(geometry, material, object_id=spec.object_id, **_node_kwargs(spec))
     for key in ("geometry_translation", "geometry_rotation", "geometry_scale", "geometry_matrix"):
         value = getattr(spec, key)
         if value is not None:

@@ -281,6 +281,7 @@ class MeshNodeSpec(NodeSpec):
     type: Literal["mesh"]
     geometry: GeometryRef
     material: MaterialRef | None = None
+    object_id: integer(1) | None = None
     geometry_translation: Vec3 | None = None
     geometry_rotation: Rotation | None = None
     geometry_scale: Scale | None = None

@@ -6,6 +6,7 @@ from luciole.errors import ValidationError
 from luciole.geometry.geometry import Geometry
 from luciole.materials import Material, PhongMaterial
 from luciole.scene.node import Node
+from luciole.scene.object_ids import check_object_id, next_object_id
 
 
 class Mesh(Node):
@@ -13,13 +14,45 @@ class Mesh(Node):
 
     The geometry is placed by ``geometry_world_matrix`` (the node's world matrix times its
     geometry-only transform). ``outline`` (None by default) asks for an outline around it.
+    ``object_id`` is the number it writes into the ``id`` output (see :attr:`object_id`).
     """
 
-    def __init__(self, geometry: Geometry, material: Material | None = None, **node_kwargs):
+    animation_excluded = {"object_id": "an object id is a label, not a quantity"}
+
+    def __init__(self, geometry: Geometry, material: Material | None = None, *,
+                 object_id: int | None = None, **node_kwargs):  # fmt: skip
         super().__init__(**node_kwargs)
         self.geometry = geometry
         self.material = material if material is not None else PhongMaterial()
         self.outline = None
+        self._object_id = next_object_id()
+        self._object_id_set = False
+        if object_id is not None:
+            self.object_id = object_id
+
+    @property
+    def object_id(self) -> int:
+        """The id this mesh writes into the ``id`` output: 1 to 4294967295 (0 is the
+        background).
+
+        Unique by default (meshes are numbered as they are created; loading a scene file or
+        script numbers its meshes 1, 2, 3... in scene order, the same in every process).
+        Setting it is allowed to repeat an id on purpose (one id per class of object).
+        """
+        return self._object_id
+
+    @object_id.setter
+    def object_id(self, value: int) -> None:
+        self._object_id = check_object_id(value, f"{self._label()}.object_id")
+        self._object_id_set = True
+
+    @property
+    def object_id_is_set(self) -> bool:
+        """Whether :attr:`object_id` was set (rather than given by default)."""
+        return self._object_id_set
+
+    def _label(self) -> str:
+        return f"Mesh {self.name!r}" if self.name else "Mesh"
 
     @property
     def geometry(self) -> Geometry:
