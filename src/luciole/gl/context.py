@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import ctypes.util
 import functools
@@ -14,23 +15,36 @@ from luciole.errors import ContextError, ValidationError
 REQUIRED_VERSION = 330
 
 
-def create_context(backend: str | None = None) -> moderngl.Context:
+def create_context(backend: str | None = None, device: int | None = None) -> moderngl.Context:
     """A standalone (headless) OpenGL 3.3 core context.
 
     ``backend`` (or the ``LUCIOLE_GL_BACKEND`` environment variable) forces a glcontext
     backend such as ``"egl"``; by default EGL is tried, then the platform default.
+    ``device`` (an index into :func:`luciole.gl.devices.list_devices`) creates it on that EGL
+    device; None is EGL's device 0 (or glcontext's ``GLCONTEXT_DEVICE_INDEX``).
     """
     backend = backend or os.environ.get("LUCIOLE_GL_BACKEND")
     attempts = [backend] if backend else ["egl", None]
+    device_kwargs = {}
+    if device is not None:
+        from luciole.gl.devices import check_device
+
+        if backend not in (None, "egl"):
+            raise ValidationError(
+                f"device: choosing a device needs the EGL backend, not {backend!r}"
+            )
+        device_kwargs = {"device_index": check_device(device)}
+        attempts = ["egl"]
     errors = []
     for candidate in attempts:
         try:
             kwargs = {"backend": candidate} if candidate else {}
-            ctx = moderngl.create_context(standalone=True, require=REQUIRED_VERSION, **kwargs)
+            ctx = moderngl.create_context(standalone=True, require=REQUIRED_VERSION,
+                                          **kwargs, **device_kwargs)  # fmt: skip
         except Exception as exc:  # glcontext raises bare Exceptions with the driver's reason
             errors.append(f"{candidate or 'default'}: {exc}")
             continue
-        ctx.extra = {"backend": candidate or "default"}
+        ctx.extra = {"backend": candidate or "default", "device": device}
         return ctx
     raise ContextError(
         "could not create an OpenGL 3.3 core context ("
@@ -49,6 +63,7 @@ def context_info(ctx: moderngl.Context) -> dict[str, str]:
         "vendor": info.get("GL_VENDOR", "?"),
         "glsl": info.get("GL_SHADING_LANGUAGE_VERSION") or _glsl_from_gl(ctx.version_code),
         "backend": extra.get("backend", "window") if isinstance(extra, dict) else "window",
+        "device": str(extra.get("device") or 0) if isinstance(extra, dict) else "window",
     }
 
 
@@ -126,7 +141,8 @@ _EGL_DRAW, _EGL_READ = 0x3059, 0x305A
 
 
 @functools.cache
-def _egl():
+def egl_library():
+    """libEGL through ctypes (None where it is not installed)."""
     name = ctypes.util.find_library("EGL")
     try:
         egl = ctypes.CDLL(name or "libEGL.so.1")
@@ -142,7 +158,7 @@ def _egl():
 
 def current_egl_state() -> tuple | None:
     """``(display, draw, read, context)`` current on this thread, or None (none, or no EGL)."""
-    egl = _egl()
+    egl = egl_library()
     if egl is None:
         return None
     context = egl.eglGetCurrentContext()
@@ -154,5 +170,16 @@ def current_egl_state() -> tuple | None:
 
 def make_egl_current(state: tuple) -> bool:
     """Make a state from :func:`current_egl_state` current again on this thread."""
-    egl = _egl()
+    egl = egl_library()
     return bool(egl is not None and egl.eglMakeCurrent(*state))
+
+
+@contextlib.contextmanager
+def context_owner():
+    """Create (and release) a context inside: the EGL state current before comes back."""
+    previous = current_egl_state()
+    try:
+        yield
+    finally:
+        if previous is not None:
+            make_egl_current(previous)
