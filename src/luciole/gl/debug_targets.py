@@ -1,9 +1,14 @@
-"""Debug targets: the world position, normal, uv and draw item of every pixel, as float32.
+"""Surface data targets: the world position, normal, uv and draw item of every pixel, as float32.
 
 Rendered with the same vertex program, batches, culling and rasterization as the lit
-image, so shading them on the CPU (:func:`luciole.reference.debug_shading.shade_debug_targets`)
-must reproduce the GPU's lit pixels: this is how the tests check the shaders against the NumPy
-reference.
+image, single-sampled (each value is the surface at the pixel's centre, never an average). Two
+users:
+
+* the parity tests shade them on the CPU
+  (:func:`luciole.reference.debug_shading.shade_debug_targets`) and must reproduce the GPU's lit
+  pixels: this is how the shaders are checked against the NumPy reference;
+* the renderer's data outputs (``render(..., outputs=("depth", "normal", "id"))``, ``pick``)
+  are derived from them by :mod:`luciole.gl.surface_outputs`.
 """
 
 from __future__ import annotations
@@ -15,6 +20,9 @@ import numpy as np
 
 from luciole.gl.frame_state import FrameState
 from luciole.gl.uniforms import matrix_bytes
+
+#: the float32 RGBA attachments of the data pass, in location order (debug_surface.frag)
+ATTACHMENTS = ("position", "normal", "uv")
 
 
 @dataclass
@@ -30,42 +38,65 @@ class DebugTargets:
     frame: FrameState
 
 
+class SurfaceDataTarget:
+    """The float32 framebuffer of the data pass, kept by a renderer between frames.
+
+    ``position`` holds the world position and, in ``w``, the draw-item index (-1 where no
+    surface is); ``normal`` the unit world-space normal the lit programs shade (facing the
+    camera on back faces); ``uv`` the texture coordinates. Where no surface is, every
+    attachment holds (0, 0, 0, -1).
+    """
+
+    def __init__(self, ctx: moderngl.Context, width: int, height: int):
+        self.ctx = ctx
+        self.size = (width, height)
+        self.textures = [ctx.texture((width, height), 4, dtype="f4") for _ in ATTACHMENTS]
+        self.depth = ctx.depth_texture((width, height))
+        self.fbo = ctx.framebuffer(color_attachments=self.textures, depth_attachment=self.depth)
+
+    def draw(self, renderer, frame: FrameState, pixel: tuple[int, int] | None = None) -> None:
+        """Draw ``frame``'s batches; only the pixel ``(x, y)`` (GL's origin, bottom-left)
+        when given (a pick), the whole target otherwise."""
+        ctx = self.ctx
+        width, height = self.size
+        program = renderer.programs.get("surface.vert", "debug_surface.frag")
+        self.fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        region = None if pixel is None else (pixel[0], pixel[1], 1, 1)
+        try:
+            self.fbo.scissor = region
+            self.fbo.clear(0.0, 0.0, 0.0, -1.0, depth=1.0, viewport=region)
+            program["u_view_projection"].write(matrix_bytes(frame.view_projection))
+            renderer.surfaces.draw(frame.batches, lambda batch: program)
+        finally:
+            self.fbo.scissor = None
+
+    def read(self, name: str, region: tuple[int, int, int, int] | None = None) -> np.ndarray:
+        """Attachment ``name`` as (H, W, 4) float32, row 0 at the top (``region``: x, y,
+        width, height in GL's bottom-left convention)."""
+        x, y, width, height = region or (0, 0, *self.size)
+        data = self.fbo.read(viewport=(x, y, width, height), components=4,
+                             attachment=ATTACHMENTS.index(name), dtype="f4")  # fmt: skip
+        return np.frombuffer(data, np.float32).reshape(height, width, 4)[::-1]
+
+    def release(self) -> None:
+        self.fbo.release()
+        for texture in self.textures:
+            texture.release()
+        self.depth.release()
+
+
 def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTargets:
     """Draw the debug targets of ``scene`` with ``renderer`` (no multisampling)."""
-    ctx = renderer.ctx
     if time is not None:
         from luciole.animation import evaluate_frame
 
         evaluate_frame(scene, camera, time)
-    width, height = renderer.size
     frame = renderer.frame_state(scene, camera)
-    program = renderer.programs.get("surface.vert", "debug_surface.frag")
-    position = ctx.texture((width, height), 4, dtype="f4")
-    normal = ctx.texture((width, height), 4, dtype="f4")
-    uv = ctx.texture((width, height), 4, dtype="f4")
-    depth = ctx.depth_texture((width, height))
-    fbo = ctx.framebuffer(color_attachments=[position, normal, uv], depth_attachment=depth)
-    try:
-        fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.enable_only(moderngl.DEPTH_TEST)
-        ctx.depth_func = "<"
-        fbo.clear(0.0, 0.0, 0.0, -1.0, depth=1.0)
-        program["u_view_projection"].write(matrix_bytes(frame.view_projection))
-        renderer.surfaces.draw(frame.batches, lambda batch: program)
-        pos = _read(fbo, 0, width, height)
-        nor = _read(fbo, 1, width, height)
-        tex = _read(fbo, 2, width, height)
-    finally:
-        fbo.release()
-        position.release()
-        normal.release()
-        uv.release()
-        depth.release()
+    target = renderer.surface_data_target()
+    target.draw(renderer, frame)
+    pos, nor, tex = (target.read(name) for name in ATTACHMENTS)
     item = np.rint(pos[..., 3]).astype(np.int64)
     return DebugTargets(pos[..., :3].copy(), nor[..., :3].copy(), tex[..., :2].copy(), item, frame)
-
-
-def _read(fbo: moderngl.Framebuffer, attachment: int, width: int, height: int) -> np.ndarray:
-    data = fbo.read(components=4, attachment=attachment, dtype="f4")
-    return np.frombuffer(data, np.float32).reshape(height, width, 4)[::-1]

@@ -19,6 +19,7 @@ from luciole.gl.context import (
     make_egl_current,
     target_failure,
 )
+from luciole.gl.debug_targets import SurfaceDataTarget
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS
@@ -28,6 +29,7 @@ from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
+from luciole.gl.surface_outputs import Pick, check_outputs, check_pixel, data_outputs, pick_result
 from luciole.gl.targets import SceneTarget, check_samples, check_size
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
@@ -56,6 +58,11 @@ class Renderer:
         (EGL: Mesa llvmpipe or a GPU) and released with the renderer.
     clustering : bool, default True
         Clustered shading of ranged lights (:attr:`clustering`).
+    device : int, optional
+        Render on the Nth EGL device (a GPU, or Mesa's llvmpipe), as listed by
+        ``luciole info`` and :func:`luciole.gl.devices.list_devices`; default (None) is
+        device 0. An index past the last device is a :class:`~luciole.ValidationError`
+        listing the devices there are.
 
     Meshes are uploaded once and again only when their geometry changes; light records are
     re-uploaded only when they change. Every frame, meshes outside the view are skipped
@@ -77,12 +84,15 @@ class Renderer:
         ctx: moderngl.Context | None = None,
         backend: str | None = None,
         clustering: bool = True,
+        device: int | None = None,
     ):
         width, height = check_size(width, height)
         if colorspace not in COLORSPACES:
             raise ValidationError(
                 f"colorspace: expected one of {', '.join(COLORSPACES)}, got {colorspace!r}"
             )
+        if ctx is not None and device is not None:
+            raise ValidationError("device: give a device or a context (ctx), not both")
         self._owns_ctx = ctx is None
         # One call at a time, from any thread (see _current); RLock: calls nest.
         self._lock = threading.RLock()
@@ -90,7 +100,8 @@ class Renderer:
         self._released = False
         self._previous = None  # the EGL state current before the outermost call
         previous = current_egl_state()  # creating a context makes it current: put it back
-        self.ctx = ctx if ctx is not None else create_context(backend)
+        self.ctx = ctx if ctx is not None else create_context(backend, device)
+        self.device = 0 if device is None else device
         self._egl_context = current_egl_state() if self._owns_ctx else None
         try:
             with self._current(previous):  # every resource below belongs to this context
@@ -124,6 +135,7 @@ class Renderer:
             self._target = self._new_target(width, height)
         except moderngl.Error as exc:  # e.g. 12000 x 12000 with 4 samples on llvmpipe
             raise target_failure(self.ctx, exc, width, height, self.samples) from None
+        self._surface_data: SurfaceDataTarget | None = None  # made on the first data output
         self.last_frame: FrameState | None = None
 
     @property
@@ -166,6 +178,7 @@ class Renderer:
                 target = self._new_target(width, height)  # before releasing the old one
                 self._target.release()
                 self._target = target
+                self._release_surface_data()
 
     def _new_target(self, width: int, height: int) -> SceneTarget:
         return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
@@ -181,6 +194,7 @@ class Renderer:
                 return
             with self._current():
                 self._target.release()
+                self._release_surface_data()
                 self.surfaces.release()
                 self.textures.release()
                 self.effect_chain.release()
@@ -265,11 +279,91 @@ class Renderer:
         return sorted(CHUNK_DIR.glob("*.glsl")) + sorted(PROGRAM_DIR.glob("*.*"))
 
     # -- drawing -----------------------------------------------------------------------------
-    def render(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
-        """Draw ``scene`` (at animation ``time`` if given) and return the (H, W, 3) uint8 image."""
+    def render(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None,
+               outputs=None):  # fmt: skip
+        """Draw ``scene`` (at animation ``time`` if given) and return the (H, W, 3) uint8 image.
+
+        With ``outputs`` (names among ``"color"``, ``"depth"``, ``"normal"``, ``"id"``,
+        ``"position"``) it returns a dict of those arrays instead, row 0 at the top:
+        ``depth`` (H, W) float32 distance along the view axis (``inf`` on the background),
+        ``normal`` (H, W, 3) float32 world-space unit normals (0 on the background), ``id``
+        (H, W) uint32 ``mesh.object_id`` (0 on the background), ``position`` (H, W, 3)
+        float32 world space (``nan`` on the background). The data outputs are single-sampled
+        (exact per pixel, with MSAA too) and ignore post effects; see
+        :mod:`luciole.gl.surface_outputs`. Without ``"color"`` no image is shaded.
+        """
+        if outputs is None:
+            with self._current():
+                self.draw(scene, camera, time=time)
+                return self.read()
+        names = check_outputs(outputs)
         with self._current():
-            self.draw(scene, camera, time=time)
-            return self.read()
+            if "color" in names:
+                self.draw(scene, camera, time=time)
+            else:  # only geometry wanted: nothing to shade
+                if time is not None:
+                    from luciole.animation import evaluate_frame
+
+                    evaluate_frame(scene, camera, time)
+                self.last_frame = self.frame_state(scene, camera)
+            return self.read_outputs(names)
+
+    def read_outputs(self, outputs) -> dict:
+        """The ``outputs`` (as for :meth:`render`) of the last drawn frame, as a dict.
+
+        ``"color"`` reads the image (:meth:`read`); the data outputs draw the last frame's
+        surfaces once more into float32 targets (the meshes and matrices of that frame, even
+        if the scene changed since).
+        """
+        names = check_outputs(outputs)
+        with self._current():
+            frame = self._frame_for("read_outputs")
+            result = {}
+            data = [name for name in names if name != "color"]
+            if data:
+                target = self.surface_data_target()
+                target.draw(self, frame)
+                result = data_outputs(data, target.read("position"), target.read("normal"), frame)
+            if "color" in names:
+                result["color"] = self.read()
+            return {name: result[name] for name in names}
+
+    def pick(self, x, y) -> Pick | None:
+        """The mesh and world position under pixel ``(x, y)`` of the last drawn frame.
+
+        ``x`` is the column from the left and ``y`` the row from the top, as in the image
+        ``render`` returns (``image[y, x]``); fractions pick the pixel they fall in. The
+        surface is the one at the pixel's centre, as in the ``id`` output: a
+        :class:`~luciole.gl.surface_outputs.Pick` (``mesh``, ``position``, ``normal``,
+        ``depth``, ``object_id``), or None where only the background is.
+        """
+        with self._current():
+            frame = self._frame_for("pick")
+            column, row = check_pixel(x, y, self.size)
+            target = self.surface_data_target()
+            gl_pixel = (column, self.height - 1 - row)  # GL counts rows from the bottom
+            target.draw(self, frame, pixel=gl_pixel)
+            region = (*gl_pixel, 1, 1)
+            position, normal = target.read("position", region), target.read("normal", region)
+            return pick_result(frame, (column, row), position[0, 0], normal[0, 0])
+
+    def _frame_for(self, what: str) -> FrameState:
+        if self.last_frame is None:
+            raise ValidationError(f"{what}: nothing was drawn yet; call render() first")
+        return self.last_frame
+
+    def surface_data_target(self) -> SurfaceDataTarget:
+        """The float32 targets of the data pass (debug targets, outputs, pick), at this size."""
+        with self._current():
+            if self._surface_data is None or self._surface_data.size != self.size:
+                self._release_surface_data()
+                self._surface_data = SurfaceDataTarget(self.ctx, *self.size)
+            return self._surface_data
+
+    def _release_surface_data(self) -> None:
+        if self._surface_data is not None:
+            self._surface_data.release()
+            self._surface_data = None
 
     def render_to(
         self,
@@ -438,10 +532,13 @@ def render(
     time: float | None = None,
     samples: int = 0,
     colorspace: str = "linear",
-) -> np.ndarray:
+    outputs=None,
+) -> np.ndarray | dict:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
-    ``samples`` and ``colorspace`` are as for :class:`Renderer`. A renderer per combination of
+    ``samples`` and ``colorspace`` are as for :class:`Renderer`; ``outputs`` (e.g.
+    ``("color", "depth", "normal", "id")``) returns a dict of arrays, as
+    :meth:`Renderer.render` does. A renderer per combination of
     the two is kept and reused between calls, so repeated calls do not recreate the context
     or recompile shaders. Safe from any thread: calls from several threads share that
     renderer one at a time (resize and render together), each getting its own image.
@@ -459,4 +556,4 @@ def render(
                 renderer.resize(width, height)
             except ContextError as exc:
                 raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
-        return renderer.render(scene, camera, time=time)
+        return renderer.render(scene, camera, time=time, outputs=outputs)

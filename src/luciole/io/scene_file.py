@@ -82,6 +82,7 @@ from luciole.errors import LucioleError, SceneFileError
 from luciole.io import scene_schema as schema
 from luciole.io.scene_build import BuildContext, scene_file_error
 from luciole.scene import Camera, Scene
+from luciole.scene.object_ids import number_objects
 
 try:  # tomli's mypyc-compiled wheels parse twice as fast as tomllib, with the same messages
     import tomli as tomllib
@@ -137,6 +138,11 @@ class LoadedScene:
     colorspace: str = "linear"
     origins: dict = field(default_factory=dict)
 
+    def __post_init__(self):
+        # Ids by scene order, not by how many meshes this process made before: a scene file
+        # gives the same ids in every process (luciole.scene.object_ids).
+        number_objects(self.scene)
+
     @property
     def size(self) -> tuple[int, int]:
         """``(width, height)`` of the image the file asks for, in pixels."""
@@ -151,8 +157,10 @@ class LoadedScene:
         return animation_duration(self.scene) or None
 
     def render(self, width=None, height=None, *, time=None, samples=None,
-               colorspace=None) -> np.ndarray:  # fmt: skip
+               colorspace=None, outputs=None) -> np.ndarray:  # fmt: skip
         """Render with :func:`luciole.render`; arguments left None come from the file.
+
+        ``outputs`` returns a dict of arrays, as for :meth:`luciole.Renderer.render`.
 
         Raises
         ------
@@ -167,7 +175,8 @@ class LoadedScene:
             return luciole.render(self.scene, self.camera, width or self.width,
                                   height or self.height, time=time,
                                   samples=self.samples if samples is None else samples,
-                                  colorspace=colorspace or self.colorspace)  # fmt: skip
+                                  colorspace=colorspace or self.colorspace,
+                                  outputs=outputs)  # fmt: skip
         except LucioleError as exc:
             raise self.attribute(exc, from_file=from_file, time=time) from exc
 
