@@ -14,7 +14,14 @@ Mapping (what a pygfx user would write for the same scene):
 - ``gfx.PerspectiveCamera`` with luciole's world matrix and clip planes, its ``fov``
   converted (pygfx applies it to the mean of width and height, luciole vertically);
 - ``pixel_scale=1`` and ``ppaa="none"``: the same pixel count as luciole, no
-  anti-aliasing (pygfx's defaults render 2x2 supersampled plus a post-process filter).
+  anti-aliasing (pygfx's defaults render 2x2 supersampled plus a post-process filter);
+- shadows, where a light has ``cast_shadow``: pygfx's own shadow maps for that light
+  (``light.cast_shadow = True``; every mesh ``cast_shadow`` / ``receive_shadow`` as in
+  luciole). pygfx's maps are always 1024 x 1024 (a cube of six for a point light) and
+  redrawn every frame; its PCF kernel and its defaults (``bias = 0``, front faces culled in
+  the shadow pass) are kept, as a pygfx user gets them. The one thing a user must set, a
+  directional light's shadow extent (pygfx's default is a fixed 1000 x 1000 box), is fitted
+  to the scene's bounding sphere (:func:`fit_directional_shadow`).
 """
 
 from __future__ import annotations
@@ -50,6 +57,18 @@ def pygfx_fov(vertical_fov: float, aspect: float) -> float:
     """
     half = math.tan(math.radians(vertical_fov) / 2) * (1 + aspect) / 2
     return math.degrees(2 * math.atan(half))
+
+
+def fit_directional_shadow(shadow_camera, scene: PeerScene, light_position) -> None:
+    """Make a directional light's orthographic shadow camera (pygfx: ``fov = 0``, placed at
+    the light, looking at its target) cover the sphere around the scene's bounds."""
+    low, high = scene.bounds
+    middle = (low + high) / 2
+    radius = max(float(np.linalg.norm(high - low)) / 2, 1e-3) * 1.01
+    offset = float(np.linalg.norm(middle - np.asarray(light_position)))
+    extent = 2 * (radius + offset)  # the sphere seen off-centre still fits
+    shadow_camera.width = shadow_camera.height = extent
+    shadow_camera.depth_range = (-(radius + offset), radius + offset)
 
 
 class PygfxPeer:
@@ -107,9 +126,12 @@ class PygfxPeer:
                     side=side,
                 )
             )
+        shadows = scene.shadows
         for mesh in scene.meshes:
             node = gfx.Mesh(geometries[mesh.geometry], materials[mesh.material])
             node.local.matrix = mesh.model
+            node.cast_shadow = shadows and mesh.cast_shadow
+            node.receive_shadow = shadows and mesh.receive_shadow
             root.add(node)
         self._add_lights(root, scene)
         camera = scene.camera
@@ -146,6 +168,9 @@ class PygfxPeer:
                 node = gfx.DirectionalLight(gfx.Color.from_physical(*colour), intensity)
                 node.local.position = centre - light.direction
                 node.target.local.position = centre
+                if light.cast_shadow:
+                    node.cast_shadow = True
+                    fit_directional_shadow(node.shadow.camera, scene, centre - light.direction)
                 ambient += light.ambient
                 root.add(node)
                 continue
@@ -168,6 +193,7 @@ class PygfxPeer:
                 )
                 node.target.local.position = light.position + light.direction
             node.local.position = light.position
+            node.cast_shadow = light.cast_shadow
             root.add(node)
         if ambient.any():
             colour, intensity = colour_and_intensity(ambient)

@@ -42,11 +42,14 @@ class PeerMaterial:
 
 @dataclass
 class PeerMesh:
-    """One drawn mesh: indices into :attr:`PeerScene.geometries` and ``.materials``."""
+    """One drawn mesh: indices into :attr:`PeerScene.geometries` and ``.materials``, and
+    whether it casts and receives shadows (luciole's defaults: both)."""
 
     geometry: int
     material: int
     model: np.ndarray  # 4x4 float64, local -> world
+    cast_shadow: bool = True
+    receive_shadow: bool = True
 
 
 @dataclass
@@ -55,7 +58,8 @@ class PeerLight:
 
     Angles are half-angles in degrees; ``range`` is None (unbounded) or the distance from
     which the light gives nothing (scene units; luciole's ``effective_range`` where it has
-    one).
+    one). ``cast_shadow`` as luciole's light; ``shadow_map_size`` is luciole's map size in
+    texels where it has one (peers with a fixed size say so).
     """
 
     kind: str
@@ -68,6 +72,8 @@ class PeerLight:
     inner_angle: float = 0.0
     outer_angle: float = 0.0
     range: float | None = None
+    cast_shadow: bool = False
+    shadow_map_size: int | None = None
 
 
 @dataclass
@@ -96,6 +102,26 @@ class PeerScene:
     camera: PeerCamera
     size: tuple[int, int]  # (width, height) in pixels
     background: np.ndarray = field(default_factory=lambda: np.full(3, 0.8))
+
+    @property
+    def shadows(self) -> bool:
+        """Whether any light casts shadows."""
+        return any(light.cast_shadow for light in self.lights)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """World-space (min, max) corners of the box around every mesh."""
+        corners = []
+        for mesh in self.meshes:
+            positions = self.geometries[mesh.geometry].positions.astype(np.float64)
+            low, high = positions.min(axis=0), positions.max(axis=0)
+            box = np.array([[x, y, z, 1.0] for x in (low[0], high[0])
+                            for y in (low[1], high[1]) for z in (low[2], high[2])])  # fmt: skip
+            corners.append((box @ mesh.model.T)[:, :3])
+        if not corners:
+            return np.zeros(3), np.zeros(3)
+        stacked = np.concatenate(corners)
+        return stacked.min(axis=0), stacked.max(axis=0)
 
     @property
     def triangle_count(self) -> int:
@@ -134,6 +160,10 @@ def _light(light) -> PeerLight:
         diffuse=_rgb(light.diffuse),
         specular=_rgb(light.specular),
     )
+    # On luciole versions with shadows (read without requiring them).
+    record.cast_shadow = bool(getattr(light, "cast_shadow", False))
+    map_size = getattr(getattr(light, "shadow", None), "map_size", None)
+    record.shadow_map_size = None if map_size is None else int(map_size)
     if kind == "directional":
         record.direction = np.asarray(light.world_direction, dtype=np.float64)
         return record
@@ -217,7 +247,13 @@ def describe_frame(scene, camera, width: int, height: int) -> PeerScene:
     keep_all = {"frustum_culling": False} if "frustum_culling" in options else {}
     frame = build_frame_state(scene, camera, width / height, **keep_all)
     items = [(i.mesh.geometry, i.model, i.mesh.material) for i in frame.draw_items]
-    return describe_scene(items, frame.light_objects, frame.camera, width, height, scene.background)
+    described = describe_scene(
+        items, frame.light_objects, frame.camera, width, height, scene.background
+    )
+    for record, item in zip(described.meshes, frame.draw_items, strict=True):
+        record.cast_shadow = bool(getattr(item.mesh, "cast_shadow", True))
+        record.receive_shadow = bool(getattr(item.mesh, "receive_shadow", True))
+    return described
 
 
 def attenuation_at(light: PeerLight, point: np.ndarray) -> float:

@@ -73,3 +73,31 @@ def test_peer_renders_lit_sphere_upright(name):
     # Row 0 is the top: the sphere sits up and to the left.
     assert rows.mean() < HEIGHT / 2 and columns.mean() < WIDTH / 2, (rows.mean(), columns.mean())
     assert image[foreground].max() > 60, "the sphere is there but unlit"
+
+
+def test_pygfx_casts_the_shadows_luciole_asks_for():
+    """With ``cast_shadow`` on the light, pygfx's own shadow map darkens the floor under the
+    sphere (the light straight above it) and nowhere else much."""
+    peer = available_peers()["pygfx"]
+    if isinstance(peer, str):
+        pytest.skip(peer)
+    scene = lc.Scene(background=0.8)
+    scene.add(lc.Mesh(lc.geometry.plane(8, 8), lc.PhongMaterial(0.1, 0.8, 0.0)))
+    scene.add(lc.Mesh(lc.geometry.sphere(0.8), lc.materials.RUBY, translation=(0, 1.2, 0)))
+    scene.add(lc.DirectionalLight(direction=(0, -1, 0), diffuse=0.8))
+    camera = lc.PerspectiveCamera(45, position=(0, 6, 7), target=(0, 0, 0))
+    described = describe_frame(scene, camera, WIDTH, HEIGHT)
+    assert not described.shadows and described.meshes[0].receive_shadow
+    handle = open_peer("pygfx", described)
+    try:
+        images = [handle.render().astype(int)]
+        described.lights[0].cast_shadow = True
+        handle.load(described)
+        images.append(handle.render().astype(int))
+    finally:
+        handle.release()
+    darker = (images[0] - images[1]).max(axis=2) > 30
+    assert 0.01 < darker.mean() < 0.2, darker.mean()
+    rows, columns = np.nonzero(darker)
+    # The shadow falls below the sphere, near the middle column.
+    assert abs(columns.mean() - WIDTH / 2) < 4, columns.mean()
