@@ -135,11 +135,8 @@ def test_batches_group_shared_geometry_and_material_and_go_front_to_back():
 
 
 def test_transparent_materials_come_last_back_to_front_one_draw_each():
-    class Glass(lc.PhongMaterial):
-        opacity = 0.5
-
     sphere = lc.geometry.sphere()
-    glass, gold = Glass(), lc.PhongMaterial()
+    glass, gold = lc.PhongMaterial(opacity=0.5), lc.PhongMaterial()
     meshes = [lc.Mesh(sphere, glass), lc.Mesh(sphere, gold), lc.Mesh(sphere, glass)]
     items = [_item(m, d, i) for i, (m, d) in enumerate(zip(meshes, [1.0, 9.0, 3.0], strict=True))]
     records = instance_records(np.array([i.model for i in items]), np.eye(3)[None].repeat(3, 0))

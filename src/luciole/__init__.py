@@ -10,6 +10,7 @@ Importing luciole never creates an OpenGL context; the first render does.
 
 from luciole import animation, geometry, materials, math, textures
 from luciole.animation import Track, animation_duration, evaluate_scene
+from luciole.cube_textures import CubeTexture
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import (
     AnimationError,
@@ -47,6 +48,7 @@ __all__ = [
     "Camera",
     "CartoonTextureMaterial",
     "ContextError",
+    "CubeTexture",
     "DirectionalLight",
     "Fog",
     "Light",

@@ -6,10 +6,13 @@ the Phong model described in :mod:`luciole.lights`.
 
 from __future__ import annotations
 
+import numpy as np
+
 from luciole.animation.animatable import Animatable
+from luciole.cube_textures import as_cube_texture
 from luciole.errors import ValidationError
 from luciole.presets import MATERIAL_TABLE
-from luciole.textures import as_texture
+from luciole.textures import Texture, as_texture
 from luciole.validated import (
     colour_property,
     scalar_property,
@@ -17,6 +20,7 @@ from luciole.validated import (
 )
 
 SIDES = ("front", "back", "both")
+SHADINGS = ("phong", "blinn")
 
 
 def _as_side(value, where: str) -> str:
@@ -26,14 +30,38 @@ def _as_side(value, where: str) -> str:
     return value
 
 
+def _as_shading(value, where: str) -> str:
+    if not isinstance(value, str) or value.lower() not in SHADINGS:
+        raise ValidationError(f"{where}: expected one of {', '.join(map(repr, SHADINGS))}, "
+                              f"got {value!r}")  # fmt: skip
+    return value.lower()
+
+
+def _as_normal_map(value, where: str) -> Texture | None:
+    texture = as_texture(value, where)
+    if texture is not None and texture.colorspace == "srgb":
+        # Refused, not warned: sRGB decoding bends every stored vector (the flat texel
+        # (128, 128, 255) would read as a normal tilted 47 degrees), and no normal map is
+        # authored that way; the fix is one argument.
+        raise ValidationError(
+            f"{where}: {texture._label()} has colorspace='srgb', but a normal map holds "
+            "vectors, not colours: sRGB decoding would bend every normal (a flat texel "
+            "(128, 128, 255) would read as tilted by 47 degrees); create it with "
+            "colorspace='linear'"
+        )
+    return texture
+
+
 class Material(Animatable):
     """Base class of all materials.
 
-    Every material has a ``side`` (three.js's vocabulary): which faces of a mesh are drawn.
+    Every material has a ``side`` (three.js's vocabulary): which faces of a mesh are drawn,
+    and an ``opacity``: below 1 the mesh is blended over what is behind it.
     """
 
     name: str | None = None
     _side: str | None = None
+    _opacity: float = 1.0
 
     side = validated_property(
         "side",
@@ -44,6 +72,17 @@ class Material(Animatable):
         "that the camera is outside of; everything else is drawn on both sides. Back faces "
         "are lit on the side the camera sees (their normal is flipped).",
         optional=True,
+    )
+    opacity = scalar_property(
+        "opacity",
+        "Opacity ``a`` in [0, 1], default 1 (opaque). Below 1 the mesh is blended over what "
+        'is behind it, premultiplied "over": ``out = a * colour + (1 - a) * behind`` '
+        "(times the diffuse map's alpha where there is one). Transparent meshes are drawn "
+        "after the opaque ones, back to front (by the centre of their bounding sphere), "
+        "without writing depth; both sides of a mesh drawn double-sided go back faces first. "
+        "Animatable. ``alpha_cutoff`` still discards below its threshold.",
+        minimum=0,
+        maximum=1,
     )
 
 
@@ -70,6 +109,36 @@ class PhongMaterial(Material):
         leaves, lettering); ``None`` (default) keeps every fragment. Ignored without a texture.
     side : {"front", "back", "both"} or None
         Which faces are drawn (see :attr:`Material.side`); ``None``: automatic.
+    normal_map : luciole.Texture (``colorspace="linear"``), optional
+        A tangent-space normal map, OpenGL / glTF convention: a texel ``c`` (in [0, 1]) is
+        the normal ``n = 2c - 1`` in the frame of the vertex tangent ``T = dP/du`` (red),
+        bitangent ``B = dP/dv`` (green) and normal ``N`` (blue); the shaded normal is
+        ``normalize(n.x * s * T + n.y * s * B + n.z * N)`` with ``s = normal_scale``,
+        flipped on back faces. Needs texture coordinates (:attr:`Geometry.has_uvs`);
+        tangents come from :attr:`Geometry.tangents`. An sRGB texture is refused.
+    normal_scale : float >= 0, default 1
+        Scales the map's x and y (0: the map has no effect). Animatable.
+    specular_map : luciole.Texture, optional
+        Its RGB multiplies ``Ks`` per texel.
+    emissive : RGB (linear, >= 0), default black
+        Light the surface gives off, added after lighting and before the clamp:
+        ``colour = clamp(lit + emissive * E, 0, 1)``, ``E`` the ``emissive_map``'s RGB (1
+        without a map). Animatable.
+    emissive_map : luciole.Texture, optional
+    shading : {"phong", "blinn"}, default "phong"
+        ``"phong"``: the report's ``pow(clamp(V . reflect(-L, N), 0, 1), s)``. ``"blinn"``:
+        Blinn-Phong's half vector (three.js's MeshPhongMaterial),
+        ``pow(clamp(N . normalize(L + V), 0, 1), s)`` where ``N . L > 0``, else 0.
+    environment : luciole.CubeTexture, optional
+        Reflected environment: ``colour = mix(lit, env(reflect(-V, N)), reflectivity)``
+        (three.js's MixOperation), with ``lit`` the Phong colour plus the emissive term,
+        before the clamp. ``None`` (default) uses :attr:`Scene.environment`, if any.
+    reflectivity : float in [0, 1], optional
+        The mix weight; animatable. Omitted: 1 when ``environment`` is given (a mirror, as
+        in three.js), 0 otherwise, so that :attr:`Scene.environment` only shows in
+        materials that ask for a reflectivity.
+    opacity : float in [0, 1], default 1
+        See :attr:`Material.opacity`.
     """
 
     def __init__(
@@ -83,6 +152,15 @@ class PhongMaterial(Material):
         *,
         side: str | None = None,
         name: str | None = None,
+        normal_map=None,
+        normal_scale: float = 1.0,
+        specular_map=None,
+        emissive=(0.0, 0.0, 0.0),
+        emissive_map=None,
+        shading: str = "phong",
+        environment=None,
+        reflectivity: float | None = None,
+        opacity: float = 1.0,
     ):
         self.name = name
         self.side = side
@@ -92,6 +170,17 @@ class PhongMaterial(Material):
         self.shininess = shininess
         self.texture = texture
         self.alpha_cutoff = alpha_cutoff
+        self.normal_map = normal_map
+        self.normal_scale = normal_scale
+        self.specular_map = specular_map
+        self.emissive = emissive
+        self.emissive_map = emissive_map
+        self.shading = shading
+        self.environment = environment
+        if reflectivity is None:
+            reflectivity = 0.0 if environment is None else 1.0
+        self.reflectivity = reflectivity
+        self.opacity = opacity
 
     def __repr__(self) -> str:
         return (
@@ -101,6 +190,11 @@ class PhongMaterial(Material):
             + (f", texture={self._texture!r}" if self._texture is not None else "")
             + (f", alpha_cutoff={self._alpha_cutoff}" if self._alpha_cutoff is not None else "")
             + (f", side={self._side!r}" if self._side is not None else "")
+            + "".join(
+                f", {key}={_shown(value)}"
+                for key, value in self._copy_values().items()
+                if key in _OPTIONAL_DEFAULTS and _differs(value, _OPTIONAL_DEFAULTS[key])
+            )
             + ")"
         )
 
@@ -122,6 +216,45 @@ class PhongMaterial(Material):
         optional=True,
     )
 
+    normal_map = validated_property(
+        "normal_map",
+        _as_normal_map,
+        "Tangent-space normal map (:class:`luciole.Texture`, linear) or ``None``; see the "
+        "class docstring for the convention.",
+    )
+    normal_scale = scalar_property(
+        "normal_scale", "Scale of the normal map's x and y, >= 0 (default 1).", minimum=0
+    )
+    specular_map = validated_property(
+        "specular_map", as_texture, "Texture whose RGB multiplies ``Ks``, or ``None``."
+    )
+    emissive = colour_property(
+        "emissive", "Emitted colour (linear RGB, >= 0), added after lighting, before the clamp."
+    )
+    emissive_map = validated_property(
+        "emissive_map", as_texture, "Texture whose RGB multiplies ``emissive``, or ``None``."
+    )
+    shading = validated_property(
+        "shading", _as_shading, '``"phong"`` (the report\'s, default) or ``"blinn"``.'
+    )
+    environment = validated_property(
+        "environment",
+        as_cube_texture,
+        "Reflected :class:`luciole.CubeTexture`, or ``None`` (the scene's environment).",
+    )
+    reflectivity = scalar_property(
+        "reflectivity",
+        "Weight of the reflected environment, in [0, 1]: "
+        "``mix(lit, env(reflect(-V, N)), reflectivity)``.",
+        minimum=0,
+        maximum=1,
+    )
+
+    @property
+    def uses_tangents(self) -> bool:
+        """Whether drawing needs the geometry's uvs and tangents (a normal map)."""
+        return self._normal_map is not None
+
     def _copy_values(self) -> dict:
         """Constructor arguments that rebuild this material (used by :meth:`copy`)."""
         return dict(
@@ -133,6 +266,15 @@ class PhongMaterial(Material):
             alpha_cutoff=self._alpha_cutoff,
             side=self._side,
             name=self.name,
+            normal_map=self._normal_map,
+            normal_scale=self._normal_scale,
+            specular_map=self._specular_map,
+            emissive=self._emissive,
+            emissive_map=self._emissive_map,
+            shading=self._shading,
+            environment=self._environment,
+            reflectivity=self._reflectivity,
+            opacity=self._opacity,
         )
 
     def copy(self, **changes) -> PhongMaterial:
@@ -140,6 +282,24 @@ class PhongMaterial(Material):
         values = self._copy_values()
         values.update(changes)
         return type(self)(**values)
+
+
+# Values repr() leaves out when they are the defaults.
+_OPTIONAL_DEFAULTS = {"normal_map": None, "normal_scale": 1.0, "specular_map": None,
+                      "emissive": (0.0, 0.0, 0.0), "emissive_map": None, "shading": "phong",
+                      "environment": None, "reflectivity": 0.0, "opacity": 1.0}  # fmt: skip
+
+
+def _shown(value) -> str:
+    return repr(tuple(value.tolist())) if isinstance(value, np.ndarray) else repr(value)
+
+
+def _differs(value, default) -> bool:
+    if value is None or default is None:
+        return value is not default
+    if isinstance(value, str):
+        return value != default
+    return bool(np.any(np.asarray(value, float) != np.asarray(default, float)))
 
 
 def preset(name: str) -> PhongMaterial:

@@ -53,6 +53,11 @@ class CartoonTextureMaterial(PhongMaterial):
         Texels with alpha below it are discarded; 0 or ``None`` keeps every fragment.
     side : {"front", "back", "both"} or None
         Which faces are drawn (:attr:`luciole.materials.Material.side`); ``None``: automatic.
+    opacity : float in [0, 1], default 1
+        Below 1 the mesh is blended (:attr:`luciole.materials.Material.opacity`).
+    **phong_options
+        The other keywords of :class:`PhongMaterial` are accepted and stored (so ``copy``
+        works), but the cartoon shader draws only the values above.
     """
 
     def __init__(
@@ -67,6 +72,7 @@ class CartoonTextureMaterial(PhongMaterial):
         *,
         side: str | None = None,
         name: str | None = None,
+        **phong_options,
     ):
         if texture is None:
             raise ValidationError(
@@ -74,7 +80,15 @@ class CartoonTextureMaterial(PhongMaterial):
                 "path or an (H, W, 3|4) uint8 array)"
             )
         super().__init__(
-            ambient, diffuse, specular, shininess, texture, alpha_cutoff, side=side, name=name
+            ambient,
+            diffuse,
+            specular,
+            shininess,
+            texture,
+            alpha_cutoff,
+            side=side,
+            name=name,
+            **phong_options,
         )
         self.steps = steps
 
@@ -134,6 +148,8 @@ class ToonMaterial(Material):
         With a texture: texels with alpha below it are discarded.
     side : {"front", "back", "both"} or None
         Which faces are drawn (:attr:`luciole.materials.Material.side`); ``None``: automatic.
+    opacity : float in [0, 1], default 1
+        Below 1 the mesh is blended (:attr:`luciole.materials.Material.opacity`).
     """
 
     animation_setters = {"set_bands": ("thresholds", "levels")}
@@ -157,9 +173,11 @@ class ToonMaterial(Material):
         alpha_cutoff: float | None = None,
         side: str | None = None,
         name: str | None = None,
+        opacity: float = 1.0,
     ):
         self.name = name
         self.side = side
+        self.opacity = opacity
         self.color = color
         self.ambient = ambient
         self.set_bands(thresholds, levels)
@@ -269,6 +287,7 @@ class ToonMaterial(Material):
             alpha_cutoff=self._alpha_cutoff,
             side=self._side,
             name=self.name,
+            opacity=self._opacity,
         )
         values.update(changes)
         return ToonMaterial(**values)

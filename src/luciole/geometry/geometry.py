@@ -68,9 +68,15 @@ class Geometry:
     normals : (N, 3) float32
         Unit vertex normals.
     uvs : (N, 2) float32
-        Texture coordinates, ``v = 0`` at the bottom of the image as in OpenGL.
+        Texture coordinates, ``v = 0`` at the bottom of the image as in OpenGL (zeros when
+        none were given: :attr:`has_uvs` is then False).
     indices : (M, 3) uint32
         Counter-clockwise triangles (front faces).
+    tangents : (N, 4) float32
+        Unit tangents ``T = dP/du`` and the handedness ``w = ±1`` of the frame
+        ``(T, B = w * cross(N, T), N)`` that tangent-space normal maps are read in: given
+        (glTF's ``TANGENT``), or computed on first use from positions, normals and uvs
+        (:func:`luciole.geometry.tangents.vertex_tangents`, MikkTSpace on the usual meshes).
 
     ``version`` grows whenever the arrays are replaced, so the renderer uploads a geometry
     again only after it changed. The arrays are read-only (:class:`FrozenArray`): assign a
@@ -84,17 +90,20 @@ class Geometry:
     """
 
     def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None,
-                 closed: bool | None = None):  # fmt: skip
+                 closed: bool | None = None, tangents=None):  # fmt: skip
         self.name = name
         self.id = next(_ids)
         self.version = 0
-        self.set_arrays(positions, normals, uvs, indices, closed=closed)
+        self.set_arrays(positions, normals, uvs, indices, closed=closed, tangents=tangents)
 
     def set_arrays(self, positions, normals=None, uvs=None, indices=None, *,
-                   closed: bool | None = None) -> None:  # fmt: skip
+                   closed: bool | None = None, tangents=None) -> None:  # fmt: skip
         """Replace the arrays (validated); missing normals are computed, missing uvs are 0.
 
         ``closed`` as for the constructor (``None``: detected again from the new arrays).
+        ``tangents``: (N, 4) ``(Tx, Ty, Tz, w)`` as a file stores them (glTF ``TANGENT``;
+        ``w`` is taken as its sign, 0 as +1) or (N, 3) with ``w = 1``; ``None`` (default)
+        computes them from the uvs on first use.
         """
         positions = _array(positions, np.float32, 3, "positions")
         n = len(positions)
@@ -109,8 +118,12 @@ class Geometry:
         normals_given = normals
         normals = vertex_normals(positions, indices) if normals is None else normals
         normals = _array(normals, np.float32, 3, "normals", rows=n)
+        self._has_uvs = uvs is not None
         uvs = np.zeros((n, 2), np.float32) if uvs is None else uvs
         uvs = _array(uvs, np.float32, 2, "uvs", rows=n)
+        if tangents is not None:
+            tangents = _frozen(_tangent_array(tangents, n), "tangents")
+        self._given_tangents = tangents
         self._computed_normals = normals_given is None
         self._positions, self._normals = (
             _frozen(positions, "positions"),
@@ -150,6 +163,40 @@ class Geometry:
         self._replace(uvs=value)
 
     @property
+    def has_uvs(self) -> bool:
+        """Whether texture coordinates were given (not the zeros put in their place).
+
+        Normal maps need them: a mesh without uvs and a normal-mapped material is refused.
+        """
+        return self._has_uvs
+
+    @property
+    def tangents(self) -> FrozenArray:
+        """(N, 4) float32 unit tangents and handedness (see the class docstring; read-only).
+
+        Given ones are returned as given (``w`` as ±1); otherwise computed once per version
+        of the arrays from positions, normals and uvs.
+        """
+        if self._given_tangents is not None:
+            return self._given_tangents
+        tangents = self._derived.get("tangents")
+        if tangents is None:
+            from luciole.geometry.tangents import vertex_tangents
+
+            computed = vertex_tangents(self._positions, self._normals, self._uvs, self._indices)
+            tangents = self._derived["tangents"] = _frozen(computed, "tangents")
+        return tangents
+
+    @tangents.setter
+    def tangents(self, value) -> None:
+        self._replace(tangents=value)
+
+    @property
+    def tangents_given(self) -> bool:
+        """Whether :attr:`tangents` came with the arrays (a file's) rather than computed."""
+        return self._given_tangents is not None
+
+    @property
     def indices(self) -> FrozenArray:
         """(M, 3) uint32 counter-clockwise triangles (read-only; assign a new array)."""
         return self._indices
@@ -164,13 +211,15 @@ class Geometry:
         count = len(np.asarray(positions).reshape(-1, 3)) if "positions" in new else None
         same_count = count is None or count == len(self._positions)
         keep_normals = not self._computed_normals and same_count
+        keep_uvs = self._has_uvs and same_count
         geometry_changed = "positions" in new or "indices" in new
         self.set_arrays(
             positions,
             new.get("normals", self._normals if keep_normals else None),
-            new.get("uvs", self._uvs if same_count else None),
+            new.get("uvs", self._uvs if keep_uvs else None),
             new.get("indices", self._indices),
             closed=None if geometry_changed else self._closed,
+            tangents=new.get("tangents", self._given_tangents if same_count else None),
         )
 
     @property
@@ -243,6 +292,20 @@ def _array(value, dtype, columns: int, name: str, rows: int | None = None) -> np
             f"represent (float32 holds magnitudes up to {FLOAT32_MAX:.3g})"
         )
     return np.ascontiguousarray(array, dtype=dtype)
+
+
+def _tangent_array(value, rows: int) -> np.ndarray:
+    """(rows, 4) float32 tangents: unit xyz (zero rows refused), w as its sign (0: +1)."""
+    array = np.asarray(value, dtype=np.float64) if not isinstance(value, np.ndarray) else value
+    columns = array.shape[-1] if array.ndim == 2 else 4
+    array = _array(array, np.float32, columns if columns in (3, 4) else 4, "tangents", rows=rows)
+    xyz = array[:, :3].astype(np.float64)
+    length = np.linalg.norm(xyz, axis=1)
+    if np.any(length < 1e-12):
+        bad = int(np.flatnonzero(length < 1e-12)[0])
+        raise ValidationError(f"tangents: row {bad} is a zero vector; expected a direction")
+    w = array[:, 3] if array.shape[1] == 4 else np.ones(rows)
+    return np.column_stack([xyz / length[:, None], np.where(w < 0, -1.0, 1.0)]).astype(np.float32)
 
 
 def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:

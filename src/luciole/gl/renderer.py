@@ -413,7 +413,8 @@ class Renderer:
         target = self._target
         target.draw.use()
         self.ctx.viewport = (0, 0, width, height)
-        background = np.clip(frame.background, 0.0, 1.0)
+        skybox = not isinstance(frame.background, np.ndarray)  # a CubeTexture
+        background = np.zeros(3) if skybox else np.clip(frame.background, 0.0, 1.0)
         target.draw.clear(*background, 1.0, depth=1.0)
         # The pass sequence (luciole.effects.chain): 1. scene, 2. hull outlines in the same
         # framebuffer, resolve, 3. screen outlines, 4. fog / underwater, back into the target,

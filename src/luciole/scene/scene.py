@@ -1,11 +1,19 @@
-"""The root of a scene: background colour, effects and the node hierarchy."""
+"""The root of a scene: background, environment, effects and the node hierarchy."""
 
 from __future__ import annotations
 
+from luciole.cube_textures import CubeTexture, as_cube_texture
+from luciole.math.vectors import as_colour
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
-from luciole.validated import colour_property, scalar_property
+from luciole.validated import scalar_property, validated_property
+
+
+def _as_background(value, where: str):
+    if isinstance(value, CubeTexture):
+        return value
+    return as_colour(value, where, non_negative=False)
 
 
 class Scene(Node):
@@ -13,23 +21,44 @@ class Scene(Node):
 
     Parameters
     ----------
-    background : RGB triple, linear, default grey 0.8 like the report's scene
+    background : RGB triple (linear, default grey 0.8 like the report's scene) or CubeTexture
+        A colour fills the pixels no surface covers; a :class:`luciole.CubeTexture` is
+        drawn there as a skybox (infinitely far: it turns with the camera, never moves).
     duration : float or None
         Scene-wide loop length in seconds (the report loops every 4 s); None = no loop.
+    environment : CubeTexture or None
+        The reflected environment of every :class:`~luciole.PhongMaterial` whose own
+        ``environment`` is None (weighted by the material's ``reflectivity``).
     """
 
     #: properties that exist but cannot be animated, with the reason (luciole.animation)
     animation_excluded = {"duration": "the scene's loop length cannot itself be animated"}
 
-    def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None):
+    def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None,
+                 environment: CubeTexture | None = None):  # fmt: skip
         super().__init__(name=name)
         self.background = background
+        self.environment = environment
         self.duration = duration
         self.fog = None
         self.camera: Camera | None = None
 
-    background = colour_property(
-        "background", "Background colour (linear RGB; any finite values).", non_negative=False
+    @property
+    def background(self):
+        """Background: a colour (linear RGB, a copy; any finite values, clamped to [0, 1]
+        when drawn; animatable) or a :class:`luciole.CubeTexture` drawn as a skybox."""
+        value = self._background
+        return value if isinstance(value, CubeTexture) else value.copy()
+
+    @background.setter
+    def background(self, value) -> None:
+        self._background = _as_background(value, f"{type(self).__name__}.background")
+
+    environment = validated_property(
+        "environment",
+        as_cube_texture,
+        "Default reflected environment (:class:`luciole.CubeTexture`) of the Phong materials "
+        "that leave theirs None; ``None`` (default): none.",
     )
     duration = scalar_property(
         "duration",

@@ -1,0 +1,59 @@
+"""The geometry of cube faces, and equirectangular panoramas resampled onto them (NumPy).
+
+:data:`FACE_FRAMES` is the table of :mod:`luciole.cube_textures`: per face, the direction
+looked along and the world directions of the picture's right and top.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: per face (+X, -X, +Y, -Y, +Z, -Z): (forward, right, up), world space
+FACE_FRAMES = np.array(
+    [
+        [[1, 0, 0], [0, 0, 1], [0, 1, 0]],
+        [[-1, 0, 0], [0, 0, -1], [0, 1, 0]],
+        [[0, 1, 0], [1, 0, 0], [0, 0, 1]],
+        [[0, -1, 0], [1, 0, 0], [0, 0, -1]],
+        [[0, 0, 1], [-1, 0, 0], [0, 1, 0]],
+        [[0, 0, -1], [1, 0, 0], [0, 1, 0]],
+    ],
+    dtype=np.float64,
+)
+
+
+def face_directions(face: int, size: int) -> np.ndarray:
+    """(size, size, 3) unit directions through the texel centres of ``face``, row 0 on top."""
+    forward, right, up = FACE_FRAMES[face]
+    centres = (np.arange(size) + 0.5) / size * 2.0 - 1.0
+    a = centres[None, :, None]  # towards the picture's right
+    b = -centres[:, None, None]  # towards its top
+    d = forward + a * right + b * up
+    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def equirect_to_faces(panorama: np.ndarray, size: int) -> list[np.ndarray]:
+    """Six (size, size, 4) uint8 faces sampled from an (H, 2H, 4) uint8 panorama.
+
+    Longitude from -Z toward +X across the columns (centre column: -Z), latitude from +90
+    degrees (row 0) to -90; bilinear between the stored values, wrapping in longitude.
+    """
+    height, width = panorama.shape[:2]
+    source = panorama.astype(np.float64)
+    faces = []
+    for face in range(6):
+        d = face_directions(face, size)
+        longitude = np.arctan2(d[..., 0], -d[..., 2])
+        latitude = np.arcsin(np.clip(d[..., 1], -1.0, 1.0))
+        x = (longitude / (2.0 * np.pi) + 0.5) * width - 0.5
+        y = (0.5 - latitude / np.pi) * height - 0.5
+        x0 = np.floor(x).astype(np.int64)
+        y0 = np.floor(y).astype(np.int64)
+        fx, fy = (x - x0)[..., None], (y - y0)[..., None]
+        xa, xb = x0 % width, (x0 + 1) % width
+        ya, yb = np.clip(y0, 0, height - 1), np.clip(y0 + 1, 0, height - 1)
+        top = source[ya, xa] * (1 - fx) + source[ya, xb] * fx
+        bottom = source[yb, xa] * (1 - fx) + source[yb, xb] * fx
+        value = top * (1 - fy) + bottom * fy
+        faces.append(np.clip(np.round(value), 0, 255).astype(np.uint8))
+    return faces

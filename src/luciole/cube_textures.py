@@ -1,0 +1,245 @@
+"""Cube textures as plain data: six square RGBA8 faces (no GPU objects here).
+
+A :class:`CubeTexture` holds what a camera at the centre of a cube sees looking along each
+world axis. Face ``k`` of ``(+X, -X, +Y, -Y, +Z, -Z)`` (three.js's ``px, nx, py, ny, pz,
+nz``) is the picture seen looking along that axis, upright and unmirrored, like a photo
+taken in that direction with a 90 degree field of view (row 0 at the top):
+
+=====  ==============  ==================  ====================
+face   looking along   picture's right     picture's top
+=====  ==============  ==================  ====================
++X     +X              +Z                  +Y
+-X     -X              -Z                  +Y
++Y     +Y              +X                  +Z
+-Y     -Y              +X                  -Z
++Z     +Z              -X                  +Y
+-Z     -Z              +X                  +Y
+=====  ==============  ==================  ====================
+
+The side faces are upright (+Y at the top); +Y is what a camera looking along -Z (the
+default) sees when it tilts up, -Y when it tilts down. :mod:`luciole.reference.cube` has the
+same table as a direction -> (face, texel) lookup.
+
+Cube maps made for OpenGL or three.js (a left-handed set: their faces appear mirrored in a
+right-handed world unless the lookup is flipped, as three.js does) look right here with
+their ``pz`` and ``nz`` exchanged and ``py``/``ny`` turned half a turn: you then see
+three.js's view of them turned half a turn about +Y.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.textures import COLORSPACES, FILTERS, _choice, _rgba8
+
+FACE_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
+#: three.js's names of the faces, in the same order
+FACE_KEYS = ("px", "nx", "py", "ny", "pz", "nz")
+
+_ids = itertools.count(1)
+
+
+class CubeTexture:
+    """Six square faces sampled by direction: skyboxes and reflected environments.
+
+    Parameters
+    ----------
+    faces : sequence of 6 images, or a mapping with keys ``px, nx, py, ny, pz, nz``
+        In the order +X, -X, +Y, -Y, +Z, -Z, each an image path, an (S, S, 3|4) uint8
+        array (row 0 at the top) or a Pillow image, oriented as in the module's table. The
+        :class:`luciole.Texture` rules apply: image modes are converted to RGBA or refused
+        with a message naming the file; all faces must be square and of one size.
+    colorspace : {"srgb", "linear"}, default "srgb"
+        How the 8-bit values are read. Unlike :class:`luciole.Texture` (linear by
+        default, the report's look), a cube texture is almost always a photograph or a
+        painted sky, so it is decoded from sRGB by default.
+    filter : {"nearest", "linear", "mipmap"}, default "linear"
+        As for :class:`luciole.Texture`; ``"mipmap"`` keeps reflections on small curved
+        objects from sparkling. Filtering is seamless across the cube's edges.
+    name : str, optional
+
+    Raises
+    ------
+    ResourceError
+        A missing or unreadable face file (the message names the path).
+    ValidationError
+        Not six faces, a face that is not square, faces of different sizes, a wrong
+        colour space or filter.
+    """
+
+    def __init__(self, faces, *, colorspace: str = "srgb", filter: str = "linear",
+                 name: str | None = None):  # fmt: skip
+        self.id = next(_ids)
+        self.version = 0
+        self.name = name
+        self.paths: tuple[Path | None, ...] = (None,) * 6
+        self.set_faces(faces)
+        self.colorspace = colorspace
+        self.filter = filter
+
+    # -- faces -------------------------------------------------------------------------------
+    def set_faces(self, faces) -> None:
+        """Replace the six faces (validated as for the constructor); bumps :attr:`version`."""
+        faces = _six(faces, self._label())
+        images, paths = [], []
+        for face_name, source in zip(FACE_NAMES, faces, strict=True):
+            image, path = _face_image(source, f"{self._label()} face {face_name}")
+            images.append(image)
+            paths.append(path)
+        _check_sizes(images, paths, self._label())
+        for image in images:
+            image.setflags(write=False)
+        self._faces = tuple(images)
+        self.paths = tuple(paths)
+        self.version += 1
+
+    @property
+    def faces(self) -> tuple[np.ndarray, ...]:
+        """The six (S, S, 4) uint8 faces, +X, -X, +Y, -Y, +Z, -Z, row 0 at the top."""
+        return self._faces
+
+    @property
+    def size(self) -> int:
+        """The edge of a face in texels."""
+        return int(self._faces[0].shape[0])
+
+    @property
+    def colorspace(self) -> str:
+        """``"srgb"`` (default) or ``"linear"``: how the stored values are read."""
+        return self._colorspace
+
+    @colorspace.setter
+    def colorspace(self, value) -> None:
+        self._colorspace = _choice(value, f"{self._label()}.colorspace", COLORSPACES)
+
+    @property
+    def filter(self) -> str:
+        """``"nearest"``, ``"linear"`` (default) or ``"mipmap"``."""
+        return self._filter
+
+    @filter.setter
+    def filter(self, value) -> None:
+        self._filter = _choice(value, f"{self._label()}.filter", FILTERS)
+
+    def _label(self) -> str:
+        return f"CubeTexture {self.name!r}" if self.name else "CubeTexture"
+
+    def __repr__(self) -> str:
+        source = next((f"{str(p.parent)!r}, " for p in self.paths if p is not None), "")
+        return (
+            f"CubeTexture({source}{self.size}x{self.size} faces, "
+            f"colorspace={self._colorspace!r}, filter={self._filter!r})"
+        )
+
+    # -- from a panorama ---------------------------------------------------------------------
+    @classmethod
+    def from_equirect(cls, image, size: int | None = None, *, colorspace: str = "srgb",
+                      filter: str = "linear", name: str | None = None) -> CubeTexture:  # fmt: skip
+        """A cube texture from one equirectangular (latitude-longitude) panorama.
+
+        Parameters
+        ----------
+        image : image path, (H, 2H, 3|4) uint8 array or Pillow image
+            A 2:1 panorama, row 0 at the top: column ``x`` of ``W`` is the longitude
+            ``phi = 2 pi ((x + 0.5) / W - 0.5)`` measured from -Z toward +X (the centre
+            column is what the default camera, looking along -Z, sees; the right half is
+            to its right), row ``y`` of ``H`` the latitude ``pi (0.5 - (y + 0.5) / H)``
+            (the top row looks up). Direction ``(sin(phi) cos(lat), sin(lat),
+            -cos(phi) cos(lat))``.
+        size : int, optional
+            The face edge in texels; default ``H / 2`` (the panorama's resolution at the
+            centre of each face).
+        colorspace, filter, name
+            As for the constructor.
+
+        Each face texel takes the panorama at its centre's direction, interpolated
+        bilinearly between the stored values (wrapping around in longitude).
+        """
+        from luciole.cube_panorama import equirect_to_faces
+
+        pixels = _panorama(image, "CubeTexture.from_equirect")
+        height, width = pixels.shape[:2]
+        if width != 2 * height:
+            raise ValidationError(
+                f"CubeTexture.from_equirect: expected a 2:1 panorama (width = 2 x height), "
+                f"got {width} x {height}"
+            )
+        if size is None:
+            size = max(1, height // 2)
+        if not isinstance(size, (int, np.integer)) or isinstance(size, bool) or size < 1:
+            raise ValidationError(
+                f"CubeTexture.from_equirect: size: expected a positive integer, got {size!r}"
+            )
+        faces = equirect_to_faces(pixels, int(size))
+        return cls(faces, colorspace=colorspace, filter=filter, name=name)
+
+
+def as_cube_texture(value, where: str) -> CubeTexture | None:
+    """``None`` or a :class:`CubeTexture` (anything else is refused naming ``where``)."""
+    if value is None or isinstance(value, CubeTexture):
+        return value
+    raise ValidationError(f"{where}: expected a luciole CubeTexture or None, got "
+                          f"{type(value).__name__}")  # fmt: skip
+
+
+def _six(faces, label: str) -> list:
+    if isinstance(faces, dict):
+        unknown = sorted(set(faces) - set(FACE_KEYS))
+        missing = [k for k in FACE_KEYS if k not in faces]
+        if unknown or missing:
+            raise ValidationError(
+                f"{label}: expected the keys {', '.join(FACE_KEYS)}"
+                + (f"; missing {', '.join(missing)}" if missing else "")
+                + (f"; unknown {', '.join(map(str, unknown))}" if unknown else "")
+            )
+        return [faces[k] for k in FACE_KEYS]
+    if isinstance(faces, (str, Path, np.ndarray)) or not hasattr(faces, "__len__"):
+        raise ValidationError(
+            f"{label}: expected six faces (+X, -X, +Y, -Y, +Z, -Z: paths, arrays or images) "
+            f"or a mapping px, nx, py, ny, pz, nz; got {type(faces).__name__}"
+        )
+    faces = list(faces)
+    if len(faces) != 6:
+        raise ValidationError(
+            f"{label}: expected six faces (+X, -X, +Y, -Y, +Z, -Z), got {len(faces)}"
+        )
+    return faces
+
+
+def _face_image(source, label: str) -> tuple[np.ndarray, Path | None]:
+    if isinstance(source, (str, Path)) or hasattr(source, "__fspath__"):
+        from luciole.io.textures import load_image
+
+        return load_image(source), Path(source)
+    if hasattr(source, "mode") and hasattr(source, "getbands"):
+        from luciole.io.textures import image_to_rgba
+
+        return image_to_rgba(source, label), None
+    return _rgba8(source, label), None
+
+
+def _panorama(source, label: str) -> np.ndarray:
+    return _face_image(source, label)[0]
+
+
+def _check_sizes(images, paths, label: str) -> None:
+    def named(k: int) -> str:
+        return FACE_NAMES[k] + (f" ({str(paths[k])!r})" if paths[k] is not None else "")
+
+    for k, image in enumerate(images):
+        height, width = image.shape[:2]
+        if width != height:
+            raise ValidationError(
+                f"{label}: face {named(k)} is {width} x {height}; cube faces must be square"
+            )
+    first = images[0].shape[0]
+    for k, image in enumerate(images[1:], start=1):
+        if image.shape[0] != first:
+            raise ValidationError(
+                f"{label}: face {named(k)} is {image.shape[0]} x {image.shape[0]} but face "
+                f"{named(0)} is {first} x {first}; all six faces must have one size"
+            )
