@@ -307,3 +307,39 @@ def test_device_zero_is_the_default_and_a_missing_device_lists_the_devices():
     for bad in (-1, 1.5, "0"):
         with pytest.raises(lc.ValidationError, match="device"):
             lc.Renderer(16, 16, device=bad)
+
+
+def test_outputs_match_the_ray_caster_on_planes_boxes_and_a_sphere(renderer):
+    from luciole.math.quaternion import quat_from_axis_angle
+    from luciole.reference.raycast import Box, Plane, Sphere, pixel_hits
+
+    shapes = [
+        Plane(30.0, 30.0, translation=(0.0, -1.0, 0.0)),
+        Box(
+            1.2,
+            0.8,
+            1.5,
+            translation=(-1.3, -0.4, 0.3),
+            rotation=quat_from_axis_angle((0.3, 1.0, 0.2), 35.0),
+        ),  # fmt: skip
+        Box(0.6, 2.0, 0.6, translation=(1.6, 0.0, -0.8), scale=(1.0, 1.0, 1.5)),
+        Sphere(0.9, translation=(0.2, 0.1, -1.5)),
+    ]
+    scene = lc.Scene()
+    meshes = [scene.add(shape.mesh()) for shape in shapes]
+    for k, mesh in enumerate(meshes):
+        mesh.object_id = 100 + 70_000 * k  # ids past 16 bits survive as uint32
+    camera = lc.PerspectiveCamera(fov=50.0, position=(0.8, 1.6, 5.0), target=(0, -0.3, -0.5))
+    out = renderer.render(scene, camera, outputs=("depth", "normal", "id"))
+    hits = pixel_hits(shapes, camera, W, H)
+    ids = np.where(hits.index >= 0, 100 + 70_000 * hits.index, 0)
+    for k in range(len(shapes)):
+        inside = interior(hits.index == k, 1)
+        assert inside.sum() > 40, k
+        np.testing.assert_array_equal(out["id"][inside], ids[inside], err_msg=f"shape {k}")
+        rtol = 3e-4 if isinstance(shapes[k], Sphere) else DEPTH_RTOL  # tessellated sphere
+        np.testing.assert_allclose(out["depth"][inside], hits.depth[inside], rtol=rtol)
+        cosines = np.sum(out["normal"][inside] * hits.normal[inside], -1)
+        assert cosines.min() > (np.cos(np.radians(1.0)) if rtol > DEPTH_RTOL else 1 - 1e-6), k
+    background = interior(hits.index < 0, 1)
+    assert np.all(out["id"][background] == 0) and np.all(np.isinf(out["depth"][background]))

@@ -109,3 +109,39 @@ ColorspaceOption = Annotated[
     typer.Option(help="Colorspace of the output image. Default: the scene file's (linear)."),
 ]
 """``--colorspace``, shared by the commands that write images."""
+
+
+def outputs_option(value: str | None) -> tuple[str, ...] | None:
+    """Callback of ``--outputs depth,normal,id``: the data output names, checked."""
+    if value is None:
+        return None
+    from luciole.io.frame_outputs import data_names
+
+    try:
+        names = data_names(value)
+    except ValidationError as exc:
+        raise typer.BadParameter(str(exc).removeprefix("outputs: ")) from None
+    if not names:
+        raise typer.BadParameter("name at least one of depth, normal, id, position")
+    return names
+
+
+OutputsOption = Annotated[
+    str | None,
+    typer.Option(
+        callback=outputs_option, metavar="NAMES",
+        help="Data outputs written beside each image, comma-separated: depth (NAME_depth.npy, "
+             "float32 view-axis distance, inf on the background), normal (NAME_normal.npy, "
+             "float32 world-space unit normals), id (NAME_id.png, 16-bit object ids, 0 on the "
+             "background), position (NAME_position.npy).",
+    ),
+]  # fmt: skip
+"""``--outputs``, shared by the commands that write images."""
+
+DeviceOption = Annotated[
+    int | None,
+    typer.Option(min=0, metavar="N",
+                 help="Render on the Nth EGL device (GPU), as listed by `luciole info`. "
+                      "Default: device 0."),
+]  # fmt: skip
+"""``--device``, shared by the headless commands."""

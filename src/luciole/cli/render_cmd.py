@@ -10,6 +10,8 @@ import typer
 
 from luciole.cli.common import (
     ColorspaceOption,
+    DeviceOption,
+    OutputsOption,
     SamplesOption,
     check_not_input,
     finite_option,
@@ -46,6 +48,8 @@ def render(
     ] = None,
     samples: SamplesOption = None,
     colorspace: ColorspaceOption = None,
+    outputs: OutputsOption = None,
+    device: DeviceOption = None,
     time: Annotated[
         float | None,
         typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
@@ -53,27 +57,40 @@ def render(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
 ) -> None:  # fmt: skip
-    """Render SCENE (a .toml scene file or a .py scene script) headless and write a PNG."""
+    """Render SCENE (a .toml scene file or a .py scene script) headless and write a PNG.
+
+    With --outputs, NAME_depth.npy, NAME_normal.npy, NAME_id.png (16-bit) and
+    NAME_position.npy are written beside NAME.png.
+    """
+    from luciole.io.frame_outputs import check_ids_fit, output_path, write_frame_outputs
     from luciole.io.images import write_png_atomic
     from luciole.io.scene_file import load_scene
 
     start = clock.perf_counter()
     output = output or Path(scene_file.stem + ".png")
     check_not_input(output, scene_file)
+    for name in outputs or ():
+        check_not_input(output_path(output, name), scene_file)
     loaded = load_scene(scene_file)
+    if outputs and "id" in outputs:
+        check_ids_fit(loaded.scene)
     width, height = size or (loaded.width, loaded.height)
     given = size or (None, None)  # None: the file's, so errors name its [render] key
-    image = loaded.render(
-        *given, time=time, samples=samples, colorspace=colorspace and colorspace.value
-    )
+    result = loaded.render(
+        *given, time=time, samples=samples, colorspace=colorspace and colorspace.value,
+        outputs=("color", *outputs) if outputs else None, device=device,
+    )  # fmt: skip
+    image = result["color"] if outputs else result
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ExportError(f"cannot create the folder {output.parent}: {exc.strerror}") from None
+    extra = write_frame_outputs(output, result) if outputs else []
     write_png_atomic(output, image)
     if not quiet:
         seconds = clock.perf_counter() - start
-        stdout.print(f"wrote {output} ({width}x{height}, {seconds:.2f} s)")
+        also = f" and {', '.join(p.name for p in extra)}" if extra else ""
+        stdout.print(f"wrote {output}{also} ({width}x{height}, {seconds:.2f} s)")
 
 
 def register(app: typer.Typer) -> None:

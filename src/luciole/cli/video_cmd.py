@@ -28,6 +28,8 @@ from rich.text import Text
 
 from luciole.cli.common import (
     ColorspaceOption,
+    DeviceOption,
+    OutputsOption,
     SamplesOption,
     check_not_input,
     finite_option,
@@ -115,6 +117,8 @@ def video(
     ] = None,
     samples: SamplesOption = None,
     colorspace: ColorspaceOption = None,
+    outputs: OutputsOption = None,
+    device: DeviceOption = None,
     overwrite: Annotated[
         bool,
         typer.Option("--overwrite",
@@ -124,7 +128,12 @@ def video(
         bool, typer.Option("--quiet", "-q", help="No progress bar and no summary.")
     ] = False,
 ) -> None:  # fmt: skip
-    """Render SCENE's animation (.toml or .py) to a video, a GIF or numbered PNG frames."""
+    """Render SCENE's animation (.toml or .py) to a video, a GIF or numbered PNG frames.
+
+    With --outputs, each PNG frame gets its data files beside it (frame_00012_depth.npy,
+    frame_00012_normal.npy, frame_00012_id.png...); for NAME.mp4 or NAME.gif they go to
+    the folder NAME_outputs/.
+    """
     from luciole.io.export import default_duration, export_video, frame_count
     from luciole.io.scene_file import load_scene
     from luciole.io.video import parse_output, partial_path
@@ -149,6 +158,7 @@ def video(
             samples=loaded.samples if samples is None else samples,
             colorspace=colorspace.value if colorspace else loaded.colorspace,
             progress=progress, overwrite=overwrite, fingerprint=fingerprint,
+            outputs=outputs, device=device,
         )  # fmt: skip
     except LucioleError as exc:
         from_file = {"samples": samples is None, "size": size is None}

@@ -520,7 +520,7 @@ class Renderer:
         }
 
 
-_shared: dict[tuple[int, str], Renderer] = {}
+_shared: dict[tuple[int, str, int | None], Renderer] = {}
 _shared_lock = threading.Lock()  # guards _shared; each renderer has its own lock
 
 
@@ -534,22 +534,24 @@ def render(
     samples: int = 0,
     colorspace: str = "linear",
     outputs=None,
+    device: int | None = None,
 ) -> np.ndarray | dict:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
     ``samples`` and ``colorspace`` are as for :class:`Renderer`; ``outputs`` (e.g.
     ``("color", "depth", "normal", "id")``) returns a dict of arrays, as
-    :meth:`Renderer.render` does. A renderer per combination of
-    the two is kept and reused between calls, so repeated calls do not recreate the context
-    or recompile shaders. Safe from any thread: calls from several threads share that
+    :meth:`Renderer.render` does; ``device`` picks the EGL device (see :class:`Renderer`).
+    A renderer per combination of samples, colorspace and device is kept and reused between
+    calls, so repeated calls do not recreate the context or recompile shaders. Safe from any thread: calls from several threads share that
     renderer one at a time (resize and render together), each getting its own image.
     """
     width, height = check_size(width, height)
     with _shared_lock:
-        renderer = _shared.get((samples, colorspace))
+        renderer = _shared.get((samples, colorspace, device))
         if renderer is None or renderer.released:
-            renderer = Renderer(width, height, samples=samples, colorspace=colorspace)
-            _shared[samples, colorspace] = renderer
+            renderer = Renderer(width, height, samples=samples, colorspace=colorspace,
+                                device=device)  # fmt: skip
+            _shared[samples, colorspace, device] = renderer
     with renderer._lock:  # resize and draw as one step: no other thread's size in between
         if (width, height) != renderer.size:
             check_target(renderer.ctx, width, height, renderer.samples)

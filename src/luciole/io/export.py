@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ExportError, LucioleError, ValidationError
+from luciole.io.frame_outputs import FrameOutputFiles, check_ids_fit, data_names
 from luciole.io.video import FrameWriter, PngSequenceWriter, open_writer, parse_output
 
 MANIFEST_NAME = ".luciole-export.json"
@@ -156,6 +157,8 @@ def export_video(
     readback: str = DEFAULT_READBACK,
     queue_size: int = 4,
     writer_options: dict | None = None,
+    outputs=None,
+    device: int | None = None,
 ) -> ExportResult:
     """Render ``scene`` at ``start + k / fps`` and write the frames to ``output``.
 
@@ -196,6 +199,13 @@ def export_video(
         Frames waiting for the writer thread before rendering blocks.
     writer_options : dict, optional
         Passed to the writer (``crf``, ``preset`` for MP4, ``compress_level`` for PNG).
+    outputs : names, optional
+        Data outputs to write beside each frame (``("depth", "normal", "id")``, see
+        :mod:`luciole.io.frame_outputs`): ``frame_00012_depth.npy`` beside
+        ``frame_00012.png`` in a PNG sequence, in ``NAME_outputs/`` for ``NAME.mp4`` or
+        ``NAME.gif``. A PNG frame counts as complete for resuming only with all its outputs.
+    device : int, optional
+        EGL device of the renderer created here (see :class:`luciole.Renderer`).
 
     Returns
     -------
@@ -217,11 +227,15 @@ def export_video(
     if readback not in READBACKS:
         raise ValidationError(f"readback: expected one of {READBACKS}, got {readback!r}")
     spec = parse_output(output)
+    names = data_names(outputs) if outputs is not None else ()
+    if "id" in names:
+        check_ids_fit(scene)
     own_renderer = renderer is None
     if own_renderer:
         from luciole.gl.renderer import Renderer
 
-        renderer = Renderer(width or 640, height or 480, samples=samples, colorspace=colorspace)
+        renderer = Renderer(width or 640, height or 480, samples=samples, colorspace=colorspace,
+                            device=device)  # fmt: skip
     try:
         if width or height:
             _resize(renderer, width or renderer.width, height or renderer.height)
@@ -231,12 +245,19 @@ def export_video(
                     "fps": fps, "start": float(times[0]), "fingerprint": fingerprint}  # fmt: skip
         began = _time.perf_counter()
         writer = open_writer(spec.path, width, height, fps, **(writer_options or {}))
+        files = None
+        if names:
+            files = (FrameOutputFiles(writer.path, names) if isinstance(writer, PngSequenceWriter)
+                     else FrameOutputFiles.for_video(spec.path, names))  # fmt: skip
+            files.prepare()
         done = set()
         if isinstance(writer, PngSequenceWriter):
             done = _resume_state(writer, settings, len(times), overwrite)
+            if files is not None:
+                done = {k for k in done if files.complete(k)}
         todo = (k for k in range(len(times)) if k not in done)  # never a list of N frames
         _run(renderer, scene, camera, times, todo, len(done), writer, readback, queue_size,
-             progress)  # fmt: skip
+             progress, files)  # fmt: skip
         seconds = _time.perf_counter() - began
         return ExportResult(spec.path, spec.kind, len(times), len(times) - len(done),
                             len(done), seconds, width, height, fps)  # fmt: skip
@@ -275,7 +296,7 @@ def _resize(renderer, width: int, height: int) -> None:
 
 
 def _run(renderer, scene, camera, times, todo, skipped, writer, readback, queue_size,
-         progress) -> None:  # fmt: skip
+         progress, files=None) -> None:  # fmt: skip
     """The render loop (GL thread) feeding the writer thread; always closes the writer.
 
     A finished MP4 or GIF is published over the target; one that stops early (an error, an
@@ -283,7 +304,7 @@ def _run(renderer, scene, camera, times, todo, skipped, writer, readback, queue_
     go to :func:`~luciole.io.video.partial_path`, named in the error.
     """
     total = len(times)
-    pipeline = _WriterThread(writer, queue_size)
+    pipeline = _WriterThread(writer, queue_size, files)
     pending = None  # (index, image or read handle) drawn but not yet queued
     finished = False
     try:
@@ -292,6 +313,8 @@ def _run(renderer, scene, camera, times, todo, skipped, writer, readback, queue_
         for k in todo:
             renderer.draw(scene, camera, time=float(times[k]))
             current = (k, renderer.read_async() if readback == "pbo" else renderer.read())
+            if files is not None:
+                current += (renderer.read_outputs(files.names),)
             if pending is not None:
                 # Cleared first: a frame interrupted while being queued is never queued twice.
                 frame, pending = pending, None
@@ -341,23 +364,25 @@ def _partial_note(writer: FrameWriter, kept: Path) -> str:
 class _WriterThread:
     """Writes queued frames on a background thread, in queue order."""
 
-    def __init__(self, writer: FrameWriter, size: int):
+    def __init__(self, writer: FrameWriter, size: int, files=None):
         self.writer = writer
+        self.files = files  # FrameOutputFiles of the data outputs, or None
         self.written = 0
         self.error: BaseException | None = None
         self._queue: queue.Queue = queue.Queue(maxsize=max(1, int(size)))
         self._thread = threading.Thread(target=self._work, name="luciole-export", daemon=True)
         self._thread.start()
 
-    def put(self, index: int, image) -> None:
-        """Queue frame ``index`` (an array, or a read handle resolved here); raises if failed."""
+    def put(self, index: int, image, outputs: dict | None = None) -> None:
+        """Queue frame ``index`` (an array, or a read handle resolved here) and its data
+        ``outputs``; raises if writing failed."""
         if self.error is not None:
             raise _as_export_error(self.error, self.writer)
         if hasattr(image, "result"):
             image = image.result()
         while True:
             try:
-                self._queue.put((index, image), timeout=0.1)
+                self._queue.put((index, image, outputs), timeout=0.1)
                 return
             except queue.Full:
                 if self.error is not None:
@@ -375,8 +400,11 @@ class _WriterThread:
                 return
             if self.error is not None:
                 continue  # drain without writing after a failure
+            index, image, outputs = item
             try:
-                self.writer.write(*item)
+                if outputs is not None:  # before the frame: a complete frame has its outputs
+                    self.files.write(index, outputs)
+                self.writer.write(index, image)
                 self.written += 1
             except BaseException as exc:  # reported on the GL thread
                 self.error = exc

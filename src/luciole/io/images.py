@@ -55,15 +55,37 @@ def encode_png(image, compress_level: int = 6) -> bytes:
     bytes
     """
     pixels = as_rgb8(image)
+    height, width, _ = pixels.shape
+    return _encode(pixels.reshape(height, 3 * width), width, 8, 2, compress_level)
+
+
+def encode_png16(image, compress_level: int = 6) -> bytes:
+    """An (H, W) uint16 array as the bytes of a 16-bit greyscale PNG file (row 0 at the top).
+
+    Lossless: every value 0..65535 reads back as written (``read_png16``). Rows use the
+    "Up" filter on the big-endian bytes, like :func:`encode_png`.
+    """
+    array = np.asarray(image)
+    if array.ndim != 2 or array.dtype != np.uint16:
+        raise ValidationError(
+            f"image: expected an (H, W) uint16 array, got shape {array.shape} {array.dtype}"
+        )
+    height, width = array.shape
+    big_endian = np.ascontiguousarray(array, ">u2").view(np.uint8).reshape(height, 2 * width)
+    return _encode(big_endian, width, 16, 0, compress_level)
+
+
+def _encode(flat: np.ndarray, width: int, bit_depth: int, colour_type: int,
+            compress_level: int) -> bytes:  # fmt: skip
+    """PNG bytes of rows of bytes ``flat`` (H, bytes per row), each filtered with "Up"."""
     if not isinstance(compress_level, int) or not 0 <= compress_level <= 9:
         raise ValidationError(f"compress_level: expected an integer 0..9, got {compress_level!r}")
-    height, width, _ = pixels.shape
-    flat = pixels.reshape(height, 3 * width)
-    rows = np.empty((height, 1 + 3 * width), np.uint8)
+    height, row_bytes = flat.shape
+    rows = np.empty((height, 1 + row_bytes), np.uint8)
     rows[:, 0] = 2  # filter type Up
     rows[0, 1:] = flat[0]  # the row above the first one is zero
     np.subtract(flat[1:], flat[:-1], out=rows[1:, 1:])  # uint8: wraps modulo 256
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
+    header = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0)
     return b"".join(
         (
             b"\x89PNG\r\n\x1a\n",
@@ -119,8 +141,16 @@ def write_png_atomic(path, image, *, compress_level: int = 6) -> Path:
         If the file cannot be written (missing folder, permission, disk full); the message
         names the path and the system's reason. No partial file is left behind.
     """
+    return write_bytes_atomic(path, encode_png(image, compress_level))
+
+
+def write_bytes_atomic(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (a temporary file beside it, then a rename).
+
+    Raises :class:`ExportError` naming the path if it cannot be written; no partial file is
+    left behind. Returns ``path``.
+    """
     path = Path(path)
-    data = encode_png(image, compress_level)
     fd = None
     temp = None
     try:
@@ -168,6 +198,14 @@ def read_png(path) -> np.ndarray:
     """The PNG at ``path`` as an (H, W, 3) uint8 array, row 0 at the top."""
     with Image.open(path) as image:
         return np.asarray(image.convert("RGB"))
+
+
+def read_png16(path) -> np.ndarray:
+    """A 16-bit greyscale PNG (such as ``NAME_id.png``) as an (H, W) uint16 array."""
+    with Image.open(path) as image:
+        if image.mode not in ("I;16", "I;16B", "I"):
+            raise ValidationError(f"{path}: not a 16-bit greyscale PNG (mode {image.mode})")
+        return np.asarray(image).astype(np.uint16)
 
 
 def remove_stale_temporaries(folder, name_glob: str = "*") -> list[Path]:

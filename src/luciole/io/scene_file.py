@@ -157,10 +157,11 @@ class LoadedScene:
         return animation_duration(self.scene) or None
 
     def render(self, width=None, height=None, *, time=None, samples=None,
-               colorspace=None, outputs=None) -> np.ndarray:  # fmt: skip
+               colorspace=None, outputs=None, device=None) -> np.ndarray:  # fmt: skip
         """Render with :func:`luciole.render`; arguments left None come from the file.
 
-        ``outputs`` returns a dict of arrays, as for :meth:`luciole.Renderer.render`.
+        ``outputs`` returns a dict of arrays, as for :meth:`luciole.Renderer.render`;
+        ``device`` picks the EGL device (see :class:`luciole.Renderer`).
 
         Raises
         ------
@@ -176,7 +177,7 @@ class LoadedScene:
                                   height or self.height, time=time,
                                   samples=self.samples if samples is None else samples,
                                   colorspace=colorspace or self.colorspace,
-                                  outputs=outputs)  # fmt: skip
+                                  outputs=outputs, device=device)  # fmt: skip
         except LucioleError as exc:
             raise self.attribute(exc, from_file=from_file, time=time) from exc
 
