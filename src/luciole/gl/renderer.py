@@ -542,8 +542,9 @@ def render(
     ``("color", "depth", "normal", "id")``) returns a dict of arrays, as
     :meth:`Renderer.render` does; ``device`` picks the EGL device (see :class:`Renderer`).
     A renderer per combination of samples, colorspace and device is kept and reused between
-    calls, so repeated calls do not recreate the context or recompile shaders. Safe from any thread: calls from several threads share that
-    renderer one at a time (resize and render together), each getting its own image.
+    calls, so repeated calls do not recreate the context or recompile shaders. Safe from any
+    thread: calls from several threads share that renderer one at a time (resize and render
+    together), each getting its own image.
     """
     width, height = check_size(width, height)
     with _shared_lock:
