@@ -37,6 +37,7 @@ from luciole.scene import (
     Scene,
     Transform,
 )
+from luciole.shadow import Shadow
 from luciole.textures import Texture
 from luciole.viewer import view  # the window itself is imported on the first call
 
@@ -69,6 +70,7 @@ __all__ = [
     "SceneView",
     "SceneFileError",
     "ShaderError",
+    "Shadow",
     "SpotLight",
     "Texture",
     "ToonMaterial",

@@ -38,7 +38,13 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_scalar, as_finite_vector, normalize
 from luciole.scene.node import Node
-from luciole.validated import colour_property, member_property, validated_property
+from luciole.shadow import Shadow
+from luciole.validated import (
+    colour_property,
+    flag_property,
+    member_property,
+    validated_property,
+)
 
 _ATTENUATION = ("constant", "linear", "quadratic")
 _CONE = ("inner_angle", "outer_angle")
@@ -122,6 +128,12 @@ def _range(value, where: str) -> float:
 _RANGE_EXPECTED = "expected a distance >= 0, math.inf (never cut) or None (automatic)"
 
 
+def _shadow(value, where: str) -> Shadow:
+    if not isinstance(value, Shadow):
+        raise ValidationError(f"{where}: expected a luciole Shadow, got {type(value).__name__}")
+    return value
+
+
 def _direction(value, name: str) -> np.ndarray:
     d = as_finite_vector(value, 3, name)
     normalize(d, name)  # rejects a zero-length direction
@@ -129,20 +141,44 @@ def _direction(value, name: str) -> np.ndarray:
 
 
 class Light(Node):
-    """Base of all lights: the ambient, diffuse and specular colours (linear RGB, >= 0)."""
+    """Base of all lights: the ambient, diffuse and specular colours (linear RGB, >= 0).
 
-    def __init__(self, ambient=0.0, diffuse=1.0, specular=1.0, *, name=None, **node_kwargs):
+    ``cast_shadow`` (default False) makes the light cast shadows of meshes whose
+    ``cast_shadow`` is True onto meshes whose ``receive_shadow`` is True; ``shadow`` holds the
+    map's settings (:class:`~luciole.shadow.Shadow`). A shadow scales the light's diffuse and
+    specular terms, never its ambient term.
+    """
+
+    def __init__(
+        self,
+        ambient=0.0,
+        diffuse=1.0,
+        specular=1.0,
+        *,
+        name=None,
+        cast_shadow: bool = False,
+        shadow: Shadow | None = None,
+        **node_kwargs,
+    ):
         super().__init__(name, **node_kwargs)
         self.ambient = ambient
         self.diffuse = diffuse
         self.specular = specular
         self.enabled = True
+        self.cast_shadow = cast_shadow
+        self.shadow = Shadow() if shadow is None else shadow
 
     ambient = colour_property("ambient", "Ambient colour ``La`` (linear RGB; a scalar means grey).")
     diffuse = colour_property(
         "diffuse", "Diffuse colour ``Ld`` (linear RGB; may exceed 1 for a bright light)."
     )
     specular = colour_property("specular", "Specular colour ``Ls`` (linear RGB).")
+    cast_shadow = flag_property(
+        "cast_shadow", "Whether the light casts shadows (default False; see ``shadow``)."
+    )
+    shadow = validated_property(
+        "shadow", _shadow, "The shadow-map settings (:class:`~luciole.shadow.Shadow`)."
+    )
 
 
 class DirectionalLight(Light):

@@ -39,6 +39,7 @@ class DrawBatch:
     items: np.ndarray
     instances: np.ndarray
     transparent: bool = False
+    receive_shadow: bool = True
 
     @property
     def count(self) -> int:
@@ -48,7 +49,8 @@ class DrawBatch:
     def key(self) -> tuple:
         """Identifies the batch across frames (its instance buffer is kept under it)."""
         extra = (int(self.items[0]),) if self.transparent else ()
-        return (id(self.geometry), id(self.material), self.cull, self.mirrored, *extra)
+        shade = () if self.receive_shadow else ("no shadow",)
+        return (id(self.geometry), id(self.material), self.cull, self.mirrored, *shade, *extra)
 
 
 def instance_records(models: np.ndarray, normal_matrices: np.ndarray) -> np.ndarray:
@@ -106,6 +108,8 @@ def build_batches(
             transparent.append(index)
             continue
         key = (id(item.mesh.geometry), id(material), item.cull, item.mirrored)
+        if not item.mesh.receive_shadow:
+            key += (False,)
         groups.setdefault(key if instancing else (*key, index), []).append(index)
 
     # Rank programs and materials by their nearest item: nearest group first at each level.
@@ -141,4 +145,5 @@ def _batch(items, records, members: np.ndarray, *, transparent: bool = False) ->
         items=members,
         instances=np.ascontiguousarray(records[members]),
         transparent=transparent,
+        receive_shadow=first.mesh.receive_shadow,
     )

@@ -11,6 +11,7 @@ from luciole.gl import visibility
 from luciole.gl.batching import DrawBatch, build_batches, instance_records
 from luciole.gl.light_packing import PackedLights, pack_lights
 from luciole.gl.material_programs import material_program
+from luciole.gl.shadow_planning import SceneMeshes
 from luciole.lights import Light
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
@@ -46,6 +47,8 @@ class FrameState:
     light_objects: list = field(default_factory=list)
     batches: list[DrawBatch] = field(default_factory=list)
     culled_count: int = 0  # meshes outside the view frustum, not drawn
+    #: every drawable mesh, culled or not (shadow casters), when a light casts shadows
+    scene_meshes: SceneMeshes | None = None
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -82,9 +85,10 @@ def build_frame_state(
     view = camera.view_matrix
     projection = camera.projection_matrix(aspect)
     eye = camera.world_position
-    items, records, culled = _visible_items(
+    items, records, culled, everything = _visible_items(
         meshes, models, view, projection @ view, eye, frustum_culling
     )
+    shadowed = any(light.cast_shadow for light in lights)
     batches = build_batches(
         items, records, material_program, instancing=instancing, sort=sort_objects
     )
@@ -100,6 +104,7 @@ def build_frame_state(
         light_objects=lights,
         batches=batches,
         culled_count=culled,
+        scene_meshes=everything if shadowed else None,
     )
 
 
@@ -140,10 +145,11 @@ _IDENTITY = np.eye(4)
 def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
                    view_projection: np.ndarray, eye: np.ndarray,
                    frustum_culling: bool):  # fmt: skip
-    """The draw items of the meshes the camera may see, their instance records, and how
-    many meshes were culled."""
+    """The draw items of the meshes the camera may see, their instance records, how many
+    meshes were culled, and every mesh with its matrix and bounding sphere."""
     if not meshes:
-        return [], instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3))), 0
+        empty = SceneMeshes([], np.empty((0, 4, 4)), np.empty((0, 3)), np.empty(0))
+        return [], instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3))), 0, empty
     models = np.stack(models)
     # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
     normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
@@ -174,4 +180,6 @@ def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
         cull = visibility.cull_faces(side, closed, outside[index])
         items.append(DrawItem(mesh, models[index], normals[index], depths[index], cull,
                               mirrored[index]))  # fmt: skip
-    return items, instance_records(models[kept], normals[kept]), int(len(meshes) - len(kept))
+    records = instance_records(models[kept], normals[kept])
+    everything = SceneMeshes(meshes, models, centres, radii)
+    return items, records, int(len(meshes) - len(kept)), everything

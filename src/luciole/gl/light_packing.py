@@ -12,7 +12,11 @@ directional or point light needs only the first four (the spot axis and cone com
 * the cone is ``clamp(dot(L, spot_axis) * cone_scale + cone_bias, 0, 1)``: the CPU turns the
   half-angles into ``scale = 1 / (cos_inner - cos_outer)`` and ``bias = -cos_outer * scale``
   (a hard cut-off uses a transition :data:`HARD_EDGE` wide in cosine);
-* the last texel has three spare components for future per-light data.
+* ``shadow_first`` is the index of the light's first shadow view (:mod:`luciole.gl.
+  shadow_records`), -1 when it casts no shadow, and ``shadow_count`` how many views it has
+  (1 for a spot light, 6 for a point light's cube, 1 to 4 directional cascades); the
+  renderer fills them in when it plans the frame's shadow maps;
+* the last texel has one spare component for future per-light data.
 
 The records go to a std140 uniform block when they fit (fast on every driver), otherwise to
 an RGBA32F data texture read with ``texelFetch`` (unbounded): the shader is compiled for both
@@ -22,7 +26,7 @@ renderer may reorder the records within each kind (:mod:`luciole.gl.clusters`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -50,6 +54,8 @@ LIGHT_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("spot_axis", 4, "xyz"),
     ("cone_scale", 4, "w"),
     ("cone_bias", 5, "x"),
+    ("shadow_first", 5, "y"),
+    ("shadow_count", 5, "z"),
 )
 LIGHT_TEXELS = 1 + max(texel for _, texel, _ in LIGHT_LAYOUT)
 LIGHT_RECORD_BYTES = LIGHT_TEXELS * 16
@@ -77,6 +83,7 @@ class PackedLights:
     directional_count: int
     point_count: int
     spot_count: int
+    lights: list = field(default_factory=list)  # the light of each record, in record order
 
     @property
     def count(self) -> int:
@@ -117,7 +124,8 @@ def pack_lights(lights: list[Light]) -> PackedLights:
     counts = [kinds.count(kind) for kind in (0, 1, 2)]
     records = np.zeros((len(lights), LIGHT_TEXELS * 4), np.float64)
     if not lights:
-        return PackedLights(records.astype(np.float32), *counts)
+        return PackedLights(records.astype(np.float32), *counts, lights)
+    records[:, _OFFSETS["shadow_first"]] = -1.0
     # Whole columns at once (this runs every frame for every light): world matrices batched
     # per parent, stored values without the getters' copies.
     first_point, first_spot = counts[0], counts[0] + counts[1]
@@ -156,7 +164,7 @@ def pack_lights(lights: list[Light]) -> PackedLights:
         scale, bias = cone_coefficients(light.inner_angle, light.outer_angle)
         records[row, _OFFSETS["cone_scale"]] = scale
         records[row, _OFFSETS["cone_bias"]] = bias
-    return PackedLights(records.astype(np.float32), *counts)
+    return PackedLights(records.astype(np.float32), *counts, lights)
 
 
 def light_record_glsl() -> str:

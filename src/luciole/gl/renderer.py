@@ -27,6 +27,7 @@ from luciole.gl.light_store import LightStore
 from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
+from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.surface_outputs import Pick, check_outputs, check_pixel, data_outputs, pick_result
@@ -129,8 +130,10 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
+        self.shadows = ShadowMaps(self.ctx, self.programs, self.geometries)
         self.clustering = clustering
-        self._lit_programs: dict = {}  # material spec -> (block variant, texture variant)
+        # (material spec, light storage in texture, shadow variant) -> program
+        self._lit_programs: dict = {}
         try:
             self._target = self._new_target(width, height)
         except moderngl.Error as exc:  # e.g. 12000 x 12000 with 4 samples on llvmpipe
@@ -200,6 +203,7 @@ class Renderer:
                 self.effect_chain.release()
                 self.programs.release()
                 self.lights.release()
+                self.shadows.release()
             self._released = True
             if self._owns_ctx:
                 self.ctx.release()
@@ -409,6 +413,7 @@ class Renderer:
             evaluate_frame(scene, camera, time)
         width, height = self._target.size
         frame = self.frame_state(scene, camera)
+        self.shadows.update(frame, frame.scene_meshes)  # fills the lights' shadow fields
         self.lights.upload(frame, (width, height))
         target = self._target
         target.draw.use()
@@ -438,6 +443,7 @@ class Renderer:
         self.stats["draw_calls"] = draw_calls
         self.stats["effects"] = plan.stages
         self.surfaces.end_frame()
+        self.shadows.end_frame()
         self.effect_chain.collect_garbage()
         return frame
 
@@ -467,11 +473,14 @@ class Renderer:
         ctx.wireframe = self.wireframe
         view_projection = matrix_bytes(frame.view_projection)
         camera_position = frame.camera_position.astype(np.float32)
+        shadow_variant = self._shadow_variant(frame)
+        depth_row = frame.view[2].astype(np.float32)
         prepared: set[int] = set()  # programs whose per-frame uniforms are set
         previous = None  # (program, material) of the last draw: its bindings still hold
+        receiving: dict[int, bool] = {}  # program -> the u_receive_shadow it holds
 
         def program_for(batch) -> moderngl.Program:
-            return self.lit_program(material_program(batch.material))
+            return self.lit_program(material_program(batch.material), shadow_variant)
 
         def before(program: moderngl.Program, batch) -> None:
             nonlocal previous
@@ -480,6 +489,12 @@ class Renderer:
                 self.lights.bind(program)
                 program["u_view_projection"].write(view_projection)
                 set_uniform(program, "u_camera_position", camera_position)
+                if shadow_variant:
+                    self.shadows.bind(program)
+                    set_uniform(program, "u_camera_depth_row", depth_row)
+            if shadow_variant and receiving.get(program.glo) is not batch.receive_shadow:
+                set_uniform(program, "u_receive_shadow", batch.receive_shadow)
+                receiving[program.glo] = batch.receive_shadow
             material = batch.material
             if previous is None or previous[0] is not program or previous[1] is not material:
                 # may use shared texture units: bound again on every change
@@ -490,19 +505,35 @@ class Renderer:
         ctx.wireframe = False
         return draws
 
-    def lit_program(self, spec) -> moderngl.Program:
-        """The program of a material spec, in the variant reading the current light storage.
+    def _shadow_variant(self, frame: FrameState) -> str:
+        """``""`` (no shadow maps this frame: the unshadowed programs), ``"pcf"`` or
+        ``"pcss"`` (some shadowed light asks for contact-hardening)."""
+        if not self.shadows.active:
+            return ""
+        filters = {light.shadow.filter for light in frame.light_objects if light.cast_shadow}
+        return "pcss" if "pcss" in filters else "pcf"
 
-        Both variants are compiled together, so switching storage never compiles.
+    def lit_program(self, spec, shadows: str = "") -> moderngl.Program:
+        """The program of a material spec, in the variant reading the current light storage
+        (and sampling shadow maps: ``shadows`` is ``"pcf"`` or ``"pcss"``).
+
+        Both storage variants are compiled together, so switching storage never compiles;
+        shadowed variants are compiled the first time a frame has shadow maps.
         """
-        variants = self._lit_programs.get(spec)
-        if variants is None:
+        key = (spec, self.lights.in_texture, shadows)
+        program = self._lit_programs.get(key)
+        if program is None:
             defines = dict(spec.defines)
-            variants = self._lit_programs[spec] = tuple(
-                self.programs.get(spec.vertex, spec.fragment, defines | self.lights.defines(t))
-                for t in (False, True)
-            )
-        return variants[self.lights.in_texture]
+            if shadows:
+                defines |= {"SHADOWS": 1, "SHADOW_VIEW_CAPACITY": self.shadows.capacity}
+                if shadows == "pcss":
+                    defines["SHADOW_PCSS"] = 1
+            for in_texture in (False, True):
+                self._lit_programs[spec, in_texture, shadows] = self.programs.get(
+                    spec.vertex, spec.fragment, defines | self.lights.defines(in_texture)
+                )
+            program = self._lit_programs[key]
+        return program
 
     def _update_stats(self, frame: FrameState, start: float) -> None:
         lights = frame.lights
@@ -517,6 +548,8 @@ class Renderer:
             "spot_lights": lights.spot_count,
             "light_texels": lights.count * LIGHT_TEXELS,
             **self.lights.stats,
+            **self.shadows.stats,
+            "shadow_redraws_total": self.shadows.redraws,
         }
 
 

@@ -7,6 +7,7 @@ from luciole.geometry.geometry import Geometry
 from luciole.materials import Material, PhongMaterial
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.validated import flag_property
 
 
 class Mesh(Node):
@@ -15,9 +16,18 @@ class Mesh(Node):
     The geometry is placed by ``geometry_world_matrix`` (the node's world matrix times its
     geometry-only transform). ``outline`` (None by default) asks for an outline around it.
     ``object_id`` is the number it writes into the ``id`` output (see :attr:`object_id`).
+    ``cast_shadow`` and ``receive_shadow`` (both True by default) say whether the mesh
+    occludes shadow-casting lights and whether such lights' shadows fall on it.
     """
 
     animation_excluded = {"object_id": "an object id is a label, not a quantity"}
+
+    cast_shadow = flag_property(
+        "cast_shadow", "Whether the mesh casts shadows from lights with cast_shadow (True)."
+    )
+    receive_shadow = flag_property(
+        "receive_shadow", "Whether shadows fall on the mesh (default True)."
+    )
 
     def __init__(self, geometry: Geometry, material: Material | None = None, *,
                  object_id: int | None = None, **node_kwargs):  # fmt: skip
@@ -25,6 +35,8 @@ class Mesh(Node):
         self.geometry = geometry
         self.material = material if material is not None else PhongMaterial()
         self.outline = None
+        self.cast_shadow = True
+        self.receive_shadow = True
         self._object_id = next_object_id()
         self._object_id_set = False
         if object_id is not None:

@@ -14,17 +14,31 @@
 //   both sides of every branch but leaves a loop as soon as no fragment of the batch needs
 //   another pass: out-of-range lights then cost a range test, not a shading.
 // LIGHT_MATERIAL names the material struct, light_response() its per-light weights, so one
-// loop serves every lit material.
-// Needs: light_record, attenuation, cone_factor, cluster_lookup, light_response and a
-// light_response().
+// loop serves every lit material. With SHADOWS (a frame with shadow maps) a light's
+// diffuse and specular terms are scaled by its shadow factor (shadow_sampling), never its
+// ambient term; without it the loop is exactly the unshadowed one.
+// Needs: light_record, attenuation, cone_factor, cluster_lookup, shadow_record,
+// shadow_sampling, light_response and a light_response().
 #ifndef LIGHT_MATERIAL
 #define LIGHT_MATERIAL PhongMaterial
 #endif
 
+// `shadow` (1 without SHADOWS) is the light's shadow factor; a material defining
+// SHADOWED_RESPONSE takes it into its response (toon bands of the shadowed light), the others
+// have their diffuse and specular weights scaled by it.
 void add_light(inout LightSums sums, Light light, LIGHT_MATERIAL material, vec3 surfel_normal,
-               vec3 surfel_to_light, vec3 surfel_to_camera, float falloff, float lit) {
+               vec3 surfel_to_light, vec3 surfel_to_camera, float falloff, float lit,
+               float shadow) {
+#if defined(SHADOWS) && defined(SHADOWED_RESPONSE)
+    LightResponse response = shadowed_light_response(material, surfel_normal, surfel_to_light,
+                                                     surfel_to_camera, shadow);
+#else
     LightResponse response = light_response(material, surfel_normal, surfel_to_light,
                                             surfel_to_camera);
+#ifdef SHADOWS
+    lit *= shadow;
+#endif
+#endif
     sums.ambient += falloff * light.ambient;
     sums.diffuse += lit * response.diffuse * light.diffuse;
     sums.specular += (lit * response.specular) * light.specular;
@@ -37,8 +51,13 @@ void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
     float distance_to_light = sqrt(distance_squared);
     float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
                                            light.quadratic);
-    add_light(sums, light, material, surfel_normal, offset / distance_to_light,
-              surfel_to_camera, falloff, falloff);
+    vec3 surfel_to_light = offset / distance_to_light;
+    float shadow = 1.0;
+#ifdef SHADOWS
+    shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+#endif
+    add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
+              falloff, shadow);
 }
 
 void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
@@ -50,16 +69,24 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                                            light.quadratic);
     float lit = falloff * cone_factor(dot(surfel_to_light, light.spot_axis), light.cone_scale,
                                       light.cone_bias);
+    float shadow = 1.0;
+#ifdef SHADOWS
+    shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+#endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
-              lit);
+              lit, shadow);
 }
 
-void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material, vec3 surfel_normal,
-                            vec3 surfel_to_camera) {
+void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material,
+                            vec3 surfel_position, vec3 surfel_normal, vec3 surfel_to_camera) {
     for (int i = 0; i < u_directional_count; ++i) {
         Light light = fetch_light(i);  // position.xyz is the unit vector to the light
+        float shadow = 1.0;
+#ifdef SHADOWS
+        shadow = directional_shadow(light, surfel_position, surfel_normal, light.position.xyz);
+#endif
         add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,
-                  1.0, 1.0);
+                  1.0, 1.0, shadow);
     }
 }
 
@@ -89,7 +116,7 @@ bool next_in_range(inout int k, int total, int first_global, int global_count,
 LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
-    add_directional_lights(sums, material, surfel_normal, surfel_to_camera);
+    add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = u_directional_count;
     int first_spot = first_point + u_point_count;
     Cluster cluster = find_cluster(surfel_position);
@@ -120,7 +147,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
 LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
-    add_directional_lights(sums, material, surfel_normal, surfel_to_camera);
+    add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = u_directional_count;
     int first_spot = first_point + u_point_count;
     for (int i = first_point; i < first_spot; ++i) {

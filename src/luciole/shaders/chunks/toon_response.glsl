@@ -35,3 +35,16 @@ vec3 toon_color(ToonMaterial material, LightSums sums) {
     return material.ambient * sums.ambient + material.color * sums.diffuse
            + material.specular * sums.specular;
 }
+
+// With shadows, the band is chosen from the shadowed light, N.L times the shadow factor (a
+// shadow falls into the shadow band, not to black), and the hard highlight needs a lit surfel.
+#define SHADOWED_RESPONSE
+LightResponse shadowed_light_response(ToonMaterial material, vec3 surfel_normal,
+                                      vec3 surfel_to_light, vec3 surfel_to_camera,
+                                      float shadow) {
+    float n_dot_l = diffuse_factor(surfel_normal, surfel_to_light) * shadow;
+    float highlight = toon_specular_level(material, surfel_normal, surfel_to_light,
+                                          surfel_to_camera);
+    return LightResponse(toon_diffuse_level(material, n_dot_l),
+                         highlight * step(0.5, shadow));
+}

@@ -9,6 +9,8 @@
 #include "cone_factor"
 #include "phong_terms"
 #include "cluster_lookup"
+#include "shadow_record"
+#include "shadow_sampling"
 #include "light_response"
 #include "phong_response"
 #include "light_loop"

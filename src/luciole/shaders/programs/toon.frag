@@ -11,6 +11,8 @@
 #include "texture_sampling"
 #include "toon_material"
 #include "cluster_lookup"
+#include "shadow_record"
+#include "shadow_sampling"
 #include "light_response"
 #include "toon_response"
 #include "light_loop"

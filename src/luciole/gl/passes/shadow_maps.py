@@ -1,0 +1,261 @@
+"""The shadow pass: every shadow map of a frame drawn into one depth atlas, before the scene.
+
+Per frame (:meth:`ShadowMaps.update`):
+
+1. plan the maps of the shadow-casting lights (:mod:`~luciole.gl.shadow_planning`);
+2. place them in the atlas (:mod:`~luciole.gl.shadow_atlas`); the atlas texture is
+   reallocated (and every map redrawn) only when the list of map sizes changes;
+3. fit each map's volume to its light and, for directional lights, to the view;
+4. redraw a map only when its signature (volume, casters in reach, their matrices and
+   geometry versions) differs from what its atlas square holds;
+5. write the view records (:mod:`~luciole.gl.shadow_records`) to a uniform block and each
+   light's first view and view count into its light record.
+
+The lit programs read the atlas through two samplers: a comparison sampler (bilinear 2x2
+comparison per tap) and a plain one for the PCSS blocker search (``shadow_sampling.glsl``).
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.gl.batching import instance_records
+from luciole.gl.instances import InstanceBuffers
+from luciole.gl.light_packing import field_slice
+from luciole.gl.shadow_atlas import AtlasAllocation, allocate_atlas
+from luciole.gl.shadow_planning import (
+    SceneMeshes,
+    fit_views,
+    light_size_value,
+    shadow_requests,
+)
+from luciole.gl.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
+from luciole.gl.uniforms import matrix_bytes, set_uniform
+
+SHADOW_COMPARE_UNIT = 5  # texture units: 0 lights, 1-2 materials, 3-4 clusters
+SHADOW_DEPTH_UNIT = 6
+SHADOW_BLOCK_BINDING = 1  # uniform-block binding (0: the light records)
+MAX_ATLAS_SIDE = 8192
+_BLOCK_CAP_BYTES = 65536
+_BYTES_PER_TEXEL = 4  # DEPTH_COMPONENT24 is stored in 32 bits
+
+
+class ShadowMaps:
+    """The shadow atlas of one context, its depth programs and its cache of drawn maps.
+
+    Attributes
+    ----------
+    active : bool
+        Whether the last frame had any shadow map (the lit programs then use their
+        shadowed variant).
+    redraws : int
+        Maps drawn since creation (``stats["shadow_redraws"]`` counts the last frame's).
+    stats : dict
+        Of the last frame: ``shadow_maps`` (views), ``shadow_redraws``,
+        ``shadow_atlas`` ((width, height) or None), ``shadow_memory_bytes``,
+        ``shadow_scale`` (how much the maps were shrunk to fit), ``shadow_ms``.
+    """
+
+    def __init__(self, ctx: moderngl.Context, programs, geometries):
+        self.ctx = ctx
+        self._programs = programs
+        self._geometries = geometries
+        self._instances = InstanceBuffers(ctx, on_release=geometries.forget_instances)
+        limit = int(ctx.info.get("GL_MAX_UNIFORM_BLOCK_SIZE", 16384))
+        self.capacity = min(limit, _BLOCK_CAP_BYTES) // SHADOW_RECORD_BYTES
+        self._block = ctx.buffer(reserve=self.capacity * SHADOW_RECORD_BYTES)
+        self._block_data = b""
+        self._allocation: AtlasAllocation | None = None
+        self._requested: tuple = ()
+        self._texture: moderngl.Texture | None = None
+        self._framebuffer: moderngl.Framebuffer | None = None
+        self._compare = ctx.sampler(
+            filter=(moderngl.LINEAR, moderngl.LINEAR), compare_func="<=", repeat_x=False,
+            repeat_y=False,
+        )  # fmt: skip
+        self._depth = ctx.sampler(
+            filter=(moderngl.NEAREST, moderngl.NEAREST), compare_func="", repeat_x=False,
+            repeat_y=False,
+        )  # fmt: skip
+        self._signatures: list[bytes] = []  # per atlas square, what it holds
+        self.active = False
+        self.redraws = 0
+        self.stats: dict = _stats(0, 0, None, 0, 1, 0.0)
+
+    def update(self, frame, scene_meshes: SceneMeshes | None) -> None:
+        """Plan, place, fit and redraw the frame's maps; fill the light records' shadow
+        fields (before the lights are uploaded)."""
+        import time
+
+        start = time.perf_counter()
+        packed = frame.lights
+        plans = []
+        if scene_meshes is not None:
+            plans = shadow_requests(packed, scene_meshes, frame.view, frame.projection)
+        self.active = bool(plans)
+        if not plans:
+            self.stats = _stats(0, 0, self._size(), self._memory(), 1, 0.0)
+            return
+        requested = tuple(size for plan in plans for size in plan.sizes)
+        if requested != self._requested:
+            self._reallocate(requested)
+        allocation = self._allocation
+        rects = allocation.rects
+        width, height = allocation.width, allocation.height
+        records, redrawn, square = [], 0, 0
+        for plan in plans:
+            sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
+            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes)
+            first = len(records)
+            settings = plan.light.shadow
+            for planned in plan.views:
+                x, y, side = rects[square]
+                if self._signatures[square] != planned.signature:
+                    self._draw_view(planned, scene_meshes, (x, y, side), plan.kind != 0)
+                    self._signatures[square] = planned.signature
+                    redrawn += 1
+                records.append(
+                    pack_shadow_view(
+                        planned.view,
+                        (x / width, y / height, side / width, side / height),
+                        bias=settings.bias,
+                        normal_bias=settings.normal_bias,
+                        radius=settings.softness,
+                        texel_uv=1.0 / width,
+                        light_size=light_size_value(plan),
+                    )
+                )
+                square += 1
+            packed.records[plan.row, field_slice("shadow_first")] = first
+            packed.records[plan.row, field_slice("shadow_count")] = len(plan.views)
+        if len(records) > self.capacity:
+            raise ValidationError(
+                f"shadows: {len(records)} shadow maps (point lights use 6, directional lights "
+                f"up to 4) exceed this driver's {self.capacity}; turn cast_shadow off on some "
+                "lights"
+            )
+        data = np.concatenate(records).tobytes()
+        if data != self._block_data:
+            self._block.write(data)
+            self._block_data = data
+        self.redraws += redrawn
+        self.stats = _stats(
+            len(records),
+            redrawn,
+            self._size(),
+            self._memory(),
+            allocation.scale,
+            (time.perf_counter() - start) * 1000.0,
+        )
+
+    def _size(self):
+        return None if self._texture is None else self._texture.size
+
+    def _memory(self) -> int:
+        if self._texture is None:
+            return 0
+        width, height = self._texture.size
+        return width * height * _BYTES_PER_TEXEL
+
+    def _reallocate(self, requested: tuple) -> None:
+        max_side = min(MAX_ATLAS_SIDE, int(self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 8192)))
+        allocation = allocate_atlas(requested, max_side)
+        self._requested = requested
+        self._allocation = allocation
+        self._signatures = [b""] * len(requested)
+        size = (allocation.width, allocation.height)
+        if self._texture is None or self._texture.size != size:
+            self._release_texture()
+            self._texture = self.ctx.depth_texture(size)
+            self._framebuffer = self.ctx.framebuffer(depth_attachment=self._texture)
+
+    def _draw_view(self, planned, scene: SceneMeshes, rect, distance_depth: bool) -> None:
+        ctx = self.ctx
+        x, y, side = rect
+        self._framebuffer.use()
+        ctx.viewport = (x, y, side, side)
+        self._framebuffer.clear(depth=1.0, viewport=(x, y, side, side))
+        if not len(planned.casters):
+            return
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        defines = {"DISTANCE_DEPTH": 1} if distance_depth else {}
+        program = self._programs.get("shadow_depth.vert", "shadow_depth.frag", defines)
+        view = planned.view
+        program["u_light_view_projection"].write(matrix_bytes(view.view_projection))
+        set_uniform(program, "u_light_position", view.position.astype(np.float32))
+        set_uniform(program, "u_depth_scale", float(view.depth_scale))
+        for key, members in _caster_groups(planned.casters, scene).items():
+            geometry, cull, mirrored = key
+            models = scene.models[members]
+            records = instance_records(models, np.broadcast_to(np.eye(3), (len(members), 3, 3)))
+            if cull is None:
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = cull
+            ctx.front_face = "cw" if mirrored else "ccw"
+            instances = self._instances.buffer(("shadow", x, y, id(geometry), cull, mirrored),
+                                               records)  # fmt: skip
+            vao = self._geometries.vertex_array(geometry, program, instances)
+            vao.render(moderngl.TRIANGLES, instances=len(members))
+        ctx.disable(moderngl.CULL_FACE)
+        ctx.front_face = "ccw"
+
+    def bind(self, program: moderngl.Program, receive: bool = True) -> None:
+        """Point a shadowed lit program at the atlas and the view records."""
+        self._compare.use(SHADOW_COMPARE_UNIT)
+        self._depth.use(SHADOW_DEPTH_UNIT)
+        self._texture.use(SHADOW_COMPARE_UNIT)
+        self._texture.use(SHADOW_DEPTH_UNIT)
+        set_uniform(program, "u_shadow_atlas", SHADOW_COMPARE_UNIT)
+        set_uniform(program, "u_shadow_atlas_depth", SHADOW_DEPTH_UNIT)
+        block = program.get("ShadowBlock", None)
+        if block is not None:
+            block.binding = SHADOW_BLOCK_BINDING
+        self._block.bind_to_uniform_block(SHADOW_BLOCK_BINDING)
+
+    def end_frame(self) -> None:
+        self._instances.end_frame()
+
+    def _release_texture(self) -> None:
+        if self._framebuffer is not None:
+            self._framebuffer.release()
+        if self._texture is not None:
+            self._texture.release()
+        self._framebuffer = self._texture = None
+
+    def release(self) -> None:
+        self._release_texture()
+        self._instances.release()
+        self._block.release()
+        self._compare.release()
+        self._depth.release()
+
+
+def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
+    """Casters by (geometry, face to cull, mirrored): closed geometry is drawn with its front
+    faces culled (the depth of its far side, which keeps acne off lit closed surfaces)."""
+    groups: dict = {}
+    models = scene.models[casters]
+    mirrored = (np.linalg.det(models[:, :3, :3]) < 0.0).tolist()
+    for index, flip in zip(casters.tolist(), mirrored, strict=True):
+        mesh = scene.meshes[index]
+        geometry = mesh.geometry
+        side = getattr(mesh.material, "side", None)
+        cull = "front" if side in (None, "front") and geometry.closed else None
+        groups.setdefault((geometry, cull, flip), []).append(index)
+    return {key: np.array(members) for key, members in groups.items()}
+
+
+def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float) -> dict:
+    return {
+        "shadow_maps": maps,
+        "shadow_redraws": redraws,
+        "shadow_atlas": size,
+        "shadow_memory_bytes": memory,
+        "shadow_scale": scale,
+        "shadow_ms": ms,
+    }

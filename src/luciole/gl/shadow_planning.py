@@ -1,0 +1,140 @@
+"""Which shadow maps a frame needs, what each covers and which casters it holds (no GL).
+
+:func:`plan_shadows` turns the frame's shadow-casting lights into :class:`PlannedView`
+records: the fitted volume (:mod:`~luciole.gl.shadow_fitting`), the casters whose bounding
+sphere meets it, and a ``signature`` of everything the map's content depends on (the
+volume, each caster's geometry version, world matrix and face state). The shadow pass
+redraws a map only when its signature changed, so a static scene seen by a moving camera
+redraws only the directional cascades whose fit moved.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from luciole.gl import visibility
+from luciole.gl.light_packing import light_kind
+from luciole.gl.shadow_fitting import (
+    CUBE_SPOT_ANGLE,
+    ShadowView,
+    cascade_count,
+    cube_views,
+    directional_views,
+    light_far,
+    shadowed_depth_range,
+    spot_view,
+)
+
+
+@dataclass
+class SceneMeshes:
+    """Every drawable mesh of the frame (visible or not), with world matrices and spheres."""
+
+    meshes: list
+    models: np.ndarray  # (n, 4, 4)
+    centres: np.ndarray  # (n, 3)
+    radii: np.ndarray  # (n,)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
+        if not self.meshes:
+            return None
+        return (self.centres - self.radii[:, None]).min(axis=0), (
+            self.centres + self.radii[:, None]
+        ).max(axis=0)
+
+
+@dataclass
+class PlannedView:
+    """One map of one light: its volume, its casters (indices into SceneMeshes) and the
+    signature of its content."""
+
+    view: ShadowView
+    casters: np.ndarray
+    signature: bytes = b""
+
+
+@dataclass
+class LightShadowPlan:
+    """A shadowed light: its record row, map side per view (before the atlas scaling) and
+    the planned views (filled once the atlas allocation is known)."""
+
+    light: object
+    row: int
+    kind: int  # 0 directional, 1 point, 2 spot (a wide spot uses a cube: ``cube``)
+    sizes: list[int]
+    cube: bool = False
+    depth_range: tuple[float, float] | None = None
+    views: list[PlannedView] = field(default_factory=list)
+
+
+def shadow_requests(packed, scene: SceneMeshes, view, projection) -> list[LightShadowPlan]:
+    """The shadowed lights of ``packed`` (PackedLights) and the maps each needs."""
+    plans = []
+    bounds = scene.bounds()
+    if bounds is None:
+        return plans
+    for row, light in enumerate(packed.lights):
+        if not light.cast_shadow:
+            continue
+        shadow = light.shadow
+        kind = light_kind(light)
+        size = shadow.map_size
+        if kind == 0:
+            depth_range = shadowed_depth_range(view, projection, *bounds, shadow.max_distance)
+            if depth_range is None:
+                continue  # nothing of the scene in view: no map
+            count = shadow.cascades or cascade_count(*depth_range)
+            plans.append(LightShadowPlan(light, row, kind, [size] * count, False, depth_range))
+        elif kind == 2 and light.outer_angle <= CUBE_SPOT_ANGLE:
+            plans.append(LightShadowPlan(light, row, kind, [size]))
+        else:
+            plans.append(LightShadowPlan(light, row, kind, [max(size // 2, 16)] * 6, True))
+    return plans
+
+
+def fit_views(
+    plan: LightShadowPlan, packed, scene: SceneMeshes, view, projection, sizes: list[int]
+) -> None:
+    """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling)."""
+    from luciole.gl.light_packing import field_slice
+
+    record = packed.records[plan.row]
+    bounds = scene.bounds()
+    if plan.kind == 0:
+        direction = -record[field_slice("position")].astype(np.float64)
+        fitted = directional_views(direction, view, projection, *bounds, sizes, plan.depth_range)
+    else:
+        position = record[field_slice("position")].astype(np.float64)
+        far = light_far(position, float(record[field_slice("range")][0]), *bounds)
+        if plan.cube:
+            fitted = cube_views(position, far, sizes[0])
+        else:
+            axis = -record[field_slice("spot_axis")].astype(np.float64)
+            fitted = [spot_view(position, axis, plan.light.outer_angle, far, sizes[0])]
+    casters = np.array([m.cast_shadow for m in scene.meshes], bool)
+    plan.views = [_planned(v, scene, casters) for v in fitted]
+
+
+def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray) -> PlannedView:
+    planes = visibility.frustum_planes(view.view_projection)
+    inside = visibility.in_frustum(planes, scene.centres, scene.radii) & casters
+    indices = np.flatnonzero(inside)
+    parts = [view.key()]
+    if len(indices):
+        geometries = [scene.meshes[i].geometry for i in indices.tolist()]
+        parts.append(np.array([(g.id, g.version) for g in geometries], np.int64).tobytes())
+        parts.append(scene.models[indices].astype(np.float32).tobytes())
+    return PlannedView(view, indices, b"".join(parts))
+
+
+def light_size_value(plan: LightShadowPlan) -> float:
+    """The PCSS emitter size of the record: 0 for PCF, world diameter or tan(angle)."""
+    shadow = plan.light.shadow
+    if shadow.filter != "pcss":
+        return 0.0
+    if plan.kind == 0:
+        return math.tan(math.radians(shadow.light_size))
+    return shadow.light_size

@@ -1,0 +1,205 @@
+// Shadow-map lookups: how much of one light reaches a surfel, in [0, 1] (1: fully lit).
+// The maps live in one depth atlas (luciole.gl.passes.shadow_maps); each light's record
+// names its first view and view count (spot 1, point 6 cube faces, directional 1-4
+// cascades), and each view record (shadow_record) its matrix, atlas rect, scales and biases.
+// Biases are in texels: one texel is `texel_scale` world units (times the distance to the
+// light for spot and point maps), so they mean the same at every scene scale.
+// The filter: 16 Poisson taps rotated per pixel (interleaved gradient noise, a function of
+// the pixel only, so frames are deterministic), each a bilinear 2x2 comparison; with
+// SHADOW_PCSS, lights whose view has a light_size get a blocker search first and a radius
+// from the blocker distance (Fernando 2005).
+// Needs: light_record, shadow_record. Empty unless SHADOWS is defined.
+#ifdef SHADOWS
+uniform sampler2DShadow u_shadow_atlas;   // comparison sampler: reference <= stored
+uniform sampler2D u_shadow_atlas_depth;   // the same atlas, raw depth (PCSS blocker search)
+uniform bool u_receive_shadow;            // the mesh's receive_shadow
+uniform vec4 u_camera_depth_row;          // view depth = -(dot(row.xyz, p) + row.w)
+
+const int SHADOW_TAPS = 16;
+const float SHADOW_MAX_RADIUS = 32.0;  // texels
+const vec2 POISSON_DISK[16] = vec2[](
+    vec2(-0.94201624, -0.39906216), vec2(0.94558609, -0.76890725),
+    vec2(-0.09418410, -0.92938870), vec2(0.34495938, 0.29387760),
+    vec2(-0.91588581, 0.45771432), vec2(-0.81544232, -0.87912464),
+    vec2(-0.38277543, 0.27676845), vec2(0.97484398, 0.75648379),
+    vec2(0.44323325, -0.97511554), vec2(0.53742981, -0.47373420),
+    vec2(-0.26496911, -0.41893023), vec2(0.79197514, 0.19090188),
+    vec2(-0.24188840, 0.99706507), vec2(-0.81409955, 0.91437590),
+    vec2(0.19984126, 0.78641367), vec2(0.14383161, -0.14100790));
+
+// A pseudo-random number in [0, 1) per pixel (Jimenez's interleaved gradient noise).
+float shadow_noise() {
+    return fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+}
+
+mat2 shadow_kernel_rotation() {
+    float angle = 6.2831853 * shadow_noise();
+    float c = cos(angle);
+    float s = sin(angle);
+    return mat2(c, s, -s, c);
+}
+
+// One texel of the view, in atlas uv (the atlas may be twice as wide as high).
+vec2 shadow_texel(ShadowView view) {
+    return vec2(view.texel_uv, view.texel_uv * view.rect.w / view.rect.z);
+}
+
+// The fraction of taps within `radius` texels of `local` (the map's [0, 1] coordinates)
+// whose stored depth is at least `reference`; taps stay inside the view's rect.
+float shadow_pcf(ShadowView view, vec2 local, float reference, float radius) {
+    vec2 texel = shadow_texel(view);
+    vec2 low = view.rect.xy + 0.5 * texel;
+    vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
+    vec2 centre = view.rect.xy + local * view.rect.zw;
+    mat2 rotation = shadow_kernel_rotation();
+    vec2 reach = radius * texel;
+    float lit = 0.0;
+    for (int i = 0; i < SHADOW_TAPS; ++i) {
+        vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * reach, low, high);
+        lit += texture(u_shadow_atlas, vec3(uv, reference));
+    }
+    return lit / float(SHADOW_TAPS);
+}
+
+#ifdef SHADOW_PCSS
+// The filter radius in texels from the mean depth of the blockers found within `search`
+// texels: w = light_size * (receiver - blocker) / blocker (perspective maps, world units)
+// or (receiver - blocker) * light_size (directional: light_size is tan(angular size)).
+// Returns -1 when no blocker is found.
+float pcss_radius(ShadowView view, vec2 local, float reference, float receiver,
+                  float texel_world, bool perspective) {
+    vec2 texel = shadow_texel(view);
+    vec2 low = view.rect.xy + 0.5 * texel;
+    vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
+    vec2 centre = view.rect.xy + local * view.rect.zw;
+    float search = clamp(view.light_size / texel_world, view.radius, SHADOW_MAX_RADIUS);
+    if (!perspective) {
+        search = clamp(receiver * view.light_size / texel_world, view.radius,
+                       SHADOW_MAX_RADIUS);
+    }
+    mat2 rotation = shadow_kernel_rotation();
+    float blockers = 0.0;
+    float depth_sum = 0.0;
+    for (int i = 0; i < SHADOW_TAPS; ++i) {
+        vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * search * texel, low, high);
+        float stored = texture(u_shadow_atlas_depth, uv).r;
+        float blocking = float(stored < reference);
+        blockers += blocking;
+        depth_sum += blocking * stored;
+    }
+    if (blockers < 0.5) {
+        return -1.0;
+    }
+    float blocker = depth_sum / blockers * view.depth_scale;  // world units
+    float width = perspective ? view.light_size * (receiver - blocker) / max(blocker, 1e-6)
+                              : (receiver - blocker) * view.light_size;
+    return clamp(0.5 * width / texel_world, view.radius, SHADOW_MAX_RADIUS);
+}
+#endif
+
+// The filtered lookup; 1 outside the map (nothing there was rendered into it).
+float filtered_shadow(ShadowView view, vec2 local, float reference, float receiver,
+                      float texel_world, bool perspective) {
+    float inside = float(all(greaterThanEqual(local, vec2(0.0)))
+                         && all(lessThanEqual(local, vec2(1.0))) && reference < 1.0);
+    float radius = view.radius;
+#ifdef SHADOW_PCSS
+    if (view.light_size > 0.0) {
+        radius = pcss_radius(view, local, reference, receiver, texel_world, perspective);
+    }
+    if (radius < 0.0) {
+        return 1.0;
+    }
+#endif
+    return mix(1.0, shadow_pcf(view, local, reference, radius), inside);
+}
+
+// sin and the capped tan of the angle between the normal and the direction to the light.
+vec2 shadow_slope(vec3 surfel_normal, vec3 surfel_to_light) {
+    float cos_theta = clamp(dot(surfel_normal, surfel_to_light), -1.0, 1.0);
+    float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+    return vec2(sin_theta, min(sin_theta / max(abs(cos_theta), 0.1), 9.0));
+}
+
+// A spot map or one cube face: distance-to-light depth.
+float perspective_shadow(int index, vec3 light_position, vec3 surfel_position,
+                         vec3 surfel_normal, vec3 surfel_to_light) {
+    ShadowView view = fetch_shadow_view(index);
+    float texel_world = view.texel_scale * length(light_position - surfel_position);
+    vec2 slope = shadow_slope(surfel_normal, surfel_to_light);
+    vec3 lookup = surfel_position + surfel_normal * (view.normal_bias * texel_world * slope.x);
+    vec4 clip = view.matrix * vec4(lookup, 1.0);
+    vec2 local = clip.xy / clip.w * 0.5 + 0.5;
+    float receiver = length(lookup - light_position);
+    float reference = (receiver - view.bias * texel_world * (1.0 + slope.y)) / view.depth_scale;
+    float in_front = float(clip.w > 0.0);
+    return mix(1.0, filtered_shadow(view, local, reference, receiver, texel_world, true),
+               in_front);
+}
+
+// The cube face whose axis is the major axis of `offset` (light to surfel): +X -X +Y -Y +Z -Z.
+int cube_face(vec3 offset) {
+    vec3 size = abs(offset);
+    if (size.x >= size.y && size.x >= size.z) {
+        return offset.x > 0.0 ? 0 : 1;
+    }
+    if (size.y >= size.z) {
+        return offset.y > 0.0 ? 2 : 3;
+    }
+    return offset.z > 0.0 ? 4 : 5;
+}
+
+float point_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
+                   vec3 surfel_to_light) {
+    if (light.shadow_first < 0.0 || !u_receive_shadow) {
+        return 1.0;
+    }
+    int first = int(light.shadow_first);
+    int face = light.shadow_count > 1.5 ? cube_face(surfel_position - light.position) : 0;
+    return perspective_shadow(first + face, light.position, surfel_position, surfel_normal,
+                              surfel_to_light);
+}
+
+// One directional cascade: orthographic depth, constant texel size.
+float cascade_shadow(int index, vec3 surfel_position, vec3 surfel_normal,
+                     vec3 surfel_to_light) {
+    ShadowView view = fetch_shadow_view(index);
+    float texel_world = view.texel_scale;
+    vec2 slope = shadow_slope(surfel_normal, surfel_to_light);
+    vec3 lookup = surfel_position + surfel_normal * (view.normal_bias * texel_world * slope.x);
+    vec3 clip = (view.matrix * vec4(lookup, 1.0)).xyz;
+    vec2 local = clip.xy * 0.5 + 0.5;
+    float depth = clip.z * 0.5 + 0.5;
+    float receiver = depth * view.depth_scale;
+    float reference = depth - view.bias * texel_world * (1.0 + slope.y) / view.depth_scale;
+    return filtered_shadow(view, local, reference, receiver, texel_world, false);
+}
+
+// The cascade holding the surfel's view depth; in the last CASCADE_BLEND of a cascade the
+// next one is chosen with a probability rising from 0 to 1 (a dithered blend, one lookup).
+float directional_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
+                         vec3 surfel_to_light) {
+    if (light.shadow_first < 0.0 || !u_receive_shadow) {
+        return 1.0;
+    }
+    int first = int(light.shadow_first);
+    int count = int(light.shadow_count);
+    float depth = -(dot(u_camera_depth_row.xyz, surfel_position) + u_camera_depth_row.w);
+    int k = 0;
+    float previous = 0.0;
+    while (k < count - 1 && depth > shadow_view_split(first + k)) {
+        previous = shadow_view_split(first + k);
+        ++k;
+    }
+    float split = shadow_view_split(first + k);
+    if (k < count - 1) {
+        float band = CASCADE_BLEND * (split - previous);
+        if (shadow_noise() < (depth - (split - band)) / band) {
+            ++k;
+        }
+    }
+    float beyond = float(depth > shadow_view_split(first + count - 1));
+    return mix(cascade_shadow(first + k, surfel_position, surfel_normal, surfel_to_light), 1.0,
+               beyond);
+}
+#endif
