@@ -22,6 +22,7 @@ from luciole.errors import (
     ValidationError,
 )
 from luciole.gl.renderer import Renderer, render  # importing creates no GL context
+from luciole.io.gltf import GltfScene, load_gltf
 from luciole.io.scene_file import LoadedScene, load_scene
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
@@ -41,6 +42,9 @@ from luciole.shadow import Shadow
 from luciole.textures import Texture
 from luciole.viewer import view  # the window itself is imported on the first call
 
+#: The name the glTF issue gave :func:`load_scene` (TOML, Python scripts and glTF alike)
+load_scene_file = load_scene
+
 __version__ = "0.1.0"
 
 
@@ -52,6 +56,7 @@ __all__ = [
     "CubeTexture",
     "DirectionalLight",
     "Fog",
+    "GltfScene",
     "Light",
     "LoadedScene",
     "LucioleError",
@@ -82,7 +87,9 @@ __all__ = [
     "animation_duration",
     "evaluate_scene",
     "geometry",
+    "load_gltf",
     "load_scene",
+    "load_scene_file",
     "materials",
     "math",
     "render",

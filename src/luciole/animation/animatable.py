@@ -69,6 +69,8 @@ class Animatable:
         values,
         interpolation: str = "linear",
         loop: str = "hold",
+        *,
+        tangents=None,
     ) -> Track:
         """Animate any numeric property by keys; replaces an existing track of it.
 
@@ -81,8 +83,10 @@ class Animatable:
             Key times in seconds, strictly increasing.
         values : sequence
             One value per key, shaped like the property (a number broadcasts to a vector).
-        interpolation : {"linear", "step", "smooth", "cubic"}, default "linear"
+        interpolation : {"linear", "step", "smooth", "cubic", "cubicspline"}, default "linear"
         loop : {"hold", "repeat", "pingpong"}, default "hold"
+        tangents : (in_tangents, out_tangents), optional
+            Per-key tangents, required by ``"cubicspline"`` (see :class:`Track`).
 
         Returns
         -------
@@ -102,7 +106,7 @@ class Animatable:
         >>> light.diffuse.tolist()
         [0.5, 0.0, 0.5]
         """
-        track = Track(self, property_name, times, values, interpolation, loop)
+        track = Track(self, property_name, times, values, interpolation, loop, tangents=tangents)
         return self.add_track(track)
 
     def clear_animation(self) -> None:

@@ -37,6 +37,15 @@ negative: ``q`` and ``-q`` are the same rotation), so every segment takes the sh
   ``s_0 = q_0`` and ``s_n = q_n``. Squad is C1 for evenly spaced keys; it ignores the key
   spacing, so unevenly spaced keys get an angular-speed jump at the key (never a jump in
   orientation).
+
+Splines with given tangents (``"cubicspline"``, glTF's CUBICSPLINE)
+-------------------------------------------------------------------
+Each key ``k`` carries a value ``p_k``, an in-tangent ``a_k`` and an out-tangent ``b_k``
+(derivatives per second); between keys ``i`` and ``i + 1`` the value is the cubic Hermite
+``h00 p_i + h10 dt b_i + h01 p_{i+1} + h11 dt a_{i+1}`` (the formula above, with the given
+tangents instead of Catmull-Rom's). Rotations use the same formula on the quaternion's four
+components, then divide by the length (glTF 2.0, Appendix C); the keys are not aligned,
+since their tangents are relative to them as stored.
 """
 
 from __future__ import annotations
@@ -44,6 +53,8 @@ from __future__ import annotations
 import numpy as np
 
 INTERPOLATIONS = ("linear", "step", "smooth", "cubic")
+#: interpolations whose keys carry their own in- and out-tangents (Track(tangents=...))
+TANGENT_INTERPOLATIONS = ("cubicspline",)
 LOOPS = ("hold", "repeat", "pingpong")
 
 
@@ -122,6 +133,29 @@ def sample_vectors(
         tangents = catmull_rom_tangents(times, values)
     dt = float(times[i + 1] - times[i])
     return hermite(values[i], values[i + 1], tangents[i], tangents[i + 1], dt, u)
+
+
+def sample_spline(
+    times: np.ndarray,
+    values: np.ndarray,
+    in_tangents: np.ndarray,
+    out_tangents: np.ndarray,
+    time: float,
+    unit: bool = False,
+) -> np.ndarray:
+    """Value at ``time`` (already looped) of keys with given tangents (``"cubicspline"``);
+    ``unit`` divides the result by its length (quaternions)."""
+    segment = find_segment(times, time)
+    if segment is None:
+        value = values[end_key_index(times, time)].copy()
+    else:
+        i, u = segment
+        dt = float(times[i + 1] - times[i])
+        value = hermite(values[i], values[i + 1], out_tangents[i], in_tangents[i + 1], dt, u)
+    if unit:
+        length = float(np.linalg.norm(value))
+        value = value / length if length > 1e-300 else values[segment[0] if segment else 0]
+    return value
 
 
 # -- rotations -------------------------------------------------------------------------------

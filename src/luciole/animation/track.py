@@ -33,13 +33,19 @@ class Track:
         One value per key, shaped like the property's current value: a number for a scalar
         property, ``d`` numbers for a vector (a single number is broadcast, as the colour
         setters do), a quaternion ``(x, y, z, w)`` for a rotation (normalized here).
-    interpolation : {"linear", "step", "smooth", "cubic"}, default "linear"
+    interpolation : {"linear", "step", "smooth", "cubic", "cubicspline"}, default "linear"
         See :mod:`luciole.animation.interpolation`; ``"cubic"`` is ``"smooth"``. For rotations
-        ``"linear"`` is slerp on the shorter arc and ``"smooth"`` is squad.
+        ``"linear"`` is slerp on the shorter arc and ``"smooth"`` is squad. ``"cubicspline"``
+        (glTF's CUBICSPLINE) is a Hermite spline through the keys with the ``tangents``
+        given.
     loop : {"hold", "repeat", "pingpong"}, default "hold"
         What happens after the last key; before the first key the first value applies.
     name : str, optional
         Used in error messages; default ``"<object name or class>.<property>"``.
+    tangents : (in_tangents, out_tangents), optional
+        Each shaped like ``values`` (one per key, per second): the derivative arriving at and
+        leaving each key, for ``interpolation="cubicspline"`` (and kept, unused, by the other
+        interpolations). A track with tangents takes no more keys through :meth:`add_key`.
 
     Raises
     ------
@@ -59,14 +65,18 @@ class Track:
         loop: str = "hold",
         *,
         name: str | None = None,
+        tangents=None,
     ):
         self._target = target
         self._spec: PropertySpec = resolve_property(target, canonical_property(target, property))
         self._name = name
-        self.interpolation = interpolation
+        self._tangents_given = None
         self.loop = loop
         keys = self._check_keys(times, values)
         self._set_keys(*keys)
+        if tangents is not None:
+            self._tangents_given = self._check_tangents(tangents)
+        self.interpolation = interpolation
 
     def __repr__(self) -> str:
         return f"<Track {self.name!r}: {len(self)} keys, {self._interpolation}, loop={self._loop}>"
@@ -121,12 +131,26 @@ class Track:
 
     @interpolation.setter
     def interpolation(self, value: str) -> None:
-        if value not in interp.INTERPOLATIONS:
+        known = interp.INTERPOLATIONS + interp.TANGENT_INTERPOLATIONS
+        if value not in known:
             raise AnimationError(
                 f"track '{self.name}': unknown interpolation {value!r}; "
-                f"expected one of {', '.join(interp.INTERPOLATIONS)}"
+                f"expected one of {', '.join(known)}"
+            )
+        if value in interp.TANGENT_INTERPOLATIONS and self._tangents_given is None:
+            raise AnimationError(
+                f"track '{self.name}': interpolation {value!r} needs the keys' tangents "
+                "(Track(..., tangents=(in_tangents, out_tangents)))"
             )
         self._interpolation = _INTERPOLATION_ALIASES.get(value, value)
+
+    @property
+    def tangents(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The keys' ``(in_tangents, out_tangents)`` (copies), or None when not given."""
+        if self._tangents_given is None:
+            return None
+        return tuple(t[:, 0].copy() if self.kind == "scalar" else t.copy()
+                     for t in self._tangents_given)  # fmt: skip
 
     @property
     def loop(self) -> str:
@@ -153,6 +177,11 @@ class Track:
         if not self._derived:
             self._derive()
         local = interp.loop_time(self._times, time, self._loop)
+        if self._interpolation in interp.TANGENT_INTERPOLATIONS:
+            in_tangents, out_tangents = self._tangents_given
+            value = interp.sample_spline(self._times, self._values, in_tangents, out_tangents,
+                                         local, unit=self.kind == "rotation")  # fmt: skip
+            return float(value[0]) if self.kind == "scalar" else value
         if self.kind == "rotation":
             return interp.sample_rotations(
                 self._times, self._aligned, local, self._interpolation, self._controls
@@ -187,6 +216,11 @@ class Track:
         n keys one by one is O(n), not O(n^2)); the derived tangents are computed once, when
         the track is next evaluated.
         """
+        if self._tangents_given is not None:
+            raise AnimationError(
+                f"track '{self.name}': its keys carry tangents; build a new Track with all "
+                "the keys and tangents instead of adding one"
+            )
         time, stored = self.check_key(time, value)
         count = len(self._times)
         if count and time < self._times[-1]:
@@ -255,6 +289,33 @@ class Track:
         ]
         array = np.array(stored, dtype=np.float64).reshape(len(times), self._spec.size)
         return times, array
+
+    def _check_tangents(self, tangents) -> tuple[np.ndarray, np.ndarray]:
+        try:
+            in_tangents, out_tangents = tangents
+        except (TypeError, ValueError):
+            raise AnimationError(
+                f"track '{self.name}': tangents: expected (in_tangents, out_tangents)"
+            ) from None
+        checked = []
+        for label, given in (("in_tangents", in_tangents), ("out_tangents", out_tangents)):
+            try:
+                array = np.asarray(given, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise AnimationError(
+                    f"track '{self.name}': {label} must be numbers, got {given!r}"
+                ) from None
+            if array.ndim == 1 and self.kind == "scalar":
+                array = array.reshape(-1, 1)
+            if array.shape != self._values.shape:
+                raise AnimationError(
+                    f"track '{self.name}': {label} has shape {np.shape(given)}; expected one "
+                    f"per key shaped like the values ({len(self)} keys of {self._spec.size})"
+                )
+            if not np.all(np.isfinite(array)):
+                raise AnimationError(f"track '{self.name}': {label} holds NaN or infinity")
+            checked.append(array)
+        return checked[0], checked[1]
 
     def _check_value(self, index: int, time: float, value) -> np.ndarray:
         spec = self._spec

@@ -1,0 +1,1 @@
+"""Files in and out: scene files (TOML, Python scripts, glTF), images, video."""

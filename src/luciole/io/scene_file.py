@@ -78,7 +78,7 @@ import numpy as np
 from pydantic import TypeAdapter
 from pydantic import ValidationError as PydanticValidationError
 
-from luciole.errors import LucioleError, SceneFileError
+from luciole.errors import LucioleError, SceneFileError, ValidationError
 from luciole.io import scene_schema as schema
 from luciole.io.scene_build import BuildContext, scene_file_error
 from luciole.scene import Camera, Scene
@@ -209,13 +209,16 @@ class LoadedScene:
         return attributed
 
 
-def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FILE_BYTES
-               ) -> LoadedScene:  # fmt: skip
+def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FILE_BYTES,
+               **gltf_options) -> LoadedScene:  # fmt: skip
     """Read, validate and build the scene file at ``path`` (UTF-8 TOML).
 
     ``max_bytes`` (default :data:`MAX_SCENE_FILE_BYTES`, 10 MB; None: no limit) refuses
     larger files before reading them. A ``.py`` path is a Python scene script, run and
-    loaded by :func:`luciole.io.scene_script.load_script`.
+    loaded by :func:`luciole.io.scene_script.load_script`; a ``.gltf`` or ``.glb`` path is
+    a glTF scene (:func:`load_gltf_scene`, which takes ``gltf_options``: ``scene``,
+    ``camera``, ``animation``, ``loop``, ``default_lights``; ``max_bytes`` does not apply).
+    ``lc.load_scene_file`` is this function.
 
     >>> loaded = lc.load_scene("examples/exercise5.toml")  # doctest: +SKIP
     >>> loaded.scene, loaded.camera, loaded.size, loaded.duration  # doctest: +SKIP
@@ -240,6 +243,13 @@ def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FIL
         from luciole.io.scene_script import load_script
 
         return load_script(path)
+    if Path(name).suffix.lower() in GLTF_SUFFIXES:
+        return load_gltf_scene(path, **gltf_options)
+    if gltf_options:
+        raise ValidationError(
+            f"{name}: {', '.join(sorted(gltf_options))}: options of glTF files (.gltf, .glb), "
+            "not of scene files"
+        )
     try:
         size = Path(path).stat().st_size
         if max_bytes is not None and size > max_bytes:
@@ -259,6 +269,34 @@ def load_scene(path: str | os.PathLike, *, max_bytes: int | None = MAX_SCENE_FIL
         line = data[: exc.start].count(b"\n") + 1
         raise SceneFileError(f"{name}:{line}: not UTF-8 text (TOML files are UTF-8)") from None
     return loads_scene(text, path=path)
+
+
+#: File suffixes :func:`load_scene` reads as glTF
+GLTF_SUFFIXES = (".gltf", ".glb")
+#: MSAA samples of a glTF scene rendered through :func:`load_scene` (three.js's viewer
+#: antialiases too)
+GLTF_SAMPLES = 4
+
+
+def load_gltf_scene(path: str | os.PathLike, **options) -> LoadedScene:
+    """A glTF or GLB file as a :class:`LoadedScene`, rendered as three.js's glTF viewer shows
+    it: with its first camera or a default one framing the model, its default size (640
+    wide, the camera's aspect), 4x MSAA and sRGB output (glTF colours are linear).
+
+    ``options`` go to :func:`luciole.io.gltf.load_gltf` (``scene``, ``camera``,
+    ``animation``, ``loop``, ``default_lights``).
+
+    Raises
+    ------
+    ResourceError, ValidationError
+        As :func:`luciole.io.gltf.load_gltf`, naming the file.
+    """
+    from luciole.io.gltf import load_gltf
+
+    model = load_gltf(path, **options)
+    width, height = model.size
+    return LoadedScene(model.scene, model.camera, width, height, GLTF_SAMPLES, Path(path),
+                       "srgb")  # fmt: skip
 
 
 def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene:

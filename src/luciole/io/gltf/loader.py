@@ -1,0 +1,318 @@
+"""``load_gltf``: a glTF 2.0 / GLB file as a luciole scene (hierarchy, meshes, materials,
+cameras, lights, animations)."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.io.gltf import animations as gltf_animations
+from luciole.io.gltf.cameras import build_camera, framing_camera, headlight
+from luciole.io.gltf.document import Document
+from luciole.io.gltf.lights import build_light, node_light
+from luciole.io.gltf.materials import MaterialReader
+from luciole.io.gltf.meshes import read_mesh
+from luciole.lights import Light
+from luciole.materials import PhongMaterial
+from luciole.scene import Camera, Mesh, Node, Scene
+
+#: three.js's glTF viewer background, #191919, as linear RGB
+BACKGROUND = (0.0097, 0.0097, 0.0097)
+DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
+
+
+@dataclass
+class GltfScene:
+    """What :func:`load_gltf` read.
+
+    Attributes
+    ----------
+    scene : Scene
+        The file's scene: one luciole node per glTF node, parented as in the file. A node
+        with exactly one thing on it (a mesh of one primitive, a camera or a light) *is*
+        that :class:`Mesh`, :class:`Camera` or light, named after the node; a node with
+        several (or a mesh of several primitives) is a :class:`Node` with them as children.
+    camera : Camera
+        The camera to render with (see :func:`load_gltf`'s ``camera``); also ``scene.camera``.
+    nodes : list
+        The luciole object of each glTF node, by index (None for nodes of other scenes).
+    cameras, lights : list
+        The file's cameras and ``KHR_lights_punctual`` lights as placed in the scene, in node
+        order (a camera used by two nodes appears twice).
+    materials : list of PhongMaterial
+        Each glTF material, by index (meshes share them).
+    animations : list of luciole.io.gltf.animations.Animation
+        The animations applied: name, duration and tracks.
+    size : (int, int)
+        A default image size: 640 wide, the height from the camera's aspect ratio.
+    path : Path
+    """
+
+    scene: Scene
+    camera: Camera
+    path: Path
+    nodes: list = field(default_factory=list)
+    cameras: list = field(default_factory=list)
+    lights: list = field(default_factory=list)
+    materials: list = field(default_factory=list)
+    animations: list = field(default_factory=list)
+    size: tuple[int, int] = (DEFAULT_WIDTH, DEFAULT_HEIGHT)
+
+    @property
+    def duration(self) -> float:
+        """The longest applied animation, in seconds (0 without animations)."""
+        return max((a.duration for a in self.animations), default=0.0)
+
+
+def load_gltf(
+    path: str | os.PathLike,
+    *,
+    scene: int | str | None = None,
+    camera=None,
+    animation="all",
+    loop: bool = True,
+    default_lights: bool = True,
+) -> GltfScene:
+    """Read a ``.gltf`` or ``.glb`` file as a luciole scene.
+
+    Parameters
+    ----------
+    path : path-like
+        The file; ``.bin`` buffers and images are read relative to it.
+    scene : int, str or None
+        Which of the file's scenes (index or name); None: the file's ``scene``, else its
+        first, else every root node.
+    camera : None, "default", int or str
+        None: the file's first camera (in node order), or the default camera when it has
+        none; ``"default"``: always the default camera, placed as three.js's glTF viewer
+        frames a model (see :func:`luciole.io.gltf.cameras.framing_camera`); an index into
+        :attr:`GltfScene.cameras` or a camera's name.
+    animation : "all", None, int or str
+        Which animations become tracks: all of them (default), none, or one by index or
+        name. (three.js's glTF viewer starts only the first: ``animation=0``.)
+    loop : bool, default True
+        Every animation repeats, each at its own length, as in three.js; False holds the
+        last values.
+    default_lights : bool, default True
+        For a file without ``KHR_lights_punctual`` lights: add the viewer's default light
+        (a directional light from the camera's right-front with a little ambient, a child
+        of the camera) so the model is not black.
+
+    Returns
+    -------
+    GltfScene
+
+    Raises
+    ------
+    ResourceError
+        The file, a buffer or an image is missing, unreadable or undecodable; the file is
+        not glTF 2.0 JSON or GLB.
+    ValidationError
+        The file's content is wrong (an index out of range, an accessor reading past its
+        buffer, a required extension luciole lacks...): the message names the file and the
+        JSON path, e.g. ``model.gltf: nodes[3].mesh: index 7 is out of range``.
+    """
+    doc = Document(path)
+    builder = _Builder(doc)
+    roots = builder.roots(scene)
+    root = Scene(background=BACKGROUND, name=None)
+    for index in roots:
+        root.add(builder.node(index, f"scenes[{builder.scene_index}].nodes"))
+    taken: set = set()
+    applied = [
+        gltf_animations.build_animation(doc, i, builder.objects, taken, loop)
+        for i in gltf_animations.select_animations(doc, animation)
+    ]
+    chosen, aspect = builder.choose_camera(camera, root)
+    if chosen.parent is None:
+        root.add(chosen)
+    if default_lights and not builder.lights:
+        chosen.add(headlight())
+    root.camera = chosen
+    height = DEFAULT_HEIGHT if aspect is None else max(1, round(DEFAULT_WIDTH / aspect))
+    nodes = [builder.objects.get(i) for i in range(len(doc.gltf.nodes or []))]
+    materials = [
+        builder.materials.material(i, "materials").material
+        for i in range(len(doc.gltf.materials or []))
+    ]
+    return GltfScene(
+        root,
+        chosen,
+        doc.path,
+        nodes,
+        builder.cameras,
+        builder.lights,
+        materials,
+        applied,
+        (DEFAULT_WIDTH, height),
+    )
+
+
+class _Builder:
+    """Creates the luciole objects of one document, each glTF node once."""
+
+    def __init__(self, doc: Document):
+        self.doc = doc
+        self.materials = MaterialReader(doc)
+        self.objects: dict[int, Node] = {}
+        self.cameras: list[Camera] = []
+        self.lights: list[Light] = []
+        self._aspects: dict[int, float | None] = {}
+        self._meshes: dict[int, list] = {}
+        self.scene_index = None
+
+    def roots(self, which) -> list[int]:
+        doc = self.doc
+        scenes = doc.gltf.scenes or []
+        if which is None:
+            index = doc.gltf.scene if doc.gltf.scene is not None else (0 if scenes else None)
+        elif isinstance(which, str):
+            names = [s.name for s in scenes]
+            if which not in names:
+                known = ", ".join(repr(n) for n in names if n) or "none with a name"
+                raise doc.error("scenes", f"no scene named {which!r} (the file has: {known})")
+            index = names.index(which)
+        else:
+            index = which
+        if index is None:  # no scenes: every node that is nobody's child
+            children = {c for n in doc.gltf.nodes or [] for c in n.children or []}
+            self.scene_index = "-"
+            return [i for i in range(len(doc.gltf.nodes or [])) if i not in children]
+        spec = doc.item("scenes", index, "scene")
+        self.scene_index = index
+        return list(spec.nodes or [])
+
+    def node(self, index, where: str) -> Node:
+        """The luciole object for ``nodes[index]`` and its subtree."""
+        doc = self.doc
+        doc.item("nodes", index, where)
+        top = None
+        stack = [(index, None, where)]
+        while stack:
+            i, parent, here = stack.pop()
+            spec = doc.item("nodes", i, here)
+            if i in self.objects:
+                raise doc.error(
+                    here,
+                    f"nodes[{i}] appears twice in the hierarchy (a node has "
+                    "one parent, and no node is its own ancestor)",
+                )
+            obj = self._object(i, spec)
+            self.objects[i] = obj
+            if parent is None:
+                top = obj
+            else:
+                parent.add(obj)
+            children = spec.children or []
+            stack.extend((c, obj, f"nodes[{i}].children") for c in reversed(children))
+        return top
+
+    def _object(self, i: int, spec) -> Node:
+        doc, where = self.doc, f"nodes[{i}]"
+        parts: list[Node] = []
+        if spec.mesh is not None:
+            for primitive in self._mesh(spec.mesh, f"{where}.mesh"):
+                mapped = self.materials.material(
+                    primitive.material, f"meshes[{spec.mesh}].primitives"
+                )
+                mesh = Mesh(primitive.geometry, mapped.material, name=primitive.geometry.name)
+                mesh.visible = mapped.visible
+                parts.append(mesh)
+        if spec.skin is not None:
+            doc.warn(where, "skins are not supported; the mesh is drawn in its bind pose")
+        if spec.camera is not None:
+            camera, aspect = build_camera(doc, spec.camera, f"{where}.camera")
+            self._aspects[id(camera)] = aspect
+            self.cameras.append(camera)
+            parts.append(camera)
+        light = node_light(doc, spec, where)
+        if light is not None:
+            parts.append(build_light(doc, light))
+            self.lights.append(parts[-1])
+        if len(parts) == 1:
+            obj = parts[0]
+            obj.name = spec.name or obj.name
+        else:
+            obj = Node(spec.name)
+            if parts:
+                obj.add(*parts)
+        _place(doc, obj, spec, where)
+        return obj
+
+    def _mesh(self, index, where):
+        if index not in self._meshes:
+            self._meshes[index] = read_mesh(self.doc, index, where)
+        return self._meshes[index]
+
+    def choose_camera(self, which, root: Scene) -> tuple[Camera, float | None]:
+        doc = self.doc
+        if which is None and self.cameras:
+            which = 0
+        if which is None or which == "default":
+            center, size = _bounds(root)
+            return framing_camera(center, size), None
+        if isinstance(which, str):
+            named = [c for c in self.cameras if c.name == which]
+            if not named:
+                known = ", ".join(repr(c.name) for c in self.cameras if c.name) or "none named"
+                raise doc.error("cameras", f"no camera named {which!r} in the scene ({known})")
+            chosen = named[0]
+        elif isinstance(which, int) and not isinstance(which, bool):
+            if not 0 <= which < len(self.cameras):
+                raise doc.error(
+                    "cameras", f"no camera {which}: the scene places {len(self.cameras)}"
+                )
+            chosen = self.cameras[which]
+        else:
+            raise ValidationError(
+                f"camera: expected None, 'default', an index or a name, got {which!r}"
+            )
+        return chosen, self._aspects.get(id(chosen))
+
+
+def _place(doc: Document, obj: Node, spec, where: str) -> None:
+    """Give ``obj`` the node's ``matrix`` or ``translation`` / ``rotation`` / ``scale``."""
+    try:
+        if spec.matrix is not None:
+            values = np.asarray(spec.matrix, np.float64)
+            if values.shape != (16,):
+                raise ValidationError(f"expected 16 numbers, got {spec.matrix!r}")
+            obj.matrix = values.reshape(4, 4).T  # glTF stores matrices column by column
+            return
+        if spec.translation is not None:
+            obj.translation = spec.translation
+        if spec.rotation is not None:
+            obj.rotation = spec.rotation
+        if spec.scale is not None:
+            obj.scale = gltf_animations._nonzero_scale(np.asarray(spec.scale, np.float64))
+    except (ValidationError, TypeError, ValueError) as exc:
+        key = "matrix" if spec.matrix is not None else "translation/rotation/scale"
+        raise doc.error(f"{where}.{key}", str(exc)) from None
+
+
+def _bounds(root: Scene) -> tuple[np.ndarray, float]:
+    """Centre and diagonal of the axis-aligned box around every mesh, as placed now."""
+    corners = []
+    for mesh in root.meshes():
+        low, high = mesh.geometry.bounds
+        box = np.array(
+            [
+                [x, y, z, 1.0]
+                for x in (low[0], high[0])
+                for y in (low[1], high[1])
+                for z in (low[2], high[2])
+            ]
+        )
+        corners.append((box @ mesh.geometry_world_matrix.T)[:, :3])
+    if not corners:
+        return np.zeros(3), 2.0
+    points = np.concatenate(corners)
+    low, high = points.min(axis=0), points.max(axis=0)
+    return (low + high) / 2.0, float(np.linalg.norm(high - low))
+
+
+__all__ = ["GltfScene", "PhongMaterial", "load_gltf"]

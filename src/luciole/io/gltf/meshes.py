@@ -1,0 +1,142 @@
+"""glTF mesh primitives as luciole geometries (positions, normals, uvs, tangents, indices)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.geometry.geometry import Geometry, vertex_normals
+from luciole.io.gltf.accessors import read_accessor
+from luciole.io.gltf.document import Document
+
+TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN = 4, 5, 6
+_MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP"}
+
+
+@dataclass
+class Primitive:
+    """One drawable part of a glTF mesh: its geometry and the index of its material."""
+
+    geometry: Geometry
+    material: int | None
+    tangents: np.ndarray | None  # (N, 4) xyz + handedness w, from the file's TANGENT
+
+
+def read_mesh(doc: Document, index: int, where: str) -> list[Primitive]:
+    """The triangle primitives of ``meshes[index]`` (points and lines are skipped, with a
+    :class:`~luciole.io.gltf.document.GltfWarning`)."""
+    mesh = doc.item("meshes", index, where)
+    label = mesh.name or f"mesh{index}"
+    primitives = mesh.primitives or []
+    if not primitives:
+        raise doc.error(f"meshes[{index}]", "a mesh needs at least one primitive")
+    parts = []
+    for number, primitive in enumerate(primitives):
+        name = label if len(primitives) == 1 else f"{label}.{number}"
+        part = _read_primitive(doc, primitive, f"meshes[{index}].primitives[{number}]", name)
+        if part is not None:
+            parts.append(part)
+    return parts
+
+
+def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitive | None:
+    mode = TRIANGLES if primitive.mode is None else primitive.mode
+    if mode in _MODE_NAMES:
+        doc.warn(where, f"{_MODE_NAMES[mode]} primitives are not drawn (luciole draws triangles)")
+        return None
+    if mode not in (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN):
+        raise doc.error(f"{where}.mode", f"unknown primitive mode {mode!r}")
+    attributes = primitive.attributes
+    _warn_unsupported(doc, primitive, attributes, where)
+    at = f"{where}.attributes"
+    if getattr(attributes, "POSITION", None) is None:
+        raise doc.error(at, "a primitive needs a POSITION attribute")
+    positions = read_accessor(doc, attributes.POSITION, f"{at}.POSITION", types=("VEC3",))
+    count = len(positions)
+    triangles = _triangles(doc, primitive, mode, count, where)
+    if len(triangles) == 0:
+        return None
+    normals = _optional(doc, attributes, "NORMAL", ("VEC3",), count, at)
+    uvs = _optional(doc, attributes, "TEXCOORD_0", ("VEC2",), count, at)
+    tangents = _optional(doc, attributes, "TANGENT", ("VEC4",), count, at)
+    if uvs is not None:
+        uvs = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1]])  # glTF's v runs down the image
+    if normals is None:  # the specification asks for flat normals
+        corners = triangles.reshape(-1)
+        positions, triangles = positions[corners], np.arange(len(corners)).reshape(-1, 3)
+        uvs = None if uvs is None else uvs[corners]
+        tangents = None if tangents is None else tangents[corners]
+        normals = np.repeat(_face_normals(positions, triangles), 3, axis=0)
+    else:
+        normals = _unit_normals(positions, triangles, normals)
+    try:
+        geometry = Geometry(positions, normals, uvs, triangles, name=name)
+    except ValidationError as exc:
+        raise doc.error(where, f"invalid mesh data ({exc})") from None
+    return Primitive(geometry, primitive.material, tangents)
+
+
+def _optional(doc, attributes, name, types, count, at) -> np.ndarray | None:
+    index = getattr(attributes, name, None)
+    if index is None:
+        return None
+    values = read_accessor(doc, index, f"{at}.{name}", types=types)
+    if len(values) != count:
+        raise doc.error(f"{at}.{name}", f"{len(values)} values for {count} vertices")
+    return values
+
+
+def _triangles(doc, primitive, mode, count, where) -> np.ndarray:
+    if primitive.indices is None:
+        indices = np.arange(count, dtype=np.int64)
+    else:
+        values = read_accessor(doc, primitive.indices, f"{where}.indices", types=("SCALAR",))
+        if values.dtype.kind == "f":
+            raise doc.error(f"{where}.indices", "indices must be unsigned integers, not floats")
+        indices = values[:, 0]
+        if len(indices) and (indices.min() < 0 or indices.max() >= count):
+            bad = int(indices.max() if indices.max() >= count else indices.min())
+            raise doc.error(
+                f"{where}.indices",
+                f"vertex index {bad} is out of range: the primitive has {count} vertices",
+            )
+    if mode == TRIANGLES:
+        usable = len(indices) - len(indices) % 3
+        return indices[:usable].reshape(-1, 3)
+    if len(indices) < 3:
+        return np.zeros((0, 3), np.int64)
+    k = np.arange(len(indices) - 2)
+    if mode == TRIANGLE_STRIP:  # every other triangle reversed, so all stay counter-clockwise
+        even = (k % 2) == 0
+        a, b = np.where(even, k, k + 1), np.where(even, k + 1, k)
+        return np.column_stack([indices[a], indices[b], indices[k + 2]])
+    return np.column_stack([np.full(len(k), indices[0]), indices[k + 1], indices[k + 2]])
+
+
+def _face_normals(positions, triangles) -> np.ndarray:
+    a, b, c = (positions[triangles[:, i]] for i in range(3))
+    normal = np.cross(b - a, c - a)
+    length = np.linalg.norm(normal, axis=1, keepdims=True)
+    return np.where(length > 0, normal / np.where(length > 0, length, 1.0), (0.0, 0.0, 1.0))
+
+
+def _unit_normals(positions, triangles, normals) -> np.ndarray:
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    usable = np.isfinite(length) & (length > 1e-12)
+    if usable.all():
+        return normals / length
+    computed = vertex_normals(positions, triangles)
+    return np.where(usable, normals / np.where(usable, length, 1.0), computed)
+
+
+def _warn_unsupported(doc, primitive, attributes, where) -> None:
+    names = set(vars(attributes)) if attributes is not None else set()
+    present = {n for n in names if getattr(attributes, n, None) is not None}
+    if any(n.startswith("COLOR_") for n in present):
+        doc.warn(where, "vertex colours (COLOR_0) are ignored")
+    if any(n.startswith(("JOINTS_", "WEIGHTS_")) for n in present):
+        doc.warn(where, "skinning (JOINTS_0/WEIGHTS_0) is not supported; drawn in its bind pose")
+    if primitive.targets:
+        doc.warn(where, "morph targets are not supported; drawn without them")
