@@ -32,7 +32,7 @@ def _png_path(value: Path | None) -> Path | None:
 def render(
     scene_file: Annotated[
         Path, typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file (.toml) or Python scene script (.py) to render.")
+                       help="Scene file: .toml, .py scene script, .gltf or .glb.")
     ],
     output: Annotated[
         Path | None,
@@ -57,7 +57,7 @@ def render(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
 ) -> None:  # fmt: skip
-    """Render SCENE (a .toml scene file or a .py scene script) headless and write a PNG.
+    """Render SCENE (a .toml scene file, .py scene script or .gltf/.glb) headless and write a PNG.
 
     With --outputs, NAME_depth.npy, NAME_normal.npy, NAME_id.png (16-bit) and
     NAME_position.npy are written beside NAME.png.

@@ -87,7 +87,7 @@ def video(
     scene_file: Annotated[
         Path,
         typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file (.toml) or Python scene script (.py) to animate."),
+                       help="Scene file: .toml, .py scene script, .gltf or .glb."),
     ],
     output: Annotated[
         str | None,  # a str, not a Path: "take.2/" keeps the slash that makes it a folder

@@ -20,7 +20,7 @@ from luciole.cli.common import (
 def view(
     scene_file: Annotated[
         Path, typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file (.toml) or Python scene script (.py) to view.")
+                       help="Scene file: .toml, .py scene script, .gltf or .glb.")
     ],
     size: Annotated[
         str | None,

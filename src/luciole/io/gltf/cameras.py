@@ -46,7 +46,7 @@ def build_camera(doc: Document, index: int, where: str) -> tuple[Camera, float |
                 else _positive(doc, p.aspectRatio, f"{here}.aspectRatio")
             )
             camera = PerspectiveCamera(
-                math.degrees(yfov), target=None, near=near, far=far, name=name
+                math.degrees(yfov), position=(0, 0, 0), target=None, near=near, far=far, name=name
             )
             return camera, aspect
         if spec.type == "orthographic" and spec.orthographic is not None:
@@ -59,7 +59,9 @@ def build_camera(doc: Document, index: int, where: str) -> tuple[Camera, float |
             if near is None or near < 0:
                 raise doc.error(f"{here}.orthographic.znear", f"expected >= 0, got {o.znear!r}")
             near = max(float(near), far * 1e-7)  # luciole's near plane must be > 0
-            camera = OrthographicCamera(2.0 * ymag, target=None, near=near, far=far, name=name)
+            camera = OrthographicCamera(
+                2.0 * ymag, position=(0, 0, 0), target=None, near=near, far=far, name=name
+            )
             return camera, xmag / ymag
     except ValidationError as exc:
         if str(exc).startswith(doc.name):

@@ -162,6 +162,7 @@ class _Builder:
         self.cameras: list[Camera] = []
         self.lights: list[Light] = []
         self._aspects: dict[int, float | None] = {}
+        self._camera_names: dict[int, str | None] = {}
         self._meshes: dict[int, list] = {}
         self.scene_index = None
 
@@ -227,6 +228,7 @@ class _Builder:
         if spec.camera is not None:
             camera, aspect = build_camera(doc, spec.camera, f"{where}.camera")
             self._aspects[id(camera)] = aspect
+            self._camera_names[id(camera)] = camera.name  # the node's name may replace it
             self.cameras.append(camera)
             parts.append(camera)
         light = node_light(doc, spec, where)
@@ -256,7 +258,7 @@ class _Builder:
             center, size = _bounds(root)
             return framing_camera(center, size), None
         if isinstance(which, str):
-            named = [c for c in self.cameras if c.name == which]
+            named = [c for c in self.cameras if which in (c.name, self._camera_names.get(id(c)))]
             if not named:
                 known = ", ".join(repr(c.name) for c in self.cameras if c.name) or "none named"
                 raise doc.error("cameras", f"no camera named {which!r} in the scene ({known})")

@@ -108,10 +108,10 @@ def _triangles(doc, primitive, mode, count, where) -> np.ndarray:
     if len(indices) < 3:
         return np.zeros((0, 3), np.int64)
     k = np.arange(len(indices) - 2)
-    if mode == TRIANGLE_STRIP:  # every other triangle reversed, so all stay counter-clockwise
-        even = (k % 2) == 0
-        a, b = np.where(even, k, k + 1), np.where(even, k + 1, k)
-        return np.column_stack([indices[a], indices[b], indices[k + 2]])
+    if mode == TRIANGLE_STRIP:  # glTF: {v_k, v_k+(1+k%2), v_k+(2-k%2)}, all counter-clockwise
+        odd = k % 2
+        return np.column_stack([indices[k], indices[k + 1 + odd], indices[k + 2 - odd]])
+    # a fan: {v_k+1, v_k+2, v_0}, here rotated to start at v_0 (the same triangle)
     return np.column_stack([np.full(len(k), indices[0]), indices[k + 1], indices[k + 2]])
 
 
