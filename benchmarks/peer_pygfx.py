@@ -199,6 +199,10 @@ class PygfxPeer:
             colour, intensity = colour_and_intensity(ambient)
             root.add(gfx.AmbientLight(gfx.Color.from_physical(*colour), intensity))
 
+    def set_camera_pose(self, pose) -> None:
+        """Move the camera to the world matrix ``pose`` (view -> world), as a viewer would."""
+        self._camera.local.matrix = np.asarray(pose, np.float64)
+
     def render(self) -> np.ndarray:
         """Render and read back: (H, W, 3) uint8, row 0 at the top (sRGB-encoded)."""
         image = np.asarray(self._canvas.draw())

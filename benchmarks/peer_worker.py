@@ -7,7 +7,9 @@ Reads pickled ``(command, argument)`` pairs on stdin and answers each with a pic
 a one-line reason). The libraries' own prints go to stderr, never into the replies.
 
 Commands: ``load`` (a :class:`peer_scene.PeerScene`), ``render`` (-> the image), ``time``
-(a frame count -> ms of each frame, render + read-back), ``close``. The first reply,
+(a frame count -> ms of each frame, render + read-back), ``poses`` (a list of 4x4 camera
+world matrices -> ms of one frame from each, the camera moved before it; peers with
+``set_camera_pose``), ``close``. The first reply,
 unasked, is the peer's library version and device, or why it could not start.
 """
 
@@ -23,7 +25,7 @@ def serve(name: str, width: int, height: int, replies, requests) -> None:
         pickle.dump((status, value), replies, protocol=pickle.HIGHEST_PROTOCOL)
         replies.flush()
 
-    from peers import PEERS, one_line, peer_class, peer_info, time_frames
+    from peers import PEERS, one_line, peer_class, peer_info, time_frames, time_poses
 
     reason = PEERS[name]()
     if reason:
@@ -48,6 +50,8 @@ def serve(name: str, width: int, height: int, replies, requests) -> None:
                 value = peer.render()
             elif command == "time":
                 value = time_frames(peer.render, argument)
+            elif command == "poses":
+                value = time_poses(peer, argument)
             else:
                 raise ValueError(f"unknown command {command!r}")
         except Exception as error:

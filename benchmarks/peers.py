@@ -225,6 +225,10 @@ class PeerProcess:
         """Milliseconds of each of ``frames`` frames (render + read-back), in the worker."""
         return self._call("time", int(frames))
 
+    def time_poses(self, poses) -> list[float]:
+        """Milliseconds of one frame from each camera world matrix of ``poses``."""
+        return self._call("poses", [np.asarray(p, np.float64) for p in poses])
+
     def release(self) -> None:
         if self._process.poll() is None:
             try:
@@ -274,6 +278,9 @@ class InProcessPeer:
     def time_frames(self, frames: int) -> list[float]:
         return time_frames(self._peer.render, frames)
 
+    def time_poses(self, poses) -> list[float]:
+        return time_poses(self._peer, poses)
+
     def release(self) -> None:
         self._peer.release()
 
@@ -298,6 +305,20 @@ def time_frames(render, frames: int) -> list[float]:
     for _ in range(frames):
         start = time.perf_counter()
         render()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return times
+
+
+def time_poses(peer, poses) -> list[float]:
+    """Milliseconds of one frame from each camera world matrix in ``poses`` (the move is
+    inside the timed frame, as in luciole's own camera-moving rows)."""
+    if not hasattr(peer, "set_camera_pose"):
+        raise PeerUnavailableError(f"{peer.name}: cannot move its camera")
+    times = []
+    for pose in poses:
+        start = time.perf_counter()
+        peer.set_camera_pose(pose)
+        peer.render()
         times.append((time.perf_counter() - start) * 1000.0)
     return times
 

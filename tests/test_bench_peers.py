@@ -17,6 +17,7 @@ import luciole as lc
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
 
 from peer_scene import describe_frame  # noqa: E402
+from peer_shadows import camera_poses, time_pygfx_shadows  # noqa: E402
 from peers import PEERS, available_peers, open_peer  # noqa: E402
 
 WIDTH, HEIGHT = 64, 48
@@ -88,14 +89,23 @@ def test_pygfx_casts_the_shadows_luciole_asks_for():
     camera = lc.PerspectiveCamera(45, position=(0, 6, 7), target=(0, 0, 0))
     described = describe_frame(scene, camera, WIDTH, HEIGHT)
     assert not described.shadows and described.meshes[0].receive_shadow
+    reason = time_pygfx_shadows(scene, camera, WIDTH, HEIGHT)
+    assert "no shadow-casting light" in reason
+    scene.lights()[0].cast_shadow = True  # for the benchmark's rows below
     handle = open_peer("pygfx", described)
     try:
         images = [handle.render().astype(int)]
         described.lights[0].cast_shadow = True
         handle.load(described)
         images.append(handle.render().astype(int))
+        # The benchmark's rows (on this worker): both scenes, then the camera moving.
+        rows = time_pygfx_shadows(scene, camera, WIDTH, HEIGHT, poses=camera_poses(camera, 2),
+                                  frames=2, rounds=1, handle=handle)  # fmt: skip
     finally:
         handle.release()
+    assert list(rows) == ["unshadowed", "shadowed", "shadowed, camera moving"], rows
+    assert [len(v) for v in rows.values()] == [2, 2, 2]
+    assert all(t > 0 for v in rows.values() for t in v)
     darker = (images[0] - images[1]).max(axis=2) > 30
     assert 0.01 < darker.mean() < 0.2, darker.mean()
     rows, columns = np.nonzero(darker)
