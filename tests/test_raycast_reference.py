@@ -12,21 +12,12 @@ import luciole as lc
 from luciole.math.quaternion import quat_from_axis_angle, quat_to_matrix
 from luciole.reference.raycast import Box, Plane, Sphere, nearest_hits, pixel_hits
 from luciole.reference.raycast_shading import raycast_image, shade_hits, shadowed
+from shadow_reference_helpers import edge_band
 
 N = 160
 SPAN = 8.0  # a top view of the floor: 160 x 160 pixels over 8 x 8 units
 CENTRES = -SPAN / 2 + (np.arange(N) + 0.5) * SPAN / N
 X, Z = np.meshgrid(CENTRES, CENTRES)  # pixel (row, col) sees the floor at (X, 0, Z)
-
-
-def edge_band(labels, width: int):
-    """True within ``width`` pixels (8-neighbourhood steps) of a change of ``labels``."""
-    band = np.zeros(labels.shape, bool)
-    for dr in range(-width, width + 1):
-        for dc in range(-width, width + 1):
-            shifted = np.roll(labels, (dr, dc), axis=(0, 1))
-            band |= shifted != labels
-    return band
 
 
 def top_camera(height=10.0):
