@@ -223,7 +223,7 @@ def export_video(
     """
     fps = check_positive(fps, "fps")
     duration = default_duration(scene) if duration is None else check_positive(duration, "duration")
-    times = _FrameTimes(frame_count(fps, duration), fps, check_finite(start, "start"))
+    times = FrameTimes(frame_count(fps, duration), fps, check_finite(start, "start"))
     if readback not in READBACKS:
         raise ValidationError(f"readback: expected one of {READBACKS}, got {readback!r}")
     spec = parse_output(output)
@@ -238,35 +238,94 @@ def export_video(
                             device=device)  # fmt: skip
     try:
         if width or height:
-            _resize(renderer, width or renderer.width, height or renderer.height)
-        width, height = renderer.size
-        settings = {"width": width, "height": height, "samples": renderer.samples,
-                    "colorspace": renderer.colorspace,
-                    "fps": fps, "start": float(times[0]), "fingerprint": fingerprint}  # fmt: skip
-        began = _time.perf_counter()
-        writer = open_writer(spec.path, width, height, fps, **(writer_options or {}))
-        files = None
-        if names:
-            files = (FrameOutputFiles(writer.path, names) if isinstance(writer, PngSequenceWriter)
-                     else FrameOutputFiles.for_video(spec.path, names))  # fmt: skip
-            files.prepare()
-        done = set()
-        if isinstance(writer, PngSequenceWriter):
-            done = _resume_state(writer, settings, len(times), overwrite)
-            if files is not None:
-                done = {k for k in done if files.complete(k)}
-        todo = (k for k in range(len(times)) if k not in done)  # never a list of N frames
-        _run(renderer, scene, camera, times, todo, len(done), writer, readback, queue_size,
-             progress, files)  # fmt: skip
-        seconds = _time.perf_counter() - began
-        return ExportResult(spec.path, spec.kind, len(times), len(times) - len(done),
-                            len(done), seconds, width, height, fps)  # fmt: skip
+            resize_renderer(renderer, width or renderer.width, height or renderer.height)
+
+        def rendered(todo, _in_order, _count):
+            for k in todo:
+                renderer.draw(scene, camera, time=float(times[k]))
+                image = renderer.read_async() if readback == "pbo" else renderer.read()
+                yield (k, image, renderer.read_outputs(names)) if names else (k, image)
+
+        settings = export_settings(*renderer.size, renderer.samples, renderer.colorspace,
+                                   fps, times[0], fingerprint)  # fmt: skip
+        return export_frames(spec.path, rendered, len(times), settings, overwrite=overwrite,
+                             progress=progress, queue_size=queue_size,
+                             writer_options=writer_options, outputs=names)  # fmt: skip
     finally:
         if own_renderer:
             renderer.release()
 
 
-class _FrameTimes:
+def export_settings(width, height, samples, colorspace, fps, start, fingerprint) -> dict:
+    """The settings that decide an export's pixels, as its PNG folder's manifest records them
+    (a run with other settings does not resume there)."""
+    return {"width": int(width), "height": int(height), "samples": int(samples),
+            "colorspace": colorspace, "fps": float(fps), "start": float(start),
+            "fingerprint": fingerprint}  # fmt: skip
+
+
+def export_frames(
+    output,
+    frames: Callable,
+    count: int,
+    settings: dict,
+    *,
+    overwrite: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+    queue_size: int = 4,
+    writer_options: dict | None = None,
+    outputs: tuple[str, ...] = (),
+) -> ExportResult:
+    """Write the ``count`` frames that ``frames`` renders to ``output``, resuming a PNG sequence.
+
+    The part of :func:`export_video` that does not render, shared with the render farm
+    (:mod:`luciole.farm`): the writer, the data output files, the manifest and resume, the
+    writer thread, the progress calls and the partial file on failure are the same whoever
+    renders.
+
+    Parameters
+    ----------
+    output : str or Path
+        As for :func:`export_video`.
+    frames : callable(todo, in_order, todo_count) -> iterator of (index, image[, outputs])
+        Renders the ``todo_count`` frames of ``todo`` (an iterator of increasing indices, never
+        a list of all of them) and yields ``(k, image)``, an image being an (H, W, 3) uint8
+        array or a read handle with ``result()``, followed by the dict of the data
+        ``outputs`` when there are any. With ``in_order`` (MP4, GIF) they must come in the
+        order of ``todo``; without (PNG sequences), in any order.
+    count : int
+        Frames of the export (``N``).
+    settings : dict
+        :func:`export_settings` of the frames (``width``, ``height`` and ``fps`` also set up
+        the writer).
+    outputs : tuple of str
+        The data outputs written beside each frame (:func:`luciole.io.frame_outputs.data_names`).
+    overwrite, progress, queue_size, writer_options
+        As for :func:`export_video`.
+    """
+    spec = parse_output(output)
+    width, height, fps = settings["width"], settings["height"], settings["fps"]
+    began = _time.perf_counter()
+    writer = open_writer(spec.path, width, height, fps, **(writer_options or {}))
+    files = None
+    if outputs:
+        files = (FrameOutputFiles(writer.path, outputs) if isinstance(writer, PngSequenceWriter)
+                 else FrameOutputFiles.for_video(spec.path, outputs))  # fmt: skip
+        files.prepare()
+    done = set()
+    if isinstance(writer, PngSequenceWriter):
+        done = _resume_state(writer, settings, count, overwrite)
+        if files is not None:
+            done = {k for k in done if files.complete(k)}
+    todo = (k for k in range(count) if k not in done)  # never a list of N frames
+    rendered = frames(todo, writer.sequential, count - len(done))
+    _run(rendered, count, len(done), writer, queue_size, progress, files)
+    seconds = _time.perf_counter() - began
+    return ExportResult(spec.path, spec.kind, count, count - len(done), len(done), seconds,
+                        width, height, fps)  # fmt: skip
+
+
+class FrameTimes:
     """``start + k / fps`` for ``k < count``, computed when asked (as :func:`frame_times`)."""
 
     def __init__(self, count: int, fps: float, start: float):
@@ -279,7 +338,7 @@ class _FrameTimes:
         return self.start + k / self.fps
 
 
-def _resize(renderer, width: int, height: int) -> None:
+def resize_renderer(renderer, width: int, height: int) -> None:
     """``renderer.resize``, refusing what the driver cannot allocate with a clear message."""
     import moderngl
 
@@ -295,26 +354,21 @@ def _resize(renderer, width: int, height: int) -> None:
         raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
 
 
-def _run(renderer, scene, camera, times, todo, skipped, writer, readback, queue_size,
-         progress, files=None) -> None:  # fmt: skip
-    """The render loop (GL thread) feeding the writer thread; always closes the writer.
+def _run(frames, total, skipped, writer, queue_size, progress, files=None) -> None:
+    """Queue the frames of the iterator ``frames`` (which renders them, on this thread) to
+    the writer thread; always closes the writer.
 
     A finished MP4 or GIF is published over the target; one that stops early (an error, an
     interrupt) is not: the target keeps its previous content and the frames written so far
     go to :func:`~luciole.io.video.partial_path`, named in the error.
     """
-    total = len(times)
     pipeline = _WriterThread(writer, queue_size, files)
-    pending = None  # (index, image or read handle) drawn but not yet queued
+    pending = None  # (index, image or read handle[, outputs]) drawn but not yet queued
     finished = False
     try:
         if progress is not None:
             progress(skipped, total)
-        for k in todo:
-            renderer.draw(scene, camera, time=float(times[k]))
-            current = (k, renderer.read_async() if readback == "pbo" else renderer.read())
-            if files is not None:
-                current += (renderer.read_outputs(files.names),)
+        for current in frames:
             if pending is not None:
                 # Cleared first: a frame interrupted while being queued is never queued twice.
                 frame, pending = pending, None
