@@ -15,12 +15,14 @@ from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import (
     AnimationError,
     ContextError,
+    FarmError,
     LucioleError,
     ResourceError,
     SceneFileError,
     ShaderError,
     ValidationError,
 )
+from luciole.farm import RenderJob, render_batch  # importing imports no Dask
 from luciole.gl.renderer import Renderer, render  # importing creates no GL context
 from luciole.io.gltf import GltfScene, load_gltf
 from luciole.io.scene_file import LoadedScene, load_scene
@@ -55,6 +57,7 @@ __all__ = [
     "ContextError",
     "CubeTexture",
     "DirectionalLight",
+    "FarmError",
     "Fog",
     "GltfScene",
     "Light",
@@ -69,6 +72,7 @@ __all__ = [
     "PhongMaterial",
     "PointLight",
     "PostChain",
+    "RenderJob",
     "Renderer",
     "ResourceError",
     "Scene",
@@ -93,6 +97,7 @@ __all__ = [
     "materials",
     "math",
     "render",
+    "render_batch",
     "rotation",
     "scaling",
     "show",

@@ -49,3 +49,9 @@ class LucioleWarning(UserWarning):
 class PrecisionWarning(LucioleWarning):
     """A value the GPU can hold, but with too little precision to draw what it describes
     (a perspective camera whose far / near ratio exceeds the depth buffer's resolution)."""
+
+
+class FarmError(LucioleError):
+    """A render-farm run failed: a frame failed on a worker (the message names the frame,
+    the worker and the worker's message), the cluster could not be reached, or Dask (the
+    ``luciole[farm]`` extra) is not installed."""

@@ -39,7 +39,7 @@ from luciole.cli.common import (
     stderr,
     stdout,
 )
-from luciole.errors import LucioleError
+from luciole.errors import FarmError, LucioleError
 
 
 class _FramesPerSecond(ProgressColumn):
@@ -127,6 +127,19 @@ def video(
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="No progress bar and no summary.")
     ] = False,
+    workers: Annotated[
+        int | None,
+        typer.Option(min=1, metavar="N",
+                     help="Render on N local worker processes (a Dask LocalCluster; needs "
+                          "luciole[farm]). The files are the same as without."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(metavar="ADDRESS",
+                     help="Render on the running Dask cluster at ADDRESS "
+                          "(tcp://host:8786; needs luciole[farm]); every worker must read "
+                          "SCENE at the same path. See docs/farm.md."),
+    ] = None,
 ) -> None:  # fmt: skip
     """Render SCENE's animation (.toml or .py) to a video, a GIF or numbered PNG frames.
 
@@ -138,6 +151,13 @@ def video(
     from luciole.io.scene_file import load_scene
     from luciole.io.video import parse_output, partial_path
 
+    if workers is not None and scheduler is not None:
+        raise typer.BadParameter("give --workers or --scheduler, not both")
+    farm = workers is not None or scheduler is not None
+    if farm:
+        from luciole.farm.cluster import require_dask
+
+        require_dask("--workers" if workers is not None else "--scheduler")
     output = output or scene_file.stem + ".mp4"
     spec = parse_output(output)  # an unknown extension is reported before the scene loads
     check_not_input(spec.path, scene_file)
@@ -152,14 +172,22 @@ def video(
     try:
         if display is not None:
             display.start()
-        result = export_video(
-            loaded.scene, loaded.camera, spec.path, fps=fps, duration=duration, start=start,
-            width=width, height=height,
+        options = dict(
+            fps=fps, duration=duration, start=start, width=width, height=height,
             samples=loaded.samples if samples is None else samples,
             colorspace=colorspace.value if colorspace else loaded.colorspace,
             progress=progress, overwrite=overwrite, fingerprint=fingerprint,
             outputs=outputs, device=device,
         )  # fmt: skip
+        if farm:
+            from luciole.farm.video import export_video as export_on_farm
+
+            result = export_on_farm(scene_file, spec.path, workers=workers,
+                                    scheduler=scheduler, loaded=loaded, **options)  # fmt: skip
+        else:
+            result = export_video(loaded.scene, loaded.camera, spec.path, **options)
+    except FarmError:
+        raise
     except LucioleError as exc:
         from_file = {"samples": samples is None, "size": size is None}
         raise loaded.attribute(exc, from_file=from_file) from exc

@@ -1,0 +1,139 @@
+"""Exporting an animation on a Dask cluster: the files a serial export writes, rendered by
+worker processes (``luciole video SCENE -o OUT --workers N`` or ``--scheduler ADDRESS``).
+
+Frame ``k`` is rendered at ``start + k / fps`` by a worker exactly as the serial export
+renders it, so a PNG sequence is bit-identical to the serial one; MP4 and GIF frames are
+fed to the same writers in frame order as they arrive (at most a few tasks per worker in
+flight, their frames waiting on the workers), with the same progress calls, PNG manifest
+and resume (:func:`luciole.io.export.export_frames`). A serial and a farm run of the same
+export resume each other's PNG folders.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from luciole.farm.cluster import farm_client
+from luciole.farm.engine import FarmStats, Work, rendered
+from luciole.farm.jobs import FrameItem, RenderSettings
+from luciole.farm.scenes import file_sha256, file_source, pickled
+from luciole.io.export import (
+    ExportResult,
+    FrameTimes,
+    check_finite,
+    check_positive,
+    default_duration,
+    export_frames,
+    export_settings,
+    frame_count,
+)
+from luciole.io.video import parse_output
+
+
+def export_video(
+    scene,
+    output,
+    *,
+    camera=None,
+    client=None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    fps: float = 30.0,
+    duration: float | None = None,
+    start: float = 0.0,
+    width: int | None = None,
+    height: int | None = None,
+    samples: int | None = None,
+    colorspace: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    overwrite: bool = False,
+    fingerprint: str | None = None,
+    writer_options: dict | None = None,
+    stats: FarmStats | None = None,
+    loaded=None,
+) -> ExportResult:
+    """Render the animation of ``scene`` at ``start + k / fps`` on a cluster, write ``output``.
+
+    Parameters
+    ----------
+    scene : str, path or Scene
+        A scene file (every worker reads it at that path: see :mod:`luciole.farm.scenes`),
+        or a Scene object (sent pickled; ``camera`` then defaults to its camera).
+    output : str or Path
+        As for :func:`luciole.io.export.export_video`: ``NAME.mp4``, ``NAME.gif``, ``DIR/``
+        or ``DIR/NAME_%05d.png``.
+    client, workers, scheduler
+        Where to render (one of them; none: serially here): a ``distributed.Client``, a
+        number of local worker processes, or a scheduler address (``tcp://host:8786``).
+    fps, duration, start, progress, overwrite, writer_options
+        As for :func:`luciole.io.export.export_video`.
+    width, height, samples, colorspace : optional
+        Default the scene file's (640 x 480, 0, "linear" for a Scene object).
+    fingerprint : str, optional
+        Of the scene, for the PNG manifest; default the SHA-256 of the scene file, as
+        ``luciole video`` records it.
+    stats : FarmStats, optional
+        Filled with what the run measured (tasks, overhead, frame time, chunk size).
+    loaded : LoadedScene, optional
+        The scene file ``scene`` already loaded here (``luciole video`` has it).
+
+    Raises
+    ------
+    FarmError
+        When a frame fails on a worker (naming the frame, the worker and its message; the
+        frames written before it stay, and running the export again resumes a PNG
+        sequence), or the cluster cannot be reached.
+    """
+    from luciole.scene import Scene
+
+    is_file = not isinstance(scene, Scene)
+    if is_file:
+        from luciole.io.scene_file import load_scene
+
+        if loaded is None:  # here too: the defaults, and the file's errors before any cluster
+            loaded = load_scene(scene)
+        fingerprint = fingerprint if fingerprint is not None else file_sha256(scene)
+    width = width or (loaded.width if loaded else 640)
+    height = height or (loaded.height if loaded else 480)
+    samples = samples if samples is not None else (loaded.samples if loaded else 0)
+    colorspace = colorspace or (loaded.colorspace if loaded else "linear")
+    scene_object = loaded.scene if loaded else scene
+    fps = check_positive(fps, "fps")
+    if duration is None:
+        duration = default_duration(scene_object)
+    duration = check_positive(duration, "duration")
+    times = FrameTimes(frame_count(fps, duration), fps, check_finite(start, "start"))
+    spec = parse_output(output)
+    settings = export_settings(width, height, samples, colorspace, fps, times[0], fingerprint)
+    render_settings = RenderSettings(width, height, samples, colorspace)
+
+    with farm_client(client, workers, scheduler) as farm:
+        if farm is None:
+            from luciole.io.export import export_video as export_serially
+
+            return export_serially(
+                scene_object, loaded.camera if loaded else camera, spec.path, fps=fps,
+                duration=duration, start=start, width=width, height=height, samples=samples,
+                colorspace=colorspace, progress=progress, overwrite=overwrite,
+                fingerprint=fingerprint, writer_options=writer_options,
+            )  # fmt: skip
+        if is_file:
+            source, data = file_source(scene, fingerprint), None
+        else:
+            source, data = pickled(scene, camera)
+
+        def frames(todo, in_order: bool, count: int):
+            works = (
+                Work(source, render_settings, FrameItem(k, _label(k, times[k]), times[k]), data)
+                for k in todo
+            )
+            for item, image in rendered(farm, works, in_order=in_order, total=count,
+                                        stats=stats):  # fmt: skip
+                yield item.index, image
+
+        return export_frames(spec.path, frames, len(times), settings, overwrite=overwrite,
+                             progress=progress, writer_options=writer_options)  # fmt: skip
+
+
+def _label(k: int, time: float) -> str:
+    return f"frame {k} (t = {time:g} s)"
