@@ -69,18 +69,19 @@ def _files(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
 
 
-def _serial_frames(tmp_path) -> Path:
-    code, out = _video(EXERCISE5, "-o", f"{tmp_path}/serial/", *SIZE, "-q")
+def _serial_frames(tmp_path, *options) -> Path:
+    code, out = _video(EXERCISE5, "-o", f"{tmp_path}/serial/", *SIZE, *options, "-q")
     assert code == 0, out
     return tmp_path / "serial"
 
 
 def test_workers_2_writes_the_serial_png_sequence_and_mp4(tmp_path, client):
-    serial = _serial_frames(tmp_path)
-    code, out = _video(EXERCISE5, "-o", f"{tmp_path}/farm/", *SIZE, "--workers", 2)
+    outputs = ("--outputs", "depth,id")
+    serial = _serial_frames(tmp_path, *outputs)
+    code, out = _video(EXERCISE5, "-o", f"{tmp_path}/farm/", *SIZE, *outputs, "--workers", 2)
     assert code == 0, out
     assert "wrote" in out and "12 frames" in out
-    assert len(_files(serial)) == 13  # 12 frames and the manifest
+    assert len(_files(serial)) == 37  # 12 frames, their depth and id files, the manifest
     assert _files(tmp_path / "farm") == _files(serial)  # bit for bit, manifest included
 
     # MP4: x264 is deterministic for the same frames in the same order, so the files match.
@@ -126,6 +127,26 @@ def test_render_batch_sweep_of_12_light_colours_equals_12_renders(client):
     after = client.run(lambda: __import__("luciole.farm.worker").farm.worker.cache_info())
     for address, info in after.items():
         assert info["loads"] - before.get(address, {"loads": 0})["loads"] <= 1
+
+
+def test_render_batch_outputs_and_devices(client):
+    """RenderJob(outputs=...) gives the dict lc.render gives; LocalCluster workers 0 and 1
+    take the devices round-robin (one device here, llvmpipe: both 0)."""
+    from luciole.farm.worker import default_device
+    from luciole.gl.devices import device_count
+
+    job = lc.RenderJob(EXERCISE5, time=1.0, size=(40, 24), outputs=("color", "depth", "id"))
+    ((_, result),) = lc.render_batch([job], client=client)
+    loaded = load_scene(EXERCISE5)
+    expected = lc.render(loaded.scene, loaded.camera, 40, 24, time=1.0, samples=loaded.samples,
+                         outputs=("color", "depth", "id"))  # fmt: skip
+    assert list(result) == ["color", "depth", "id"]
+    for name in expected:
+        np.testing.assert_array_equal(result[name], expected[name])
+    names = client.run(lambda dask_worker: dask_worker.name)
+    devices = client.run(default_device)
+    count = device_count() or 1
+    assert {devices[a] for a in devices} == {names[a] % count for a in names}
 
 
 def test_a_scene_path_a_worker_cannot_read_names_the_job_and_path(tmp_path, client):

@@ -29,17 +29,22 @@ def render_batch(jobs: Iterable[RenderJob], *, client=None, workers: int | None 
     out : str or Path, optional
         Write the images instead of yielding them: a pattern with one frame-number
         placeholder (``renders/img_%05d.png``, the job's number in ``jobs``) or a folder
-        (``renders/`` -> ``renders/frame_00000.png``...), created if needed.
+        (``renders/`` -> ``renders/frame_00000.png``...), created if needed. A job with
+        data ``outputs`` also gets ``img_00012_depth.npy``, ``img_00012_normal.npy``,
+        ``img_00012_id.png``... beside its image (:mod:`luciole.io.frame_outputs`).
     stats : FarmStats, optional
         Filled with what the run measured (tasks, overhead, frame time, chunk size).
 
     Returns
     -------
-    iterator of (RenderJob, ndarray)
-        Without ``out``: each job with its (H, W, 3) uint8 image, as frames finish (not in
-        job order). The cluster of ``workers`` lives while the iterator does.
+    iterator of (RenderJob, ndarray or dict)
+        Without ``out``: each job with its (H, W, 3) uint8 image (or, for a job with
+        ``outputs``, the dict of arrays), as frames finish (not in job order). The cluster
+        of ``workers`` lives while the iterator does.
     list of Path
-        With ``out``: the files written, in job order (all rendered before returning).
+        With ``out``: the image of each job, in job order (all rendered before returning;
+        for a job whose ``outputs`` lack ``"color"``, the name its data files are named
+        after).
 
     Raises
     ------
@@ -57,13 +62,19 @@ def render_batch(jobs: Iterable[RenderJob], *, client=None, workers: int | None 
     """
     if out is None:
         return ((job, image) for _, job, image in _indexed(jobs, client, workers, stats))
+    from luciole.io.frame_outputs import write_frame_outputs
     from luciole.io.images import write_png_atomic
 
     pattern = _pattern(out)
     written: dict[int, Path] = {}
     for index, _job, image in _indexed(jobs, client, workers, stats):
         path = pattern.parent / (pattern.name % index)
-        written[index] = write_png_atomic(path, image, compress_level=1)
+        if isinstance(image, dict):
+            write_frame_outputs(path, image)  # the data files; "color" is the image below
+            image = image.get("color")
+        if image is not None:
+            write_png_atomic(path, image, compress_level=1)
+        written[index] = path
     return [written[k] for k in sorted(written)]
 
 
@@ -116,7 +127,8 @@ def _works(jobs, distributed: bool, waiting: dict) -> Iterator[Work]:
             inside = node_path(job.scene, camera) if distributed and camera is not None else None
             camera = inside if inside is not None else camera
         width, height = job.size or (None, None)
-        settings = RenderSettings(width, height, job.samples, job.colorspace)
+        settings = RenderSettings(width, height, job.samples, job.colorspace, job.outputs,
+                                  job.device)  # fmt: skip
         waiting[index] = job
         yield Work(source, settings, FrameItem(index, _label(index, job), job.time, camera,
                                                job.overrides), data)  # fmt: skip

@@ -39,6 +39,15 @@ class RenderJob:
         nodes and values when the job renders.
     colorspace : {"linear", "srgb"}, optional
         Default the scene file's (``"linear"`` for a Scene object).
+    outputs : names, optional
+        ``("color", "depth", "normal", "id", "position")`` or some of them (or one string
+        ``"depth,normal"``): the job's result is then the dict of arrays
+        :meth:`luciole.Renderer.render` returns for them, instead of the colour image.
+    device : int, optional
+        The EGL device the worker renders on; default: a ``LocalCluster`` worker ``i`` takes
+        device ``i`` modulo the devices of its machine, any other worker its
+        ``LUCIOLE_DEVICE`` environment variable, else device 0 (see
+        :func:`luciole.farm.worker.default_device`).
     name : str, optional
         Free text naming the job in messages and in ``out=`` file names (``{name}``).
 
@@ -52,6 +61,8 @@ class RenderJob:
     samples: int | None = None
     overrides: dict = field(default_factory=dict)
     colorspace: str | None = None
+    outputs: tuple[str, ...] | None = None
+    device: int | None = None
     name: str | None = None
 
     def __post_init__(self) -> None:
@@ -82,6 +93,16 @@ class RenderJob:
                 f"colorspace: expected one of {', '.join(COLORSPACES)}, got {self.colorspace!r}"
             )
         object.__setattr__(self, "overrides", check_overrides(self.overrides))
+        if self.outputs is not None:
+            from luciole.gl.surface_outputs import check_outputs
+
+            object.__setattr__(self, "outputs", check_outputs(self.outputs))
+        if self.device is not None and (
+            isinstance(self.device, bool) or not isinstance(self.device, int) or self.device < 0
+        ):
+            raise ValidationError(
+                f"device: expected a device index 0, 1, 2..., got {self.device!r}"
+            )
 
 
 def _size(size) -> tuple[int, int] | None:
@@ -107,12 +128,15 @@ def _size(size) -> tuple[int, int] | None:
 
 @dataclass(frozen=True)
 class RenderSettings:
-    """What a renderer needs, shared by the frames of a task; None: the scene file's value."""
+    """What a renderer needs, shared by the frames of a task; None: the scene file's value
+    (the worker's default for ``device``). With ``outputs`` a frame is a dict of arrays."""
 
     width: int | None = None
     height: int | None = None
     samples: int | None = None
     colorspace: str | None = None
+    outputs: tuple[str, ...] | None = None
+    device: int | None = None
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ from luciole.io.export import (
     export_settings,
     frame_count,
 )
+from luciole.io.frame_outputs import check_ids_fit, data_names
 from luciole.io.video import parse_output
 
 
@@ -51,6 +52,8 @@ def export_video(
     writer_options: dict | None = None,
     stats: FarmStats | None = None,
     loaded=None,
+    outputs=None,
+    device: int | None = None,
 ) -> ExportResult:
     """Render the animation of ``scene`` at ``start + k / fps`` on a cluster, write ``output``.
 
@@ -76,6 +79,13 @@ def export_video(
         Filled with what the run measured (tasks, overhead, frame time, chunk size).
     loaded : LoadedScene, optional
         The scene file ``scene`` already loaded here (``luciole video`` has it).
+    outputs : names, optional
+        Data outputs written beside each frame, as for
+        :func:`luciole.io.export.export_video` (``frame_00012_depth.npy``...).
+    device : int, optional
+        The EGL device of every worker; default each worker's own
+        (:func:`luciole.farm.worker.default_device`: ``--workers`` spreads them
+        round-robin over the GPUs).
 
     Raises
     ------
@@ -105,7 +115,11 @@ def export_video(
     times = FrameTimes(frame_count(fps, duration), fps, check_finite(start, "start"))
     spec = parse_output(output)
     settings = export_settings(width, height, samples, colorspace, fps, times[0], fingerprint)
-    render_settings = RenderSettings(width, height, samples, colorspace)
+    names = data_names(outputs) if outputs is not None else ()
+    if "id" in names:
+        check_ids_fit(scene_object)
+    render_settings = RenderSettings(width, height, samples, colorspace,
+                                     ("color", *names) if names else None, device)  # fmt: skip
 
     with farm_client(client, workers, scheduler) as farm:
         if farm is None:
@@ -115,7 +129,8 @@ def export_video(
                 scene_object, loaded.camera if loaded else camera, spec.path, fps=fps,
                 duration=duration, start=start, width=width, height=height, samples=samples,
                 colorspace=colorspace, progress=progress, overwrite=overwrite,
-                fingerprint=fingerprint, writer_options=writer_options,
+                fingerprint=fingerprint, writer_options=writer_options, outputs=outputs,
+                device=device,
             )  # fmt: skip
         if is_file:
             source, data = file_source(scene, fingerprint), None
@@ -129,10 +144,14 @@ def export_video(
             )
             for item, image in rendered(farm, works, in_order=in_order, total=count,
                                         stats=stats):  # fmt: skip
-                yield item.index, image
+                if names:
+                    yield item.index, image["color"], {name: image[name] for name in names}
+                else:
+                    yield item.index, image
 
         return export_frames(spec.path, frames, len(times), settings, overwrite=overwrite,
-                             progress=progress, writer_options=writer_options)  # fmt: skip
+                             progress=progress, writer_options=writer_options,
+                             outputs=names)  # fmt: skip
 
 
 def _label(k: int, time: float) -> str:

@@ -6,8 +6,8 @@ A worker keeps, between tasks (module state, so for the life of the worker proce
   again while its size and modification time stay the same (a changed file is loaded
   again); a pickled scene once per content hash. The meshes and textures a renderer uploads
   stay uploaded with them;
-* one :class:`~luciole.Renderer` (its own headless context) per samples and colorspace,
-  resized when a task asks for another size.
+* one :class:`~luciole.Renderer` (its own headless context) per samples, colorspace and
+  EGL device (:func:`default_device`), resized when a task asks for another size.
 
 A task is a chunk of frames of one scene (:func:`render_chunk`); each frame is rendered
 exactly as a serial export renders it, which is why a farm's frames are bit-identical to a
@@ -25,8 +25,6 @@ import threading
 import time as _time
 from collections import OrderedDict
 from dataclasses import dataclass, field
-
-import numpy as np
 
 from luciole.errors import LucioleError, ValidationError
 from luciole.farm.jobs import FrameItem, RenderSettings
@@ -81,6 +79,31 @@ def worker_name() -> str:
 
         return get_worker().address
     return f"pid {os.getpid()}"
+
+
+def default_device() -> int:
+    """The EGL device this worker renders on when a job names none: ``LUCIOLE_DEVICE`` if
+    set (start one ``dask worker`` per GPU with it), else for a worker named by a number
+    (``LocalCluster`` names them 0, 1, 2...) that number modulo the devices of this
+    machine, so that ``--workers`` spreads over the GPUs round-robin; else 0."""
+    chosen = os.environ.get("LUCIOLE_DEVICE")
+    if chosen is not None:
+        try:
+            return int(chosen)
+        except ValueError:
+            raise ValidationError(
+                f"LUCIOLE_DEVICE: expected a device index 0, 1, 2..., got {chosen!r}"
+            ) from None
+    name = None
+    with contextlib.suppress(ImportError, ValueError):
+        from distributed import get_worker
+
+        name = get_worker().name
+    if isinstance(name, int) and not isinstance(name, bool):
+        from luciole.gl.devices import device_count
+
+        return name % max(1, device_count() or 1)
+    return 0
 
 
 def cache_info() -> dict:
@@ -212,16 +235,17 @@ def _renderer(settings: RenderSettings, entry: _Entry):
         settings.samples if settings.samples is not None else (loaded.samples if loaded else 0)
     )
     colorspace = settings.colorspace or (loaded.colorspace if loaded else "linear")
-    key = (samples, colorspace)
+    device = settings.device if settings.device is not None else default_device()
+    key = (samples, colorspace, device)
     renderer = _renderers.get(key)
     if renderer is None or renderer.released:
-        renderer = Renderer(width, height, samples=samples, colorspace=colorspace)
+        renderer = Renderer(width, height, samples=samples, colorspace=colorspace, device=device)
         _renderers[key] = renderer
     resize_renderer(renderer, width, height)
     return renderer
 
 
-def _render(entry: _Entry, settings: RenderSettings, item: FrameItem) -> np.ndarray:
+def _render(entry: _Entry, settings: RenderSettings, item: FrameItem):
     from luciole.animation.evaluate import evaluate_frame
     from luciole.animation.properties import write_values
     from luciole.farm.overrides import applied, nodes_by_name
@@ -235,15 +259,16 @@ def _render(entry: _Entry, settings: RenderSettings, item: FrameItem) -> np.ndar
         for obj, values in entry.base:
             write_values(obj, values)
         entry.animated = False
+    outputs = settings.outputs
     if not item.overrides:
-        image = renderer.render(entry.scene, camera, time=item.time)
+        image = renderer.render(entry.scene, camera, time=item.time, outputs=outputs)
     else:
         if item.time is not None:
             evaluate_frame(entry.scene, camera, item.time)
         if entry.index is None:
             entry.index = nodes_by_name(entry.scene)
         with applied(item.overrides, entry.scene, camera, entry.index):
-            image = renderer.render(entry.scene, camera)
+            image = renderer.render(entry.scene, camera, outputs=outputs)
     entry.animated = entry.animated or item.time is not None
     return image
 
