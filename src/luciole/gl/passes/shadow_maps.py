@@ -245,7 +245,7 @@ def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
         mesh = scene.meshes[index]
         geometry = mesh.geometry
         side = getattr(mesh.material, "side", None)
-        cull = "front" if side in (None, "front") and geometry.closed else None
+        cull = "back" if side in (None, "front") and geometry.closed else None
         groups.setdefault((geometry, cull, flip), []).append(index)
     return {key: np.array(members) for key, members in groups.items()}
 

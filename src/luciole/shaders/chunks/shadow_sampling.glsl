@@ -131,7 +131,7 @@ float perspective_shadow(int index, vec3 light_position, vec3 surfel_position,
     vec4 clip = view.matrix * vec4(lookup, 1.0);
     vec2 local = clip.xy / clip.w * 0.5 + 0.5;
     float receiver = length(lookup - light_position);
-    float reference = (receiver - view.bias * texel_world * (1.0 + slope.y)) / view.depth_scale;
+    float reference = (receiver - texel_world * (view.bias * (1.0 + slope.y) + (view.radius + 1.0) * slope.y)) / view.depth_scale;
     float in_front = float(clip.w > 0.0);
     return mix(1.0, filtered_shadow(view, local, reference, receiver, texel_world, true),
                in_front);
@@ -171,7 +171,7 @@ float cascade_shadow(int index, vec3 surfel_position, vec3 surfel_normal,
     vec2 local = clip.xy * 0.5 + 0.5;
     float depth = clip.z * 0.5 + 0.5;
     float receiver = depth * view.depth_scale;
-    float reference = depth - view.bias * texel_world * (1.0 + slope.y) / view.depth_scale;
+    float reference = depth - texel_world * (view.bias * (1.0 + slope.y) + (view.radius + 1.0) * slope.y) / view.depth_scale;
     return filtered_shadow(view, local, reference, receiver, texel_world, false);
 }
 
