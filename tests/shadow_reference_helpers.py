@@ -53,10 +53,15 @@ class Comparison:
     """The GPU image, the ray-cast one and the bands, for one scene, camera and size."""
 
     def __init__(self, make_renderer, shapes, lights, camera, width, height, band=3, **kw):
+        """``kw`` goes to the renderer (``samples``, ``colorspace``: the reference encodes
+        like it)."""
         self.shapes, self.lights, self.camera = shapes, lights, camera
+        self.colorspace = kw.get("colorspace", "linear")
         self.renderer = make_renderer(width, height, **kw)
         self.gpu = self.renderer.render(scene_of(shapes, lights), camera).astype(np.int16)
-        self.reference = raycast_image(shapes, lights, camera, width, height).astype(np.int16)
+        self.reference = raycast_image(
+            shapes, lights, camera, width, height, colorspace=self.colorspace
+        ).astype(np.int16)
         self.hits = pixel_hits(shapes, camera, width, height)
         self.silhouettes = edge_band(self.hits.index, band)
         self.shadow_masks = [
@@ -75,10 +80,13 @@ class Comparison:
     def reference_without_shadows(self) -> np.ndarray:
         width, height = self.hits.index.shape[::-1]
         return raycast_image(
-            self.shapes, self.lights, self.camera, width, height, shadows=False
-        ).astype(np.int16)
+            self.shapes, self.lights, self.camera, width, height, shadows=False,
+            colorspace=self.colorspace,
+        ).astype(np.int16)  # fmt: skip
 
     def reference_in_full_shadow(self) -> np.ndarray:
         width, height = self.hits.index.shape[::-1]
         dark = without_direct_light(self.lights)
-        return raycast_image(self.shapes, dark, self.camera, width, height).astype(np.int16)
+        return raycast_image(
+            self.shapes, dark, self.camera, width, height, colorspace=self.colorspace
+        ).astype(np.int16)

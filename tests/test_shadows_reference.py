@@ -187,6 +187,28 @@ def test_toon_and_textured_surfaces_take_the_shadowed_light(make_renderer, kind)
     assert (comparison.shadow_masks[0] & comparison.away & (comparison.hits.index == 0)).sum() > 50
 
 
+@pytest.mark.parametrize(
+    "options", [{}, {"samples": 4, "colorspace": "srgb"}], ids=["plain", "msaa-srgb"]
+)
+def test_a_small_object_near_the_camera_on_a_200_m_floor_keeps_a_crisp_shadow(
+    make_renderer, options
+):
+    """Cascades: a 1 m ball 3 m in front of the camera over a 200 m floor with far boxes; its
+    shadow's penumbra stays inside the 3-pixel band, the far boxes' shadows are there too."""
+    shapes = [
+        Plane(200, 200, FLOOR),
+        Sphere(0.5, BALL, translation=(0, 0.8, -3)),
+        Box(4, 6, 4, BALL, translation=(20, 3, -60)),
+        Box(3, 3, 3, BALL, translation=(-30, 1.5, -90)),
+    ]
+    camera = lc.PerspectiveCamera(50, position=(0, 2, 1), target=(0, 0.3, -5), far=300)
+    light = light_of("directional-35")
+    comparison = Comparison(make_renderer, shapes, [light], camera, 160, 120, **options)
+    assert comparison.renderer.stats["shadow_maps"] > 1  # more than one cascade
+    assert_matches_away_from_edges(f"shadow_cascades_{len(options)}", comparison)
+    assert (comparison.shadow_masks[0] & comparison.away).sum() > 200
+
+
 def ring_of_boxes():
     """A room of six walls 2.5 units around a point light at the origin, and a small box
     1 unit from the light along each axis: one shadow in the middle of every wall."""
