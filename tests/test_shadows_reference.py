@@ -25,22 +25,6 @@ FLOOR = lc.PhongMaterial(ambient=0.3, diffuse=0.8, specular=0.0)
 BALL = lc.PhongMaterial(ambient=(0.3, 0.2, 0.2), diffuse=(0.8, 0.4, 0.3), specular=0.3,
                         shininess=16.0)  # fmt: skip
 LIGHT_KINDS = ["directional-35", "directional-80", "point", "spot"]
-# Known defects of the shadow maps, measured by these tests (see the file named): strict, so
-# that the fix turns them into failures until the marks go.
-GRAZING_ACNE = pytest.mark.xfail(
-    strict=True,
-    reason="acne under a grazing light: the slope bias ignores the PCF footprint "
-    "(/work/notes/shadow-ref-findings.md, 2)",
-)
-CONTACT_GAP = pytest.mark.xfail(
-    strict=True,
-    reason="light gap at a caster's foot: closed casters drawn with front faces culled "
-    "(/work/notes/shadow-ref-findings.md, 1)",
-)
-WITH_KNOWN_DEFECTS = [
-    pytest.param(kind, marks=GRAZING_ACNE) if kind == "directional-80" else kind
-    for kind in LIGHT_KINDS
-]
 
 
 def tilted(angle, azimuth=0.0, **kw):
@@ -94,7 +78,7 @@ def assert_matches_away_from_edges(name, comparison, tolerance=TOLERANCE):
         )
 
 
-@pytest.mark.parametrize("kind", WITH_KNOWN_DEFECTS)
+@pytest.mark.parametrize("kind", LIGHT_KINDS)
 def test_a_sphere_over_a_plane_matches_the_ray_caster(make_renderer, kind):
     """No acne where the reference is lit, the full drop where it is shadowed."""
     comparison = Comparison(
@@ -108,7 +92,7 @@ def test_a_sphere_over_a_plane_matches_the_ray_caster(make_renderer, kind):
     assert np.median(drop[in_shadow]) >= 60
 
 
-@pytest.mark.parametrize("kind", WITH_KNOWN_DEFECTS)
+@pytest.mark.parametrize("kind", LIGHT_KINDS)
 def test_the_shadow_area_is_within_two_percent_of_the_exact_one(make_renderer, kind):
     """Seen from straight above: the GPU's shadow fraction summed over the floor (soft edges
     count for what they are) against the number of floor pixels the exact shadow covers."""
@@ -130,8 +114,7 @@ def test_the_shadow_area_is_within_two_percent_of_the_exact_one(make_renderer, k
     assert gpu_area == pytest.approx(exact_area, rel=0.02)
 
 
-@pytest.mark.parametrize("kind", [pytest.param(k, marks=CONTACT_GAP)
-                                  for k in ("directional-35", "spot")])  # fmt: skip
+@pytest.mark.parametrize("kind", ["directional-35", "spot"])
 def test_a_box_on_the_floor_leaves_no_light_gap_at_the_contact_line(make_renderer, kind):
     """Zoomed onto the foot of a box standing on the floor, on its shadow side (160 pixels
     over 0.4 units, finer than a 2048 map's texels over the scene): the floor is dark right
