@@ -1,4 +1,4 @@
-# The two commands of the README: `make demo` and `make test`.
+# The commands of the README: `make demo`, `make test` and `make docs`.
 # Each creates or reuses .venv and installs what it needs (idempotent: pip runs
 # again only when pyproject.toml changes).
 PYTHON ?= python3
@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.luciole-installed
 OUT ?= out
 
-.PHONY: demo test lint format bench clean
+.PHONY: demo test lint format bench docs clean
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -32,6 +32,10 @@ lint: $(STAMP)
 format: $(STAMP)
 	$(VENV)/bin/ruff format src tests benchmarks examples tools
 	$(VENV)/bin/ruff check --fix src tests benchmarks examples tools
+
+# The documentation site, strict, into build/site (tools/build_docs.py says what it stages).
+docs: $(STAMP)
+	$(PY) tools/build_docs.py
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_render.py

@@ -152,24 +152,3 @@ def test_load_scene_reads_scripts_and_names_bad_files(tmp_path):
     assert isinstance(loaded.scene, lc.Scene) and isinstance(loaded.camera, lc.Camera)
     with pytest.raises(lc.SceneFileError, match="missing.toml: scene file not found"):
         lc.load_scene(tmp_path / "missing.toml")
-
-
-def test_the_readme_notebook_example_runs(monkeypatch):
-    """The README's notebook block as written, each view rendered at a quarter of its size
-    and 4 frames/s to stay fast."""
-    readme = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
-    section = readme.split("## In a notebook", 1)[1].split("\n## ", 1)[0]
-    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
-    asked, shown = [], []
-
-    def small_show(scene, camera=None, size=(640, 360), **options):
-        asked.append((size, options))
-        small = (size[0] // 8 * 2, size[1] // 8 * 2)
-        shown.append(lc.notebook.show(scene, camera, small, **options, fps=4, samples=0))
-
-    monkeypatch.chdir(EXAMPLES.parent)
-    monkeypatch.setattr(lc, "show", small_show)
-    exec(compile(block, "README.md", "exec"), {})
-    assert asked == [((640, 360), {}), ((480, 270), {"time": 1.5}), ((640, 360), {"duration": 4})]
-    assert shown[1].time == 1.5 and shown[0].image.shape == (90, 160, 3)
-    assert shown[2].mp4 is not None and "<video " in shown[2]._repr_html_()

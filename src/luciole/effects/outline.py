@@ -52,6 +52,8 @@ class Outline(Animatable):
         :mod:`luciole.gl.passes.screen_outline`. Works on open surfaces too.
     enabled : bool, default True
 
+    Notes
+    -----
     Both methods run in headless rendering, so they appear in images and videos alike.
     ``color`` and ``width`` can be keyframed (``outline.animate("width", ...)``).
     """

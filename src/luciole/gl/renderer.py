@@ -65,6 +65,8 @@ class Renderer:
         device 0. An index past the last device is a :class:`~luciole.ValidationError`
         listing the devices there are.
 
+    Notes
+    -----
     Meshes are uploaded once and again only when their geometry changes; light records are
     re-uploaded only when they change. Every frame, meshes outside the view are skipped
     (``frustum_culling``), back faces are culled where that cannot change the picture (see
