@@ -82,3 +82,40 @@ def test_the_tutorial_is_stored_without_outputs():
     notebook = json.loads((ROOT / "examples" / "tutorial.ipynb").read_text(encoding="utf-8"))
     code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
     assert code and all(c["outputs"] == [] and c["execution_count"] is None for c in code)
+
+
+def test_docstrings_parse_for_the_api_reference(caplog):
+    """What `make docs` (strict) would refuse, found here by `make test`: a numpydoc docstring
+    griffe cannot parse (a paragraph after Parameters outside a Notes section, a parameter
+    not in the signature)."""
+    griffe = pytest.importorskip("griffe", reason="the docs extra: pip install 'luciole[docs]'")
+    package = griffe.load("luciole", search_paths=[str(ROOT / "src")], docstring_parser="numpy")
+    caplog.set_level("WARNING", logger="griffe")
+    seen, stack = set(), [package]
+    while stack:
+        obj = stack.pop()
+        if obj.path in seen or obj.is_alias:
+            continue
+        seen.add(obj.path)
+        if obj.docstring is not None:
+            obj.docstring.parse("numpy")
+        stack.extend(obj.members.values())
+    problems = [r.getMessage() for r in caplog.records if r.name.startswith("griffe")]
+    assert problems == []
+
+
+def test_docs_pages_link_only_to_pages_of_the_site():
+    """The site holds docs/ (and the generated tutorial, gallery and reference): a link from a
+    docs page to ../README.md or ../examples/ would fail `make docs` in strict mode."""
+    generated = {"tutorial.ipynb", "gallery.md"}
+    broken = []
+    for page in sorted((ROOT / "docs").rglob("*.md")):
+        for target in re.findall(r"\]\(([^)\s#]+)(?:#[^)]*)?\)", page.read_text(encoding="utf-8")):
+            if re.match(r"[a-z]+:", target):
+                continue  # https:, mailto:
+            resolved = (page.parent / target).resolve()
+            inside = resolved.is_relative_to((ROOT / "docs").resolve())
+            made = resolved.name in generated or resolved.parent.name in ("reference", "gallery")
+            if not inside or not (resolved.exists() or made):
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert broken == []

@@ -37,7 +37,8 @@ TUTORIAL_TIMEOUT_S = 300  # per cell
 REFERENCE_PAGES = [
     ("scene", "Scene graph and cameras", ("luciole.scene",), ("luciole.scene.framing",)),
     ("lights", "Lights", ("luciole.lights",), ()),
-    ("materials", "Materials and textures", ("luciole.materials", "luciole.textures"),
+    ("materials", "Materials and textures",
+     ("luciole.materials", "luciole.textures", "luciole.cube_textures"),
      ("luciole.materials", "luciole.presets", "luciole.textures")),
     ("geometry", "Geometry", ("luciole.geometry",), ("luciole.geometry",)),
     ("animation", "Animation", ("luciole.animation",), ("luciole.animation",)),

@@ -156,6 +156,8 @@ class CubeTexture:
         colorspace, filter, name
             As for the constructor.
 
+        Notes
+        -----
         Each face texel takes the panorama at its centre's direction, interpolated
         bilinearly between the stored values (wrapping around in longitude).
         """

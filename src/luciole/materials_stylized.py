@@ -53,11 +53,11 @@ class CartoonTextureMaterial(PhongMaterial):
         Texels with alpha below it are discarded; 0 or ``None`` keeps every fragment.
     side : {"front", "back", "both"} or None
         Which faces are drawn (:attr:`luciole.materials.Material.side`); ``None``: automatic.
-    opacity : float in [0, 1], default 1
-        Below 1 the mesh is blended (:attr:`luciole.materials.Material.opacity`).
     **phong_options
         The other keywords of :class:`PhongMaterial` are accepted and stored (so ``copy``
-        works), but the cartoon shader draws only the values above.
+        works), but the cartoon shader draws only the values above and ``opacity`` (float
+        in [0, 1], default 1: below 1 the mesh is blended,
+        :attr:`luciole.materials.Material.opacity`).
     """
 
     def __init__(

@@ -232,6 +232,8 @@ class Mp4Writer(FrameWriter):
     preset : str, default "veryfast"
         x264 speed/size trade-off ("ultrafast" ... "veryslow").
 
+    Notes
+    -----
     The RGB frames are converted with the BT.709 matrix in limited range and tagged so, which
     decoders assume for video. ffmpeg runs in its own process group, so Ctrl-C reaches only
     Python, which then closes ffmpeg's input: the file gets its index and stays playable.
@@ -441,6 +443,8 @@ class PngSequenceWriter(FrameWriter):
     compress_level : int, 0..9, default 1
         zlib level; on rendered frames 1 is about 2.5 times faster than 6, files a third larger.
 
+    Notes
+    -----
     Opening the writer deletes temporary files that an interrupted run left behind;
     :meth:`completed_frames` lists the frames already complete (an undamaged RGB PNG of the
     right size), so an export can skip them.

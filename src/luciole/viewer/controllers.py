@@ -188,6 +188,8 @@ class OrbitController(CameraController):
     zoom_step : float > 1
         Distance factor per wheel notch (default 1.1; a notch away from the user zooms in).
 
+    Notes
+    -----
     The pan speed matches the picture for a perspective camera of vertical field of view
     ``fov`` degrees in a window ``view_height`` pixels tall (both attributes; defaults 45 and
     720): a point on the target plane follows the mouse.
