@@ -67,7 +67,6 @@ def test_every_public_name_has_a_reference_entry(tmp_path):
     listed = set(re.findall(r"^::: luciole\.(\w+)$", "\n".join(pages.values()), re.M))
     modules = {n for n in lc.__all__ if isinstance(getattr(lc, n), type(lc))}
     assert set(lc.__all__) - modules <= listed
-    assert "misc" not in pages, "a public name from a module no page claims: add it to a page"
     assert "::: luciole.show" in pages["notebook"] and "::: luciole.load_scene" in pages["files"]
 
 

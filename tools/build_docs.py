@@ -33,10 +33,11 @@ GALLERY_WIDTH = 480
 TUTORIAL_TIMEOUT_S = 300  # per cell
 
 #: Reference pages: (file, title, the defining modules whose public names it lists, and
-#: modules documented whole). A name of ``luciole.__all__`` defined elsewhere goes to "misc".
+#: modules documented whole). A name of ``luciole.__all__`` defined elsewhere gets a page of
+#: its module's own, titled by the module docstring's first line.
 REFERENCE_PAGES = [
     ("scene", "Scene graph and cameras", ("luciole.scene",), ("luciole.scene.framing",)),
-    ("lights", "Lights", ("luciole.lights",), ()),
+    ("lights", "Lights and shadows", ("luciole.lights", "luciole.shadow"), ()),
     ("materials", "Materials and textures",
      ("luciole.materials", "luciole.textures", "luciole.cube_textures"),
      ("luciole.materials", "luciole.presets", "luciole.textures")),
@@ -173,28 +174,34 @@ def _example_summary(path: Path) -> str:
 
 
 def write_reference(folder: Path) -> None:
-    """One mkdocstrings page per :data:`REFERENCE_PAGES` entry."""
+    """One mkdocstrings page per :data:`REFERENCE_PAGES` entry (and per other module)."""
+    import importlib
+
     import luciole
 
     folder.mkdir(parents=True, exist_ok=True)
+    titles = {p[0]: p[1] for p in REFERENCE_PAGES}
+    modules = {p[0]: p[3] for p in REFERENCE_PAGES}
     pages: dict[str, list[str]] = defaultdict(list)
     for name in luciole.__all__:
         obj = getattr(luciole, name)
         if isinstance(obj, type(luciole)):
-            continue  # a subpackage: documented whole below
+            continue  # a subpackage: documented whole on its page
         module = getattr(obj, "__module__", "") or ""
-        page = next((p[0] for p in REFERENCE_PAGES if module.startswith(p[2])), "misc")
+        page = next((p[0] for p in REFERENCE_PAGES if module.startswith(p[2])), None)
+        if page is None:  # a part no entry names yet: a page of its own
+            page = module.split(".")[1] if module.count(".") else "luciole"
+            summary = (importlib.import_module(module).__doc__ or module).strip().splitlines()[0]
+            titles.setdefault(page, summary.split(":")[0].split(" (")[0].rstrip("."))
         pages[page].append(f"::: luciole.{name}")
-    titles = {p[0]: p[1] for p in REFERENCE_PAGES} | {"misc": "Other names"}
-    modules = {p[0]: p[3] for p in REFERENCE_PAGES}
-    for page in [p[0] for p in REFERENCE_PAGES] + ["misc"]:
+    for page, title in titles.items():
         body = pages.get(page, [])
         whole = [f"::: {m}\n    options:\n      show_root_heading: true\n      heading_level: 2\n"
                  f"      members_order: source" for m in modules.get(page, ())]  # fmt: skip
         if not body and not whole:
             continue
         intro = "Names of `import luciole as lc` defined here:" if body else ""
-        text = [f"# {titles[page]}", intro, *body]
+        text = [f"# {title}", intro, *body]
         if whole:
             text += ["## Modules", *whole]
         (folder / f"{page}.md").write_text("\n\n".join(text) + "\n", encoding="utf-8")

@@ -95,6 +95,8 @@ class Shadow(Animatable):
         Directional lights only: no shadow beyond this view depth from the camera (scene
         units); ``None`` reaches as far as the scene's bounds.
 
+    Notes
+    -----
     Every numeric parameter can be keyframed (``shadow.animate("softness", ...)``).
     """
 
