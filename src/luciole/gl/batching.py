@@ -13,7 +13,7 @@ never instanced: each is its own batch, after every opaque one, back to front.
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -61,6 +61,18 @@ def instance_records(models: np.ndarray, normal_matrices: np.ndarray) -> np.ndar
     records[:, 16:25] = np.asarray(normal_matrices).transpose(0, 2, 1).reshape(n, 9)
     records[:, 25] = np.arange(n)
     return records
+
+
+def two_sided_passes(batches: list[DrawBatch]) -> list[DrawBatch]:
+    """Transparent batches as drawn: one drawn on both sides (no culling) becomes two, its
+    back faces (front culled) then its front faces, so the near side blends over the far."""
+    passes = []
+    for batch in batches:
+        if batch.cull is None:
+            passes += [replace(batch, cull="front"), replace(batch, cull="back")]
+        else:
+            passes.append(batch)
+    return passes
 
 
 def is_transparent(material) -> bool:

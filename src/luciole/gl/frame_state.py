@@ -89,6 +89,7 @@ def build_frame_state(
         meshes, models, view, projection @ view, eye, frustum_culling
     )
     shadowed = any(light.cast_shadow for light in lights)
+    _check_texture_coordinates(items)
     batches = build_batches(
         items, records, material_program, instancing=instancing, sort=sort_objects
     )
@@ -106,6 +107,27 @@ def build_frame_state(
         culled_count=culled,
         scene_meshes=everything if shadowed else None,
     )
+
+
+def _check_texture_coordinates(items: list[DrawItem]) -> None:
+    """A normal map is read at the mesh's uvs, in the frame of its tangents: refuse meshes
+    without texture coordinates rather than draw a map smeared from one texel."""
+    checked: set[tuple[int, int]] = set()
+    for item in items:
+        mesh = item.mesh
+        if not getattr(mesh.material, "uses_tangents", False):
+            continue
+        key = (id(mesh.material), id(mesh.geometry))
+        if key in checked:
+            continue
+        checked.add(key)
+        if not mesh.geometry.has_uvs:
+            label = f"mesh {mesh.name!r}" if mesh.name else "a mesh"
+            raise ValidationError(
+                f"{label}: its material has a normal_map but its geometry "
+                f"{mesh.geometry!r} has no texture coordinates (uvs), so the map has nowhere "
+                "to be read; give the geometry uvs or remove the normal map"
+            )
 
 
 def _walk(scene: Scene) -> tuple[list[Mesh], list[np.ndarray], list[Light]]:

@@ -13,6 +13,9 @@ import numpy as np
 from luciole.geometry.geometry import Geometry
 from luciole.gl.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 
+#: the per-vertex ``(T, w)`` attribute of normal-mapped programs (Geometry.tangents)
+TANGENT_ATTRIBUTE = "a_tangent"
+
 
 class VertexData(Protocol):
     """What a cache uploads for a geometry: interleaved vertices and triangle indices."""
@@ -32,6 +35,7 @@ class GpuGeometry:
     index_count: int
     owner: weakref.ref
     vaos: dict[tuple[int, int], moderngl.VertexArray] = field(default_factory=dict)
+    tangents: moderngl.Buffer | None = None  # uploaded when a normal-mapped program needs it
 
     def forget_programs(self) -> None:
         for vao in self.vaos.values():
@@ -42,6 +46,8 @@ class GpuGeometry:
         self.forget_programs()
         self.vbo.release()
         self.ibo.release()
+        if self.tangents is not None:
+            self.tangents.release()
 
 
 class GeometryCache:
@@ -101,6 +107,14 @@ class GeometryCache:
         vao = entry.vaos.get(key)
         if vao is None:
             content = [(entry.vbo, self._layout, *self._attributes)]
+            if TANGENT_ATTRIBUTE in program:
+                # Only normal-mapped programs read tangents: a buffer of their own, so every
+                # other draw keeps its 32-byte vertices.
+                if entry.tangents is None:
+                    tangents = np.ascontiguousarray(geometry.tangents, np.float32)
+                    entry.tangents = self.ctx.buffer(tangents.tobytes())
+                    self.uploads += 1
+                content.append((entry.tangents, "4f", TANGENT_ATTRIBUTE))
             if instances is not None:
                 content.append((instances[0], INSTANCE_FORMAT, *INSTANCE_ATTRIBUTES))
             vao = entry.vaos[key] = self.ctx.vertex_array(

@@ -56,14 +56,8 @@ def bind_phong_coefficients(program: moderngl.Program, material: PhongMaterial) 
     set_uniform(program, "u_material.shininess", max(material._shininess, 1e-4))
 
 
-def _bind_phong(program: moderngl.Program, material: PhongMaterial, renderer) -> None:
-    bind_phong_coefficients(program, material)
+# Phong's variants, cartoon texture and toon: their own modules, which use the names above.
+from luciole.gl import phong_programs, stylized_programs  # noqa: E402
 
-
-PHONG_PROGRAM = MaterialProgram("surface.vert", "phong.frag", _bind_phong)
-register_material_program(PhongMaterial, PHONG_PROGRAM)
-
-# Textured Phong, cartoon texture and toon: their own module, which uses the names above.
-from luciole.gl import stylized_programs  # noqa: E402
-
-stylized_programs.register(register_material_program, PHONG_PROGRAM)
+register_material_program(PhongMaterial, phong_programs.select_phong_program)
+stylized_programs.register(register_material_program)

@@ -9,8 +9,10 @@ import time as _time
 import moderngl
 import numpy as np
 
+from luciole.cube_textures import CubeTexture
 from luciole.effects.chain import PostChain
 from luciole.errors import ContextError, RendererReleasedError, ValidationError
+from luciole.gl.batching import two_sided_passes
 from luciole.gl.context import (
     check_target,
     context_info,
@@ -19,6 +21,7 @@ from luciole.gl.context import (
     make_egl_current,
     target_failure,
 )
+from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
 from luciole.gl.debug_targets import SurfaceDataTarget
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
@@ -28,6 +31,7 @@ from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
 from luciole.gl.passes.shadow_maps import ShadowMaps
+from luciole.gl.passes.skybox import Skybox
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.surface_outputs import Pick, check_outputs, check_pixel, data_outputs, pick_result
@@ -126,6 +130,10 @@ class Renderer:
         self.instancing = True  # one draw per (geometry, material) (never changes the image)
         self.sort_objects = True  # opaque front to back, grouped by program and material
         self.textures = TextureCache(self.ctx)
+        self.cube_textures = CubeTextureCache(self.ctx)
+        self.ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)  # filter across cube edges
+        self.skybox = Skybox(self.ctx, self.programs, self.cube_textures)
+        self.frame_environment = None  # scene.environment of the frame being drawn
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
         self.effect_chain = EffectChain(self.ctx, self.programs, self.surfaces)
@@ -202,6 +210,8 @@ class Renderer:
                 self._release_surface_data()
                 self.surfaces.release()
                 self.textures.release()
+                self.cube_textures.release()
+                self.skybox.release()
                 self.effect_chain.release()
                 self.programs.release()
                 self.lights.release()
@@ -278,6 +288,7 @@ class Renderer:
             self._lit_programs.clear()
             self.geometries.forget_all_programs()
             self.effect_chain.forget_programs()
+            self.skybox.forget_programs()
 
     @staticmethod
     def shader_paths() -> list:
@@ -420,9 +431,10 @@ class Renderer:
         target = self._target
         target.draw.use()
         self.ctx.viewport = (0, 0, width, height)
-        skybox = not isinstance(frame.background, np.ndarray)  # a CubeTexture
+        skybox = isinstance(frame.background, CubeTexture)  # drawn after the opaque meshes
         background = np.zeros(3) if skybox else np.clip(frame.background, 0.0, 1.0)
         target.draw.clear(*background, 1.0, depth=1.0)
+        self.frame_environment = scene.environment
         # The pass sequence (luciole.effects.chain): 1. scene, 2. hull outlines in the same
         # framebuffer, resolve, 3. screen outlines, 4. fog / underwater, back into the target,
         # 5. custom post passes; read() and render_to() take the target's colour.
@@ -503,7 +515,23 @@ class Renderer:
                 material_program(material).bind(program, material, self)
                 previous = (program, material)
 
-        draws = self.surfaces.draw(frame.batches, program_for, before)
+        opaque = [batch for batch in frame.batches if not batch.transparent]
+        draws = self.surfaces.draw(opaque, program_for, before)
+        if isinstance(frame.background, CubeTexture):
+            self.skybox.draw(frame.background, frame.view_projection, self._target.size)
+            ctx.enable_only(moderngl.DEPTH_TEST)
+        transparent = [batch for batch in frame.batches if batch.transparent]
+        if transparent:
+            # "over", premultiplied, back to front (batching's order), testing depth against
+            # the opaque surfaces without writing it; a mesh drawn on both sides draws its
+            # back faces first (three.js's two passes), so its front ones blend over them.
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
+            target = self._target.draw
+            target.depth_mask = False
+            draws += self.surfaces.draw(two_sided_passes(transparent), program_for, before)
+            target.depth_mask = True
+            ctx.disable(moderngl.BLEND)
         ctx.wireframe = False
         return draws
 

@@ -1,4 +1,5 @@
-"""GPU programs of the textured Phong, cartoon texture and toon materials, and their uniforms.
+"""GPU programs of the cartoon texture and toon materials, their uniforms, and the diffuse
+map binding they share with Phong (:mod:`luciole.gl.phong_programs`).
 
 Registered in :mod:`luciole.gl.material_programs` (which imports this module). Texture
 units: 1 holds a material's diffuse map, 2 a toon ramp (0 holds the light records).
@@ -10,8 +11,8 @@ import moderngl
 import numpy as np
 
 from luciole.gl.material_programs import MaterialProgram, bind_phong_coefficients
+from luciole.gl.phong_programs import bind_opacity, blended
 from luciole.gl.uniforms import set_uniform
-from luciole.materials import PhongMaterial
 from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
 
 DIFFUSE_MAP_UNIT = 1
@@ -31,15 +32,11 @@ def bind_diffuse_map(program: moderngl.Program, material, renderer) -> None:
     set_uniform(program, "u_alpha_cutoff", -1.0 if cutoff is None else float(cutoff))
 
 
-def _bind_textured_phong(program: moderngl.Program, material: PhongMaterial, renderer) -> None:
-    bind_phong_coefficients(program, material)
-    bind_diffuse_map(program, material, renderer)
-
-
 def _bind_cartoon(program: moderngl.Program, material: CartoonTextureMaterial, renderer) -> None:
     bind_phong_coefficients(program, material)
     bind_diffuse_map(program, material, renderer)
     set_uniform(program, "u_steps", float(material.steps))
+    bind_opacity(program, material)
 
 
 def _bind_toon(program: moderngl.Program, material: ToonMaterial, renderer) -> None:
@@ -63,6 +60,7 @@ def _bind_toon(program: moderngl.Program, material: ToonMaterial, renderer) -> N
     set_uniform(program, "u_rim", material.rim)
     set_uniform(program, "u_rim_threshold", material.rim_threshold)
     set_uniform(program, "u_rim_color", material.rim_color)
+    bind_opacity(program, material)
 
 
 def _padded(values) -> np.ndarray:
@@ -71,19 +69,13 @@ def _padded(values) -> np.ndarray:
     return out
 
 
-TEXTURED_PHONG = MaterialProgram("surface.vert", "phong_textured.frag", _bind_textured_phong)
 CARTOON_TEXTURE = MaterialProgram("surface.vert", "cartoon_texture.frag", _bind_cartoon)
 TOON = MaterialProgram(
     "surface.vert", "toon.frag", _bind_toon, defines=(("MAX_TOON_BANDS", MAX_TOON_BANDS),)
 )
 
 
-def register(register_material_program, phong_program: MaterialProgram) -> None:
-    """Register the stylized programs; PhongMaterial gets its textured variant when textured."""
-
-    def phong_or_textured(material: PhongMaterial) -> MaterialProgram:
-        return phong_program if material.texture is None else TEXTURED_PHONG
-
-    register_material_program(PhongMaterial, phong_or_textured)
-    register_material_program(CartoonTextureMaterial, CARTOON_TEXTURE)
-    register_material_program(ToonMaterial, TOON)
+def register(register_material_program) -> None:
+    """Register the stylized programs (each blended when its material's opacity is below 1)."""
+    register_material_program(CartoonTextureMaterial, lambda m: blended(CARTOON_TEXTURE, m))
+    register_material_program(ToonMaterial, lambda m: blended(TOON, m))

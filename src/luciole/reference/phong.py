@@ -56,16 +56,27 @@ def specular_factor(normal, to_light, to_camera, shininess):
     return np.clip(_dot(to_camera, reflected), 0.0, 1.0) ** max(shininess, 1e-4)
 
 
+def blinn_specular_factor(normal, to_light, to_camera, shininess):
+    """Blinn-Phong: ``pow(clamp(N . H, 0, 1), s)`` with ``H = normalize(L + V)``, 0 where
+    ``N . L <= 0`` (the light behind the surface)."""
+    half = _unit(np.asarray(to_light, np.float64) + np.asarray(to_camera, np.float64))
+    lit = _dot(normal, to_light) > 0.0
+    return np.where(lit, np.clip(_dot(normal, half), 0.0, 1.0) ** max(shininess, 1e-4), 0.0)
+
+
 def _contribution(light: Light, material, normal, to_light, to_camera, spot):
     ka, kd, ks = (
         np.asarray(c, np.float64) for c in (material.ambient, material.diffuse, material.specular)
     )
     ambient = light.ambient * ka
     diffuse = diffuse_factor(normal, to_light)[..., None] * light.diffuse * kd
+    highlight = (
+        blinn_specular_factor
+        if getattr(material, "shading", "phong") == "blinn"
+        else (specular_factor)
+    )
     specular = (
-        specular_factor(normal, to_light, to_camera, material.shininess)[..., None]
-        * light.specular
-        * ks
+        highlight(normal, to_light, to_camera, material.shininess)[..., None] * light.specular * ks
     )
     return ambient + np.asarray(spot)[..., None] * (diffuse + specular)
 

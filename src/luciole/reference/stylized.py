@@ -104,6 +104,7 @@ def textured_phong_material(material, texel):
         diffuse=np.asarray(material.diffuse) * tint,
         specular=np.asarray(material.specular),
         shininess=material.shininess,
+        shading=getattr(material, "shading", "phong"),
     )
 
 
@@ -221,7 +222,7 @@ def shade_toon_surface(
 
 # -- any material ---------------------------------------------------------------------------
 def shade_material_surface(
-    material, lights, position, normal, camera_position, uv, visibility=None
+    material, lights, position, normal, camera_position, uv, visibility=None, environment=None
 ):
     """Colour (clamped, linear) and kept mask of points of any luciole surface material.
 
@@ -229,6 +230,7 @@ def shade_material_surface(
     discards are False in the mask (what is behind them shows). ``visibility``: one entry per
     light, the fraction of it reaching each point (see
     :func:`~luciole.reference.phong.shade_surface`); ``None`` lights every point fully.
+    ``environment``: the scene's cube (for Phong materials that reflect and have none).
     """
     from luciole.materials import PhongMaterial
     from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
@@ -243,10 +245,10 @@ def shade_material_surface(
         color = shade_cartoon_texture(*args, texel, visibility)
     elif isinstance(material, ToonMaterial):
         color = shade_toon_surface(*args, texel, visibility)
-    elif isinstance(material, PhongMaterial) and texel is not None:
-        color = shade_textured_phong(*args, texel, visibility)
     elif isinstance(material, PhongMaterial):
-        color = shade_surface(*args, visibility=visibility)
+        from luciole.reference.surface import shade_phong_material
+
+        color, _, kept = shade_phong_material(*args, uv, environment, visibility)
     else:
         raise TypeError(f"no reference for {type(material).__name__}")
     return color, kept

@@ -15,3 +15,10 @@ out vec3 v_world_position;
 out vec3 v_world_normal;
 out vec2 v_uv;
 flat out float v_item;
+
+#ifdef USE_NORMAL_MAP
+in vec4 a_tangent;  // T = dP/du and the handedness w: B = w * cross(N, T) (Geometry.tangents)
+
+out vec3 v_world_tangent;
+out vec3 v_world_bitangent;
+#endif

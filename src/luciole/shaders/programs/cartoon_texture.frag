@@ -17,6 +17,7 @@
 #include "texture_sampling"
 #include "diffuse_map"
 #include "posterize"
+#include "surface_output"
 
 uniform vec3 u_camera_position;  // world space
 uniform float u_steps;           // posterize levels, >= 1
@@ -33,5 +34,5 @@ void main() {
     LightSums sums = gather_lights(u_material, surfel_position, surfel_normal, surfel_to_camera);
     vec3 light = phong_color(u_material, sums);
     vec4 color = cartoon_texture_color(texel, u_steps) * vec4(light, 1.0);
-    f_color = vec4(clamp(color.rgb, 0.0, 1.0), 1.0);
+    f_color = surface_output(clamp(color.rgb, 0.0, 1.0), 1.0);
 }

@@ -7,5 +7,12 @@ void main() {
     v_world_normal = i_normal_matrix * a_normal;
     v_uv = a_uv;
     v_item = i_item;
+#ifdef USE_NORMAL_MAP
+    // T and B are directions along the surface: they move with the model matrix (not its
+    // inverse transpose), so a mirroring matrix turns B over as it should.
+    mat3 model = mat3(i_model);
+    v_world_tangent = model * a_tangent.xyz;
+    v_world_bitangent = model * (a_tangent.w * cross(a_normal, a_tangent.xyz));
+#endif
     gl_Position = u_view_projection * world_position;
 }

@@ -17,6 +17,7 @@
 #include "toon_response"
 #include "light_loop"
 #include "diffuse_map"
+#include "surface_output"
 
 uniform vec3 u_camera_position;  // world space
 uniform bool u_use_texture;
@@ -41,5 +42,5 @@ void main() {
     if (u_rim && dot(surfel_to_camera, surfel_normal) <= u_rim_threshold) {
         color = u_rim_color;
     }
-    f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
+    f_color = surface_output(clamp(color, 0.0, 1.0), 1.0);
 }

@@ -1,0 +1,15 @@
+// The fragment's output: opaque, or with BLENDED (opacity below 1) premultiplied by its
+// alpha for "over" blending (GL blend function ONE, ONE_MINUS_SRC_ALPHA), so that
+// out = alpha * colour + (1 - alpha) * behind.
+#ifdef BLENDED
+uniform float u_opacity;
+#endif
+
+vec4 surface_output(vec3 clamped_color, float alpha) {
+#ifdef BLENDED
+    float a = alpha * u_opacity;
+    return vec4(clamped_color * a, a);
+#else
+    return vec4(clamped_color, 1.0);
+#endif
+}
