@@ -286,3 +286,37 @@ def _rgba8(source, label: str) -> np.ndarray:
         alpha = np.full(array.shape[:2] + (1,), 255, np.uint8)
         array = np.concatenate([array, alpha], axis=2)
     return np.array(array, dtype=np.uint8, order="C", copy=True)
+
+
+def normal_map_from_heights(heights, scale: float = 1.0, **texture_options) -> Texture:
+    """A tangent-space normal map (linear, OpenGL / glTF convention) of a height field.
+
+    Parameters
+    ----------
+    heights : (H, W) floats
+        Heights over the texture, row 0 at the top (``v = 1``), in units where the texture
+        spans 1 x 1 in ``(u, v)``; the field is taken as tiling (periodic) for the slopes.
+    scale : float, default 1
+        Multiplies the heights (how deep the relief is).
+    **texture_options
+        Given to :class:`Texture` (``wrap``, ``filter``, ``uv_scale``...); the colour space is
+        always linear.
+
+    The surface ``z = scale * h(u, v)`` has the normal
+    ``normalize(-scale dh/du, -scale dh/dv, 1)`` in the tangent frame (T = u, B = v),
+    stored as ``round((n + 1) / 2 * 255)``; the slopes are central differences.
+    """
+    h = np.asarray(heights, np.float64)
+    if h.ndim != 2 or min(h.shape) < 1 or not np.all(np.isfinite(h)):
+        raise ValidationError(
+            f"normal_map_from_heights: expected an (H, W) array of finite heights, got shape "
+            f"{h.shape}"
+        )
+    rows, columns = h.shape
+    du = (np.roll(h, -1, axis=1) - np.roll(h, 1, axis=1)) * (columns / 2.0)
+    dv = (np.roll(h, 1, axis=0) - np.roll(h, -1, axis=0)) * (rows / 2.0)  # v grows upward
+    n = np.stack([-scale * du, -scale * dv, np.ones_like(h)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    texels = np.round((n + 1.0) / 2.0 * 255.0).astype(np.uint8)
+    texture_options["colorspace"] = "linear"
+    return Texture(texels, **texture_options)
