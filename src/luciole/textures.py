@@ -302,6 +302,8 @@ def normal_map_from_heights(heights, scale: float = 1.0, **texture_options) -> T
         Given to :class:`Texture` (``wrap``, ``filter``, ``uv_scale``...); the colour space is
         always linear.
 
+    Notes
+    -----
     The surface ``z = scale * h(u, v)`` has the normal
     ``normalize(-scale dh/du, -scale dh/dv, 1)`` in the tangent frame (T = u, B = v),
     stored as ``round((n + 1) / 2 * 255)``; the slopes are central differences.

@@ -51,6 +51,8 @@ class RenderJob:
     name : str, optional
         Free text naming the job in messages and in ``out=`` file names (``{name}``).
 
+    Notes
+    -----
     Jobs are compared by identity; they are small and picklable (the scene travels apart).
     """
 
