@@ -52,16 +52,21 @@ def without_direct_light(lights) -> list:
 class Comparison:
     """The GPU image, the ray-cast one and the bands, for one scene, camera and size."""
 
-    def __init__(self, make_renderer, shapes, lights, camera, width, height, band=3, **kw):
+    def __init__(
+        self, make_renderer, shapes, lights, camera, width, height, band=3, area_samples=64,
+        **kw,
+    ):  # fmt: skip
         """``kw`` goes to the renderer (``samples``, ``colorspace``: the reference encodes
-        like it)."""
+        like it); ``area_samples``: rays per pixel for PCSS lights' extended emitters."""
         self.shapes, self.lights, self.camera = shapes, lights, camera
         self.colorspace = kw.get("colorspace", "linear")
+        self.area_samples = area_samples
         self.renderer = make_renderer(width, height, **kw)
         self.gpu = self.renderer.render(scene_of(shapes, lights), camera).astype(np.int16)
         self.reference = raycast_image(
-            shapes, lights, camera, width, height, colorspace=self.colorspace
-        ).astype(np.int16)
+            shapes, lights, camera, width, height, colorspace=self.colorspace,
+            area_samples=area_samples,
+        ).astype(np.int16)  # fmt: skip
         self.hits = pixel_hits(shapes, camera, width, height)
         self.silhouettes = edge_band(self.hits.index, band)
         self.shadow_masks = [
@@ -88,5 +93,6 @@ class Comparison:
         width, height = self.hits.index.shape[::-1]
         dark = without_direct_light(self.lights)
         return raycast_image(
-            self.shapes, dark, self.camera, width, height, colorspace=self.colorspace
-        ).astype(np.int16)
+            self.shapes, dark, self.camera, width, height, shadows=False,
+            colorspace=self.colorspace,
+        ).astype(np.int16)  # fmt: skip

@@ -11,7 +11,12 @@ import pytest
 import luciole as lc
 from luciole.math.quaternion import quat_from_axis_angle, quat_to_matrix
 from luciole.reference.raycast import Box, Plane, Sphere, nearest_hits, pixel_hits
-from luciole.reference.raycast_shading import raycast_image, shade_hits, shadowed
+from luciole.reference.raycast_shading import (
+    area_visibility,
+    raycast_image,
+    shade_hits,
+    shadowed,
+)
 from shadow_reference_helpers import edge_band
 
 N = 160
@@ -195,6 +200,29 @@ def test_no_self_shadowing_on_the_lit_side_and_full_shadow_on_the_dark_side():
     facing = np.sum(hits.normal * -light.world_direction, axis=-1)
     assert not blocked[hits.mask & (facing > 1e-6)].any()
     assert blocked[hits.mask & (facing < -1e-6)].all()
+
+
+def test_an_extended_light_half_hidden_by_an_edge_is_a_circular_segment():
+    """A sun of angular diameter 10 degrees straight above, a wide slab covering x < 0 at
+    height H: from the floor point x the slab hides the directions whose offset, at the
+    slab, falls at x < 0, a segment of the sun's disk: visible (acos(a) - a sqrt(1 - a^2)) / pi
+    with a = -x / (H tan 5 deg)."""
+    height, half = 2.0, math.radians(5.0)
+    slab = Box(20.0, 0.002, 20.0, translation=(-10.0, height, 0.0))
+    sun = lc.DirectionalLight(direction=(0, -1, 0))
+    x = np.linspace(-0.3, 0.3, 13)
+    points = np.stack([x, np.zeros_like(x), np.zeros_like(x)], axis=-1)
+    normals = np.tile([0.0, 1.0, 0.0], (len(x), 1))
+    seen = area_visibility([slab], sun, points, normals, 10.0, samples=1024)
+    a = np.clip(-x / (height * math.tan(half)), -1.0, 1.0)
+    expected = (np.arccos(a) - a * np.sqrt(1.0 - a * a)) / math.pi
+    np.testing.assert_allclose(seen, expected, atol=0.01)
+    assert seen[0] == 0.0 and seen[-1] == 1.0 and seen[6] == pytest.approx(0.5, abs=0.01)
+    # A lamp of diameter D at height L behind the same edge: half hidden right below it.
+    lamp = lc.PointLight(position=(0.0, 4.0, 0.0))
+    assert area_visibility([slab], lamp, points[6:7], normals[:1], 0.5, 1024)[0] == (
+        pytest.approx(0.5, abs=0.01)
+    )
 
 
 @pytest.mark.parametrize(

@@ -192,6 +192,34 @@ def test_a_small_object_near_the_camera_on_a_200_m_floor_keeps_a_crisp_shadow(
     assert (comparison.shadow_masks[0] & comparison.away).sum() > 200
 
 
+@pytest.mark.parametrize("kind, size", [("spot", 0.6), ("directional-35", 4.0)])
+def test_pcss_approximates_the_shadow_of_an_extended_light(make_renderer, kind, size):
+    """Contact hardening against the exact shadow of an emitter of ``light_size`` (a disk of
+    that diameter, or of that angular diameter, sampled by 48 rays per pixel): a tall post
+    standing on the floor, sharp at its foot and soft at its far end, and a ball. PCSS
+    estimates the penumbra from one averaged blocker depth, so it is compared in bulk: the
+    shadowed area and the umbra within 6 %, the extent of the penumbra within 25 %, the mean
+    shadow fraction error under 1.5 % (measured: area 1.00-1.05, umbra 0.98-1.01, extent
+    0.92-1.02, mean error 0.1-0.7 %)."""
+    shapes = [Plane(10, 10, FLOOR), Box(0.3, 2.0, 0.3, BALL, translation=(-1.0, 1.0, 0.0)),
+              Sphere(0.4, BALL, translation=(1.2, 0.9, 0.8))]  # fmt: skip
+    light = light_of(kind, specular=0.0, shadow=lc.Shadow(filter="pcss", light_size=size))
+    camera = top_camera(height=6.0, centre=(0.5, 0.3))
+    comparison = Comparison(make_renderer, shapes, [light], camera, 112, 112, band=1,
+                            area_samples=48)  # fmt: skip
+    lit = comparison.reference_without_shadows().max(axis=-1)
+    drop = np.maximum(lit - comparison.reference_in_full_shadow().max(axis=-1), 1)
+    gpu = np.clip((lit - comparison.gpu.max(axis=-1)) / drop, 0, 1)
+    exact = np.clip((lit - comparison.reference.max(axis=-1)) / drop, 0, 1)
+    floor = (comparison.hits.index == 0) & (drop > 20) & ~comparison.silhouettes
+    gpu, exact = gpu[floor], exact[floor]
+    assert (exact > 0.95).sum() > 100 and ((exact > 0.05) & (exact < 0.95)).sum() > 100
+    assert gpu.sum() == pytest.approx(exact.sum(), rel=0.06)
+    assert (gpu > 0.95).sum() == pytest.approx((exact > 0.95).sum(), rel=0.06)
+    assert (gpu > 0.05).sum() == pytest.approx((exact > 0.05).sum(), rel=0.25)
+    assert np.abs(gpu - exact).mean() < 0.015
+
+
 def ring_of_boxes():
     """A room of six walls 2.5 units around a point light at the origin, and a small box
     1 unit from the light along each axis: one shadow in the middle of every wall."""

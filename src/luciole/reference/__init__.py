@@ -21,12 +21,20 @@ from luciole.reference.phong import (
     to_unorm8,
 )
 from luciole.reference.raycast import Box, Plane, Sphere, nearest_hits, occluded, pixel_hits
-from luciole.reference.raycast_shading import blocked, raycast_image, shade_hits, shadowed
+from luciole.reference.raycast_shading import (
+    area_visibility,
+    blocked,
+    raycast_image,
+    shade_hits,
+    shadowed,
+    visibility,
+)
 
 __all__ = [
     "Box",
     "Plane",
     "Sphere",
+    "area_visibility",
     "attenuation",
     "blocked",
     "diffuse_factor",
@@ -45,4 +53,5 @@ __all__ = [
     "specular_factor",
     "spot_factor",
     "to_unorm8",
+    "visibility",
 ]
