@@ -31,6 +31,7 @@ CASES = {
     "figure5_cartoon.py": 0.5,
     "toon_outlines.py": 0.0,
     "underwater_dive.py": 3.0,  # under water
+    "gltf_orrery.py": 1.0,  # assets/orrery.glb, mid-animation
 }
 
 

@@ -182,3 +182,103 @@ def test_cli_renders_a_glb(tmp_path):
     loaded = lc.load_scene_file(path)
     assert (loaded.width, loaded.height) == (640, 480) and loaded.colorspace == "srgb"
     assert loaded.samples == 4 and loaded.camera.name == "eye"
+
+
+TILTED = np.broadcast_to(np.array([170, 128, 230], np.uint8), (4, 4, 3)).copy()
+GLOW = np.broadcast_to(np.array([255, 128, 40], np.uint8), (2, 2, 3)).copy()
+
+
+def surfaces_gltf(path):
+    """A normal-mapped, emissive floor (with TANGENT) under a blended pane."""
+    builder = GltfBuilder()
+    positions, normals, uvs, tangents, indices = quad(3.0)
+    bumps, glow = builder.texture(TILTED), builder.texture(GLOW)
+    floor_mat = builder.material(
+        normalTexture=g.NormalMaterialTexture(index=bumps, scale=0.7),
+        emissiveFactor=[0.3, 0.2, 0.1], emissiveTexture=g.TextureInfo(index=glow),
+        pbrMetallicRoughness=PBR(baseColorFactor=[0.6, 0.6, 0.6, 1], metallicFactor=0.0,
+                                 roughnessFactor=0.5))  # fmt: skip
+    pane_mat = builder.material(
+        alphaMode="BLEND",
+        doubleSided=True,
+        pbrMetallicRoughness=PBR(
+            baseColorFactor=[0.1, 0.3, 0.9, 0.4], metallicFactor=0.0, roughnessFactor=1.0
+        ),
+    )
+    builder.node(mesh=builder.mesh(positions, indices, normals, uvs, tangents, floor_mat))
+    builder.node(mesh=builder.mesh(positions * 0.5, indices, normals, material=pane_mat),
+                 translation=[0.3, 0.2, 0.8])  # fmt: skip
+    builder.lights({"type": "point", "intensity": 10.0})
+    builder.node(translation=[0.5, 0.8, 1.5], extensions={"KHR_lights_punctual": {"light": 0}})
+    builder.gltf.cameras.append(g.Camera(type="perspective", perspective=g.Perspective(
+        yfov=math.radians(60), znear=0.1, zfar=20.0)))  # fmt: skip
+    builder.node(camera=0, translation=[0, 0, 3.5])
+    return builder.save_glb(path)
+
+
+def surfaces_by_hand():
+    pi = math.pi
+    scene = lc.Scene(background=(0.0097, 0.0097, 0.0097))
+    positions, normals, uvs, tangents, indices = quad(3.0)
+    uvs = np.column_stack([uvs[:, 0], 1 - uvs[:, 1]])
+    floor = lc.geometry.Geometry(positions, normals, uvs, indices.reshape(-1, 3),
+                                 tangents=tangents)  # fmt: skip
+    blinn = 2 / 0.25**2 - 2
+    floor_mat = lc.PhongMaterial(
+        ambient=0.6,
+        diffuse=0.6,
+        specular=0.04 * (blinn + 8) / 8,
+        shininess=blinn / 4,
+        normal_map=lc.Texture(TILTED, filter="mipmap"),
+        normal_scale=0.7,
+        emissive=(0.3, 0.2, 0.1),
+        emissive_map=lc.Texture(GLOW, filter="mipmap", colorspace="srgb"),
+        side="front",
+    )
+    scene.add(lc.Mesh(floor, floor_mat))
+    pane = lc.geometry.Geometry(positions * 0.5, normals, None, indices.reshape(-1, 3))
+    pane_mat = lc.PhongMaterial(
+        ambient=(0.1, 0.3, 0.9),
+        diffuse=(0.1, 0.3, 0.9),
+        specular=0.04,
+        shininess=1.0,
+        side="both",
+        opacity=0.4,
+    )
+    scene.add(lc.Mesh(pane, pane_mat, translation=(0.3, 0.2, 0.8)))
+    scene.add(lc.PointLight(position=(0.5, 0.8, 1.5), diffuse=10 / pi, specular=10 / pi,
+                            constant=1e-4, quadratic=1.0))  # fmt: skip
+    camera = lc.PerspectiveCamera(60.0, position=(0, 0, 3.5), target=None, near=0.1, far=20.0)
+    return scene, camera
+
+
+def test_normal_maps_emission_and_blending_render_as_by_hand(tmp_path, make_renderer):
+    model = lc.load_gltf(surfaces_gltf(tmp_path / "surfaces.glb"))
+    renderer = make_renderer(96, 96)
+    loaded = renderer.render(model.scene, model.camera)
+    expected = renderer.render(*surfaces_by_hand())
+    assert loaded.std() > 5
+    np.testing.assert_array_equal(loaded, expected)
+
+
+def test_the_example_glb_is_what_its_tool_writes(tmp_path):
+    """examples/assets/orrery.glb is generated: the committed file matches the script."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location(
+        "make_gltf_example", root / "tools" / "make_gltf_example.py"
+    )
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    fresh = tool.build().save_glb(tmp_path / "orrery.glb")
+
+    def content(path):
+        document = g.GLTF2.load_binary(str(path))
+        data = json.loads(document.gltf_to_json())
+        data["asset"].pop("generator", None)  # names pygltflib's version
+        return data, document.binary_blob()
+
+    assert content(fresh) == content(root / "examples" / "assets" / "orrery.glb")

@@ -377,3 +377,58 @@ def test_scene_selection(tmp_path):
     assert lc.load_gltf(path, scene="second").nodes[b].parent is not None
     with pytest.raises(lc.ValidationError, match=r"two\.glb: scenes: no scene named 'third'"):
         lc.load_gltf(path, scene="third")
+
+
+def normal_texture(builder) -> int:
+    tilted = np.zeros((4, 4, 3), np.uint8)
+    tilted[...] = (160, 128, 240)  # a normal tilted along +u
+    return builder.texture(tilted)
+
+
+def test_normal_maps_tangents_emission_blend_and_unlit(tmp_path):
+    builder = GltfBuilder()
+    pbr = g.PbrMetallicRoughness
+    normals_tex = normal_texture(builder)
+    glow = builder.texture(np.full((2, 2, 3), 200, np.uint8))
+    see_through = np.full((2, 2, 4), 255, np.uint8)
+    see_through[0, 0, 3] = 0
+    holes = builder.texture(see_through)
+    bumpy = material_scene(builder, normalTexture=g.NormalMaterialTexture(index=normals_tex,
+                                                                           scale=0.5),
+                           emissiveFactor=[1.0, 0.5, 0.0], emissiveTexture=g.TextureInfo(
+                               index=glow), extensions={"KHR_materials_emissive_strength": {
+                                   "emissiveStrength": 2.0}})  # fmt: skip
+    glass = material_scene(builder, alphaMode="BLEND", pbrMetallicRoughness=pbr(
+        baseColorFactor=[0.2, 0.4, 0.6, 0.35]))  # fmt: skip
+    holed = material_scene(builder, alphaMode="BLEND", pbrMetallicRoughness=pbr(
+        baseColorTexture=g.TextureInfo(index=holes)))  # fmt: skip
+    flat = material_scene(
+        builder,
+        extensions={"KHR_materials_unlit": {}},
+        pbrMetallicRoughness=pbr(baseColorFactor=[0.9, 0.3, 0.1, 1.0]),
+    )
+    builder.gltf.extensionsRequired += ["KHR_materials_unlit", "KHR_materials_emissive_strength"]
+    positions, normals, indices = cube()  # no uvs: its normal map cannot apply
+    no_uvs = builder.node(mesh=builder.mesh(positions, indices, normals, material=0))
+    path = builder.save_glb(tmp_path / "surf.glb")
+    with pytest.warns(GltfWarning, match=r"no TEXCOORD_0: drawn without the normal map"):
+        model = lc.load_gltf(path)
+    m = model.nodes[bumpy].material
+    assert m.normal_map.colorspace == "linear" and m.normal_scale == 0.5
+    np.testing.assert_allclose(m.emissive, (2.0, 1.0, 0.0))
+    assert m.emissive_map.colorspace == "srgb"
+    geometry = model.nodes[bumpy].geometry
+    assert geometry.tangents_given
+    np.testing.assert_allclose(geometry.tangents, quad()[3])
+    # the file's frame is luciole's: tangents computed from the (flipped) uvs agree, w too
+    computed = lc.geometry.Geometry(geometry.positions, geometry.normals, geometry.uvs,
+                                    geometry.indices)  # fmt: skip
+    np.testing.assert_allclose(computed.tangents, geometry.tangents, atol=1e-6)
+    assert model.nodes[glass].material.opacity == pytest.approx(0.35)
+    assert model.nodes[holed].material.opacity == 0.999  # texture alpha alone: still blended
+    u = model.nodes[flat].material
+    np.testing.assert_allclose(u.diffuse, 0.0)
+    np.testing.assert_allclose(u.specular, 0.0)
+    np.testing.assert_allclose(u.emissive, (0.9, 0.3, 0.1))
+    stripped = model.nodes[no_uvs].material
+    assert stripped.normal_map is None and stripped.emissive_map is m.emissive_map

@@ -22,6 +22,8 @@ from luciole.errors import LucioleWarning, ResourceError, ValidationError
 #: Extensions luciole reads; a file that *requires* any other one is refused.
 SUPPORTED_EXTENSIONS = (
     "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_unlit",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 )

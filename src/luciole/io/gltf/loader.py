@@ -164,6 +164,7 @@ class _Builder:
         self._aspects: dict[int, float | None] = {}
         self._camera_names: dict[int, str | None] = {}
         self._meshes: dict[int, list] = {}
+        self._flat_materials: dict[int, PhongMaterial] = {}
         self.scene_index = None
 
     def roots(self, which) -> list[int]:
@@ -220,7 +221,10 @@ class _Builder:
                 mapped = self.materials.material(
                     primitive.material, f"meshes[{spec.mesh}].primitives"
                 )
-                mesh = Mesh(primitive.geometry, mapped.material, name=primitive.geometry.name)
+                material = mapped.material
+                if material.normal_map is not None and not primitive.geometry.has_uvs:
+                    material = self._without_normal_map(material, spec.mesh)
+                mesh = Mesh(primitive.geometry, material, name=primitive.geometry.name)
                 mesh.visible = mapped.visible
                 parts.append(mesh)
         if spec.skin is not None:
@@ -244,6 +248,18 @@ class _Builder:
                 obj.add(*parts)
         _place(doc, obj, spec, where)
         return obj
+
+    def _without_normal_map(self, material, mesh: int):
+        """A copy of ``material`` without its normal map, for primitives without uvs."""
+        key = id(material)
+        if key not in self._flat_materials:
+            self.doc.warn(
+                f"meshes[{mesh}]",
+                f"material {material.name!r} has a normalTexture "
+                "but the primitive has no TEXCOORD_0: drawn without the normal map",
+            )
+            self._flat_materials[key] = material.copy(normal_map=None)
+        return self._flat_materials[key]
 
     def _mesh(self, index, where):
         if index not in self._meshes:

@@ -24,6 +24,10 @@ DIELECTRIC_F0 = 0.04
 #: Blinn-Phong exponents above this (perceptual roughness below about 0.15) are clamped
 MAX_BLINN_EXPONENT = 4096.0
 
+#: A BLEND material whose base alpha is 1 but whose texture has transparent texels gets
+#: this opacity: luciole blends only materials whose opacity is below 1.
+BLEND_TEXTURE_OPACITY = 0.999
+
 _WRAPS = {10497: "repeat", 33648: "mirrored_repeat", 33071: "clamp_to_edge"}
 _NEAREST, _LINEAR = 9728, 9729
 _MIPMAP_FILTERS = (9984, 9985, 9986, 9987)
@@ -122,11 +126,40 @@ class MaterialReader:
         if spec.occlusionTexture is not None:
             doc.warn(here, "occlusionTexture is ignored")
         side = "both" if spec.doubleSided else "front"
+        extensions = spec.extensions or {}
+        if "KHR_materials_unlit" in extensions:  # no shading: the base colour as emission
+            values = PhongValues((0.0,) * 3, (0.0,) * 3, (0.0,) * 3, 1.0)
         material = PhongMaterial(
             **vars(values), texture=texture, side=side, name=spec.name or f"material{index}"
         )
+        if "KHR_materials_unlit" in extensions:
+            material.emissive, material.emissive_map = base[:3], texture
+        else:
+            self._emission(material, spec, here)
+        self._normal_map(material, spec, here)
         visible = self._alpha(material, spec, base[3], texture, here)
         return MappedMaterial(material, visible)
+
+    def _emission(self, material, spec, here) -> None:
+        emissive = _factor(self.doc, spec.emissiveFactor, 3, (0, 0, 0), f"{here}.emissiveFactor")
+        ext = (spec.extensions or {}).get("KHR_materials_emissive_strength") or {}
+        strength = _number(self.doc, ext.get("emissiveStrength"), 1.0,
+                           f"{here}.extensions.KHR_materials_emissive_strength")  # fmt: skip
+        material.emissive = np.clip(np.asarray(emissive) * strength, 0.0, None)
+        if spec.emissiveTexture is not None:
+            material.emissive_map = self.texture(spec.emissiveTexture, "srgb",
+                                                 f"{here}.emissiveTexture")  # fmt: skip
+
+    def _normal_map(self, material, spec, here) -> None:
+        info = spec.normalTexture
+        if info is None or info.index is None:
+            return
+        where = f"{here}.normalTexture"
+        material.normal_map = self.texture(info, "linear", where)
+        scale = _number(self.doc, info.scale, 1.0, f"{where}.scale")
+        if scale < 0:
+            self.doc.warn(where, f"a negative scale ({scale:g}) is used as {-scale:g}")
+        material.normal_scale = abs(scale)
 
     def _alpha(self, material, spec, alpha, texture, here) -> bool:
         mode = spec.alphaMode or "OPAQUE"
@@ -143,7 +176,9 @@ class MaterialReader:
             material.alpha_cutoff = max(cutoff / alpha, 0.0)
             return True
         if mode == "BLEND":
-            self.doc.warn(here, "alphaMode BLEND is drawn opaque (no blending in this version)")
+            # luciole blends a material whose opacity is below 1 (times the texture's alpha)
+            transparent_texels = texture is not None and texture.has_transparency
+            material.opacity = min(alpha, BLEND_TEXTURE_OPACITY) if transparent_texels else alpha
             return True
         raise self.doc.error(f"{here}.alphaMode", f"expected OPAQUE, MASK or BLEND, got {mode!r}")
 

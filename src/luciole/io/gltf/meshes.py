@@ -17,11 +17,11 @@ _MODE_NAMES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP"}
 
 @dataclass
 class Primitive:
-    """One drawable part of a glTF mesh: its geometry and the index of its material."""
+    """One drawable part of a glTF mesh: its geometry (with the file's TANGENT, when it has
+    one, as :attr:`Geometry.tangents`) and the index of its material."""
 
     geometry: Geometry
     material: int | None
-    tangents: np.ndarray | None  # (N, 4) xyz + handedness w, from the file's TANGENT
 
 
 def read_mesh(doc: Document, index: int, where: str) -> list[Primitive]:
@@ -72,10 +72,10 @@ def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitiv
     else:
         normals = _unit_normals(positions, triangles, normals)
     try:
-        geometry = Geometry(positions, normals, uvs, triangles, name=name)
+        geometry = Geometry(positions, normals, uvs, triangles, name=name, tangents=tangents)
     except ValidationError as exc:
         raise doc.error(where, f"invalid mesh data ({exc})") from None
-    return Primitive(geometry, primitive.material, tangents)
+    return Primitive(geometry, primitive.material)
 
 
 def _optional(doc, attributes, name, types, count, at) -> np.ndarray | None:
