@@ -3,7 +3,10 @@ with its hierarchy, materials, lights, camera and its looping 4 s animation.
 
     luciole render examples/gltf_orrery.py -o out/orrery.png --time 1
     luciole video  examples/gltf_orrery.py -o out/orrery.mp4
-    luciole render examples/assets/orrery.glb -o out/orrery.png   # the file itself, in sRGB
+    luciole render examples/assets/orrery.glb -o out/orrery.png   # the file itself
+
+Rendered from this script the output is linear, like the other examples; the .glb itself (and
+``main()`` here) renders in sRGB, as glTF viewers show it.
 """
 
 from __future__ import annotations
@@ -17,8 +20,6 @@ import luciole as lc
 
 GLB = Path(__file__).resolve().parent / "assets" / "orrery.glb"
 size = (640, 360)
-samples = 4
-colorspace = "srgb"  # glTF colours are linear; viewers show sRGB
 
 
 def build_scene():
@@ -33,7 +34,7 @@ def main(argv=None) -> Path:
     parser.add_argument("--time", type=float, default=1.0, help="animation time in seconds")
     args = parser.parse_args(argv)
     scene, camera = build_scene()
-    with lc.Renderer(*size, samples=samples, colorspace=colorspace) as renderer:
+    with lc.Renderer(*size, samples=4, colorspace="srgb") as renderer:
         image = renderer.render(scene, camera, time=args.time)
     output = Path(args.output)
     output.parent.mkdir(parents=True, exist_ok=True)
