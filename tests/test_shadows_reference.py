@@ -254,3 +254,17 @@ def test_a_point_light_in_a_ring_of_boxes_shadows_all_six_directions(make_render
     on_this_wall = comparison.shadow_masks[0] & walls & comparison.away
     assert on_this_wall.sum() > 200, "the exact shadow on the wall is not in view"
     assert_matches_away_from_edges(f"shadow_ring_{axis}", comparison)
+
+
+def test_point_light_shadows_cross_the_cube_faces_seams(make_renderer):
+    """A point light 2 units over the floor: the floor meets the -Y face's edges at |x| or
+    |z| = 2, and the side faces meet on the diagonals; casters straddle both kinds of seam
+    (the shadows fall across them) and the image stays the exact one."""
+    shapes = [Plane(10, 10, FLOOR), Sphere(0.4, BALL, translation=(1.0, 1.0, 0.0)),
+              Sphere(0.3, BALL, translation=(0.9, 1.1, 0.9)),
+              Box(0.3, 0.3, 0.3, BALL, translation=(-1.2, 0.8, 1.2))]  # fmt: skip
+    light = lc.PointLight(position=(0, 2, 0), ambient=0.2, diffuse=0.8, specular=0.3,
+                          cast_shadow=True)  # fmt: skip
+    comparison = Comparison(make_renderer, shapes, [light], top_camera(), 160, 160)
+    assert (comparison.shadow_masks[0] & comparison.away).sum() > 500
+    assert_matches_away_from_edges("shadow_cube_seams", comparison)
