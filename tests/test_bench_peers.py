@@ -99,12 +99,12 @@ def test_pygfx_casts_the_shadows_luciole_asks_for():
         handle.load(described)
         images.append(handle.render().astype(int))
         # The benchmark's rows (on this worker): both scenes, then the camera moving.
-        rows = time_pygfx_shadows(scene, camera, WIDTH, HEIGHT, poses=camera_poses(camera, 2),
+        rows = time_pygfx_shadows(scene, camera, WIDTH, HEIGHT, poses=camera_poses(camera, 3),
                                   frames=2, rounds=1, handle=handle)  # fmt: skip
     finally:
         handle.release()
-    assert list(rows) == ["unshadowed", "shadowed", "shadowed, camera moving"], rows
-    assert [len(v) for v in rows.values()] == [2, 2, 2]
+    assert list(rows) == ["no shadow", "shadowed"], rows
+    assert [len(v) for v in rows.values()] == [2, 2]
     assert all(t > 0 for v in rows.values() for t in v)
     darker = (images[0] - images[1]).max(axis=2) > 30
     assert 0.01 < darker.mean() < 0.2, darker.mean()
