@@ -343,3 +343,16 @@ def test_outputs_match_the_ray_caster_on_planes_boxes_and_a_sphere(renderer):
         assert cosines.min() > (np.cos(np.radians(1.0)) if rtol > DEPTH_RTOL else 1 - 1e-6), k
     background = interior(hits.index < 0, 1)
     assert np.all(out["id"][background] == 0) and np.all(np.isinf(out["depth"][background]))
+
+
+def test_the_readme_outputs_example_runs():
+    import re
+    from pathlib import Path
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    section = readme.split("## Outputs for data sets", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    namespace: dict = {}
+    exec(compile(block, "README.md", "exec"), namespace)
+    assert namespace["out"]["id"][120, 160] == 3
+    namespace["renderer"].release()
