@@ -108,7 +108,7 @@ class Renderer:
         self._previous = None  # the EGL state current before the outermost call
         previous = current_egl_state()  # creating a context makes it current: put it back
         self.ctx = ctx if ctx is not None else create_context(backend, device)
-        self.device = 0 if device is None else device
+        self.device = None if ctx is not None else (device or 0)  # None: a borrowed context
         self._egl_context = current_egl_state() if self._owns_ctx else None
         try:
             with self._current(previous):  # every resource below belongs to this context
@@ -323,6 +323,9 @@ class Renderer:
 
                     evaluate_frame(scene, camera, time)
                 self.last_frame = self.frame_state(scene, camera)
+                result = self.read_outputs(names)
+                self.surfaces.end_frame()  # what _draw does: free buffers no frame uses
+                return result
             return self.read_outputs(names)
 
     def read_outputs(self, outputs) -> dict:
