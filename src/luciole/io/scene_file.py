@@ -27,7 +27,7 @@ is ``docs/scene-files.md``)::
 
     [[node]]
     name = "floor"
-    type = "mesh"                   # group | mesh | directional | point | spot | camera
+    type = "mesh"                   # group | mesh | directional | point | spot | camera | gltf
     geometry = { primitive = "box", width = 20, height = 0.2, depth = 20 }
     material = "ground"             # a [materials] name, a preset name or an inline table
     translation = [0, -1.2, 0]
@@ -93,6 +93,7 @@ except ImportError:  # pragma: no cover
 EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
     "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
+    "luciole.io.scene_gltf",  # [[node]] type = "gltf": a glTF file's scene as a node
     "luciole.io.scene_animation",  # [[animation]] keyframe tracks (after [fog], [effects])
 )
 
