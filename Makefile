@@ -12,7 +12,7 @@ OUT ?= out
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check --upgrade pip
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,viewer,bench,notebook,docs,farm]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,viewer,bench,notebook,docs,farm,web]'
 	@touch $(STAMP)
 
 # The report's scene, then its exercise 5 (the swept white light): a 4 s MP4 and a poster frame.

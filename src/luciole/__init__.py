@@ -43,6 +43,7 @@ from luciole.scene import (
 from luciole.shadow import Shadow
 from luciole.textures import Texture
 from luciole.viewer import view  # the window itself is imported on the first call
+from luciole.web import export_html
 
 #: The name the glTF issue gave :func:`load_scene` (TOML, Python scripts and glTF alike)
 load_scene_file = load_scene
@@ -90,6 +91,7 @@ __all__ = [
     "animation",
     "animation_duration",
     "evaluate_scene",
+    "export_html",
     "geometry",
     "load_gltf",
     "load_scene",

@@ -1,0 +1,399 @@
+// luciole page runtime: the WebGL2 side, the same passes as gl/renderer.py in the same
+// order: scene pass (multisampled), hull outlines in it, resolve, fog or underwater, sRGB
+// output (opt-in), then the image copied to the canvas. Programs are luciole's own,
+// translated to GLSL ES 3.00 at export time.
+"use strict";
+
+// Attribute locations bound before linking, so one vertex array serves every program.
+const ATTRIBUTES = {
+  a_position: 0, a_normal: 1, a_uv: 2, a_smooth_normal: 1, i_model: 3, i_normal_matrix: 7,
+  i_item: 10,
+};
+const LIGHT_UNIT = 0, CLUSTER_UNIT = 1, FIRST_MATERIAL_UNIT = 2, POST_UNIT = 0;
+
+class LRenderer {
+  constructor(canvas, data, blobs) {
+    const gl = canvas.getContext("webgl2", {
+      antialias: false, alpha: false, depth: false, preserveDrawingBuffer: true,
+    });
+    if (!gl) throw new Error("this browser has no WebGL2");
+    this.gl = gl;
+    this.data = data;
+    this.width = data.size[0];
+    this.height = data.size[1];
+    this.floatTargets = !!gl.getExtension("EXT_color_buffer_float");
+    this.samples = Math.min(data.samples, gl.getParameter(gl.MAX_SAMPLES));
+    this.programs = {};
+    for (const [name, source] of Object.entries(data.programs)) {
+      this.programs[name] = this.compile(name, source.vertex, source.fragment);
+    }
+    this.geometries = data.geometries.map((g, i) => this.uploadGeometry(g, blobs.geometries[i]));
+    this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
+    this.lightTexture = gl.createTexture();
+    this.lightRows = 0;
+    this.clusterCells = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, this.clusterCells);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32UI, 1, 1, 0, gl.RGBA_INTEGER, gl.UNSIGNED_INT,
+      new Uint32Array(4));
+    this.emptyVao = gl.createVertexArray();
+    this.makeTargets();
+  }
+
+  // -- resources --------------------------------------------------------------------------
+  compile(name, vertex, fragment) {
+    const gl = this.gl;
+    const stage = (type, text) => {
+      const shader = gl.createShader(type);
+      gl.shaderSource(shader, text);
+      gl.compileShader(shader);
+      if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) {
+        throw new Error(`${name}: ${gl.getShaderInfoLog(shader)}`);
+      }
+      return shader;
+    };
+    const program = gl.createProgram();
+    gl.attachShader(program, stage(gl.VERTEX_SHADER, vertex));
+    gl.attachShader(program, stage(gl.FRAGMENT_SHADER, fragment));
+    for (const [attribute, location] of Object.entries(ATTRIBUTES)) {
+      gl.bindAttribLocation(program, location, attribute);
+    }
+    gl.linkProgram(program);
+    if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+      throw new Error(`${name}: ${gl.getProgramInfoLog(program)}`);
+    }
+    const uniforms = {};
+    const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
+    for (let i = 0; i < count; i++) {
+      const info = gl.getActiveUniform(program, i);
+      const base = info.name.replace(/\[0\]$/, "");
+      uniforms[base] = { location: gl.getUniformLocation(program, info.name), type: info.type };
+    }
+    return { name, program, uniforms };
+  }
+
+  uploadGeometry(record, arrays) {
+    const gl = this.gl;
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    const attribute = (location, array, size) => {
+      const buffer = gl.createBuffer();
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+      gl.bufferData(gl.ARRAY_BUFFER, array, gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
+    };
+    attribute(0, arrays.positions, 3);
+    if (arrays.normals) attribute(1, arrays.normals, 3);
+    if (arrays.smooth_normals) attribute(1, arrays.smooth_normals, 3);
+    if (arrays.uvs) attribute(2, arrays.uvs, 2);
+    const indices = gl.createBuffer();
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, indices);
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, arrays.indices, gl.STATIC_DRAW);
+    gl.bindVertexArray(null);
+    return { vao, count: record.count };
+  }
+
+  uploadTexture(record, pixels) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    const internal = record.srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8;
+    gl.texImage2D(gl.TEXTURE_2D, 0, internal, record.width, record.height, 0, gl.RGBA,
+      gl.UNSIGNED_BYTE, pixels);
+    const filters = {
+      nearest: [gl.NEAREST, gl.NEAREST],
+      linear: [gl.LINEAR, gl.LINEAR],
+      mipmap: [gl.LINEAR_MIPMAP_LINEAR, gl.LINEAR],
+    }[record.filter];
+    if (record.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_2D);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filters[0]);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filters[1]);
+    const wrap = record.repeat ? gl.REPEAT : gl.CLAMP_TO_EDGE;
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+    return texture;
+  }
+
+  texture2D(internal, format, type, filter) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texImage2D(gl.TEXTURE_2D, 0, internal, this.width, this.height, 0, format, type, null);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    return texture;
+  }
+
+  framebuffer(color, depth) {
+    const gl = this.gl;
+    const fbo = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, color, 0);
+    if (depth) {
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, depth, 0);
+    }
+    return fbo;
+  }
+
+  // The scene target (colour and depth textures; a multisampled framebuffer drawn first and
+  // resolved into them when samples > 0) and one more colour target for the post passes.
+  makeTargets() {
+    const gl = this.gl;
+    const srgb = this.data.colorspace === "srgb" && this.floatTargets;
+    this.colorFormat = srgb ? [gl.RGBA16F, gl.RGBA, gl.HALF_FLOAT] : [gl.RGBA8, gl.RGBA,
+      gl.UNSIGNED_BYTE];
+    const color = () => this.texture2D(...this.colorFormat, gl.NEAREST);
+    this.color = color();
+    this.depth = this.texture2D(gl.DEPTH_COMPONENT24, gl.DEPTH_COMPONENT, gl.UNSIGNED_INT,
+      gl.NEAREST);
+    this.resolved = this.framebuffer(this.color, this.depth);
+    this.postColor = color();
+    this.post = this.framebuffer(this.postColor, null);
+    this.draw = this.resolved;
+    if (this.samples > 0) {
+      this.draw = gl.createFramebuffer();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
+      const buffer = (format, attachment) => {
+        const rb = gl.createRenderbuffer();
+        gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
+        gl.renderbufferStorageMultisample(gl.RENDERBUFFER, this.samples, format, this.width,
+          this.height);
+        gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
+      };
+      buffer(this.colorFormat[0], gl.COLOR_ATTACHMENT0);
+      buffer(gl.DEPTH_COMPONENT24, gl.DEPTH_ATTACHMENT);
+    }
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  }
+
+  // -- uniforms ---------------------------------------------------------------------------
+  set(program, name, value) {
+    const u = program.uniforms[name];
+    if (!u) return;
+    const gl = this.gl;
+    const v = typeof value === "boolean" ? Number(value) : value;
+    const list = Array.isArray(v) || ArrayBuffer.isView(v) ? v : [v];
+    switch (u.type) {
+      case gl.FLOAT: gl.uniform1fv(u.location, list); break;
+      case gl.FLOAT_VEC2: gl.uniform2fv(u.location, list); break;
+      case gl.FLOAT_VEC3: gl.uniform3fv(u.location, list); break;
+      case gl.FLOAT_VEC4: gl.uniform4fv(u.location, list); break;
+      case gl.FLOAT_MAT3: gl.uniformMatrix3fv(u.location, false, list); break;
+      case gl.FLOAT_MAT4: gl.uniformMatrix4fv(u.location, false, list); break;
+      case gl.INT_VEC2: gl.uniform2iv(u.location, list); break;
+      case gl.INT_VEC3: gl.uniform3iv(u.location, list); break;
+      default: gl.uniform1iv(u.location, list.map((x) => Math.trunc(x)));
+    }
+  }
+
+  uploadLights(lights) {
+    const gl = this.gl;
+    const perRow = this.data.lights_per_row;
+    const rows = Math.max(1, Math.ceil(lights.count / perRow));
+    const data = new Float32Array(rows * perRow * LIGHT_TEXELS * 4);
+    data.set(lights.records.subarray(0, lights.count * LIGHT_TEXELS * 4));
+    gl.activeTexture(gl.TEXTURE0 + LIGHT_UNIT);
+    gl.bindTexture(gl.TEXTURE_2D, this.lightTexture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, perRow * LIGHT_TEXELS, rows, 0, gl.RGBA,
+      gl.FLOAT, data);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.activeTexture(gl.TEXTURE0 + CLUSTER_UNIT);
+    gl.bindTexture(gl.TEXTURE_2D, this.clusterCells);
+  }
+
+  bindLights(program, lights) {
+    const [directional, point, spot] = lights.counts;
+    this.set(program, "u_lights", LIGHT_UNIT);
+    this.set(program, "u_cluster_cells", CLUSTER_UNIT);
+    this.set(program, "u_clustered", 0);
+    this.set(program, "u_directional_count", directional);
+    this.set(program, "u_point_count", point);
+    this.set(program, "u_spot_count", spot);
+    this.set(program, "u_global_point_count", point);
+    this.set(program, "u_global_spot_count", spot);
+  }
+
+  bindMaterial(program, material) {
+    const gl = this.gl;
+    let unit = FIRST_MATERIAL_UNIT;
+    for (const [name, value] of Object.entries(material.uniforms)) {
+      if (material.samplers.includes(name)) {
+        gl.activeTexture(gl.TEXTURE0 + unit);
+        gl.bindTexture(gl.TEXTURE_2D, this.textures[value]);
+        this.set(program, name, unit);
+        unit += 1;
+      } else {
+        this.set(program, name, value);
+      }
+    }
+  }
+
+  // -- the frame --------------------------------------------------------------------------
+  // `frame`: LScene.frame() with `camera` possibly replaced by the orbit camera's.
+  render(scene, frame) {
+    const gl = this.gl;
+    const camera = frame.camera;
+    const viewProjection = LMath.multiply(camera.projection, camera.view);
+    this.uploadLights(frame.lights);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
+    gl.viewport(0, 0, this.width, this.height);
+    const bg = scene.background.map((c) => Math.min(Math.max(c, 0), 1));
+    gl.clearColor(bg[0], bg[1], bg[2], 1.0);
+    gl.clearDepth(1.0);
+    gl.depthMask(true);
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    gl.enable(gl.DEPTH_TEST);
+    gl.depthFunc(gl.LESS);
+    const prepared = new Set();
+    frame.meshes.forEach((item, index) => {
+      const material = scene.materials[item.mesh.material];
+      const program = this.programs[material.program];
+      gl.useProgram(program.program);
+      if (!prepared.has(program)) {
+        prepared.add(program);
+        this.bindLights(program, frame.lights);
+        this.set(program, "u_view_projection", LMath.glMat4(viewProjection));
+        this.set(program, "u_camera_position", camera.eye);
+      }
+      this.bindMaterial(program, material);
+      this.drawSurface(item, index, material.side);
+    });
+    if (this.data.effects.outlines) this.drawHulls(scene, frame, viewProjection);
+    gl.disable(gl.CULL_FACE);
+    gl.disable(gl.DEPTH_TEST);
+    if (this.draw !== this.resolved) {
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.draw);
+      gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, this.resolved);
+      gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
+        gl.COLOR_BUFFER_BIT, gl.NEAREST);
+      gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
+        gl.DEPTH_BUFFER_BIT, gl.NEAREST);
+    }
+    let image = { texture: this.color, fbo: this.resolved };
+    const fog = scene.activeFog(camera.eye);
+    if (fog) image = this.applyFog(fog, camera, image);
+    this.present(image);
+  }
+
+  drawSurface(item, index, side) {
+    const gl = this.gl;
+    const m = item.model;
+    const n = LMath.normalMatrix(m);
+    for (let c = 0; c < 4; c++) {
+      gl.vertexAttrib4f(ATTRIBUTES.i_model + c, m[c], m[4 + c], m[8 + c], m[12 + c]);
+    }
+    for (let c = 0; c < 3; c++) {
+      gl.vertexAttrib3f(ATTRIBUTES.i_normal_matrix + c, n[c], n[3 + c], n[6 + c]);
+    }
+    gl.vertexAttrib1f(ATTRIBUTES.i_item, index);
+    gl.frontFace(LMath.determinant3(m) < 0 ? gl.CW : gl.CCW);
+    if (side === "front" || side === "back") {
+      gl.enable(gl.CULL_FACE);
+      gl.cullFace(side === "front" ? gl.BACK : gl.FRONT);
+    } else {
+      gl.disable(gl.CULL_FACE);
+    }
+    const geometry = this.geometries[item.mesh.geometry];
+    gl.bindVertexArray(geometry.vao);
+    gl.drawElements(gl.TRIANGLES, geometry.count, gl.UNSIGNED_INT, 0);
+    gl.bindVertexArray(null);
+  }
+
+  drawHulls(scene, frame, viewProjection) {
+    const gl = this.gl;
+    const program = this.programs.outline_hull;
+    let started = false;
+    for (const item of frame.meshes) {
+      if (item.mesh.hull === undefined) continue;
+      const outline = scene.outlines[item.mesh.outline];
+      if (!outline.enabled || !(outline.width > 0)) continue;
+      if (!started) {
+        started = true;
+        gl.useProgram(program.program);
+        this.set(program, "u_view_projection", LMath.glMat4(viewProjection));
+        this.set(program, "u_viewport", [this.width, this.height]);
+        gl.enable(gl.CULL_FACE);
+        gl.frontFace(gl.CCW);
+      }
+      const m = item.model;
+      const n = LMath.normalMatrix(m);
+      gl.cullFace(LMath.determinant3(m) < 0 ? gl.BACK : gl.FRONT);
+      this.set(program, "u_model", LMath.glMat4(m));
+      this.set(program, "u_normal_matrix", [n[0], n[3], n[6], n[1], n[4], n[7], n[2], n[5], n[8]]);
+      this.set(program, "u_width", outline.width);
+      this.set(program, "u_outline_color", outline.color);
+      const hull = this.geometries[item.mesh.hull];
+      gl.bindVertexArray(hull.vao);
+      gl.drawElements(gl.TRIANGLES, hull.count, gl.UNSIGNED_INT, 0);
+      gl.bindVertexArray(null);
+    }
+    gl.cullFace(gl.BACK);
+  }
+
+  fullscreen(program, destination) {
+    const gl = this.gl;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, destination);
+    gl.viewport(0, 0, this.width, this.height);
+    gl.bindVertexArray(this.emptyVao);
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+    gl.bindVertexArray(null);
+  }
+
+  applyFog(fog, camera, image) {
+    const gl = this.gl;
+    const program = this.programs.fog;
+    gl.useProgram(program.program);
+    gl.activeTexture(gl.TEXTURE0 + POST_UNIT);
+    gl.bindTexture(gl.TEXTURE_2D, image.texture);
+    gl.activeTexture(gl.TEXTURE0 + POST_UNIT + 1);
+    gl.bindTexture(gl.TEXTURE_2D, this.depth);
+    const p = camera.projection;
+    const values = {
+      u_color: POST_UNIT,
+      u_depth: POST_UNIT + 1,
+      u_viewport: [this.width, this.height],
+      u_camera_near: camera.near,
+      u_camera_far: camera.far,
+      u_perspective: p[15] === 0.0,
+      u_inverse_focal: [1.0 / p[0], 1.0 / p[5]],
+    };
+    if (fog.underwater) {
+      Object.assign(values, {
+        u_mode: 4, u_absorption: fog.absorption, u_scatter_color: fog.scatter_color,
+        u_density: fog.density,
+      });
+    } else {
+      Object.assign(values, {
+        u_mode: fog.mode, u_fog_color: fog.color, u_fog_near: fog.near, u_fog_far: fog.far,
+        u_density: fog.density, u_fog_background: fog.fog_background,
+      });
+    }
+    for (const [name, value] of Object.entries(values)) this.set(program, name, value);
+    this.fullscreen(program, this.post);
+    return { texture: this.postColor, fbo: this.post };
+  }
+
+  // The finished image onto the canvas (sRGB-encoded first when asked for).
+  present(image) {
+    const gl = this.gl;
+    if (this.data.colorspace === "srgb") {
+      const program = this.programs.output_srgb;
+      gl.useProgram(program.program);
+      gl.activeTexture(gl.TEXTURE0 + POST_UNIT);
+      gl.bindTexture(gl.TEXTURE_2D, image.texture);
+      this.set(program, "u_color", POST_UNIT);
+      this.fullscreen(program, null);
+      return;
+    }
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, image.fbo);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+    gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
+      gl.COLOR_BUFFER_BIT, gl.NEAREST);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  }
+}

@@ -1,0 +1,166 @@
+// luciole page runtime: the scene at a time, as the desktop renderer derives it per frame
+// (animation.evaluate_frame, gl/frame_state._walk, gl/light_packing.pack_lights,
+// gl/passes/plan.active_fog): tracks written into the objects' values, world matrices,
+// light records, the camera's matrices and the fog in use.
+"use strict";
+
+const LIGHT_TEXELS = 6;
+const HARD_EDGE = 1e-6;
+
+class LScene {
+  constructor(data) {
+    this.data = data;
+    this.nodes = data.nodes.map((n) => ({ ...n, light: n.light && { ...n.light } }));
+    this.materials = data.materials.map((m) => ({ ...m, uniforms: { ...m.uniforms } }));
+    this.fogs = data.fogs.map((f) => f && { ...f });
+    this.outlines = data.outlines.map((o) => ({ ...o }));
+    this.background = data.background.slice();
+  }
+
+  // Every track's value at `time` seconds (wrapped by the scene's duration).
+  evaluate(time) {
+    const local = LAnimation.sceneTime(this.data.duration, time);
+    for (const track of this.data.tracks) this.apply(track, LAnimation.value(track, local));
+    return local;
+  }
+
+  apply(track, value) {
+    const name = track.property;
+    if (track.target === "node") {
+      const node = this.nodes[track.index];
+      if (track.kind === "rotation") value = LMath.normalize(value);
+      if (name in node) node[name] = value;
+      else if (node.light && name in node.light) node.light[name] = value;
+      else if (node.camera && name in node.camera) node.camera[name] = value;
+      else if (track.index === 0 && name === "background") this.background = value;
+    } else if (track.target === "material") {
+      const material = this.materials[track.index];
+      const [uniform, rule] = material.animated[name];
+      material.uniforms[uniform] = rule === "max_1e-4" ? Math.max(value, 1e-4) : value;
+    } else if (track.target === "fog") {
+      this.fogs[track.index][name] = value;
+    } else if (track.target === "outline") {
+      this.outlines[track.index][name] = value;
+    }
+  }
+
+  // World matrices (parents come before children in the node list) and what is visible.
+  frame(aspect) {
+    const worlds = [], shown = [], meshes = [], lights = [];
+    this.nodes.forEach((node, i) => {
+      const local = LMath.composeTRS(node.translation, node.rotation, node.scale);
+      const parent = node.parent;
+      let world = local;
+      if (parent >= 0 && !LMath.isIdentity(local)) world = LMath.multiply(worlds[parent], local);
+      else if (parent >= 0) world = worlds[parent];
+      worlds.push(world);
+      shown.push(node.visible && (parent < 0 || shown[parent]));
+      if (!shown[i]) return;
+      if (node.mesh && this.data.geometries[node.mesh.geometry].count > 0) {
+        let model = world;
+        if (node.geometry_translation) {
+          const shape = LMath.composeTRS(
+            node.geometry_translation, node.geometry_rotation, node.geometry_scale);
+          if (!LMath.isIdentity(shape)) model = LMath.multiply(world, shape);
+        }
+        meshes.push({ node: i, mesh: node.mesh, model });
+      } else if (node.light && node.light.enabled) {
+        lights.push({ light: node.light, world });
+      }
+    });
+    const cameraNode = this.nodes[this.data.camera];
+    const cameraWorld = worlds[this.data.camera];
+    return {
+      meshes,
+      lights: this.packLights(lights),
+      camera: this.cameraMatrices(cameraNode.camera, cameraWorld, aspect),
+    };
+  }
+
+  cameraMatrices(camera, world, aspect) {
+    const a = camera.aspect || aspect;
+    let projection;
+    if (camera.type === "orthographic") {
+      const halfH = camera.height / 2.0, halfW = halfH * a;
+      projection = LMath.orthographic(-halfW, halfW, -halfH, halfH, camera.near, camera.far);
+    } else {
+      projection = LMath.perspective(camera.fov, a, camera.near, camera.far);
+    }
+    return {
+      view: LMath.viewFromWorld(world),
+      projection,
+      eye: [world[3], world[7], world[11]],
+      near: camera.near,
+      far: camera.far,
+    };
+  }
+
+  // Records sorted by kind (stable), LIGHT_TEXELS vec4 each, as light_packing.LIGHT_LAYOUT.
+  packLights(lights) {
+    const sorted = lights.slice().sort((a, b) => a.light.kind - b.light.kind);
+    const records = new Float32Array(Math.max(1, sorted.length) * LIGHT_TEXELS * 4);
+    const counts = [0, 0, 0];
+    const infinite = this.data.infinite_range;
+    sorted.forEach(({ light, world }, row) => {
+      counts[light.kind] += 1;
+      const r = new Array(LIGHT_TEXELS * 4).fill(0);
+      r.splice(4, 3, ...light.ambient);
+      r.splice(8, 3, ...light.diffuse);
+      r.splice(12, 3, ...light.specular);
+      let towards = null;
+      if (light.kind !== 1) {
+        const d = light.direction;
+        const axis = [0, 1, 2].map(
+          (k) => world[k * 4] * d[0] + world[k * 4 + 1] * d[1] + world[k * 4 + 2] * d[2]);
+        const n = LMath.norm(axis);
+        towards = axis.map((v) => -(v / n));
+      }
+      if (light.kind === 0) {
+        r.splice(0, 3, ...towards);
+        r[3] = infinite;
+      } else {
+        r.splice(0, 3, world[3], world[7], world[11]);
+        r[7] = light.constant;
+        r[11] = light.linear;
+        r[15] = light.quadratic;
+        const range = light.range === null ? this.automaticRange(light) : light.range;
+        r[3] = Math.min(range, infinite);
+      }
+      if (light.kind === 2) {
+        r.splice(16, 3, ...towards);
+        const [scale, bias] = LScene.coneCoefficients(light.inner_angle, light.outer_angle);
+        r[19] = scale;
+        r[20] = bias;
+      }
+      records.set(r, row * LIGHT_TEXELS * 4);
+    });
+    return { records, count: sorted.length, counts };
+  }
+
+  automaticRange(light) {
+    const strongest = Math.max(...light.ambient, ...light.diffuse, ...light.specular);
+    const c = light.constant, l = light.linear, q = light.quadratic;
+    const excess = strongest / this.data.range_threshold - c;
+    if (excess <= 0.0) return 0.0;
+    if (l === 0.0 && q === 0.0) return Infinity;
+    return (2.0 * excess) / (l + Math.sqrt(l * l + 4.0 * q * Math.max(excess, 0.0)));
+  }
+
+  static coneCoefficients(inner, outer) {
+    const cosInner = Math.cos(inner * (Math.PI / 180));
+    const cosOuter = Math.cos(outer * (Math.PI / 180));
+    const width = cosInner - cosOuter;
+    if (width < HARD_EDGE) return [1.0 / HARD_EDGE, 1.0 - cosOuter / HARD_EDGE];
+    return [1.0 / width, -cosOuter / width];
+  }
+
+  // The fog that applies for a camera at `eye` (an UnderwaterFog below its level).
+  activeFog(eye) {
+    if (this.data.fog === null || !this.data.effects.fog) return null;
+    let fog = this.fogs[this.data.fog];
+    if (fog && fog.underwater && !(eye[1] < fog.level)) {
+      fog = fog.above === null ? null : this.fogs[fog.above];
+    }
+    return fog || null;
+  }
+}

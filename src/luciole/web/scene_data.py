@@ -1,0 +1,431 @@
+"""A scene as the plain data the web page's runtime draws: nodes, meshes, lights, materials,
+effects and animation tracks, binary arrays as compressed base64 blobs.
+
+Values are the scene's own (the page evaluates the tracks at any time, like
+:func:`luciole.animation.evaluate_frame`); what the desktop renderer derives from them
+per frame (world matrices, light records, the camera's matrices, the fog in use) the page
+derives the same way. Everything the page cannot draw yet is listed in ``warnings``.
+"""
+
+from __future__ import annotations
+
+import base64
+import zlib
+
+import numpy as np
+
+from luciole.animation import interpolation as interp
+from luciole.animation.evaluate import animatables
+from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
+from luciole.gl.light_packing import INFINITE_RANGE, LIGHTS_PER_ROW
+from luciole.gl.passes.hull_mesh import weld_for_outline
+from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.reference.fog import FOG_MODE_CODES
+from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.mesh import Mesh
+from luciole.textures import Texture
+from luciole.web.textures import texture_record
+from luciole.web.uniforms import ANIMATED_UNIFORMS, material_uniforms
+
+#: Node properties the page animates (the others of a node's tracks are reported).
+NODE_PROPERTIES = {
+    "translation", "rotation", "scale",
+    "geometry_translation", "geometry_rotation", "geometry_scale",
+}  # fmt: skip
+LIGHT_PROPERTIES = {
+    "ambient", "diffuse", "specular", "constant", "linear", "quadratic", "range",
+    "direction", "inner_angle", "outer_angle",
+}  # fmt: skip
+CAMERA_PROPERTIES = {"fov", "height", "near", "far", "aspect"}
+FOG_PROPERTIES = {"color", "near", "far", "density", "level", "absorption", "scatter_color"}
+OUTLINE_PROPERTIES = {"color", "width"}
+#: Attributes of newer features the page does not draw yet: (attribute, what to say).
+UNSUPPORTED_ATTRIBUTES = (
+    ("normal_map", "normal maps"),
+    ("specular_map", "specular maps"),
+    ("emissive_map", "emissive maps"),
+    ("environment", "environment maps (cube maps)"),
+    ("skybox", "skyboxes (cube maps)"),
+    ("shadow", "shadows"),
+    ("shadows", "shadows"),
+)
+
+
+def blob(array: np.ndarray) -> str:
+    """Little-endian bytes of ``array``, zlib-compressed, base64 (the page inflates them)."""
+    data = np.ascontiguousarray(array)
+    if data.dtype.byteorder == ">":
+        data = data.byteswap().view(data.dtype.newbyteorder("<"))
+    return base64.b64encode(zlib.compress(data.tobytes(), 6)).decode("ascii")
+
+
+def _floats(value) -> list[float]:
+    return [float(v) for v in np.asarray(value, dtype=float).ravel()]
+
+
+class SceneExporter:
+    """Collects the page's data for one scene and camera (see :func:`export_scene`)."""
+
+    def __init__(self, scene, camera: Camera):
+        self.scene, self.camera = scene, camera
+        self.nodes: list[dict] = []
+        self.node_index: dict[int, int] = {}
+        self.geometries: list[dict] = []
+        self.geometry_index: dict[int, int] = {}
+        self.hulls: dict[int, int] = {}
+        self.materials: list[dict] = []
+        self.material_index: dict[int, int] = {}
+        self.textures: list[dict] = []
+        self.texture_index: dict[int, int] = {}
+        self.outlines: list[dict] = []
+        self.outline_index: dict[int, int] = {}
+        self.fogs: list[dict] = []
+        self.fog_index: dict[int, int] = {}
+        self.warnings: list[str] = []
+
+    def warn(self, message: str) -> None:
+        if message not in self.warnings:
+            self.warnings.append(message)
+
+    # -- nodes -------------------------------------------------------------------------------
+    def add_node(self, node, parent: int) -> None:
+        index = len(self.nodes)
+        self.node_index[id(node)] = index
+        transform, shape = node.transform, getattr(node, "geometry_transform", None)
+        record = {
+            "name": node.name or type(node).__name__,
+            "parent": parent,
+            "translation": _floats(transform.translation),
+            "rotation": _floats(transform.rotation),
+            "scale": _floats(transform.scale),
+            "visible": bool(node.visible),
+        }
+        if shape is not None:
+            record["geometry_translation"] = _floats(shape.translation)
+            record["geometry_rotation"] = _floats(shape.rotation)
+            record["geometry_scale"] = _floats(shape.scale)
+        self.nodes.append(record)
+        if isinstance(node, Mesh):
+            record["mesh"] = self.mesh_record(node)
+        elif isinstance(node, Light):
+            record["light"] = self.light_record(node)
+        elif isinstance(node, Camera):
+            record["camera"] = camera_record(node)
+        self.check_unsupported(node, record["name"])
+        for child in node.children:
+            self.add_node(child, index)
+
+    def mesh_record(self, mesh: Mesh) -> dict:
+        geometry = mesh.geometry
+        record = {"geometry": self.geometry(geometry), "material": self.material(mesh.material)}
+        outline = getattr(mesh, "outline", None)
+        if isinstance(outline, Outline):
+            record["outline"] = self.outline(outline)
+            if outline.method == "hull":
+                record["hull"] = self.hull(geometry)
+            else:
+                self.warn(
+                    f"{mesh.name or 'a mesh'}: screen-space outlines (method='screen') are not "
+                    "drawn in the page yet"
+                )
+        return record
+
+    def light_record(self, light: Light) -> dict:
+        kind = 2 if isinstance(light, SpotLight) else 1 if isinstance(light, PointLight) else 0
+        if not isinstance(light, (DirectionalLight, PointLight)):
+            self.warn(f"{light.name or type(light).__name__}: this light kind is not in the page")
+        record = {
+            "kind": kind,
+            "enabled": bool(light.enabled),
+            "ambient": _floats(light.ambient),
+            "diffuse": _floats(light.diffuse),
+            "specular": _floats(light.specular),
+        }
+        if kind == 0 or kind == 2:
+            record["direction"] = _floats(light.direction)
+        if kind >= 1:
+            record.update(
+                constant=float(light.constant),
+                linear=float(light.linear),
+                quadratic=float(light.quadratic),
+                range=_range(light.range),
+            )
+        if kind == 2:
+            record.update(
+                inner_angle=float(light.inner_angle), outer_angle=float(light.outer_angle)
+            )
+        return record
+
+    def check_unsupported(self, obj, label: str) -> None:
+        for attribute, what in UNSUPPORTED_ATTRIBUTES:
+            value = getattr(obj, attribute, None)
+            if value is not None and value is not False:
+                self.warn(f"{label}.{attribute}: {what} are not drawn in the page yet")
+        for flag in ("cast_shadow", "receive_shadow"):
+            if getattr(obj, flag, False) is True and getattr(self.scene, "shadows", None):
+                self.warn(f"{label}.{flag}: shadows are not drawn in the page yet")
+
+    # -- resources ---------------------------------------------------------------------------
+    def geometry(self, geometry) -> int:
+        key = id(geometry)
+        if key not in self.geometry_index:
+            self.geometry_index[key] = len(self.geometries)
+            self.geometries.append(
+                {
+                    "count": int(np.asarray(geometry.indices).size),
+                    "positions": blob(np.asarray(geometry.positions, np.float32)),
+                    "normals": blob(np.asarray(geometry.normals, np.float32)),
+                    "uvs": blob(np.asarray(geometry.uvs, np.float32)),
+                    "indices": blob(np.asarray(geometry.indices, np.uint32)),
+                }
+            )
+        return self.geometry_index[key]
+
+    def hull(self, geometry) -> int:
+        key = id(geometry)
+        if key not in self.hulls:
+            welded = weld_for_outline(geometry.positions, geometry.normals, geometry.indices)
+            self.hulls[key] = len(self.geometries)
+            self.geometries.append(
+                {
+                    "count": int(welded.indices.size),
+                    "positions": blob(np.asarray(welded.positions, np.float32)),
+                    "smooth_normals": blob(np.asarray(welded.smooth_normals, np.float32)),
+                    "indices": blob(np.asarray(welded.indices, np.uint32)),
+                }
+            )
+        return self.hulls[key]
+
+    def texture(self, texture: Texture) -> int:
+        key = id(texture)
+        if key not in self.texture_index:
+            self.texture_index[key] = len(self.textures)
+            self.textures.append(texture_record(texture, blob))
+        return self.texture_index[key]
+
+    def material(self, material) -> int:
+        key = id(material)
+        if key in self.material_index:
+            return self.material_index[key]
+        label = getattr(material, "name", None) or type(material).__name__
+        try:
+            program, uniforms, samplers = material_uniforms(material, self.texture)
+        except (KeyError, TypeError):
+            self.warn(f"material {label}: {type(material).__name__} is not drawn in the page yet")
+            from luciole.materials import PhongMaterial
+
+            program, uniforms, samplers = material_uniforms(PhongMaterial(), self.texture)
+        opacity = getattr(material, "opacity", 1.0)
+        if opacity is not None and float(opacity) < 1.0:
+            self.warn(f"material {label}: transparency (opacity < 1) is drawn opaque in the page")
+        self.check_unsupported(material, f"material {label}")
+        self.material_index[key] = len(self.materials)
+        self.materials.append(
+            {
+                "name": label,
+                "program": program,
+                "uniforms": uniforms,
+                "samplers": samplers,
+                "side": getattr(material, "side", None),
+                "animated": ANIMATED_UNIFORMS["toon" if program == "toon" else "phong"],
+            }
+        )
+        return self.material_index[key]
+
+    def outline(self, outline: Outline) -> int:
+        key = id(outline)
+        if key not in self.outline_index:
+            self.outline_index[key] = len(self.outlines)
+            self.outlines.append(
+                {
+                    "color": _floats(outline.color),
+                    "width": float(outline.width),
+                    "enabled": bool(outline.enabled),
+                    "method": outline.method,
+                }
+            )
+        return self.outline_index[key]
+
+    def fog(self, fog) -> int | None:
+        if fog is None:
+            return None
+        key = id(fog)
+        if key in self.fog_index:
+            return self.fog_index[key]
+        index = len(self.fogs)
+        self.fog_index[key] = index
+        if isinstance(fog, UnderwaterFog):
+            record = {
+                "underwater": True,
+                "level": float(fog.level),
+                "absorption": _floats(fog.absorption),
+                "scatter_color": _floats(fog.scatter_color),
+                "density": float(fog.density),
+            }
+            self.fogs.append(record)
+            record["above"] = self.fog(fog.above)
+        elif isinstance(fog, Fog):
+            self.fogs.append(
+                {
+                    "underwater": False,
+                    "mode": FOG_MODE_CODES[fog.mode],
+                    "color": _floats(fog.color),
+                    "near": float(fog.near),
+                    "far": float(fog.far),
+                    "density": float(fog.density),
+                    "fog_background": bool(fog.fog_background),
+                }
+            )
+        else:
+            self.warn(f"scene.fog: {type(fog).__name__} is not drawn in the page")
+            self.fogs.append(None)
+        return index
+
+    # -- animation ---------------------------------------------------------------------------
+    def target_of(self, obj) -> tuple[str, int, set[str] | None] | None:
+        """(kind, index, properties the page animates or None for a material) of ``obj``."""
+        key = id(obj)
+        if key in self.node_index:
+            allowed = set(NODE_PROPERTIES)
+            if isinstance(obj, Light):
+                allowed |= LIGHT_PROPERTIES
+            if isinstance(obj, Camera):
+                allowed |= CAMERA_PROPERTIES
+            if obj is self.scene:
+                allowed |= {"background"}
+            return "node", self.node_index[key], allowed
+        if key in self.material_index:
+            index = self.material_index[key]
+            return "material", index, set(self.materials[index]["animated"])
+        if key in self.fog_index:
+            return "fog", self.fog_index[key], FOG_PROPERTIES
+        if key in self.outline_index:
+            return "outline", self.outline_index[key], OUTLINE_PROPERTIES
+        if isinstance(obj, PostChain):
+            return "chain", 0, {"depth_threshold", "crease_angle"}
+        return None
+
+    def tracks(self) -> list[dict]:
+        objects = list(animatables(self.scene))
+        if not any(obj is self.camera for obj in objects):
+            objects.append(self.camera)
+        out = []
+        for obj in objects:
+            for track in obj.tracks:
+                if not len(track):
+                    continue
+                target = self.target_of(obj)
+                if target is None or track.property_name not in target[2]:
+                    self.warn(
+                        f"animation track '{track.name}' is not played in the page (the value "
+                        "at time 0 of the export is shown)"
+                    )
+                    continue
+                out.append(track_record(track, target[0], target[1]))
+        return out
+
+
+def _range(value) -> float | None:
+    if value is None:
+        return None
+    return float(min(float(value), INFINITE_RANGE))
+
+
+def camera_record(camera: Camera) -> dict:
+    record = {
+        "near": float(camera.near),
+        "far": float(camera.far),
+        "aspect": None if camera.aspect is None else float(camera.aspect),
+    }
+    if isinstance(camera, PerspectiveCamera):
+        record.update(type="perspective", fov=float(camera.fov))
+    elif isinstance(camera, OrthographicCamera):
+        record.update(type="orthographic", height=float(camera.height))
+    return record
+
+
+def track_record(track, kind: str, index: int) -> dict:
+    """Keys and the quantities the interpolation derives from them once (tangents, aligned
+    quaternions and squad controls), so the page only evaluates."""
+    times = np.asarray(track.times, dtype=float)
+    values = np.asarray(track.values, dtype=float).reshape(len(times), -1)
+    record = {
+        "target": kind,
+        "index": index,
+        "property": track.property_name,
+        "kind": track.kind,
+        "interpolation": track.interpolation,
+        "loop": track.loop,
+        "times": times.tolist(),
+    }
+    if track.kind == "rotation":
+        aligned = interp.align_quaternions(values)
+        record["values"] = aligned.tolist()
+        record["controls"] = interp.squad_controls(aligned).tolist()
+    else:
+        record["values"] = values.tolist()
+        record["tangents"] = interp.catmull_rom_tangents(times, values).tolist()
+    return record
+
+
+def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
+                 colorspace: str = "linear") -> dict:  # fmt: skip
+    """The page's data for ``scene`` seen by ``camera`` (see the module docstring)."""
+    exporter = SceneExporter(scene, camera)
+    exporter.add_node(scene, -1)
+    if id(camera) not in exporter.node_index:  # a camera outside the scene: its own chain
+        chain = []
+        node = camera
+        while node is not None and id(node) not in exporter.node_index:
+            chain.append(node)
+            node = node.parent
+        parent = -1 if node is None else exporter.node_index[id(node)]
+        for link in reversed(chain):
+            _add_alone(exporter, link, parent)
+            parent = exporter.node_index[id(link)]
+    chain = getattr(scene, "effects", None)
+    effects = {"outlines": True, "fog": True}
+    if isinstance(chain, PostChain):
+        effects = {"outlines": bool(chain.outlines), "fog": bool(chain.fog)}
+    fog = exporter.fog(getattr(scene, "fog", None))
+    tracks = exporter.tracks()
+    duration = scene.duration
+    ends = [max(t["times"]) for t in tracks]
+    return {
+        "size": [int(size[0]), int(size[1])],
+        "samples": int(samples),
+        "colorspace": colorspace,
+        "background": _floats(scene.background),
+        "duration": None if duration is None else float(duration),
+        "animation_end": float(duration) if duration else max(ends, default=0.0),
+        "camera": exporter.node_index[id(camera)],
+        "nodes": exporter.nodes,
+        "geometries": exporter.geometries,
+        "materials": exporter.materials,
+        "textures": exporter.textures,
+        "outlines": exporter.outlines,
+        "fogs": exporter.fogs,
+        "fog": fog,
+        "effects": effects,
+        "tracks": tracks,
+        "lights_per_row": LIGHTS_PER_ROW,
+        "infinite_range": INFINITE_RANGE,
+        "warnings": exporter.warnings,
+    }
+
+
+def _add_alone(exporter: SceneExporter, node, parent: int) -> None:
+    """Add ``node`` without its children: a link of a camera's chain outside the scene."""
+    exporter.node_index[id(node)] = len(exporter.nodes)
+    transform = node.transform
+    record = {
+        "name": node.name or type(node).__name__,
+        "parent": parent,
+        "translation": _floats(transform.translation),
+        "rotation": _floats(transform.rotation),
+        "scale": _floats(transform.scale),
+        "visible": True,
+    }
+    if isinstance(node, Camera):
+        record["camera"] = camera_record(node)
+    exporter.nodes.append(record)

@@ -1,0 +1,127 @@
+"""Material uniforms for the page, taken from the desktop renderer's own binders.
+
+Each material kind's GPU side is registered in :mod:`luciole.gl.material_programs` as a
+function that sets uniforms on a program. Called here with a :class:`RecordingProgram` (and
+a renderer whose texture cache only records), the same function gives the page exactly the
+values the desktop renderer sets, with no second copy of that mapping; no GL context is
+involved.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.gl.material_programs import material_program
+from luciole.textures import Texture
+
+#: Desktop fragment program -> the page's program name (luciole.web.programs.WEB_PROGRAMS).
+FRAGMENT_PROGRAMS = {
+    "phong.frag": "phong",
+    "phong_textured.frag": "phong_textured",
+    "cartoon_texture.frag": "cartoon_texture",
+    "toon.frag": "toon",
+}
+
+#: Animatable material properties -> (uniform, how the binder derives it from the value).
+#: ``"max_1e-4"``: ``max(value, 1e-4)`` (shininess, as the binders do); ``""``: as is.
+ANIMATED_UNIFORMS = {
+    "phong": {
+        "ambient": ("u_material.ambient", ""),
+        "diffuse": ("u_material.diffuse", ""),
+        "specular": ("u_material.specular", ""),
+        "shininess": ("u_material.shininess", "max_1e-4"),
+        "steps": ("u_steps", ""),
+        "alpha_cutoff": ("u_alpha_cutoff", ""),
+    },
+    "toon": {
+        "color": ("u_toon.color", ""),
+        "ambient": ("u_toon.ambient", ""),
+        "specular": ("u_toon.specular", ""),
+        "shininess": ("u_toon.shininess", "max_1e-4"),
+        "specular_threshold": ("u_toon.specular_threshold", ""),
+        "shadow_level": ("u_toon.shadow_level", ""),
+        "rim_threshold": ("u_rim_threshold", ""),
+        "rim_color": ("u_rim_color", ""),
+        "alpha_cutoff": ("u_alpha_cutoff", ""),
+    },
+}
+
+
+class _Recorded:
+    def __init__(self, store: dict, name: str):
+        self._store, self._name = store, name
+
+    def write(self, data: bytes) -> None:
+        self._store[self._name] = np.frombuffer(data, np.float32).astype(float).tolist()
+
+    @property
+    def value(self):
+        return self._store.get(self._name)
+
+    @value.setter
+    def value(self, value) -> None:
+        if isinstance(value, (bool, np.bool_)):
+            value = int(bool(value))
+        elif isinstance(value, (tuple, list, np.ndarray)):
+            value = [float(v) for v in np.asarray(value, dtype=float).ravel()]
+        elif isinstance(value, (int, np.integer)):
+            value = int(value)
+        else:
+            value = float(value)
+        self._store[self._name] = value
+
+
+class RecordingProgram:
+    """Stands in for a ``moderngl.Program``: every uniform exists and records what it is set
+    to (floats written as bytes become lists; booleans become 0 or 1)."""
+
+    def __init__(self):
+        self.values: dict[str, object] = {}
+
+    def get(self, name: str, default=None) -> _Recorded:
+        return _Recorded(self.values, name)
+
+    def __getitem__(self, name: str) -> _Recorded:
+        return _Recorded(self.values, name)
+
+
+class _RecordingTextures:
+    """The texture cache's ``bind``, recording the sampler's texture instead of uploading."""
+
+    def __init__(self, register):
+        self._register = register
+
+    def bind(self, program, name: str, texture: Texture, unit: int) -> None:
+        from luciole.web.textures import texel_transform
+
+        program[name].value = self._register(texture)
+        program.values.setdefault("$samplers", []).append(name)
+        mapping = (name[: -len("_map")] if name.endswith("_map") else name) + "_mapping"
+        uv = np.concatenate([texture.uv_scale, texture.uv_offset])
+        program[f"{mapping}.uv_transform"].value = uv
+        program[f"{mapping}.texel_transform"].value = texel_transform(texture)
+        program[f"{mapping}.mirror"].value = int(texture.wrap == "mirrored_repeat")
+
+
+class _RecordingRenderer:
+    def __init__(self, register):
+        self.textures = _RecordingTextures(register)
+
+
+def material_uniforms(material, register_texture) -> tuple[str, dict[str, object], list[str]]:
+    """The page program of ``material``, its uniform values and its sampler uniforms.
+
+    ``register_texture(texture) -> int`` gives the index of a texture in the page; a sampler
+    uniform's recorded value is that index (the page assigns texture units itself).
+
+    Raises
+    ------
+    KeyError
+        When the material's desktop program has no page counterpart (the caller warns).
+    """
+    spec = material_program(material)
+    program_name = FRAGMENT_PROGRAMS[spec.fragment]
+    recorder = RecordingProgram()
+    spec.bind(recorder, material, _RecordingRenderer(register_texture))
+    samplers = recorder.values.pop("$samplers", [])
+    return program_name, recorder.values, samplers

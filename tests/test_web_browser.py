@@ -1,0 +1,178 @@
+"""Exported pages in a real browser: Debian's Chromium driven by Playwright (WebGL2 on its
+SwiftShader, no GPU), against the desktop renderer's images of the same frames.
+
+Skipped, saying why, without the ``web`` extra (Playwright) or a system Chromium
+(``apt-get install chromium``; ``LUCIOLE_CHROMIUM`` names another executable). One browser
+serves the whole module; pages are small (160 x 90).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import luciole as lc
+from conftest import assert_images_close
+from luciole.io.scene_file import load_scene
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+SIZE = (160, 90)
+#: Rasterizers differ at edges: the issue's tolerance over all channel values.
+TOLERANCE = {"tolerance": 8, "fraction": 0.99, "mean": 1.5}
+#: What Debian's Chromium needs to offer WebGL2 with no GPU (ANGLE on SwiftShader).
+CHROMIUM_ARGS = ("--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist")
+
+
+def chromium_path() -> str | None:
+    """The system Chromium: ``LUCIOLE_CHROMIUM``, else ``chromium`` or ``chromium-browser``."""
+    given = os.environ.get("LUCIOLE_CHROMIUM")
+    if given:
+        return given
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    sync_api = pytest.importorskip(
+        "playwright.sync_api",
+        reason="the web tests need the 'web' extra (pip install luciole[web])",
+    )
+    executable = chromium_path()
+    if executable is None:
+        pytest.skip("no system Chromium (Debian: apt-get install chromium)")
+    with sync_api.sync_playwright() as playwright:
+        try:
+            launched = playwright.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
+        except Exception as exc:  # noqa: BLE001 - any launch failure is a reason to skip
+            pytest.skip(f"Chromium at {executable} did not start: {exc}")
+        yield launched
+        launched.close()
+
+
+def open_page(browser, path: Path, query: str = ""):
+    """A tab showing ``path``, once its first frame is on screen (fails on a page error)."""
+    page = browser.new_page(viewport={"width": 480, "height": 320})
+    errors: list[str] = []
+    page.on("pageerror", lambda error: errors.append(str(error)))
+    page.goto(path.as_uri() + query)
+    page.wait_for_function(
+        "document.body.dataset.ready === '1' || document.body.dataset.error !== undefined",
+        timeout=30000,
+    )
+    failure = page.evaluate("document.body.dataset.error")
+    assert failure is None and not errors, failure or errors
+    return page
+
+
+def canvas_image(page) -> np.ndarray:
+    """The canvas as (H, W, 3) uint8, from a screenshot of the element."""
+    from PIL import Image
+
+    png = page.locator("#luciole").screenshot()
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def after_redraw(page, action) -> np.ndarray:
+    """Do ``action()`` (user input), wait until the page has drawn and shown a new frame,
+    and return the canvas."""
+    start = page.evaluate("window.luciole.frames")
+    action()
+    page.wait_for_function(f"window.luciole.frames > {start}", timeout=10000)
+    page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    return canvas_image(page)
+
+
+def export(example: str, folder: Path) -> Path:
+    loaded = load_scene(EXAMPLES / example)
+    path = folder / (Path(example).stem + ".html")
+    lc.export_html(loaded.scene, loaded.camera, path, size=SIZE, samples=loaded.samples,
+                   colorspace=loaded.colorspace)  # fmt: skip
+    return path
+
+
+def desktop_image(example: str, time: float) -> np.ndarray:
+    """What ``luciole render EXAMPLE --time T --size 160x90`` writes."""
+    return load_scene(EXAMPLES / example).render(*SIZE, time=time)
+
+
+SCREEN_OUTLINES = pytest.mark.xfail(
+    reason="screen-space outlines are not drawn in the page yet (listed as a warning)",
+    strict=True,
+)
+
+
+@pytest.mark.filterwarnings("ignore::luciole.web.export.WebExportWarning")
+@pytest.mark.parametrize(
+    ("example", "time"),
+    [
+        ("practical6.toml", 0.0),
+        ("exercise5.toml", 1.3),
+        ("figure5_cartoon.py", 2.5),  # posterize steps keyed to 3, the red light mid-sweep
+        pytest.param("toon_outlines.py", 1.0, marks=SCREEN_OUTLINES),
+        ("underwater_dive.py", 0.5),  # above the water: the haze
+        ("underwater_dive.py", 4.0),  # under it
+    ],
+)
+def test_still_frame_matches_luciole_render(browser, tmp_path, example, time):
+    path = export(example, tmp_path)
+    page = open_page(browser, path, f"?time={time}&still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    name = f"web_{Path(example).stem}_{time:g}"
+    assert_images_close(name, actual, desktop_image(example, time), **TOLERANCE)
+
+
+def test_the_comparison_can_fail(browser, tmp_path):
+    """A desktop frame at another time (the white light elsewhere) is out of tolerance."""
+    page = open_page(browser, export("exercise5.toml", tmp_path), "?time=1.3&still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    with pytest.raises(AssertionError):
+        assert_images_close("web_can_fail", actual, desktop_image("exercise5.toml", 0.3),
+                            **TOLERANCE)  # fmt: skip
+
+
+def test_orbit_drag_and_wheel_change_the_picture(browser, tmp_path):
+    page = open_page(browser, export("practical6.toml", tmp_path), "?still=1")
+    try:
+        before = canvas_image(page)
+        box = page.locator("#luciole").bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+
+        def drag():
+            page.mouse.move(x, y)
+            page.mouse.down()
+            page.mouse.move(x + 40, y + 10, steps=4)
+            page.mouse.up()
+
+        dragged = after_redraw(page, drag)
+        zoomed = after_redraw(page, lambda: page.mouse.wheel(0, 400))
+    finally:
+        page.close()
+    assert np.abs(dragged.astype(int) - before).mean() > 5.0
+    assert np.abs(zoomed.astype(int) - dragged).mean() > 2.0
+
+
+def test_time_slider_changes_an_animated_scene(browser, tmp_path):
+    page = open_page(browser, export("exercise5.toml", tmp_path), "?time=0&still=1")
+    try:
+        before = canvas_image(page)
+        assert page.locator("#luciole-play").text_content() == "Play"  # paused
+        slider = page.locator("#luciole-time")
+        box = slider.bounding_box()
+        position = {"x": box["width"] * 0.3, "y": box["height"] / 2}
+        after = after_redraw(page, lambda: slider.click(position=position))
+        shown = float(page.evaluate("window.luciole.time"))
+    finally:
+        page.close()
+    assert 0.5 < shown < 2.0  # about 0.3 of the 4 s loop
+    assert np.abs(after.astype(int) - before).mean() > 1.0

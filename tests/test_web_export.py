@@ -1,0 +1,103 @@
+"""``lc.export_html`` and ``luciole web``: the page's file, its data and its warnings
+(no browser: tests/test_web_browser.py looks at the pages)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import luciole as lc
+from cli_helpers import run_cli
+from luciole.web.export import WebExportWarning
+from luciole.web.scene_data import export_scene
+
+
+def _scene():
+    scene = lc.Scene(duration=2.0)
+    mesh = scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), lc.materials.GOLD, name="box"))
+    mesh.animate("translation", [0, 1], [(0, 0, 0), (1, 0, 0)])
+    lamp = scene.add(lc.PointLight(position=(0, 2, 2), linear=0.3))
+    lamp.animate("diffuse", [0, 2], [0.2, 1.0], interpolation="smooth")
+    return scene, lc.PerspectiveCamera(position=(0, 1, 5))
+
+
+def _data(page: str) -> dict:
+    match = re.search(r'<script type="application/json" id="luciole-data">(.*?)</script>', page,
+                      re.S)  # fmt: skip
+    return json.loads(match.group(1))
+
+
+def test_page_is_one_self_contained_file(tmp_path):
+    scene, camera = _scene()
+    path = tmp_path / "page.html"
+    assert lc.export_html(scene, camera, path, size=(320, 180)) == []
+    page = path.read_text()
+    assert '<canvas id="luciole" width="320" height="180"' in page
+    assert "width:320px;height:180px" in page
+    assert not re.search(r"<script[^>]+src=|<link[^>]+href=|https?://", page)
+    data = _data(page)
+    assert data["size"] == [320, 180] and data["duration"] == 2.0
+    assert {t["property"] for t in data["tracks"]} == {"translation", "diffuse"}
+    assert data["programs"]["phong"]["fragment"].startswith("#version 300 es")
+    assert 'id="luciole-time"' in page and 'id="luciole-play"' in page
+
+
+def test_a_still_scene_has_no_time_controls(tmp_path):
+    scene = lc.Scene()
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), lc.materials.PEARL))
+    path = tmp_path / "still.html"
+    lc.export_html(scene, lc.PerspectiveCamera(), path)
+    assert 'id="luciole-time"' not in path.read_text()
+
+
+def test_tracks_carry_what_the_interpolation_derives():
+    scene, camera = _scene()
+    camera.add_keyframe(0.0, rotation=(0, 0, 0, 1))
+    camera.add_keyframe(1.0, rotation=lc.math.quat_from_axis_angle((0, 1, 0), 30))
+    data = export_scene(scene, camera, (64, 36))
+    smooth = next(t for t in data["tracks"] if t["property"] == "diffuse")
+    assert np.allclose(smooth["tangents"], [[0.4] * 3, [0.4] * 3])
+    turn = next(t for t in data["tracks"] if t["property"] == "rotation")
+    assert turn["target"] == "node" and len(turn["controls"]) == 2
+    assert data["nodes"][data["camera"]]["camera"]["fov"] == 45.0
+
+
+def test_what_the_page_cannot_draw_is_listed_never_dropped(tmp_path):
+    scene, camera = _scene()
+    box = scene.find("box")
+    box.outline = lc.Outline(width=3, method="screen")
+    with pytest.warns(WebExportWarning, match="screen-space outlines"):
+        listed = lc.export_html(scene, camera, tmp_path / "w.html")
+    assert any("box" in message for message in listed)
+    assert "screen-space outlines" in (tmp_path / "w.html").read_text()
+
+
+def test_bad_arguments_name_the_value(tmp_path):
+    scene, camera = _scene()
+    with pytest.raises(lc.ValidationError, match="Scene"):
+        lc.export_html("scene", camera, tmp_path / "x.html")
+    with pytest.raises(lc.ValidationError, match="size"):
+        lc.export_html(scene, camera, tmp_path / "x.html", size=320)
+    with pytest.raises(lc.ValidationError, match="colorspace"):
+        lc.export_html(scene, camera, tmp_path / "x.html", colorspace="rec709")
+    with pytest.raises(lc.errors.ExportError, match="cannot write"):
+        lc.export_html(scene, camera, tmp_path / "missing" / "x.html")
+
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def test_cli_writes_the_page(tmp_path):
+    out = tmp_path / "p6.html"
+    runner = CliRunner()
+    result = run_cli(runner, "web", EXAMPLES / "practical6.toml", "-o", out, "--size", "160x90")
+    assert result.exit_code == 0, result.output
+    assert "wrote" in result.output and out.is_file()
+    assert _data(out.read_text())["samples"] == 4  # the file's [render] samples
+    bad = run_cli(runner, "web", EXAMPLES / "practical6.toml", "-o", tmp_path / "p.png")
+    assert bad.exit_code == 2 and ".html" in bad.output

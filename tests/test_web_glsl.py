@@ -1,0 +1,89 @@
+"""The web page's programs: luciole's chunks translated to GLSL ES 3.00 (no browser needed;
+tests/test_web_browser.py compiles them in Chromium)."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from luciole.errors import ShaderError
+from luciole.shaders.compose import CHUNK_DIR, GENERATED_CHUNKS, compose
+from luciole.web.glsl_es import to_glsl_es
+from luciole.web.programs import WEB_PROGRAMS, desktop_program_files, web_program
+
+_INCLUDE = re.compile(r'^\s*#include\s+"(\w+)"', re.M)
+
+
+def _includes(text: str) -> set[str]:
+    return set(_INCLUDE.findall(text))
+
+
+def _desktop_chunks() -> set[str]:
+    """Every chunk a desktop program includes, directly or through another chunk."""
+    from luciole.shaders.compose import PROGRAM_DIR
+
+    found: set[str] = set()
+    pending = set()
+    for name in desktop_program_files():
+        pending |= _includes((PROGRAM_DIR / name).read_text())
+    while pending:
+        chunk = pending.pop()
+        found.add(chunk)
+        path = CHUNK_DIR / f"{chunk}.glsl"
+        text = path.read_text() if path.is_file() else GENERATED_CHUNKS[chunk]()
+        pending |= _includes(text) - found
+    return found
+
+
+@pytest.mark.parametrize("program_file", desktop_program_files())
+def test_every_desktop_program_translates(program_file):
+    """Each desktop program (hence each chunk it uses) has a GLSL ES counterpart."""
+    defines = {"LIGHTS_IN_TEXTURE": 1, "MAX_TOON_BANDS": 8}
+    text = to_glsl_es(compose(program_file, defines))
+    lines = text.splitlines()
+    assert lines[0] == "#version 300 es"
+    assert "precision highp float;" in lines
+    assert "#version 330" not in text
+    for sampler in set(re.findall(r"\b[iu]?sampler2D\b", text)):
+        assert f"precision highp {sampler};" in lines, sampler
+
+
+def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
+    """The chunks of the desktop programs all reach the page: each appears, translated, in
+    the program of the page that uses it or translates on its own (a new chunk, from any
+    helper, passes without a web copy; one that ES cannot express fails here, named)."""
+    chunks = _desktop_chunks()
+    assert {"light_loop", "phong_terms", "fog_equations", "outline_extrude"} <= chunks
+    page_sources = "".join(source for name in WEB_PROGRAMS for source in web_program(name).values())
+    for chunk in sorted(chunks):
+        path = CHUNK_DIR / f"{chunk}.glsl"
+        if not path.is_file():
+            continue  # generated (light_record): checked through the programs below
+        label = f"src/luciole/shaders/chunks/{chunk}.glsl"
+        if label in page_sources:
+            continue
+        # Not used by the page's programs yet: it must still translate.
+        to_glsl_es(f"#version 330 core\n#line 1 0\n{path.read_text()}", [label])
+
+
+def test_the_pages_programs_cover_its_materials_and_passes():
+    names = set(WEB_PROGRAMS)
+    assert {"phong", "phong_textured", "cartoon_texture", "toon", "outline_hull", "fog"} <= names
+    toon = web_program("toon")["fragment"]
+    assert "#define MAX_TOON_BANDS 8" in toon and "#define LIGHTS_IN_TEXTURE 1" in toon
+    assert "vec3 light_response" not in toon  # sanity: LightResponse is a struct
+    assert "LightResponse light_response(ToonMaterial" in toon
+
+
+def test_unsupported_constructs_are_refused_naming_file_and_line():
+    source = "#version 330 core\n#line 1 0\nfloat a;\ndouble b;\n"
+    with pytest.raises(ShaderError, match=r"chunks/x\.glsl:2: double precision"):
+        to_glsl_es(source, ["chunks/x.glsl"])
+    with pytest.raises(ShaderError, match="#version"):
+        to_glsl_es("float a;\n")
+
+
+def test_noperspective_is_rewritten():
+    text = to_glsl_es("#version 330 core\nnoperspective out vec2 v_st;\n")
+    assert "noperspective" not in text and "out vec2 v_st;" in text
