@@ -77,6 +77,16 @@ def test_what_the_page_cannot_draw_is_listed_never_dropped(tmp_path):
     assert "screen-space outlines" in (tmp_path / "w.html").read_text()
 
 
+def test_textures_and_shadows_the_page_does_not_draw_are_listed():
+    scene, camera = _scene()
+    bumps = lc.Texture(np.full((4, 4, 3), 128, np.uint8), name="bumps")
+    scene.add(lc.Mesh(lc.geometry.plane(4, 4), lc.PhongMaterial(normal_map=bumps, name="floor")))
+    scene.add(lc.SpotLight(position=(0, 4, 0), cast_shadow=True, name="key"))
+    listed = export_scene(scene, camera, (64, 36))["warnings"]
+    assert any("floor.normal_map" in message for message in listed), listed
+    assert any("key" in message and "shadows" in message for message in listed), listed
+
+
 def test_bad_arguments_name_the_value(tmp_path):
     scene, camera = _scene()
     with pytest.raises(lc.ValidationError, match="Scene"):

@@ -10,7 +10,8 @@ import pytest
 from luciole.errors import ShaderError
 from luciole.shaders.compose import CHUNK_DIR, GENERATED_CHUNKS, compose
 from luciole.web.glsl_es import to_glsl_es
-from luciole.web.programs import WEB_PROGRAMS, desktop_program_files, web_program
+from luciole.web.programs import PASS_PROGRAMS, desktop_program_files, web_program
+from luciole.web.scene_data import export_scene
 
 _INCLUDE = re.compile(r'^\s*#include\s+"(\w+)"', re.M)
 
@@ -49,17 +50,35 @@ def test_every_desktop_program_translates(program_file):
         assert f"precision highp {sampler};" in lines, sampler
 
 
+def _page_programs() -> dict:
+    """The programs of a page showing every material kind and every pass."""
+    import luciole as lc
+
+    scene = lc.Scene()
+    texture = lc.textures.checker(2, 4)
+    for material in (
+        lc.PhongMaterial(),
+        lc.PhongMaterial(texture=texture),
+        lc.CartoonTextureMaterial(texture=texture),
+        lc.ToonMaterial(),
+    ):
+        scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), material))
+    return export_scene(scene, lc.PerspectiveCamera(), (64, 36))["programs"]
+
+
 def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
     """The chunks of the desktop programs all reach the page: each appears, translated, in
-    the program of the page that uses it or translates on its own (a new chunk, from any
-    helper, passes without a web copy; one that ES cannot express fails here, named)."""
+    a program of the page, or translates on its own (a new chunk, from any helper, passes
+    without a web copy; one that ES cannot express fails here, named)."""
     chunks = _desktop_chunks()
     assert {"light_loop", "phong_terms", "fog_equations", "outline_extrude"} <= chunks
-    page_sources = "".join(source for name in WEB_PROGRAMS for source in web_program(name).values())
+    page_sources = "".join(
+        program["vertex"] + program["fragment"] for program in _page_programs().values()
+    )
     for chunk in sorted(chunks):
         path = CHUNK_DIR / f"{chunk}.glsl"
         if not path.is_file():
-            continue  # generated (light_record): checked through the programs below
+            continue  # generated (light_record): checked through the programs
         label = f"src/luciole/shaders/chunks/{chunk}.glsl"
         if label in page_sources:
             continue
@@ -68,12 +87,18 @@ def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
 
 
 def test_the_pages_programs_cover_its_materials_and_passes():
-    names = set(WEB_PROGRAMS)
-    assert {"phong", "phong_textured", "cartoon_texture", "toon", "outline_hull", "fog"} <= names
-    toon = web_program("toon")["fragment"]
+    programs = _page_programs()
+    names = {name.split(",")[0] for name in programs}
+    assert {"phong", "phong_textured", "cartoon_texture", "toon"} <= names
+    assert set(PASS_PROGRAMS) <= names
+    toon = next(p for name, p in programs.items() if name.startswith("toon"))["fragment"]
     assert "#define MAX_TOON_BANDS 8" in toon and "#define LIGHTS_IN_TEXTURE 1" in toon
-    assert "vec3 light_response" not in toon  # sanity: LightResponse is a struct
     assert "LightResponse light_response(ToonMaterial" in toon
+    assert programs["phong"]["attributes"] == ["a_normal", "a_position", "a_uv"]
+    assert web_program(*PASS_PROGRAMS["outline_hull"])["attributes"] == [
+        "a_position",
+        "a_smooth_normal",
+    ]
 
 
 def test_unsupported_constructs_are_refused_naming_file_and_line():

@@ -10,11 +10,9 @@ import numpy as np
 
 from luciole.errors import ExportError, LucioleWarning, ValidationError
 from luciole.gl.targets import check_size
-from luciole.lights import AUTOMATIC_RANGE_THRESHOLD
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.web.page import build_page
-from luciole.web.programs import WEB_PROGRAMS, web_program
 from luciole.web.scene_data import export_scene
 
 
@@ -91,8 +89,6 @@ def export_html(
         raise ValidationError(f"samples: expected 0 or more, got {samples!r}")
     path = Path(os.fspath(path))
     data = export_scene(scene, camera, (width, height), int(samples), colorspace)
-    data["programs"] = {name: web_program(name) for name in WEB_PROGRAMS}
-    data["range_threshold"] = AUTOMATIC_RANGE_THRESHOLD
     data["pivot_distance"] = pivot_distance(scene, camera)
     text = build_page(data, title or path.stem)
     try:

@@ -17,13 +17,14 @@ import numpy as np
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
-from luciole.gl.light_packing import INFINITE_RANGE, LIGHTS_PER_ROW
+from luciole.gl.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.gl.passes.hull_mesh import weld_for_outline
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
 from luciole.reference.fog import FOG_MODE_CODES
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
+from luciole.web.programs import PASS_PROGRAMS, material_program_key, web_program
 from luciole.web.textures import texture_record
 from luciole.web.uniforms import ANIMATED_UNIFORMS, material_uniforms
 
@@ -40,15 +41,17 @@ CAMERA_PROPERTIES = {"fov", "height", "near", "far", "aspect"}
 FOG_PROPERTIES = {"color", "near", "far", "density", "level", "absorption", "scatter_color"}
 OUTLINE_PROPERTIES = {"color", "width"}
 #: Attributes of newer features the page does not draw yet: (attribute, what to say).
-UNSUPPORTED_ATTRIBUTES = (
-    ("normal_map", "normal maps"),
-    ("specular_map", "specular maps"),
-    ("emissive_map", "emissive maps"),
-    ("environment", "environment maps (cube maps)"),
-    ("skybox", "skyboxes (cube maps)"),
-    ("shadow", "shadows"),
-    ("shadows", "shadows"),
-)
+#: Geometry arrays by the vertex attribute that reads them (any other is reported).
+VERTEX_ARRAYS = {
+    "a_position": "positions",
+    "a_normal": "normals",
+    "a_uv": "uvs",
+    "a_tangent": "tangents",
+}
+#: Attribute locations in every program; instance attributes take 3-10 (i_model: 4 slots,
+#: i_normal_matrix: 3, i_item), other vertex attributes the next free ones.
+FIXED_LOCATIONS = {"a_position": 0, "a_normal": 1, "a_smooth_normal": 1, "a_uv": 2,
+                   "i_model": 3, "i_normal_matrix": 7, "i_item": 10}  # fmt: skip
 
 
 def blob(array: np.ndarray) -> str:
@@ -57,6 +60,12 @@ def blob(array: np.ndarray) -> str:
     if data.dtype.byteorder == ">":
         data = data.byteswap().view(data.dtype.newbyteorder("<"))
     return base64.b64encode(zlib.compress(data.tobytes(), 6)).decode("ascii")
+
+
+def vertex_array(values) -> dict:
+    """One vertex attribute: float32 data and its components per vertex."""
+    array = np.asarray(values, np.float32)
+    return {"data": blob(array), "size": int(array.shape[1]) if array.ndim == 2 else 1}
 
 
 def _floats(value) -> list[float]:
@@ -72,6 +81,11 @@ class SceneExporter:
         self.node_index: dict[int, int] = {}
         self.geometries: list[dict] = []
         self.geometry_index: dict[int, int] = {}
+        self.geometry_objects: list = []
+        self.geometry_needs: list[set[str]] = []
+        self.programs: dict[str, dict] = {
+            name: web_program(*spec) for name, spec in PASS_PROGRAMS.items()
+        }
         self.hulls: dict[int, int] = {}
         self.materials: list[dict] = []
         self.material_index: dict[int, int] = {}
@@ -105,6 +119,8 @@ class SceneExporter:
             record["geometry_rotation"] = _floats(shape.rotation)
             record["geometry_scale"] = _floats(shape.scale)
         self.nodes.append(record)
+        if node is self.scene:
+            record["background"] = self.background(node)
         if isinstance(node, Mesh):
             record["mesh"] = self.mesh_record(node)
         elif isinstance(node, Light):
@@ -112,12 +128,16 @@ class SceneExporter:
         elif isinstance(node, Camera):
             record["camera"] = camera_record(node)
         self.check_unsupported(node, record["name"])
+        if node is self.scene and getattr(node, "environment", None) is not None:
+            self.warn("scene.environment: environment reflections are not drawn in the page yet")
         for child in node.children:
             self.add_node(child, index)
 
     def mesh_record(self, mesh: Mesh) -> dict:
         geometry = mesh.geometry
-        record = {"geometry": self.geometry(geometry), "material": self.material(mesh.material)}
+        material = self.material(mesh.material)
+        program = self.programs[self.materials[material]["program"]]
+        record = {"geometry": self.geometry(geometry, program["attributes"]), "material": material}
         outline = getattr(mesh, "outline", None)
         if isinstance(outline, Outline):
             record["outline"] = self.outline(outline)
@@ -157,29 +177,48 @@ class SceneExporter:
         return record
 
     def check_unsupported(self, obj, label: str) -> None:
-        for attribute, what in UNSUPPORTED_ATTRIBUTES:
-            value = getattr(obj, attribute, None)
-            if value is not None and value is not False:
-                self.warn(f"{label}.{attribute}: {what} are not drawn in the page yet")
-        for flag in ("cast_shadow", "receive_shadow"):
-            if getattr(obj, flag, False) is True and getattr(self.scene, "shadows", None):
-                self.warn(f"{label}.{flag}: shadows are not drawn in the page yet")
+        """Report what of ``obj`` the page does not draw: shadows cast by a light."""
+        if isinstance(obj, Light) and getattr(obj, "cast_shadow", False) is True:
+            self.warn(f"{label}: its shadows (cast_shadow=True) are not drawn in the page yet")
 
     # -- resources ---------------------------------------------------------------------------
-    def geometry(self, geometry) -> int:
+    def geometry(self, geometry, attributes=("a_position", "a_normal", "a_uv")) -> int:
         key = id(geometry)
         if key not in self.geometry_index:
             self.geometry_index[key] = len(self.geometries)
             self.geometries.append(
                 {
                     "count": int(np.asarray(geometry.indices).size),
-                    "positions": blob(np.asarray(geometry.positions, np.float32)),
-                    "normals": blob(np.asarray(geometry.normals, np.float32)),
-                    "uvs": blob(np.asarray(geometry.uvs, np.float32)),
                     "indices": blob(np.asarray(geometry.indices, np.uint32)),
+                    "attributes": {},
                 }
             )
-        return self.geometry_index[key]
+            self.geometry_objects.append(geometry)
+            self.geometry_needs.append(set())
+        index = self.geometry_index[key]
+        self.geometry_needs[index] |= set(attributes)
+        return index
+
+    def finish_geometries(self) -> None:
+        """Each geometry's arrays, for every attribute a program drawing it reads."""
+        for record, geometry, needs in zip(
+            self.geometries, self.geometry_objects, self.geometry_needs, strict=True
+        ):
+            if geometry is None:
+                continue
+            for attribute in sorted(needs):
+                source = VERTEX_ARRAYS.get(attribute)
+                if source is None:
+                    self.warn(f"vertex attribute {attribute} is not sent to the page yet")
+                    continue
+                record["attributes"][attribute] = vertex_array(getattr(geometry, source))
+
+    def background(self, scene) -> list[float]:
+        value = scene.background
+        if isinstance(value, np.ndarray):
+            return _floats(value)
+        self.warn("scene.background: a cube-map skybox is not drawn in the page yet (black)")
+        return [0.0, 0.0, 0.0]
 
     def hull(self, geometry) -> int:
         key = id(geometry)
@@ -189,11 +228,15 @@ class SceneExporter:
             self.geometries.append(
                 {
                     "count": int(welded.indices.size),
-                    "positions": blob(np.asarray(welded.positions, np.float32)),
-                    "smooth_normals": blob(np.asarray(welded.smooth_normals, np.float32)),
                     "indices": blob(np.asarray(welded.indices, np.uint32)),
+                    "attributes": {
+                        "a_position": vertex_array(welded.positions),
+                        "a_smooth_normal": vertex_array(welded.smooth_normals),
+                    },
                 }
             )
+            self.geometry_objects.append(None)
+            self.geometry_needs.append(set())
         return self.hulls[key]
 
     def texture(self, texture: Texture) -> int:
@@ -208,26 +251,40 @@ class SceneExporter:
         if key in self.material_index:
             return self.material_index[key]
         label = getattr(material, "name", None) or type(material).__name__
+        bound: set[int] = set()
+
+        def register(texture: Texture) -> int:
+            bound.add(id(texture))
+            return self.texture(texture)
+
         try:
-            program, uniforms, samplers = material_uniforms(material, self.texture)
-        except (KeyError, TypeError):
-            self.warn(f"material {label}: {type(material).__name__} is not drawn in the page yet")
+            spec, uniforms, samplers = material_uniforms(material, register)
+        except Exception as exc:  # noqa: BLE001 - reported, and drawn as a plain Phong
+            self.warn(f"material {label}: not drawn as in luciole ({exc}); a grey Phong instead")
             from luciole.materials import PhongMaterial
 
-            program, uniforms, samplers = material_uniforms(PhongMaterial(), self.texture)
+            spec, uniforms, samplers = material_uniforms(PhongMaterial(), register)
+        name, defines = material_program_key(spec.vertex, spec.fragment, spec.defines)
+        if name not in self.programs:
+            self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
+        for attribute, value in sorted(vars(material).items()):
+            if isinstance(value, Texture) and id(value) not in bound:
+                self.warn(f"material {label}.{attribute.lstrip('_')}: not drawn in the page yet")
+            elif type(value).__name__ == "CubeTexture":
+                self.warn(f"material {label}.{attribute.lstrip('_')}: cube maps are not drawn "
+                          "in the page yet")  # fmt: skip
         opacity = getattr(material, "opacity", 1.0)
         if opacity is not None and float(opacity) < 1.0:
             self.warn(f"material {label}: transparency (opacity < 1) is drawn opaque in the page")
-        self.check_unsupported(material, f"material {label}")
         self.material_index[key] = len(self.materials)
         self.materials.append(
             {
                 "name": label,
-                "program": program,
+                "program": name,
                 "uniforms": uniforms,
                 "samplers": samplers,
                 "side": getattr(material, "side", None),
-                "animated": ANIMATED_UNIFORMS["toon" if program == "toon" else "phong"],
+                "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
             }
         )
         return self.material_index[key]
@@ -325,6 +382,18 @@ class SceneExporter:
         return out
 
 
+def attribute_locations(programs: dict) -> dict[str, int]:
+    """Where each vertex attribute of the page's programs is bound (one table for all)."""
+    locations = dict(FIXED_LOCATIONS)
+    free = 1 + max(locations.values())
+    for program in programs.values():
+        for attribute in program["attributes"]:
+            if attribute not in locations:
+                locations[attribute] = free
+                free += 1
+    return locations
+
+
 def _range(value) -> float | None:
     if value is None:
         return None
@@ -389,13 +458,14 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         effects = {"outlines": bool(chain.outlines), "fog": bool(chain.fog)}
     fog = exporter.fog(getattr(scene, "fog", None))
     tracks = exporter.tracks()
+    exporter.finish_geometries()
     duration = scene.duration
     ends = [max(t["times"]) for t in tracks]
     return {
         "size": [int(size[0]), int(size[1])],
         "samples": int(samples),
         "colorspace": colorspace,
-        "background": _floats(scene.background),
+        "background": exporter.nodes[0]["background"],
         "duration": None if duration is None else float(duration),
         "animation_end": float(duration) if duration else max(ends, default=0.0),
         "camera": exporter.node_index[id(camera)],
@@ -408,8 +478,12 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "fog": fog,
         "effects": effects,
         "tracks": tracks,
+        "programs": exporter.programs,
+        "attribute_locations": attribute_locations(exporter.programs),
+        "light_layout": {"texels": LIGHT_TEXELS, "offsets": dict(_OFFSETS)},
         "lights_per_row": LIGHTS_PER_ROW,
         "infinite_range": INFINITE_RANGE,
+        "range_threshold": AUTOMATIC_RANGE_THRESHOLD,
         "warnings": exporter.warnings,
     }
 

@@ -14,14 +14,6 @@ import numpy as np
 from luciole.gl.material_programs import material_program
 from luciole.textures import Texture
 
-#: Desktop fragment program -> the page's program name (luciole.web.programs.WEB_PROGRAMS).
-FRAGMENT_PROGRAMS = {
-    "phong.frag": "phong",
-    "phong_textured.frag": "phong_textured",
-    "cartoon_texture.frag": "cartoon_texture",
-    "toon.frag": "toon",
-}
-
 #: Animatable material properties -> (uniform, how the binder derives it from the value).
 #: ``"max_1e-4"``: ``max(value, 1e-4)`` (shininess, as the binders do); ``""``: as is.
 ANIMATED_UNIFORMS = {
@@ -108,20 +100,20 @@ class _RecordingRenderer:
         self.textures = _RecordingTextures(register)
 
 
-def material_uniforms(material, register_texture) -> tuple[str, dict[str, object], list[str]]:
-    """The page program of ``material``, its uniform values and its sampler uniforms.
+def material_uniforms(material, register_texture):
+    """The desktop program spec of ``material``, its uniform values and sampler uniforms.
 
     ``register_texture(texture) -> int`` gives the index of a texture in the page; a sampler
     uniform's recorded value is that index (the page assigns texture units itself).
 
     Raises
     ------
-    KeyError
-        When the material's desktop program has no page counterpart (the caller warns).
+    Exception
+        Whatever the binder raises when it needs more of the renderer than a 2D texture
+        cache (a cube map...): the caller reports the material as not drawn.
     """
     spec = material_program(material)
-    program_name = FRAGMENT_PROGRAMS[spec.fragment]
     recorder = RecordingProgram()
     spec.bind(recorder, material, _RecordingRenderer(register_texture))
     samplers = recorder.values.pop("$samplers", [])
-    return program_name, recorder.values, samplers
+    return spec, recorder.values, samplers

@@ -4,11 +4,6 @@
 // translated to GLSL ES 3.00 at export time.
 "use strict";
 
-// Attribute locations bound before linking, so one vertex array serves every program.
-const ATTRIBUTES = {
-  a_position: 0, a_normal: 1, a_uv: 2, a_smooth_normal: 1, i_model: 3, i_normal_matrix: 7,
-  i_item: 10,
-};
 const LIGHT_UNIT = 0, CLUSTER_UNIT = 1, FIRST_MATERIAL_UNIT = 2, POST_UNIT = 0;
 
 class LRenderer {
@@ -19,6 +14,8 @@ class LRenderer {
     if (!gl) throw new Error("this browser has no WebGL2");
     this.gl = gl;
     this.data = data;
+    // Bound before linking (the exporter's one table), so a vertex array serves every program.
+    this.locations = data.attribute_locations;
     this.width = data.size[0];
     this.height = data.size[1];
     this.floatTargets = !!gl.getExtension("EXT_color_buffer_float");
@@ -54,7 +51,7 @@ class LRenderer {
     const program = gl.createProgram();
     gl.attachShader(program, stage(gl.VERTEX_SHADER, vertex));
     gl.attachShader(program, stage(gl.FRAGMENT_SHADER, fragment));
-    for (const [attribute, location] of Object.entries(ATTRIBUTES)) {
+    for (const [attribute, location] of Object.entries(this.locations)) {
       gl.bindAttribLocation(program, location, attribute);
     }
     gl.linkProgram(program);
@@ -75,17 +72,14 @@ class LRenderer {
     const gl = this.gl;
     const vao = gl.createVertexArray();
     gl.bindVertexArray(vao);
-    const attribute = (location, array, size) => {
+    for (const [name, { array, size }] of Object.entries(arrays.attributes)) {
+      const location = this.locations[name];
       const buffer = gl.createBuffer();
       gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
       gl.bufferData(gl.ARRAY_BUFFER, array, gl.STATIC_DRAW);
       gl.enableVertexAttribArray(location);
       gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
-    };
-    attribute(0, arrays.positions, 3);
-    if (arrays.normals) attribute(1, arrays.normals, 3);
-    if (arrays.smooth_normals) attribute(1, arrays.smooth_normals, 3);
-    if (arrays.uvs) attribute(2, arrays.uvs, 2);
+    }
     const indices = gl.createBuffer();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, indices);
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, arrays.indices, gl.STATIC_DRAW);
@@ -192,13 +186,14 @@ class LRenderer {
   uploadLights(lights) {
     const gl = this.gl;
     const perRow = this.data.lights_per_row;
+    const texels = lights.texels;
     const rows = Math.max(1, Math.ceil(lights.count / perRow));
-    const data = new Float32Array(rows * perRow * LIGHT_TEXELS * 4);
-    data.set(lights.records.subarray(0, lights.count * LIGHT_TEXELS * 4));
+    const data = new Float32Array(rows * perRow * texels * 4);
+    data.set(lights.records.subarray(0, lights.count * texels * 4));
     gl.activeTexture(gl.TEXTURE0 + LIGHT_UNIT);
     gl.bindTexture(gl.TEXTURE_2D, this.lightTexture);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
-    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, perRow * LIGHT_TEXELS, rows, 0, gl.RGBA,
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, perRow * texels, rows, 0, gl.RGBA,
       gl.FLOAT, data);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
@@ -285,12 +280,12 @@ class LRenderer {
     const m = item.model;
     const n = LMath.normalMatrix(m);
     for (let c = 0; c < 4; c++) {
-      gl.vertexAttrib4f(ATTRIBUTES.i_model + c, m[c], m[4 + c], m[8 + c], m[12 + c]);
+      gl.vertexAttrib4f(this.locations.i_model + c, m[c], m[4 + c], m[8 + c], m[12 + c]);
     }
     for (let c = 0; c < 3; c++) {
-      gl.vertexAttrib3f(ATTRIBUTES.i_normal_matrix + c, n[c], n[3 + c], n[6 + c]);
+      gl.vertexAttrib3f(this.locations.i_normal_matrix + c, n[c], n[3 + c], n[6 + c]);
     }
-    gl.vertexAttrib1f(ATTRIBUTES.i_item, index);
+    gl.vertexAttrib1f(this.locations.i_item, index);
     gl.frontFace(LMath.determinant3(m) < 0 ? gl.CW : gl.CCW);
     if (side === "front" || side === "back") {
       gl.enable(gl.CULL_FACE);

@@ -11,9 +11,9 @@ async function inflate(base64) {
 
 async function decodeBlobs(data) {
   const geometries = await Promise.all(data.geometries.map(async (g) => {
-    const out = {};
-    for (const key of ["positions", "normals", "uvs", "smooth_normals"]) {
-      if (g[key]) out[key] = new Float32Array(await inflate(g[key]));
+    const out = { attributes: {} };
+    for (const [name, { data, size }] of Object.entries(g.attributes)) {
+      out.attributes[name] = { array: new Float32Array(await inflate(data)), size };
     }
     out.indices = new Uint32Array(await inflate(g.indices));
     return out;

@@ -4,7 +4,6 @@
 // light records, the camera's matrices and the fog in use.
 "use strict";
 
-const LIGHT_TEXELS = 6;
 const HARD_EDGE = 1e-6;
 
 class LScene {
@@ -14,7 +13,10 @@ class LScene {
     this.materials = data.materials.map((m) => ({ ...m, uniforms: { ...m.uniforms } }));
     this.fogs = data.fogs.map((f) => f && { ...f });
     this.outlines = data.outlines.map((o) => ({ ...o }));
-    this.background = data.background.slice();
+  }
+
+  get background() {
+    return this.nodes[0].background; // animatable like any property of the scene node
   }
 
   // Every track's value at `time` seconds (wrapped by the scene's duration).
@@ -32,7 +34,6 @@ class LScene {
       if (name in node) node[name] = value;
       else if (node.light && name in node.light) node.light[name] = value;
       else if (node.camera && name in node.camera) node.camera[name] = value;
-      else if (track.index === 0 && name === "background") this.background = value;
     } else if (track.target === "material") {
       const material = this.materials[track.index];
       const [uniform, rule] = material.animated[name];
@@ -95,18 +96,23 @@ class LScene {
     };
   }
 
-  // Records sorted by kind (stable), LIGHT_TEXELS vec4 each, as light_packing.LIGHT_LAYOUT.
+  // Records sorted by kind (stable), laid out by light_packing.LIGHT_LAYOUT (sent as
+  // `light_layout`: texels per record and each field's first float).
   packLights(lights) {
+    const { texels, offsets: at } = this.data.light_layout;
+    const size = texels * 4;
     const sorted = lights.slice().sort((a, b) => a.light.kind - b.light.kind);
-    const records = new Float32Array(Math.max(1, sorted.length) * LIGHT_TEXELS * 4);
+    const records = new Float32Array(Math.max(1, sorted.length) * size);
     const counts = [0, 0, 0];
     const infinite = this.data.infinite_range;
     sorted.forEach(({ light, world }, row) => {
       counts[light.kind] += 1;
-      const r = new Array(LIGHT_TEXELS * 4).fill(0);
-      r.splice(4, 3, ...light.ambient);
-      r.splice(8, 3, ...light.diffuse);
-      r.splice(12, 3, ...light.specular);
+      const r = new Array(size).fill(0);
+      const put = (field, values) => r.splice(at[field], values.length, ...values);
+      put("ambient", light.ambient);
+      put("diffuse", light.diffuse);
+      put("specular", light.specular);
+      if ("shadow_first" in at) r[at.shadow_first] = -1.0; // no shadow views in the page
       let towards = null;
       if (light.kind !== 1) {
         const d = light.direction;
@@ -116,25 +122,25 @@ class LScene {
         towards = axis.map((v) => -(v / n));
       }
       if (light.kind === 0) {
-        r.splice(0, 3, ...towards);
-        r[3] = infinite;
+        put("position", towards);
+        r[at.range] = infinite;
       } else {
-        r.splice(0, 3, world[3], world[7], world[11]);
-        r[7] = light.constant;
-        r[11] = light.linear;
-        r[15] = light.quadratic;
+        put("position", [world[3], world[7], world[11]]);
+        r[at.constant] = light.constant;
+        r[at.linear] = light.linear;
+        r[at.quadratic] = light.quadratic;
         const range = light.range === null ? this.automaticRange(light) : light.range;
-        r[3] = Math.min(range, infinite);
+        r[at.range] = Math.min(range, infinite);
       }
       if (light.kind === 2) {
-        r.splice(16, 3, ...towards);
+        put("spot_axis", towards);
         const [scale, bias] = LScene.coneCoefficients(light.inner_angle, light.outer_angle);
-        r[19] = scale;
-        r[20] = bias;
+        r[at.cone_scale] = scale;
+        r[at.cone_bias] = bias;
       }
-      records.set(r, row * LIGHT_TEXELS * 4);
+      records.set(r, row * size);
     });
-    return { records, count: sorted.length, counts };
+    return { records, count: sorted.length, counts, texels };
   }
 
   automaticRange(light) {
