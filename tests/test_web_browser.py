@@ -129,6 +129,40 @@ def test_still_frame_matches_luciole_render(browser, tmp_path, example, time):
     assert_images_close(name, actual, desktop_image(example, time), **TOLERANCE)
 
 
+def _surfaces_scene():
+    """Issue 10's maps: a bump-mapped Blinn-Phong floor with an emissive tint, a bumpy ball."""
+    y, x = np.mgrid[0:64, 0:64] / 64.0
+    bumps = lc.textures.normal_map_from_heights(
+        0.5 + 0.5 * np.sin(6.28 * 4 * x) * np.sin(6.28 * 3 * y), scale=4.0
+    )
+    scene = lc.Scene(background=(0.2, 0.2, 0.25))
+    floor = lc.PhongMaterial(
+        diffuse=(0.8, 0.7, 0.5), specular=0.6, shininess=30.0, normal_map=bumps,
+        shading="blinn", emissive=(0.05, 0.0, 0.0),
+    )  # fmt: skip
+    turn = lc.math.quat_from_axis_angle((1, 0, 0), 30)
+    scene.add(lc.Mesh(lc.geometry.plane(6, 6), floor, rotation=turn))
+    ball = lc.PhongMaterial(diffuse=(0.2, 0.4, 0.9), specular=0.8, shininess=60.0, normal_map=bumps)
+    scene.add(lc.Mesh(lc.geometry.sphere(0.8), ball, translation=(1.5, 0.8, 0)))
+    scene.add(lc.PointLight(position=(-1, 2, 2), linear=0.2))
+    scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.4), diffuse=0.4))
+    return scene, lc.PerspectiveCamera(position=(0, 3, 6), target=(0, 0, 0))
+
+
+def test_surface_maps_match_luciole_render(browser, tmp_path):
+    """Materials the page knows nothing about by name: the desktop's program and binder."""
+    scene, camera = _surfaces_scene()
+    path = tmp_path / "surfaces.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    page = open_page(browser, path, "?still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    expected = lc.render(scene, camera, *SIZE, samples=4)
+    assert_images_close("web_surfaces", actual, expected, **TOLERANCE)
+
+
 def test_the_comparison_can_fail(browser, tmp_path):
     """A desktop frame at another time (the white light elsewhere) is out of tolerance."""
     page = open_page(browser, export("exercise5.toml", tmp_path), "?time=1.3&still=1")

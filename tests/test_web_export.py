@@ -77,13 +77,22 @@ def test_what_the_page_cannot_draw_is_listed_never_dropped(tmp_path):
     assert "screen-space outlines" in (tmp_path / "w.html").read_text()
 
 
-def test_textures_and_shadows_the_page_does_not_draw_are_listed():
+def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():
     scene, camera = _scene()
     bumps = lc.Texture(np.full((4, 4, 3), 128, np.uint8), name="bumps")
     scene.add(lc.Mesh(lc.geometry.plane(4, 4), lc.PhongMaterial(normal_map=bumps, name="floor")))
+    sky = lc.CubeTexture([np.full((4, 4, 3), 200, np.uint8)] * 6)
+    mirror = lc.PhongMaterial(diffuse=(1, 0, 0), environment=sky, reflectivity=0.5, name="mirror")
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), mirror))
     scene.add(lc.SpotLight(position=(0, 4, 0), cast_shadow=True, name="key"))
-    listed = export_scene(scene, camera, (64, 36))["warnings"]
-    assert any("floor.normal_map" in message for message in listed), listed
+    data = export_scene(scene, camera, (64, 36))
+    floor = next(m for m in data["materials"] if m["name"] == "floor")
+    assert floor["samplers"] == ["u_normal_map"]  # bound by the desktop's own binder
+    assert "a_tangent" in data["programs"][floor["program"]]["attributes"]
+    plain = next(m for m in data["materials"] if m["name"] == "mirror")
+    assert plain["uniforms"]["u_material.diffuse"] == [1.0, 0.0, 0.0]
+    listed = data["warnings"]
+    assert any("mirror" in message and "cube maps" in message for message in listed), listed
     assert any("key" in message and "shadows" in message for message in listed), listed
 
 

@@ -50,20 +50,26 @@ def test_every_desktop_program_translates(program_file):
         assert f"precision highp {sampler};" in lines, sampler
 
 
-def _page_programs() -> dict:
-    """The programs of a page showing every material kind and every pass."""
+def _page(extra=()) -> dict:
+    """The data of a page showing every material kind (and ``extra`` materials)."""
     import luciole as lc
 
     scene = lc.Scene()
     texture = lc.textures.checker(2, 4)
-    for material in (
+    materials = [
         lc.PhongMaterial(),
         lc.PhongMaterial(texture=texture),
         lc.CartoonTextureMaterial(texture=texture),
         lc.ToonMaterial(),
-    ):
+        *extra,
+    ]
+    for material in materials:
         scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), material))
-    return export_scene(scene, lc.PerspectiveCamera(), (64, 36))["programs"]
+    return export_scene(scene, lc.PerspectiveCamera(), (64, 36))
+
+
+def _page_programs() -> dict:
+    return _page()["programs"]
 
 
 def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
@@ -86,19 +92,40 @@ def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
         to_glsl_es(f"#version 330 core\n#line 1 0\n{path.read_text()}", [label])
 
 
-def test_the_pages_programs_cover_its_materials_and_passes():
-    programs = _page_programs()
-    names = {name.split(",")[0] for name in programs}
-    assert {"phong", "phong_textured", "cartoon_texture", "toon"} <= names
-    assert set(PASS_PROGRAMS) <= names
-    toon = next(p for name, p in programs.items() if name.startswith("toon"))["fragment"]
+def test_each_material_is_drawn_with_its_desktop_program():
+    from luciole.gl.material_programs import material_program
+    from luciole.web.programs import material_program_key
+
+    data = _page()
+    programs = data["programs"]
+    assert set(PASS_PROGRAMS) <= set(programs)
+    names = [material["program"] for material in data["materials"]]
+    assert len(set(names)) == 4  # phong, textured phong, cartoon, toon: four programs
+    for name in names:
+        assert programs[name]["fragment"].startswith("#version 300 es")
+    toon = programs[names[3]]["fragment"]
     assert "#define MAX_TOON_BANDS 8" in toon and "#define LIGHTS_IN_TEXTURE 1" in toon
     assert "LightResponse light_response(ToonMaterial" in toon
-    assert programs["phong"]["attributes"] == ["a_normal", "a_position", "a_uv"]
+    assert programs[names[0]]["attributes"] == ["a_normal", "a_position", "a_uv"]
     assert web_program(*PASS_PROGRAMS["outline_hull"])["attributes"] == [
         "a_position",
         "a_smooth_normal",
     ]
+    import luciole as lc
+
+    spec = material_program(lc.ToonMaterial())
+    assert material_program_key(spec.vertex, spec.fragment, spec.defines)[0] == names[3]
+
+
+def test_vertex_attributes_follow_the_programs_defines():
+    from luciole.web.programs import vertex_attributes
+
+    text = "in vec3 a_position;\n#ifdef USE_X\nin vec4 a_tangent;\n#else\nin vec2 a_uv;\n#endif\n"
+    assert vertex_attributes(text, {}) == ["a_position", "a_uv"]
+    assert vertex_attributes(text, {"USE_X": 1}) == ["a_position", "a_tangent"]
+    nested = "#if defined(A) && !defined(B)\nin float a_k;\n#endif\n"
+    assert vertex_attributes(nested, {"A": 1}) == ["a_k"]
+    assert vertex_attributes(nested, {"A": 1, "B": 1}) == []
 
 
 def test_unsupported_constructs_are_refused_naming_file_and_line():

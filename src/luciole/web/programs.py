@@ -25,7 +25,50 @@ PASS_PROGRAMS: dict[str, tuple[str, str, dict]] = {
     "output_srgb": ("fullscreen.vert", "output_srgb.frag", {}),
 }
 
-_ATTRIBUTE = re.compile(r"^\s*in\s+\w+\s+(a_\w+)\s*;", re.M)
+_ATTRIBUTE = re.compile(r"^\s*in\s+\w+\s+(a_\w+)\s*;")
+_CONDITION = re.compile(r"^\s*#\s*(ifdef|ifndef|if|elif|else|endif|define)\b\s*(.*)$")
+
+
+def _defined(expression: str, names: set[str]) -> bool:
+    """``#if`` expressions of ``defined(X)``, ``!``, ``&&``, ``||`` and 0 / 1."""
+    python = re.sub(r"defined\s*\(\s*(\w+)\s*\)|defined\s+(\w+)",
+                    lambda m: str((m.group(1) or m.group(2)) in names), expression)  # fmt: skip
+    python = python.replace("&&", " and ").replace("||", " or ").replace("!", " not ")
+    try:
+        return bool(eval(python, {"__builtins__": {}}, {}))  # noqa: S307 - True/False/ints only
+    except Exception:  # noqa: BLE001 - an expression we do not follow: keep its lines
+        return True
+
+
+def vertex_attributes(text: str, defines: dict) -> list[str]:
+    """The ``a_*`` inputs a vertex stage declares in the branches its defines select."""
+    names = set(defines)
+    stack: list[tuple[bool, bool]] = []  # (this branch is active, some branch was taken)
+    found = set()
+    for line in text.splitlines():
+        match = _CONDITION.match(line)
+        active = all(branch for branch, _ in stack)
+        if match:
+            word, rest = match.groups()
+            if word in ("ifdef", "ifndef", "if"):
+                taken = {"ifdef": rest.split()[0] in names if rest.split() else False,
+                         "ifndef": not rest.split() or rest.split()[0] not in names,
+                         "if": _defined(rest, names)}[word]  # fmt: skip
+                stack.append((taken, taken))
+            elif word == "elif" and stack:
+                taken = not stack[-1][1] and _defined(rest, names)
+                stack[-1] = (taken, stack[-1][1] or taken)
+            elif word == "else" and stack:
+                stack[-1] = (not stack[-1][1], True)
+            elif word == "endif" and stack:
+                stack.pop()
+            elif word == "define" and active and rest.split():
+                names.add(rest.split()[0])
+            continue
+        attribute = _ATTRIBUTE.match(line)
+        if attribute and active:
+            found.add(attribute.group(1))
+    return sorted(found)
 
 
 @cache
@@ -42,7 +85,7 @@ def web_program(vertex: str, fragment: str, defines: dict | tuple = ()) -> dict:
     return {
         "vertex": vertex_text,
         "fragment": web_stage(fragment, key),
-        "attributes": sorted(set(_ATTRIBUTE.findall(vertex_text))),
+        "attributes": vertex_attributes(vertex_text, dict(defines)),
     }
 
 

@@ -259,11 +259,9 @@ class SceneExporter:
 
         try:
             spec, uniforms, samplers = material_uniforms(material, register)
-        except Exception as exc:  # noqa: BLE001 - reported, and drawn as a plain Phong
-            self.warn(f"material {label}: not drawn as in luciole ({exc}); a grey Phong instead")
-            from luciole.materials import PhongMaterial
-
-            spec, uniforms, samplers = material_uniforms(PhongMaterial(), register)
+        except Exception as exc:  # noqa: BLE001 - reported, and drawn as its plain Phong
+            self.warn(f"material {label}: drawn as a plain Phong material in the page ({exc})")
+            spec, uniforms, samplers = material_uniforms(_plain_phong(material), register)
         name, defines = material_program_key(spec.vertex, spec.fragment, spec.defines)
         if name not in self.programs:
             self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
@@ -380,6 +378,14 @@ class SceneExporter:
                     continue
                 out.append(track_record(track, target[0], target[1]))
         return out
+
+
+def _plain_phong(material):
+    """A PhongMaterial with the coefficients ``material`` has (the defaults for the others)."""
+    from luciole.materials import PhongMaterial
+
+    keys = ("ambient", "diffuse", "specular", "shininess")
+    return PhongMaterial(**{k: getattr(material, k) for k in keys if hasattr(material, k)})
 
 
 def attribute_locations(programs: dict) -> dict[str, int]:
