@@ -46,8 +46,9 @@ REFERENCE_PAGES = [
     ("effects", "Effects", ("luciole.effects",), ()),
     ("rendering", "Rendering and export", ("luciole.gl", "luciole.io.export"),
      ("luciole.io.export",)),
-    ("files", "Scene files", ("luciole.io",), ("luciole.io.scene_script",)),
+    ("files", "Scene files and glTF", ("luciole.io",), ("luciole.io.scene_script",)),
     ("notebook", "Notebooks", ("luciole.notebook",), ()),
+    ("farm", "Render farm", ("luciole.farm",), ()),
     ("viewer", "The viewer", ("luciole.viewer",), ()),
     ("errors", "Errors and warnings", ("luciole.errors",), ("luciole.errors",)),
     ("math", "Math", ("luciole.math",), ("luciole.math.transforms", "luciole.math.quaternion")),
@@ -192,7 +193,8 @@ def write_reference(folder: Path) -> None:
         if page is None:  # a part no entry names yet: a page of its own
             page = module.split(".")[1] if module.count(".") else "luciole"
             summary = (importlib.import_module(module).__doc__ or module).strip().splitlines()[0]
-            titles.setdefault(page, summary.split(":")[0].split(" (")[0].rstrip("."))
+            title = summary.replace("``", "").split(": ")[0].split(" (")[0].rstrip(".")
+            titles.setdefault(page, title)
         pages[page].append(f"::: luciole.{name}")
     for page, title in titles.items():
         body = pages.get(page, [])
