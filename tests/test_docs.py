@@ -100,7 +100,12 @@ def test_docstrings_parse_for_the_api_reference(caplog):
             obj.docstring.parse("numpy")
         stack.extend(obj.members.values())
     problems = [r.getMessage() for r in caplog.records if r.name.startswith("griffe")]
-    assert problems == []
+    assert problems == [], (
+        "numpydoc docstrings griffe cannot parse (the API reference of `make docs` fails on "
+        "them): a paragraph after the Parameters (or Returns...) entries belongs under a "
+        "'Notes' heading underlined with '-----'; a parameter documented must be in the "
+        "signature (document **kwargs entries under **name)"
+    )
 
 
 def test_docs_pages_link_only_to_pages_of_the_site():
