@@ -76,24 +76,25 @@ def object_id_table(frame) -> np.ndarray:
 
 
 def view_depth(position: np.ndarray, view: np.ndarray) -> np.ndarray:
-    """Distance along the view axis (view-space ``-z``) of world points, float64 math."""
-    row = np.asarray(view, np.float64)[2]
-    return -(position.astype(np.float64) @ row[:3] + row[3])
+    """Distance along the view axis (view-space ``-z``) of world points (..., 3), in float64."""
+    row = -np.asarray(view, np.float64)[2]
+    x, y, z = (position[..., k].astype(np.float64) for k in range(3))
+    return x * row[0] + y * row[1] + z * row[2] + row[3]  # elementwise: no (N, 3) copies
 
 
 def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame) -> dict:
     """The data outputs among ``names`` from the data targets (see :mod:`.debug_targets`):
-    ``position`` and ``normal`` (H, W, 4) float32, item index in ``position``'s ``w``."""
-    item = np.rint(position[..., 3]).astype(np.int64)
+    ``position`` and ``normal`` (H, W, 4) float32, the draw item in ``position``'s ``w``
+    (-1 where no surface is; the targets are cleared to (0, 0, 0, -1))."""
+    item = position[..., 3].astype(np.int32)  # exact: whole numbers written as floats
     covered = item >= 0
     result = {}
     for name in names:
         if name == "depth":
-            depth = np.full(item.shape, BACKGROUND_DEPTH, np.float32)
-            depth[covered] = view_depth(position[..., :3][covered], frame.view)
-            result[name] = depth
+            depth = view_depth(position, frame.view).astype(np.float32)
+            result[name] = np.where(covered, depth, BACKGROUND_DEPTH)
         elif name == "normal":
-            result[name] = np.where(covered[..., None], normal[..., :3], np.float32(0.0))
+            result[name] = np.ascontiguousarray(normal[..., :3])  # cleared to 0 off surfaces
         elif name == "id":
             result[name] = object_id_table(frame)[item + 1]
         elif name == "position":
