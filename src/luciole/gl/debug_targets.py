@@ -19,6 +19,7 @@ import moderngl
 import numpy as np
 
 from luciole.gl.frame_state import FrameState
+from luciole.gl.surface_outputs import Pick, check_pixel, data_outputs, pick_result
 from luciole.gl.uniforms import matrix_bytes
 
 #: the float32 RGBA attachments of the data pass, in location order (debug_surface.frag)
@@ -88,6 +89,45 @@ class SurfaceDataTarget:
         self.depth.release()
 
 
+class SurfaceDataPass:
+    """A renderer's data pass: its :class:`SurfaceDataTarget` (made on first use, at the
+    renderer's size, kept between frames) and what is derived from it."""
+
+    def __init__(self, renderer):
+        self.renderer = renderer
+        self._target: SurfaceDataTarget | None = None
+
+    def target(self) -> SurfaceDataTarget:
+        """The target at the renderer's current size."""
+        size = self.renderer.size
+        if self._target is None or self._target.size != size:
+            self.release()
+            self._target = SurfaceDataTarget(self.renderer.ctx, *size)
+        return self._target
+
+    def outputs(self, frame: FrameState, names) -> dict:
+        """The data outputs ``names`` (no ``color``) of ``frame`` (see :mod:`.surface_outputs`)."""
+        target = self.target()
+        target.draw(self.renderer, frame)
+        return data_outputs(names, target.read("position"), target.read("normal"), frame)
+
+    def pick(self, frame: FrameState, x, y) -> Pick | None:
+        """What ``frame`` shows at column ``x``, row ``y`` from the top (one pixel drawn)."""
+        target = self.target()
+        width, height = target.size
+        column, row = check_pixel(x, y, (width, height))
+        gl_pixel = (column, height - 1 - row)  # GL counts rows from the bottom
+        target.draw(self.renderer, frame, pixel=gl_pixel)
+        region = (*gl_pixel, 1, 1)
+        position, normal = target.read("position", region), target.read("normal", region)
+        return pick_result(frame, (column, row), position[0, 0], normal[0, 0])
+
+    def release(self) -> None:
+        if self._target is not None:
+            self._target.release()
+            self._target = None
+
+
 def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTargets:
     """Draw the debug targets of ``scene`` with ``renderer`` (no multisampling)."""
     if time is not None:
@@ -95,7 +135,7 @@ def render_debug_targets(renderer, scene, camera=None, *, time=None) -> DebugTar
 
         evaluate_frame(scene, camera, time)
     frame = renderer.frame_state(scene, camera)
-    target = renderer.surface_data_target()
+    target = renderer.surface_data.target()
     target.draw(renderer, frame)
     pos, nor, tex = (target.read(name) for name in ATTACHMENTS)
     item = np.rint(pos[..., 3]).astype(np.int64)

@@ -22,7 +22,7 @@ from luciole.gl.context import (
     target_failure,
 )
 from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
-from luciole.gl.debug_targets import SurfaceDataTarget
+from luciole.gl.debug_targets import SurfaceDataPass
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS
@@ -34,7 +34,7 @@ from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.passes.skybox import Skybox
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
-from luciole.gl.surface_outputs import Pick, check_outputs, check_pixel, data_outputs, pick_result
+from luciole.gl.surface_outputs import Pick, check_outputs
 from luciole.gl.targets import SceneTarget, check_samples, check_size
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
@@ -148,7 +148,7 @@ class Renderer:
             self._target = self._new_target(width, height)
         except moderngl.Error as exc:  # e.g. 12000 x 12000 with 4 samples on llvmpipe
             raise target_failure(self.ctx, exc, width, height, self.samples) from None
-        self._surface_data: SurfaceDataTarget | None = None  # made on the first data output
+        self.surface_data = SurfaceDataPass(self)  # depth, normal, id outputs; pick; debug
         self.last_frame: FrameState | None = None
 
     @property
@@ -191,7 +191,7 @@ class Renderer:
                 target = self._new_target(width, height)  # before releasing the old one
                 self._target.release()
                 self._target = target
-                self._release_surface_data()
+                self.surface_data.release()
 
     def _new_target(self, width: int, height: int) -> SceneTarget:
         return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
@@ -207,7 +207,7 @@ class Renderer:
                 return
             with self._current():
                 self._target.release()
-                self._release_surface_data()
+                self.surface_data.release()
                 self.surfaces.release()
                 self.textures.release()
                 self.cube_textures.release()
@@ -338,12 +338,8 @@ class Renderer:
         names = check_outputs(outputs)
         with self._current():
             frame = self._frame_for("read_outputs")
-            result = {}
             data = [name for name in names if name != "color"]
-            if data:
-                target = self.surface_data_target()
-                target.draw(self, frame)
-                result = data_outputs(data, target.read("position"), target.read("normal"), frame)
+            result = self.surface_data.outputs(frame, data) if data else {}
             if "color" in names:
                 result["color"] = self.read()
             return {name: result[name] for name in names}
@@ -358,32 +354,12 @@ class Renderer:
         ``depth``, ``object_id``), or None where only the background is.
         """
         with self._current():
-            frame = self._frame_for("pick")
-            column, row = check_pixel(x, y, self.size)
-            target = self.surface_data_target()
-            gl_pixel = (column, self.height - 1 - row)  # GL counts rows from the bottom
-            target.draw(self, frame, pixel=gl_pixel)
-            region = (*gl_pixel, 1, 1)
-            position, normal = target.read("position", region), target.read("normal", region)
-            return pick_result(frame, (column, row), position[0, 0], normal[0, 0])
+            return self.surface_data.pick(self._frame_for("pick"), x, y)
 
     def _frame_for(self, what: str) -> FrameState:
         if self.last_frame is None:
             raise ValidationError(f"{what}: nothing was drawn yet; call render() first")
         return self.last_frame
-
-    def surface_data_target(self) -> SurfaceDataTarget:
-        """The float32 targets of the data pass (debug targets, outputs, pick), at this size."""
-        with self._current():
-            if self._surface_data is None or self._surface_data.size != self.size:
-                self._release_surface_data()
-                self._surface_data = SurfaceDataTarget(self.ctx, *self.size)
-            return self._surface_data
-
-    def _release_surface_data(self) -> None:
-        if self._surface_data is not None:
-            self._surface_data.release()
-            self._surface_data = None
 
     def render_to(
         self,
