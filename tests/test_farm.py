@@ -54,7 +54,7 @@ def client():
     """Two worker processes (spawned, one thread each), shared by this module's tests."""
     with (
         distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                 dashboard_address=None, silence_logs=50) as cluster,
+                                 dashboard_address=":0", silence_logs=50) as cluster,
         distributed.Client(cluster) as client,
     ):  # fmt: skip
         yield client
@@ -131,9 +131,9 @@ def test_render_batch_sweep_of_12_light_colours_equals_12_renders(client):
 
 def test_render_batch_outputs_and_devices(client):
     """RenderJob(outputs=...) gives the dict lc.render gives; LocalCluster workers 0 and 1
-    take the devices round-robin (one device here, llvmpipe: both 0)."""
+    take the GPUs round-robin (none here: both on device 0, llvmpipe)."""
     from luciole.farm.worker import default_device
-    from luciole.gl.devices import device_count
+    from luciole.gl.devices import gpu_devices
 
     job = lc.RenderJob(EXERCISE5, time=1.0, size=(40, 24), outputs=("color", "depth", "id"))
     ((_, result),) = lc.render_batch([job], client=client)
@@ -145,8 +145,8 @@ def test_render_batch_outputs_and_devices(client):
         np.testing.assert_array_equal(result[name], expected[name])
     names = client.run(lambda dask_worker: dask_worker.name)
     devices = client.run(default_device)
-    count = device_count() or 1
-    assert {devices[a] for a in devices} == {names[a] % count for a in names}
+    gpus = gpu_devices() or [0]
+    assert devices == {a: gpus[names[a] % len(gpus)] for a in names}
 
 
 def test_a_scene_path_a_worker_cannot_read_names_the_job_and_path(tmp_path, client):

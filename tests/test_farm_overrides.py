@@ -165,3 +165,16 @@ def test_serial_batch_with_overrides_equals_single_renders(tmp_path):
     np.testing.assert_array_equal(read_png(paths[2]), results[jobs[2]])
     with pytest.raises(lc.ValidationError, match="render_batch writes PNG images"):
         lc.render_batch(jobs, out=tmp_path / "x.mp4")
+
+
+def test_chunk_sizes_keep_the_task_overhead_under_5_percent():
+    from luciole.farm.schedule import ChunkSizer
+
+    sizer = ChunkSizer(overhead=0.002)
+    assert sizer.size(1000, 4) == 1  # no frame time measured yet
+    sizer.observe(10, 0.1)  # 10 ms frames
+    assert sizer.ideal() == 4  # 2 ms <= 5 % of 4 x 10 ms
+    assert sizer.size(10_000, 4) == 4
+    assert sizer.size(24, 4) == 2  # the end of the run: 24 frames left for 4 workers x 3 tasks
+    sizer.observe(1, 1.0)  # a slow frame raises the moving average: fewer frames per task
+    assert sizer.ideal() == 1

@@ -63,7 +63,7 @@ def farm_client(client=None, workers: int | None = None, scheduler: str | None =
                 n_workers=workers,
                 threads_per_worker=1,
                 processes=True,  # spawned processes: an EGL context must not cross a fork
-                dashboard_address=None,
+                dashboard_address=":0",  # any free port: never a clash with another cluster
                 silence_logs=logging.ERROR,
             ) as cluster,
             distributed.Client(cluster) as local,

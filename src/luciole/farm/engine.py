@@ -16,8 +16,11 @@ from luciole.farm.scenes import SceneSource
 from luciole.farm.worker import ChunkResult, FrameFailure, render_chunk
 
 #: Tasks in flight per worker: one running, one queued behind it, so no worker waits for
-#: the scheduler; finished frames wait on the workers until the client takes them.
+#: the scheduler.
 TASKS_PER_WORKER = 2
+#: Bytes of frames in flight (running, finished, waiting to be written in order) at most:
+#: chunks are made smaller when their frames are big (1080p RGB: 6.2 MB a frame).
+FRAMES_IN_FLIGHT_BYTES = 1 << 30
 _RECOUNT_SECONDS = 2.0  # how often the number of workers is asked again (workers come and go)
 
 
@@ -34,7 +37,9 @@ class Work:
 
 @dataclass
 class FarmStats:
-    """What a run measured: tasks, frames, the per-task overhead, the final chunk size."""
+    """What a run measured: tasks and frames, the per-task ``overhead`` (s), the workers'
+    ``frame_seconds`` (moving average), the largest ``chunk`` given (frames per task), the
+    ``workers``, and ``busy_seconds``: the workers' time loading and rendering, summed."""
 
     tasks: int = 0
     frames: int = 0
@@ -42,12 +47,17 @@ class FarmStats:
     frame_seconds: float | None = None
     chunk: int = 1
     workers: int = 0
+    busy_seconds: float = 0.0
 
 
 def rendered(client, works: Iterator[Work], *, in_order: bool, total: int | None = None,
-             stats: FarmStats | None = None) -> Iterator[tuple[FrameItem, Any]]:  # fmt: skip
+             stats: FarmStats | None = None, chunk: int | None = None
+             ) -> Iterator[tuple[FrameItem, Any]]:  # fmt: skip
     """Render ``works`` and yield ``(item, image)``: in the order of ``works`` with
     ``in_order``, else as frames finish; serially in this process when ``client`` is None.
+    ``total`` (the number of works, if known) sizes the last tasks; ``chunk`` fixes the
+    frames per task instead of :class:`~luciole.farm.schedule.ChunkSizer`'s choice
+    (benchmarks compare them).
 
     Raises
     ------
@@ -59,7 +69,7 @@ def rendered(client, works: Iterator[Work], *, in_order: bool, total: int | None
     if client is None:
         yield from _serial(works, stats)
     else:
-        yield from _distributed(client, works, in_order, total, stats)
+        yield from _distributed(client, works, in_order, total, stats, chunk)
 
 
 def _serial(works: Iterator[Work], stats: FarmStats):
@@ -84,7 +94,8 @@ def _failure_message(failure: FrameFailure) -> str:
     return f"{failure.label} failed{where}: {failure.message}"
 
 
-def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: FarmStats):
+def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: FarmStats,
+                 fixed_chunk: int | None):  # fmt: skip
     from luciole.farm.cluster import worker_count
     from luciole.farm.schedule import ChunkSizer, TaskFailedError, measure_overhead, run_tasks
 
@@ -96,6 +107,10 @@ def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: Fa
     given = 0
     scattered: dict[str, Any] = {}  # source key -> the future of its pickled bytes
     counted = [_time.perf_counter(), stats.workers]
+    frame_bytes = [0]  # of one rendered frame, once one came back
+
+    def window() -> int:
+        return TASKS_PER_WORKER * workers()
 
     def workers() -> int:
         now = _time.perf_counter()
@@ -112,8 +127,10 @@ def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: Fa
         if first is None:
             return None
         remaining = (total - given) if total is not None else 1 << 30
-        size = sizer.size(remaining, workers())
-        stats.chunk = size
+        size = fixed_chunk or sizer.size(remaining, workers())
+        if frame_bytes[0]:
+            size = min(size, max(1, FRAMES_IN_FLIGHT_BYTES // (frame_bytes[0] * window())))
+        stats.chunk = max(stats.chunk, size)
         chunk = [first]
         for work in works:
             if work.source.key != first.source.key or work.settings != first.settings:
@@ -133,9 +150,11 @@ def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: Fa
         return render_chunk, (first.source, first.settings, items, data), key, items
 
     try:
-        for items, result in run_tasks(client, next_task, lambda: TASKS_PER_WORKER * workers(),
-                                       in_order):  # fmt: skip
+        for items, result in run_tasks(client, next_task, window, in_order):
             stats.tasks += 1
+            stats.busy_seconds += result.load_seconds + result.render_seconds
+            if result.frames and not frame_bytes[0]:
+                frame_bytes[0] = _nbytes(result.frames[0][1])
             sizer.observe(len(result.frames), result.render_seconds)
             stats.frame_seconds = sizer.frame_seconds
             failed = yield from _frames_of(result, {item.index: item for item in items}, stats)
@@ -149,6 +168,12 @@ def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: Fa
         raise FarmError(_task_failure(failed)) from None
     if failure is not None:
         raise FarmError(_failure_message(failure))
+
+
+def _nbytes(image) -> int:
+    if isinstance(image, dict):
+        return sum(_nbytes(part) for part in image.values())
+    return len(image) if isinstance(image, bytes) else int(image.nbytes)
 
 
 def _task_failure(failed) -> str:

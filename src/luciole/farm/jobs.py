@@ -44,10 +44,9 @@ class RenderJob:
         ``"depth,normal"``): the job's result is then the dict of arrays
         :meth:`luciole.Renderer.render` returns for them, instead of the colour image.
     device : int, optional
-        The EGL device the worker renders on; default: a ``LocalCluster`` worker ``i`` takes
-        device ``i`` modulo the devices of its machine, any other worker its
-        ``LUCIOLE_DEVICE`` environment variable, else device 0 (see
-        :func:`luciole.farm.worker.default_device`).
+        The EGL device the worker renders on; default: the worker's ``LUCIOLE_DEVICE``
+        environment variable, else ``LocalCluster`` workers take the machine's GPUs
+        round-robin, else device 0 (:func:`luciole.farm.worker.default_device`).
     name : str, optional
         Free text naming the job in messages and in ``out=`` file names (``{name}``).
 
@@ -131,7 +130,10 @@ def _size(size) -> tuple[int, int] | None:
 @dataclass(frozen=True)
 class RenderSettings:
     """What a renderer needs, shared by the frames of a task; None: the scene file's value
-    (the worker's default for ``device``). With ``outputs`` a frame is a dict of arrays."""
+    (the worker's default for ``device``). With ``outputs`` a frame is a dict of arrays.
+    ``png_level`` (0..9): the worker sends the frame as the bytes of its PNG file (and each
+    data output as its file's bytes) instead of arrays: encoded in parallel on the workers,
+    3 to 10 times fewer bytes to send, the same bytes a serial export writes."""
 
     width: int | None = None
     height: int | None = None
@@ -139,6 +141,7 @@ class RenderSettings:
     colorspace: str | None = None
     outputs: tuple[str, ...] | None = None
     device: int | None = None
+    png_level: int | None = None
 
 
 @dataclass(frozen=True)

@@ -1,11 +1,13 @@
 """Cutting frames into tasks, and keeping a bounded number of tasks in flight.
 
-Every task costs the scheduler and the network a roughly fixed time (``overhead``, a few
-milliseconds), whatever it renders. A task of ``n`` frames of ``f`` seconds each spends
-``overhead / (n f)`` of its time on that; :class:`ChunkSizer` picks the smallest ``n`` that
-keeps this under :data:`OVERHEAD_FRACTION` (5 %), from the overhead measured at the start
-(:func:`measure_overhead`) and the frame time the workers report (a moving average), and
-no larger than leaves every worker a few tasks to balance the end of the run.
+Every task costs the scheduler and the network a roughly fixed time, whatever it renders:
+``overhead``, the round trip of a no-op task (:func:`measure_overhead`; a few milliseconds
+on one machine). A task of ``n`` frames of ``f`` seconds each spends ``overhead / (n f)`` of
+its time on that; :class:`ChunkSizer` picks the smallest ``n`` that keeps this under
+:data:`OVERHEAD_FRACTION` (5 %), from the overhead measured at the start and the frame time
+the workers report (a moving average), but no larger than leaves every worker a few tasks
+(:data:`TAIL_TASKS_PER_WORKER`) to balance the end of the run (guided self-scheduling: the
+last tasks are the smallest).
 
 :func:`run_tasks` keeps at most ``window`` tasks submitted (so memory stays bounded however
 many frames there are: finished frames wait on the workers, not in the client) and yields
@@ -68,20 +70,36 @@ class ChunkSizer:
         return max(1, min(self.ideal(), tail, MAX_CHUNK))
 
 
-def measure_overhead(client, tasks_per_worker: int = 8) -> float:
-    """Seconds per task of the scheduler round trip: no-op tasks, all submitted at once,
-    timed end to end and divided by the tasks each worker ran."""
-    from luciole.farm.cluster import worker_count
+def measure_overhead(client, rounds: int = 5) -> float:
+    """Seconds a task costs besides its work: the median round trip of a no-op task (client
+    to scheduler to worker and its result back), one at a time after a first one."""
+    import statistics
+
     from luciole.farm.worker import ping
 
-    workers = worker_count(client)
-    count = tasks_per_worker * workers
-    began = _time.perf_counter()
-    futures = [
-        client.submit(ping, pure=False, key=f"luciole-ping-{i}-{began}") for i in range(count)
-    ]
-    client.gather(futures)
-    return max(5e-4, (_time.perf_counter() - began) * workers / count)
+    stamp = time_key()
+    client.submit(ping, pure=False, key=f"luciole-ping-{stamp}-warm").result()
+    trips = []
+    for i in range(rounds):
+        began = _time.perf_counter()
+        client.submit(ping, pure=False, key=f"luciole-ping-{stamp}-{i}").result()
+        trips.append(_time.perf_counter() - began)
+    return max(5e-4, statistics.median(trips))
+
+
+def time_key() -> str:
+    """A fresh token for task keys."""
+    return f"{_time.time_ns():x}"
+
+
+def _error_of(future, result) -> BaseException:
+    """Why ``future`` did not finish (its exception, or the cancellation)."""
+    if isinstance(result, BaseException):
+        return result
+    try:
+        return future.exception() or RuntimeError(f"task {future.status}")
+    except BaseException as exc:  # a cancelled future raises CancelledError here
+        return exc
 
 
 class TaskFailedError(Exception):
@@ -103,9 +121,9 @@ def run_tasks(client, next_task: Callable[[], tuple | None], window: Callable[[]
     """
     from distributed import as_completed
 
-    pending: deque = deque()
+    pending: deque = deque()  # futures, in submission order
     tags: dict = {}
-    finished = as_completed()
+    finished = as_completed()  # out of order: which future finished first
     exhausted = False
 
     def fill() -> None:
@@ -127,9 +145,12 @@ def run_tasks(client, next_task: Callable[[], tuple | None], window: Callable[[]
         while pending:
             future = pending[0] if in_order else next(finished)
             try:
+                # Fetched on this thread: as_completed(with_results=True) fetches on Dask's
+                # event loop while this thread submits, and tornado's stream then failed an
+                # assertion and the run hung (distributed 2026.11, seen in bench_farm.py).
                 result = future.result()
             except Exception as exc:
-                raise TaskFailedError(tags[future.key], exc) from exc
+                raise TaskFailedError(tags[future.key], _error_of(future, exc)) from exc
             pending.remove(future)
             tag = tags.pop(future.key)
             del future  # the worker may forget the result once it is here

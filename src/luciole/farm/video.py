@@ -2,7 +2,9 @@
 worker processes (``luciole video SCENE -o OUT --workers N`` or ``--scheduler ADDRESS``).
 
 Frame ``k`` is rendered at ``start + k / fps`` by a worker exactly as the serial export
-renders it, so a PNG sequence is bit-identical to the serial one; MP4 and GIF frames are
+renders it, and for a PNG sequence encoded there by the same encoder (luciole's own PNG
+writer on zlib, at the same level), so the files are bit-identical to the serial ones (on
+workers with the same zlib) and the client only writes bytes; MP4 and GIF frames are
 fed to the same writers in frame order as they arrive (at most a few tasks per worker in
 flight, their frames waiting on the workers), with the same progress calls, PNG manifest
 and resume (:func:`luciole.io.export.export_frames`). A serial and a farm run of the same
@@ -11,6 +13,8 @@ export resume each other's PNG folders.
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
 from collections.abc import Callable
 
 from luciole.farm.cluster import farm_client
@@ -28,7 +32,7 @@ from luciole.io.export import (
     frame_count,
 )
 from luciole.io.frame_outputs import check_ids_fit, data_names
-from luciole.io.video import parse_output
+from luciole.io.video import PngSequenceWriter, parse_output
 
 
 def export_video(
@@ -138,8 +142,12 @@ def export_video(
             source, data = pickled(scene, camera)
 
         def frames(todo, in_order: bool, count: int):
+            settings = render_settings
+            if not in_order:  # a PNG sequence: the workers encode the files
+                level = (writer_options or {}).get("compress_level", DEFAULT_PNG_LEVEL)
+                settings = dataclasses.replace(settings, png_level=level)
             works = (
-                Work(source, render_settings, FrameItem(k, _label(k, times[k]), times[k]), data)
+                Work(source, settings, FrameItem(k, _label(k, times[k]), times[k]), data)
                 for k in todo
             )
             for item, image in rendered(farm, works, in_order=in_order, total=count,
@@ -152,6 +160,10 @@ def export_video(
         return export_frames(spec.path, frames, len(times), settings, overwrite=overwrite,
                              progress=progress, writer_options=writer_options,
                              outputs=names)  # fmt: skip
+
+
+#: PngSequenceWriter's default zlib level, which the workers encode with when none is given.
+DEFAULT_PNG_LEVEL = inspect.signature(PngSequenceWriter).parameters["compress_level"].default
 
 
 def _label(k: int, time: float) -> str:

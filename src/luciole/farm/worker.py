@@ -20,10 +20,12 @@ scene's animation is evaluated into the scene itself); give workers one thread e
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import threading
 import time as _time
 from collections import OrderedDict
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 from luciole.errors import LucioleError, ValidationError
@@ -83,9 +85,10 @@ def worker_name() -> str:
 
 def default_device() -> int:
     """The EGL device this worker renders on when a job names none: ``LUCIOLE_DEVICE`` if
-    set (start one ``dask worker`` per GPU with it), else for a worker named by a number
-    (``LocalCluster`` names them 0, 1, 2...) that number modulo the devices of this
-    machine, so that ``--workers`` spreads over the GPUs round-robin; else 0."""
+    set (start one ``dask worker`` per GPU with it); else, for a worker named by a number
+    (``LocalCluster`` names them 0, 1, 2...), the GPUs of this machine taken round-robin
+    (worker ``i`` on the ``i % n``-th GPU; Mesa's software device is left out when there is
+    a GPU, device 0 when there is none); else 0."""
     chosen = os.environ.get("LUCIOLE_DEVICE")
     if chosen is not None:
         try:
@@ -100,9 +103,10 @@ def default_device() -> int:
 
         name = get_worker().name
     if isinstance(name, int) and not isinstance(name, bool):
-        from luciole.gl.devices import device_count
+        from luciole.gl.devices import gpu_devices
 
-        return name % max(1, device_count() or 1)
+        gpus = gpu_devices() or [0]
+        return gpus[name % len(gpus)]
     return 0
 
 
@@ -142,6 +146,7 @@ def render_chunk(source: SceneSource, settings: RenderSettings, items: list[Fram
             return result
         result.load_seconds = _time.perf_counter() - began
         began = _time.perf_counter()
+        encoding = []  # (index, future of its files' bytes): frame k encodes while k+1 renders
         for item in items:
             try:
                 image = _render(entry, settings, item)
@@ -149,8 +154,19 @@ def render_chunk(source: SceneSource, settings: RenderSettings, items: list[Fram
                 message = _message(exc, entry, item)
                 result.failure = FrameFailure(item.index, item.label, message, result.worker)
                 break
-            result.frames.append((item.index, image))
+            if settings.png_level is not None:
+                encoding.append((item.index, _encoder().submit(_encoded, image,
+                                                               settings.png_level)))  # fmt: skip
+            else:
+                result.frames.append((item.index, image))
             _counters["frames"] += 1
+        labels = {item.index: item.label for item in items}
+        for index, future in encoding:
+            try:
+                result.frames.append((index, future.result()))
+            except Exception as exc:  # an id above 65535 for a 16-bit PNG...
+                result.failure = FrameFailure(index, labels[index], _message(exc), result.worker)
+                break
         result.render_seconds = _time.perf_counter() - began
     return result
 
@@ -271,6 +287,23 @@ def _render(entry: _Entry, settings: RenderSettings, item: FrameItem):
             image = renderer.render(entry.scene, camera, outputs=outputs)
     entry.animated = entry.animated or item.time is not None
     return image
+
+
+@functools.cache
+def _encoder() -> ThreadPoolExecutor:
+    """The thread that encodes PNG files while the next frame renders (zlib releases the GIL)."""
+    return ThreadPoolExecutor(max_workers=1, thread_name_prefix="luciole-farm-encode")
+
+
+def _encoded(image, level: int):
+    """The files' bytes of a frame: the PNG of the colour image, each data output's file."""
+    from luciole.io.frame_outputs import encode_output
+    from luciole.io.images import encode_png
+
+    if isinstance(image, dict):
+        return {name: encode_png(array, level) if name == "color" else
+                encode_output(name, array, level) for name, array in image.items()}  # fmt: skip
+    return encode_png(image, level)
 
 
 def _message(exc: Exception, entry: _Entry | None = None, item: FrameItem | None = None) -> str:

@@ -99,6 +99,14 @@ def device_count() -> int | None:
     return None if raw is None else len(raw)
 
 
+def gpu_devices() -> list[int]:
+    """Indices of the devices that are not software renderers (no context is created);
+    empty where there are none or EGL cannot enumerate them."""
+    raw = _raw_devices() or []
+    return [i for i, (_node, extensions) in enumerate(raw)
+            if "EGL_MESA_device_software" not in extensions]  # fmt: skip
+
+
 def list_devices() -> list[EGLDevice]:
     """Every EGL device, in the order ``device=`` counts them (a context is created on each
     to read its renderer; one that fails says why in ``renderer``)."""

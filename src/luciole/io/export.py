@@ -290,9 +290,11 @@ def export_frames(
     frames : callable(todo, in_order, todo_count) -> iterator of (index, image[, outputs])
         Renders the ``todo_count`` frames of ``todo`` (an iterator of increasing indices, never
         a list of all of them) and yields ``(k, image)``, an image being an (H, W, 3) uint8
-        array or a read handle with ``result()``, followed by the dict of the data
-        ``outputs`` when there are any. With ``in_order`` (MP4, GIF) they must come in the
-        order of ``todo``; without (PNG sequences), in any order.
+        array or a read handle with ``result()`` (or, for a PNG sequence, the bytes of the
+        PNG file already encoded at the writer's ``compress_level``), followed by the dict of
+        the data ``outputs`` (arrays, or their files' bytes) when there are any. With
+        ``in_order`` (MP4, GIF) they must come in the order of ``todo``; without (PNG
+        sequences), in any order.
     count : int
         Frames of the export (``N``).
     settings : dict
@@ -458,7 +460,10 @@ class _WriterThread:
             try:
                 if outputs is not None:  # before the frame: a complete frame has its outputs
                     self.files.write(index, outputs)
-                self.writer.write(index, image)
+                if isinstance(image, bytes):  # a PNG file encoded by a farm worker
+                    self.writer.write_encoded(index, image)
+                else:
+                    self.writer.write(index, image)
                 self.written += 1
             except BaseException as exc:  # reported on the GL thread
                 self.error = exc

@@ -71,7 +71,8 @@ def _too_big_message(meshes) -> str:
 
 def write_frame_outputs(frame_path, outputs: dict, *, compress_level: int = 1) -> list[Path]:
     """Write the data outputs in ``outputs`` (name -> array, as :meth:`Renderer.render`
-    returns; ``color`` is skipped) beside ``frame_path``; returns the files written.
+    returns, or the file's bytes already made by :func:`encode_output`; ``color`` is
+    skipped) beside ``frame_path``; returns the files written.
 
     Raises
     ------
@@ -83,7 +84,8 @@ def write_frame_outputs(frame_path, outputs: dict, *, compress_level: int = 1) -
         if name == "color":
             continue
         path = output_path(frame_path, name)
-        write_bytes_atomic(path, encode_output(name, array, compress_level))
+        data = array if isinstance(array, bytes) else encode_output(name, array, compress_level)
+        write_bytes_atomic(path, data)
         written.append(path)
     return written
 

@@ -42,6 +42,7 @@ from luciole.io.images import (
     publish,
     remove_stale_temporaries,
     temporary_prefix,
+    write_bytes_atomic,
     write_png_atomic,
 )
 
@@ -486,6 +487,12 @@ class PngSequenceWriter(FrameWriter):
 
     def _write(self, index: int, frame: np.ndarray) -> None:
         write_png_atomic(self.frame_path(index), frame, compress_level=self.compress_level)
+
+    def write_encoded(self, index: int, data: bytes) -> None:
+        """Write frame ``index`` from the bytes of its PNG file, encoded elsewhere (a render
+        farm's worker) with :func:`luciole.io.images.encode_png` at :attr:`compress_level`."""
+        write_bytes_atomic(self.frame_path(index), data)
+        self.frames_written += 1
 
 
 def _make_folder(folder: Path) -> None:
