@@ -269,3 +269,16 @@ def test_the_unshadowed_reference_matches_the_renderer(make_renderer, camera):
     edges = edge_band(hits.index * 100 + texel[..., 0] * 10 + texel[..., 1], 1)
     assert diff[~edges].max() <= 2 and diff.mean() < 0.1, (diff.max(), diff.mean())
     assert (diff[edges] > 2).sum() <= 3
+
+
+def test_shapes_build_their_meshes_with_placement_and_flags():
+    q = quat_from_axis_angle((0, 0, 1), 30.0)
+    box = Box(1.0, 2.0, 3.0, translation=(1, 2, 3), rotation=q, scale=(1, 2, 1),
+              cast_shadow=False, receive_shadow=False)  # fmt: skip
+    mesh = box.mesh()
+    np.testing.assert_allclose(mesh.matrix, box.matrix, atol=1e-12)
+    assert (mesh.cast_shadow, mesh.receive_shadow) == (False, False)
+    np.testing.assert_allclose(np.ptp(mesh.geometry.positions, axis=0), [1, 2, 3])
+    assert Sphere(0.5).mesh(segments=16, rings=8).geometry.triangle_count == 2 * 16 * 7
+    with pytest.raises(ValueError, match="infinite Plane has no mesh"):
+        Plane(math.inf, math.inf).mesh()
