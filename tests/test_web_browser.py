@@ -100,25 +100,27 @@ def desktop_image(example: str, time: float) -> np.ndarray:
     return load_scene(EXAMPLES / example).render(*SIZE, time=time)
 
 
-SCREEN_OUTLINES = pytest.mark.xfail(
-    reason="screen-space outlines are not drawn in the page yet (listed as a warning)",
-    strict=True,
-)
+#: Frames worth comparing per example; any other example is compared at 1 s.
+TIMES = {
+    "exercise5.toml": (1.3,),
+    "figure5_cartoon.py": (2.5,),  # posterize steps keyed to 3, the red light mid-sweep
+    "underwater_dive.py": (0.5, 4.0),  # above the water (the haze), and under it
+    "practical6.toml": (0.0,),
+}
+EXAMPLE_FRAMES = [
+    (path.name, time)
+    for path in sorted(EXAMPLES.glob("*.toml")) + sorted(EXAMPLES.glob("*.py"))
+    for time in TIMES.get(path.name, (1.0,))
+]
 
 
 @pytest.mark.filterwarnings("ignore::luciole.web.export.WebExportWarning")
-@pytest.mark.parametrize(
-    ("example", "time"),
-    [
-        ("practical6.toml", 0.0),
-        ("exercise5.toml", 1.3),
-        ("figure5_cartoon.py", 2.5),  # posterize steps keyed to 3, the red light mid-sweep
-        pytest.param("toon_outlines.py", 1.0, marks=SCREEN_OUTLINES),
-        ("underwater_dive.py", 0.5),  # above the water: the haze
-        ("underwater_dive.py", 4.0),  # under it
-    ],
-)
+@pytest.mark.parametrize(("example", "time"), EXAMPLE_FRAMES)
 def test_still_frame_matches_luciole_render(browser, tmp_path, example, time):
+    """Every example: the page at ?time=T&still=1 against luciole render --time T."""
+    assert {"practical6.toml", "toon_outlines.py", "underwater_dive.py"} <= set(
+        name for name, _ in EXAMPLE_FRAMES
+    )
     path = export(example, tmp_path)
     page = open_page(browser, path, f"?time={time}&still=1")
     try:
@@ -161,6 +163,31 @@ def test_surface_maps_match_luciole_render(browser, tmp_path):
         page.close()
     expected = lc.render(scene, camera, *SIZE, samples=4)
     assert_images_close("web_surfaces", actual, expected, **TOLERANCE)
+
+
+def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
+    """Every material kind, both outline methods, fog and the sRGB output, compiled by
+    Chromium's GLSL ES compiler (the pages compile a program on first use)."""
+    scene, camera = _surfaces_scene()
+    texture = lc.textures.checker(2, 4)
+    for k, material in enumerate(
+        [lc.PhongMaterial(texture=texture), lc.CartoonTextureMaterial(texture=texture),
+         lc.ToonMaterial(rim=True), lc.PhongMaterial(opacity=0.5)]
+    ):  # fmt: skip
+        mesh = scene.add(lc.Mesh(lc.geometry.box(0.5, 0.5, 0.5), material, translation=(k, 0, 1)))
+        mesh.outline = lc.Outline(width=2, method="hull" if k % 2 else "screen")
+    scene.fog = lc.Fog("linear", near=1.0, far=20.0)
+    path = tmp_path / "all.html"
+    lc.export_html(scene, camera, path, size=SIZE, colorspace="srgb")
+    page = open_page(browser, path, "?still=1")
+    try:
+        names = page.evaluate(
+            "Object.keys(window.luciole.data.programs)"
+            ".filter((name) => window.luciole.renderer.program(name))"
+        )
+    finally:
+        page.close()
+    assert len(names) >= 12, names  # 5 material variants, 6 passes, the sRGB output
 
 
 def test_the_comparison_can_fail(browser, tmp_path):

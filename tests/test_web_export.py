@@ -69,12 +69,11 @@ def test_tracks_carry_what_the_interpolation_derives():
 
 def test_what_the_page_cannot_draw_is_listed_never_dropped(tmp_path):
     scene, camera = _scene()
-    box = scene.find("box")
-    box.outline = lc.Outline(width=3, method="screen")
-    with pytest.warns(WebExportWarning, match="screen-space outlines"):
+    scene.add(lc.DirectionalLight(cast_shadow=True, name="sun"))
+    with pytest.warns(WebExportWarning, match="shadows"):
         listed = lc.export_html(scene, camera, tmp_path / "w.html")
-    assert any("box" in message for message in listed)
-    assert "screen-space outlines" in (tmp_path / "w.html").read_text()
+    assert any("sun" in message for message in listed)
+    assert "cast_shadow=True" in (tmp_path / "w.html").read_text()
 
 
 def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():

@@ -21,6 +21,9 @@ LIGHT_DEFINES = {"LIGHTS_IN_TEXTURE": 1}
 #: name -> (vertex file, fragment file, defines) of the passes the page runs.
 PASS_PROGRAMS: dict[str, tuple[str, str, dict]] = {
     "outline_hull": ("outline_hull.vert", "outline_hull.frag", {}),
+    "outline_surface": ("surface.vert", "outline_surface.frag", {}),
+    "outline_edges": ("fullscreen.vert", "outline_edges.frag", {}),
+    "outline_screen": ("fullscreen.vert", "outline_screen.frag", {}),
     "fog": ("fullscreen.vert", "fog.frag", {}),
     "output_srgb": ("fullscreen.vert", "output_srgb.frag", {}),
 }

@@ -17,6 +17,7 @@ import numpy as np
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
+from luciole.gl.batching import is_transparent
 from luciole.gl.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.gl.passes.hull_mesh import weld_for_outline
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
@@ -143,11 +144,6 @@ class SceneExporter:
             record["outline"] = self.outline(outline)
             if outline.method == "hull":
                 record["hull"] = self.hull(geometry)
-            else:
-                self.warn(
-                    f"{mesh.name or 'a mesh'}: screen-space outlines (method='screen') are not "
-                    "drawn in the page yet"
-                )
         return record
 
     def light_record(self, light: Light) -> dict:
@@ -186,11 +182,14 @@ class SceneExporter:
         key = id(geometry)
         if key not in self.geometry_index:
             self.geometry_index[key] = len(self.geometries)
+            centre, radius = geometry.bounding_sphere
             self.geometries.append(
                 {
                     "count": int(np.asarray(geometry.indices).size),
                     "indices": blob(np.asarray(geometry.indices, np.uint32)),
                     "attributes": {},
+                    "sphere": [*_floats(centre), float(radius)],
+                    "closed": None,  # asked for only where it decides the culled faces
                 }
             )
             self.geometry_objects.append(geometry)
@@ -206,6 +205,7 @@ class SceneExporter:
         ):
             if geometry is None:
                 continue
+            record["closed"] = bool(geometry.closed)  # the automatic side culls closed meshes
             for attribute in sorted(needs):
                 source = VERTEX_ARRAYS.get(attribute)
                 if source is None:
@@ -271,9 +271,6 @@ class SceneExporter:
             elif type(value).__name__ == "CubeTexture":
                 self.warn(f"material {label}.{attribute.lstrip('_')}: cube maps are not drawn "
                           "in the page yet")  # fmt: skip
-        opacity = getattr(material, "opacity", 1.0)
-        if opacity is not None and float(opacity) < 1.0:
-            self.warn(f"material {label}: transparency (opacity < 1) is drawn opaque in the page")
         self.material_index[key] = len(self.materials)
         self.materials.append(
             {
@@ -282,6 +279,7 @@ class SceneExporter:
                 "uniforms": uniforms,
                 "samplers": samplers,
                 "side": getattr(material, "side", None),
+                "transparent": is_transparent(material),
                 "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
             }
         )
@@ -459,9 +457,14 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
             _add_alone(exporter, link, parent)
             parent = exporter.node_index[id(link)]
     chain = getattr(scene, "effects", None)
-    effects = {"outlines": True, "fog": True}
-    if isinstance(chain, PostChain):
-        effects = {"outlines": bool(chain.outlines), "fog": bool(chain.fog)}
+    if not isinstance(chain, PostChain):
+        chain = PostChain()  # the renderer's default settings
+    effects = {
+        "outlines": bool(chain.outlines),
+        "fog": bool(chain.fog),
+        "depth_threshold": float(chain.depth_threshold),
+        "crease_angle": float(chain.crease_angle),
+    }
     fog = exporter.fog(getattr(scene, "fog", None))
     tracks = exporter.tracks()
     exporter.finish_geometries()

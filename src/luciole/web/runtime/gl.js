@@ -20,10 +20,7 @@ class LRenderer {
     this.height = data.size[1];
     this.floatTargets = !!gl.getExtension("EXT_color_buffer_float");
     this.samples = Math.min(data.samples, gl.getParameter(gl.MAX_SAMPLES));
-    this.programs = {};
-    for (const [name, source] of Object.entries(data.programs)) {
-      this.programs[name] = this.compile(name, source.vertex, source.fragment);
-    }
+    this.programs = {}; // compiled on first use (a page compiles only what it draws)
     this.geometries = data.geometries.map((g, i) => this.uploadGeometry(g, blobs.geometries[i]));
     this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
     this.lightTexture = gl.createTexture();
@@ -37,6 +34,14 @@ class LRenderer {
   }
 
   // -- resources --------------------------------------------------------------------------
+  program(name) {
+    if (!(name in this.programs)) {
+      const source = this.data.programs[name];
+      this.programs[name] = this.compile(name, source.vertex, source.fragment);
+    }
+    return this.programs[name];
+  }
+
   compile(name, vertex, fragment) {
     const gl = this.gl;
     const stage = (type, text) => {
@@ -245,9 +250,9 @@ class LRenderer {
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LESS);
     const prepared = new Set();
-    frame.meshes.forEach((item, index) => {
+    const draw = (item, cull) => {
       const material = scene.materials[item.mesh.material];
-      const program = this.programs[material.program];
+      const program = this.program(material.program);
       gl.useProgram(program.program);
       if (!prepared.has(program)) {
         prepared.add(program);
@@ -256,9 +261,45 @@ class LRenderer {
         this.set(program, "u_camera_position", camera.eye);
       }
       this.bindMaterial(program, material);
-      this.drawSurface(item, index, material.side);
+      this.drawSurface(item, cull);
+    };
+    // Faces culled as visibility.cull_faces decides (the same picture either way for opaque
+    // meshes; for transparent ones it decides between one pass and two).
+    const reach = LMath.nearReach(viewProjection, camera.eye);
+    const view = camera.view;
+    const items = frame.meshes.map((item, index) => {
+      const side = scene.materials[item.mesh.material].side;
+      const distance = LMath.norm([0, 1, 2].map((k) => item.centre[k] - camera.eye[k]));
+      const outside = distance > item.radius + reach;
+      const cull = side === null || side === undefined
+        ? (item.closed && outside ? "back" : null)
+        : { front: "back", back: "front", both: null }[side];
+      const depth = -(item.centre[0] * view[8] + item.centre[1] * view[9]
+        + item.centre[2] * view[10] + view[11]);
+      return { ...item, index, cull, depth };
     });
-    if (this.data.effects.outlines) this.drawHulls(scene, frame, viewProjection);
+    const opaque = items.filter((item) => !scene.materials[item.mesh.material].transparent);
+    for (const item of opaque) draw(item, item.cull);
+    // Transparent meshes: premultiplied "over", back to front, depth tested but not written,
+    // a two-sided one back faces first (gl/renderer.py and batching.two_sided_passes).
+    const transparent = items.filter((item) => scene.materials[item.mesh.material].transparent)
+      .sort((a, b) => b.depth - a.depth);
+    if (transparent.length) {
+      gl.enable(gl.BLEND);
+      gl.blendFunc(gl.ONE, gl.ONE_MINUS_SRC_ALPHA);
+      gl.depthMask(false);
+      for (const item of transparent) {
+        if (item.cull === null) {
+          draw(item, "front");
+          draw(item, "back");
+        } else {
+          draw(item, item.cull);
+        }
+      }
+      gl.depthMask(true);
+      gl.disable(gl.BLEND);
+    }
+    if (scene.chain.outlines) this.drawHulls(scene, frame, viewProjection);
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.DEPTH_TEST);
     if (this.draw !== this.resolved) {
@@ -269,13 +310,21 @@ class LRenderer {
       gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
         gl.DEPTH_BUFFER_BIT, gl.NEAREST);
     }
-    let image = { texture: this.color, fbo: this.resolved };
+    let image = { texture: this.color, depth: this.depth, fbo: this.resolved };
+    const screen = LScreenOutlines.planned(scene, items);
+    if (screen.size && this.floatTargets) {
+      this.screenOutlines = this.screenOutlines || new LScreenOutlines(this);
+      image = this.screenOutlines.apply(scene, items, screen, camera, viewProjection, image);
+    } else if (screen.size && !this.warnedOutlines) {
+      this.warnedOutlines = true; // the exporter cannot know the browser's formats
+      console.warn("luciole: this browser cannot render to float targets: no screen outlines");
+    }
     const fog = scene.activeFog(camera.eye);
     if (fog) image = this.applyFog(fog, camera, image);
     this.present(image);
   }
 
-  drawSurface(item, index, side) {
+  drawSurface(item, cull) {
     const gl = this.gl;
     const m = item.model;
     const n = LMath.normalMatrix(m);
@@ -285,11 +334,11 @@ class LRenderer {
     for (let c = 0; c < 3; c++) {
       gl.vertexAttrib3f(this.locations.i_normal_matrix + c, n[c], n[3 + c], n[6 + c]);
     }
-    gl.vertexAttrib1f(this.locations.i_item, index);
+    gl.vertexAttrib1f(this.locations.i_item, item.index);
     gl.frontFace(LMath.determinant3(m) < 0 ? gl.CW : gl.CCW);
-    if (side === "front" || side === "back") {
+    if (cull) {
       gl.enable(gl.CULL_FACE);
-      gl.cullFace(side === "front" ? gl.BACK : gl.FRONT);
+      gl.cullFace(cull === "back" ? gl.BACK : gl.FRONT);
     } else {
       gl.disable(gl.CULL_FACE);
     }
@@ -301,7 +350,7 @@ class LRenderer {
 
   drawHulls(scene, frame, viewProjection) {
     const gl = this.gl;
-    const program = this.programs.outline_hull;
+    const program = this.program("outline_hull");
     let started = false;
     for (const item of frame.meshes) {
       if (item.mesh.hull === undefined) continue;
@@ -341,12 +390,12 @@ class LRenderer {
 
   applyFog(fog, camera, image) {
     const gl = this.gl;
-    const program = this.programs.fog;
+    const program = this.program("fog");
     gl.useProgram(program.program);
     gl.activeTexture(gl.TEXTURE0 + POST_UNIT);
     gl.bindTexture(gl.TEXTURE_2D, image.texture);
     gl.activeTexture(gl.TEXTURE0 + POST_UNIT + 1);
-    gl.bindTexture(gl.TEXTURE_2D, this.depth);
+    gl.bindTexture(gl.TEXTURE_2D, image.depth);
     const p = camera.projection;
     const values = {
       u_color: POST_UNIT,
@@ -370,14 +419,14 @@ class LRenderer {
     }
     for (const [name, value] of Object.entries(values)) this.set(program, name, value);
     this.fullscreen(program, this.post);
-    return { texture: this.postColor, fbo: this.post };
+    return { texture: this.postColor, depth: image.depth, fbo: this.post };
   }
 
   // The finished image onto the canvas (sRGB-encoded first when asked for).
   present(image) {
     const gl = this.gl;
     if (this.data.colorspace === "srgb") {
-      const program = this.programs.output_srgb;
+      const program = this.program("output_srgb");
       gl.useProgram(program.program);
       gl.activeTexture(gl.TEXTURE0 + POST_UNIT);
       gl.bindTexture(gl.TEXTURE_2D, image.texture);

@@ -156,6 +156,40 @@ const LMath = {
     return m;
   },
 
+  // The largest singular value of the upper 3x3: the square root of the largest eigenvalue
+  // of M^T M (symmetric; the trigonometric solution of its characteristic cubic).
+  largestStretch(m) {
+    const a = [0, 1, 2].map((i) => [0, 1, 2].map((j) =>
+      m[i] * m[j] + m[4 + i] * m[4 + j] + m[8 + i] * m[8 + j]));
+    const p1 = a[0][1] ** 2 + a[0][2] ** 2 + a[1][2] ** 2;
+    const q = (a[0][0] + a[1][1] + a[2][2]) / 3;
+    if (p1 === 0) return Math.sqrt(Math.max(a[0][0], a[1][1], a[2][2]));
+    const p2 = (a[0][0] - q) ** 2 + (a[1][1] - q) ** 2 + (a[2][2] - q) ** 2 + 2 * p1;
+    const p = Math.sqrt(p2 / 6);
+    const b = a.map((row, i) => row.map((v, j) => (v - (i === j ? q : 0)) / p));
+    const det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
+      - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
+      + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+    const phi = Math.acos(Math.max(-1, Math.min(1, det / 2))) / 3;
+    return Math.sqrt(q + 2 * p * Math.cos(phi));
+  },
+
+  // The largest distance from `eye` to a corner of the near clipping rectangle
+  // (visibility.near_reach).
+  nearReach(viewProjection, eye) {
+    const inverse = LMath.invert(viewProjection);
+    let reach = 0;
+    for (const x of [-1, 1]) {
+      for (const y of [-1, 1]) {
+        const c = [x, y, -1, 1];
+        const w = [0, 1, 2, 3].map((r) => [0, 1, 2, 3].reduce(
+          (sum, k) => sum + inverse[r * 4 + k] * c[k], 0));
+        reach = Math.max(reach, LMath.norm([0, 1, 2].map((k) => w[k] / w[3] - eye[k])));
+      }
+    }
+    return reach;
+  },
+
   // Column-major float32 for uniformMatrix4fv (matrix_bytes).
   glMat4(m) {
     const out = new Float32Array(16);

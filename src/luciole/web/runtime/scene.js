@@ -13,6 +13,7 @@ class LScene {
     this.materials = data.materials.map((m) => ({ ...m, uniforms: { ...m.uniforms } }));
     this.fogs = data.fogs.map((f) => f && { ...f });
     this.outlines = data.outlines.map((o) => ({ ...o }));
+    this.chain = { ...data.effects };
   }
 
   get background() {
@@ -42,6 +43,8 @@ class LScene {
       this.fogs[track.index][name] = value;
     } else if (track.target === "outline") {
       this.outlines[track.index][name] = value;
+    } else if (track.target === "chain") {
+      this.chain[name] = value;
     }
   }
 
@@ -64,7 +67,13 @@ class LScene {
             node.geometry_translation, node.geometry_rotation, node.geometry_scale);
           if (!LMath.isIdentity(shape)) model = LMath.multiply(world, shape);
         }
-        meshes.push({ node: i, mesh: node.mesh, model });
+        const g = this.data.geometries[node.mesh.geometry];
+        const c = g.sphere;
+        const centre = [0, 1, 2].map(
+          (k) => model[k * 4] * c[0] + model[k * 4 + 1] * c[1] + model[k * 4 + 2] * c[2]
+            + model[k * 4 + 3]);
+        const radius = c[3] * LMath.largestStretch(model);
+        meshes.push({ node: i, mesh: node.mesh, model, centre, radius, closed: g.closed });
       } else if (node.light && node.light.enabled) {
         lights.push({ light: node.light, world });
       }
@@ -162,7 +171,7 @@ class LScene {
 
   // The fog that applies for a camera at `eye` (an UnderwaterFog below its level).
   activeFog(eye) {
-    if (this.data.fog === null || !this.data.effects.fog) return null;
+    if (this.data.fog === null || !this.chain.fog) return null;
     let fog = this.fogs[this.data.fog];
     if (fog && fog.underwater && !(eye[1] < fog.level)) {
       fog = fog.above === null ? null : this.fogs[fog.above];
