@@ -356,3 +356,26 @@ def test_the_readme_outputs_example_runs():
     exec(compile(block, "README.md", "exec"), namespace)
     assert namespace["out"]["id"][120, 160] == 3
     namespace["renderer"].release()
+
+
+def test_alpha_cut_out_holes_are_background_in_the_outputs_as_in_the_image():
+    from luciole.math.quaternion import quat_from_axis_angle
+
+    pixels = np.full((8, 8, 4), 255, np.uint8)
+    pixels[..., 3] = np.where(np.indices((8, 8)).sum(axis=0) % 2 == 0, 40, 230)  # checker
+    texture = lc.Texture(pixels, filter="nearest")
+    material = lc.PhongMaterial(0.4, 0.8, 0.3, 8.0, texture=texture, alpha_cutoff=0.5)
+    scene = lc.Scene(background=(0.1, 0.2, 0.3))
+    card = scene.add(lc.Mesh(lc.geometry.plane(2.0, 2.0), material, object_id=9,
+                             rotation=quat_from_axis_angle((1, 0, 0), 90.0)))  # fmt: skip
+    scene.add(lc.DirectionalLight(direction=(0, 0, -1)))
+    camera = lc.OrthographicCamera(height=2.0, position=(0, 0, 3), target=(0, 0, 0))
+    with lc.Renderer(64, 64) as renderer:
+        out = renderer.render(scene, camera, outputs=("color", "id", "depth"))
+    holes = np.all(out["color"] == np.round(np.array([0.1, 0.2, 0.3]) * 255), axis=-1)
+    assert 0.4 < holes.mean() < 0.6
+    np.testing.assert_array_equal(out["id"] == 0, holes)
+    assert np.all(np.isinf(out["depth"][holes])) and set(np.unique(out["id"])) == {
+        0,
+        card.object_id,
+    }

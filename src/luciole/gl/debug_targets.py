@@ -19,6 +19,7 @@ import moderngl
 import numpy as np
 
 from luciole.gl.frame_state import FrameState
+from luciole.gl.stylized_programs import bind_diffuse_map
 from luciole.gl.surface_outputs import Pick, check_pixel, data_outputs, pick_result
 from luciole.gl.uniforms import matrix_bytes
 
@@ -60,7 +61,23 @@ class SurfaceDataTarget:
         when given (a pick), the whole target otherwise."""
         ctx = self.ctx
         width, height = self.size
-        program = renderer.programs.get("surface.vert", "debug_surface.frag")
+        plain = renderer.programs.get("surface.vert", "debug_surface.frag")
+        view_projection = matrix_bytes(frame.view_projection)
+        prepared: set[int] = set()
+
+        def program_for(batch) -> moderngl.Program:
+            if not cuts_out(batch.material):
+                return plain
+            return renderer.programs.get("surface.vert", "debug_surface.frag",
+                                         {"ALPHA_CUTOUT": 1})  # fmt: skip
+
+        def before(program: moderngl.Program, batch) -> None:
+            if program.glo not in prepared:
+                prepared.add(program.glo)
+                program["u_view_projection"].write(view_projection)
+            if program is not plain:
+                bind_diffuse_map(program, batch.material, renderer)
+
         self.fbo.use()
         ctx.viewport = (0, 0, width, height)
         ctx.enable_only(moderngl.DEPTH_TEST)
@@ -69,8 +86,7 @@ class SurfaceDataTarget:
         try:
             self.fbo.scissor = region
             self.fbo.clear(0.0, 0.0, 0.0, -1.0, depth=1.0, viewport=region)
-            program["u_view_projection"].write(matrix_bytes(frame.view_projection))
-            renderer.surfaces.draw(frame.batches, lambda batch: program)
+            renderer.surfaces.draw(frame.batches, program_for, before)
         finally:
             self.fbo.scissor = None
 
@@ -87,6 +103,13 @@ class SurfaceDataTarget:
         for texture in self.textures:
             texture.release()
         self.depth.release()
+
+
+def cuts_out(material) -> bool:
+    """Whether ``material`` discards texels of its diffuse map (``alpha_cutoff``): the data
+    pass discards the same ones, so cut-out holes are background there too."""
+    return (getattr(material, "texture", None) is not None
+            and getattr(material, "alpha_cutoff", None) is not None)  # fmt: skip
 
 
 class SurfaceDataPass:
