@@ -49,6 +49,7 @@ REFERENCE_PAGES = [
     ("files", "Scene files and glTF", ("luciole.io",), ("luciole.io.scene_script",)),
     ("notebook", "Notebooks", ("luciole.notebook",), ()),
     ("farm", "Render farm", ("luciole.farm",), ()),
+    ("web", "Web pages", ("luciole.web",), ()),
     ("viewer", "The viewer", ("luciole.viewer",), ()),
     ("errors", "Errors and warnings", ("luciole.errors",), ("luciole.errors",)),
     ("math", "Math", ("luciole.math",), ("luciole.math.transforms", "luciole.math.quaternion")),

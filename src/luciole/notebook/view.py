@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import base64
 import functools
+import html
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,8 +21,9 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.notebook import media
 
-#: Below the canvas, the exported page has its controls (play/pause, time slider).
-CONTROLS_HEIGHT = 48
+#: Below the canvas of an animated scene, the exported page has its play/pause button and
+#: time slider.
+CONTROLS_HEIGHT = 40
 
 
 @dataclass(frozen=True, repr=False)
@@ -60,8 +63,9 @@ class SceneView:
         if self.mp4 is not None:
             return media.video_tag(self.mp4, self.png, width, height)
         if self.page is not None:
-            return media.page_over_image(self.page, self.png, width, height,
-                                         height + CONTROLS_HEIGHT, self.label)  # fmt: skip
+            page_height = _page_height(self.page, width, height)
+            return media.page_over_image(self.page, self.png, width, height, page_height,
+                                         self.label)  # fmt: skip
         return media.image_tag(self.png, width, height, self.label)
 
     def _repr_png_(self) -> bytes:
@@ -134,7 +138,8 @@ def show(
     size : (width, height), default (640, 360)
         Pixels of the image (CSS pixels of the page's canvas).
     time : float, optional
-        Seconds: the time of the still image (default 0 for animated scenes).
+        Seconds: the time of the still image (default 0 for animated scenes), where the
+        interactive page starts playing, and where a video starts.
     interactive : bool, default True
         False: the still image only (a smaller notebook).
     duration : float, optional
@@ -189,23 +194,46 @@ def show(
                               start=still_time or 0.0, samples=samples,
                               colorspace=colorspace)  # fmt: skip
         return SceneView(image, (width, height), still_time, mp4=mp4, label=label)
-    page = _web_page(scene, camera, width, height) if interactive else None
+    page = None
+    if interactive:
+        page = _web_page(scene, camera, width, height, samples=samples, colorspace=colorspace,
+                         start=None if time is None else still_time)  # fmt: skip
     return SceneView(image, (width, height), still_time, page=page, label=label)
 
 
-def _web_page(scene, camera, width: int, height: int) -> str | None:
-    """The exported page's HTML, or None while ``lc.export_html`` is not available."""
-    import luciole
+def _web_page(scene, camera, width: int, height: int, *, samples: int, colorspace: str,
+              start: float | None) -> str:  # fmt: skip
+    """``lc.export_html``'s page, made to sit in an iframe: no margin, starting at ``start``.
 
-    export_html = getattr(luciole, "export_html", None)
-    if export_html is None:
-        return None
+    What the page cannot draw is issued as :class:`luciole.web.export.WebExportWarning`
+    (shown under the cell) and listed in the page.
+    """
     import tempfile
+
+    from luciole.web.export import export_html
 
     with tempfile.TemporaryDirectory(prefix="luciole-show-") as folder:
         path = Path(folder) / "view.html"
-        export_html(scene, camera, path, size=(width, height))
-        return path.read_text(encoding="utf-8")
+        export_html(scene, camera, path, size=(width, height), samples=samples,
+                    colorspace=colorspace)  # fmt: skip
+        page = path.read_text(encoding="utf-8")
+    inline = "<style>body { margin: 0; padding: 0; background: transparent; }</style>"
+    if start is not None:
+        # The page reads its start time from ?time=; an iframe's srcdoc has no query, and
+        # about:srcdoc may take one through replaceState (same document, nothing loaded).
+        inline += f'<script>history.replaceState(null, "", "about:srcdoc?time={start!r}");</script>'
+    return page.replace("</head>", inline + "</head>", 1)
+
+
+def _page_height(page: str, width: int, height: int) -> int:
+    """CSS pixels of the page in the iframe: the canvas, the time bar and the list of what
+    the page does not draw (its lines estimated at 7.5 px a character, 20 px a line)."""
+    extra = CONTROLS_HEIGHT if 'id="luciole-play"' in page else 0
+    items = re.findall(r"<li>(.*?)</li>", page)
+    if items:
+        per_line = max(20, int((width - 18) / 7.5))
+        extra += 16 + 20 * sum(-(-len(html.unescape(text)) // per_line) for text in items)
+    return height + extra
 
 
 def _animated(scene) -> bool:
