@@ -70,8 +70,9 @@ class Shadow(Animatable):
         driver allows (at most 8192 x 8192), every map is halved until they do.
     bias : float >= 0, default 1.0
         Depth bias, in texels: a receiver is lit when it is at most this much farther from
-        the light than the stored depth, which removes acne. Grows with the surface's slope
-        to the light (``bias * (1 + tan(theta))``, capped at 10x).
+        the light than the stored depth, which removes acne. It grows with the surface's
+        slope to the light and the filter's reach: ``bias * (1 + tan(theta) * (1 +
+        softness))`` texels, ``tan(theta)`` capped at 9.
     normal_bias : float >= 0, default 1.0
         How far the lookup point moves along the surface normal, in texels, times
         ``sin(theta)`` (zero facing the light, full at grazing light) where ``theta`` is the

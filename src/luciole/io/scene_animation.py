@@ -75,12 +75,13 @@ from luciole.io.scene_values import (
     suggest,
     toml_repr,
 )
+from luciole.lights import Light
 from luciole.scene import Mesh, Node
 
 #: ``target`` values of a table without ``node`` or ``material``: scene-level objects
 SCENE_TARGETS = ("scene", "camera", "fog", "effects")
-#: ``target`` values with ``node = "NAME"``: parts of a mesh
-NODE_PARTS = ("material", "outline")
+#: ``target`` values with ``node = "NAME"``: parts of a mesh, or a light's shadow settings
+NODE_PARTS = ("material", "outline", "shadow")
 #: ``target`` values with ``material = "NAME"``: parts of a material
 MATERIAL_PARTS = ("texture",)
 
@@ -241,6 +242,12 @@ def _target(spec: AnimationSpec, ctx: BuildContext, loc: tuple) -> tuple[Any, st
         obj, label = ctx.nodes[spec.node], f'node "{spec.node}"'
         if spec.target is None:
             return obj, label
+        if spec.target == "shadow":
+            if not isinstance(obj, Light):
+                kind = type(obj).__name__
+                raise ctx.error((*loc, "target"), f"{label} is a {kind}, not a light; "
+                                'target = "shadow" needs a light')  # fmt: skip
+            return obj.shadow, f"the shadow of {label}"
         if not isinstance(obj, Mesh):
             kind = type(obj).__name__
             raise ctx.error((*loc, "target"), f"{label} is a {kind}, not a mesh; target = "

@@ -29,6 +29,7 @@ from luciole.io import scene_schema as schema
 from luciole.io.scene_values import suggest
 from luciole.lights import DirectionalLight, PointLight, SpotLight
 from luciole.scene import Camera, Mesh, Node, OrthographicCamera, PerspectiveCamera, Scene
+from luciole.shadow import Shadow
 
 _MAX_LISTED_ERRORS = 20
 
@@ -302,6 +303,8 @@ def _mesh(spec: schema.MeshNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
     material = ctx.material(spec.material, (*loc, "material"))
     with ctx.api(loc, spec.model_fields_set):
         mesh = Mesh(geometry, material, object_id=spec.object_id, **_node_kwargs(spec))
+    mesh.cast_shadow = spec.cast_shadow
+    mesh.receive_shadow = spec.receive_shadow
     for key in ("geometry_translation", "geometry_rotation", "geometry_scale", "geometry_matrix"):
         value = getattr(spec, key)
         if value is not None:
@@ -315,6 +318,11 @@ def _light(cls, spec, ctx: BuildContext, loc: tuple, *keys: str):
     with ctx.api(loc, spec.model_fields_set):
         light = cls(**kwargs)
     light.enabled = spec.enabled
+    light.cast_shadow = spec.cast_shadow
+    if spec.shadow is not None:
+        shadow = spec.shadow
+        with ctx.api((*loc, "shadow"), shadow.model_fields_set):
+            light.shadow = Shadow(**given_keys(shadow, *type(shadow).model_fields))
     return light
 
 

@@ -282,6 +282,8 @@ class MeshNodeSpec(NodeSpec):
     geometry: GeometryRef
     material: MaterialRef | None = None
     object_id: integer(1) | None = None
+    cast_shadow: Flag = True
+    receive_shadow: Flag = True
     geometry_translation: Vec3 | None = None
     geometry_rotation: Rotation | None = None
     geometry_scale: Scale | None = None
@@ -294,11 +296,26 @@ class MeshNodeSpec(NodeSpec):
         return self
 
 
+class ShadowSpec(Spec):
+    """A light's ``[node.shadow]`` table: a :class:`luciole.Shadow`."""
+
+    map_size: integer(1) | None = None
+    bias: Number | None = None
+    normal_bias: Number | None = None
+    softness: Number | None = None
+    filter: Literal["pcf", "pcss"] | None = None
+    light_size: Number | None = None
+    cascades: integer(1) | None = None
+    max_distance: Number | None = None
+
+
 class LightNodeSpec(NodeSpec):
     ambient: Colour | None = None
     diffuse: Colour | None = None
     specular: Colour | None = None
     enabled: Flag = True
+    cast_shadow: Flag = False
+    shadow: ShadowSpec | None = None
 
 
 class DirectionalNodeSpec(LightNodeSpec):

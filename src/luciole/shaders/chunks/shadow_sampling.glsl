@@ -121,6 +121,13 @@ vec2 shadow_slope(vec3 surfel_normal, vec3 surfel_to_light) {
     return vec2(sin_theta, min(sin_theta / max(abs(cos_theta), 0.1), 9.0));
 }
 
+// The depth bias in texels: the surface's depth changes by tan(theta) texels per texel, and
+// the filter reaches radius + 1 texels (the bilinear footprint) from the centre (the form
+// shadow-ref's ray-cast comparison settled on).
+float shadow_bias(ShadowView view, vec2 slope) {
+    return view.bias * (1.0 + slope.y) + (view.radius + 1.0) * slope.y;
+}
+
 // A spot map or one cube face: distance-to-light depth.
 float perspective_shadow(int index, vec3 light_position, vec3 surfel_position,
                          vec3 surfel_normal, vec3 surfel_to_light) {
@@ -131,7 +138,7 @@ float perspective_shadow(int index, vec3 light_position, vec3 surfel_position,
     vec4 clip = view.matrix * vec4(lookup, 1.0);
     vec2 local = clip.xy / clip.w * 0.5 + 0.5;
     float receiver = length(lookup - light_position);
-    float reference = (receiver - texel_world * (view.bias * (1.0 + slope.y) + (view.radius + 1.0) * slope.y)) / view.depth_scale;
+    float reference = (receiver - shadow_bias(view, slope) * texel_world) / view.depth_scale;
     float in_front = float(clip.w > 0.0);
     return mix(1.0, filtered_shadow(view, local, reference, receiver, texel_world, true),
                in_front);
@@ -171,7 +178,7 @@ float cascade_shadow(int index, vec3 surfel_position, vec3 surfel_normal,
     vec2 local = clip.xy * 0.5 + 0.5;
     float depth = clip.z * 0.5 + 0.5;
     float receiver = depth * view.depth_scale;
-    float reference = depth - texel_world * (view.bias * (1.0 + slope.y) + (view.radius + 1.0) * slope.y) / view.depth_scale;
+    float reference = depth - shadow_bias(view, slope) * texel_world / view.depth_scale;
     return filtered_shadow(view, local, reference, receiver, texel_world, false);
 }
 
