@@ -138,6 +138,8 @@ def main(argv=None) -> int:
     header += "".join(f"{n:>10}{'ratio':>7}" for n in peer_names) + f"{'diff':>6}"
     print(header)
     loaded = load_scene(ROOT / "examples" / "practical6.toml")
+    for light in loaded.scene.lights():  # the baseline has no shadows: bench_shadows.py times them
+        light.cast_shadow = False
     rows = [("practical-6 scene", lambda: (loaded.scene, loaded.camera), 1280, 720, False)]
     for count in (1, 8, 64, 256, 1024):
         rows.append((f"light sweep: {count} point lights",

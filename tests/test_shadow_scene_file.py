@@ -70,7 +70,7 @@ def test_shadow_keys_build_the_objects():
         ('filter = "pcss"', "node[1].shadow.filter (node \"lamp\"): expected 'pcf' or 'pcss'"),
         ("cast_shadow = true", 'node[1].cast_shadow (node "lamp"): expected true or false'),
         ("cast_shadow = false", 'node[0].cast_shadow (node "floor"): expected true or false'),
-        ("cascades = 3", 'node[2].shadow.cascades (node "sun"): expected 1 to 4'),
+        ("cascades = 3", 'node[2].shadow.cascades (node "sun"): expected an integer from 1'),
     ],
 )
 def test_shadow_keys_are_validated_naming_file_and_key(change, expected):

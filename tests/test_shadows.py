@@ -157,6 +157,8 @@ def test_shadow_settings_are_validated():
         lc.Shadow(map_size=1000)
     with pytest.raises(lc.ValidationError, match=r"Shadow.filter: expected one of"):
         lc.Shadow(filter="vsm")
+    with pytest.raises(lc.ValidationError, match=r"Shadow.samples: expected an integer from 1"):
+        lc.Shadow(samples=0)
     with pytest.raises(lc.ValidationError, match=r"Shadow.bias: expected a value >= 0"):
         lc.Shadow(bias=-1)
     with pytest.raises(lc.ValidationError, match=r"SpotLight.shadow: expected a luciole Shadow"):

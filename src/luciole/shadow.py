@@ -19,6 +19,7 @@ from luciole.validated import validated_property
 SHADOW_FILTERS = ("pcf", "pcss")
 MIN_MAP_SIZE, MAX_MAP_SIZE = 64, 8192
 MAX_CASCADES = 4
+MAX_SAMPLES = 16  # the Poisson disk's size (shadow_sampling.glsl)
 
 
 def _map_size(value, where: str) -> int:
@@ -30,13 +31,18 @@ def _map_size(value, where: str) -> int:
     return size
 
 
-def _cascades(value, where: str) -> int:
+def _count(value, where: str, low: int, high: int, extra: str = "") -> int:
+    expected = f"{where}: expected an integer from {low} to {high}{extra}"
     if isinstance(value, bool) or not float(as_finite_scalar(value, where)).is_integer():
-        raise ValidationError(f"{where}: expected 1 to 4 (or None: automatic), got {value!r}")
+        raise ValidationError(f"{expected}, got {value!r}")
     count = int(value)
-    if not 1 <= count <= MAX_CASCADES:
-        raise ValidationError(f"{where}: expected 1 to 4 (or None: automatic), got {count}")
+    if not low <= count <= high:
+        raise ValidationError(f"{expected}, got {count}")
     return count
+
+
+def _cascades(value, where: str) -> int:
+    return _count(value, where, 1, MAX_CASCADES, " (or None: automatic)")
 
 
 def _positive(value, where: str) -> float:
@@ -78,9 +84,13 @@ class Shadow(Animatable):
         ``sin(theta)`` (zero facing the light, full at grazing light) where ``theta`` is the
         angle between the normal and the direction to the light.
     softness : float >= 0, default 1.5
-        Radius of the percentage-closer filter, in texels: 16 rotated Poisson taps, each a
-        bilinear 2x2 comparison. 0 gives the hard (bilinear only) edge. With ``filter =
-        "pcss"`` it is the smallest radius (in contact).
+        Radius of the percentage-closer filter, in texels: ``samples`` taps of a Poisson
+        disk rotated per pixel, each a bilinear 2x2 comparison. 0 gives the hard (bilinear
+        only) edge. With ``filter = "pcss"`` it is the smallest radius (in contact).
+    samples : int in [1, 16], default 16
+        Filter taps per lookup. Each costs a texture comparison per pixel and light: fewer
+        are faster and noisier in the penumbra (on a CPU driver such as llvmpipe, 8 taps
+        make a shadowed frame markedly cheaper).
     filter : {"pcf", "pcss"}, default "pcf"
         ``"pcss"``: percentage-closer soft shadows (Fernando 2005); the penumbra widens with
         the distance between blocker and receiver, ``w = light_size * (d_receiver -
@@ -111,6 +121,7 @@ class Shadow(Animatable):
         light_size: float = 0.5,
         cascades: int | None = None,
         max_distance: float | None = None,
+        samples: int = 16,
     ):
         self.map_size = map_size
         self.bias = bias
@@ -120,13 +131,15 @@ class Shadow(Animatable):
         self.light_size = light_size
         self.cascades = cascades
         self.max_distance = max_distance
+        self.samples = samples
 
     def __repr__(self) -> str:
         return (
             f"Shadow(map_size={self._map_size}, bias={self._bias}, "
             f"normal_bias={self._normal_bias}, softness={self._softness}, "
             f"filter={self._filter!r}, light_size={self._light_size}, "
-            f"cascades={self._cascades}, max_distance={self._max_distance})"
+            f"cascades={self._cascades}, max_distance={self._max_distance}, "
+            f"samples={self._samples})"
         )
 
     map_size = validated_property(
@@ -159,6 +172,6 @@ class Shadow(Animatable):
         optional=True,
     )
 
-    def settings_key(self) -> tuple:
-        """The values a drawn map depends on (for caching)."""
-        return (self._map_size, self._cascades, self._max_distance)
+    samples = validated_property(
+        "samples", lambda v, w: _count(v, w, 1, MAX_SAMPLES), "Filter taps per lookup, 1 to 16."
+    )

@@ -25,7 +25,7 @@ from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeText
 from luciole.gl.debug_targets import SurfaceDataPass
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
-from luciole.gl.light_packing import LIGHT_TEXELS
+from luciole.gl.light_packing import LIGHT_TEXELS, light_kind
 from luciole.gl.light_store import LightStore
 from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
@@ -43,6 +43,11 @@ from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
 
 COLORSPACES = ("linear", "srgb")
+_SHADOWED_KIND_DEFINES = (
+    "SHADOWED_DIRECTIONAL_LIGHTS",
+    "SHADOWED_POINT_LIGHTS",
+    "SHADOWED_SPOT_LIGHTS",
+)
 
 
 class Renderer:
@@ -514,20 +519,23 @@ class Renderer:
         ctx.wireframe = False
         return draws
 
-    def _shadow_variant(self, frame: FrameState) -> str:
-        """``""`` (no shadow maps this frame: the unshadowed programs), ``"pcf"`` or
-        ``"pcss"`` (some shadowed light asks for contact-hardening)."""
+    def _shadow_variant(self, frame: FrameState) -> tuple:
+        """``()`` when the frame has no shadow map (the unshadowed programs), else the filter
+        (``"pcss"`` when some shadowed light asks for it, else ``"pcf"``) and the light kinds
+        with a shadowed light, in record order (0 directional, 1 point, 2 spot)."""
         if not self.shadows.active:
-            return ""
-        filters = {light.shadow.filter for light in frame.light_objects if light.cast_shadow}
-        return "pcss" if "pcss" in filters else "pcf"
+            return ()
+        lights = [light for light in frame.light_objects if light.cast_shadow]
+        filters = {light.shadow.filter for light in lights}
+        kinds = tuple(sorted({light_kind(light) for light in lights}))
+        return ("pcss" if "pcss" in filters else "pcf", *kinds)
 
-    def lit_program(self, spec, shadows: str = "") -> moderngl.Program:
+    def lit_program(self, spec, shadows: tuple = ()) -> moderngl.Program:
         """The program of a material spec, in the variant reading the current light storage
-        (and sampling shadow maps: ``shadows`` is ``"pcf"`` or ``"pcss"``).
+        and, with ``shadows`` (see :meth:`_shadow_variant`), sampling shadow maps.
 
         Both storage variants are compiled together, so switching storage never compiles;
-        shadowed variants are compiled the first time a frame has shadow maps.
+        a shadowed variant is compiled the first time a frame needs it.
         """
         key = (spec, self.lights.in_texture, shadows)
         program = self._lit_programs.get(key)
@@ -535,8 +543,10 @@ class Renderer:
             defines = dict(spec.defines)
             if shadows:
                 defines |= {"SHADOWS": 1, "SHADOW_VIEW_CAPACITY": self.shadows.capacity}
-                if shadows == "pcss":
+                if shadows[0] == "pcss":
                     defines["SHADOW_PCSS"] = 1
+                for kind in shadows[1:]:
+                    defines[_SHADOWED_KIND_DEFINES[kind]] = 1
             for in_texture in (False, True):
                 self._lit_programs[spec, in_texture, shadows] = self.programs.get(
                     spec.vertex, spec.fragment, defines | self.lights.defines(in_texture)

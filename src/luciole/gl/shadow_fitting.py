@@ -233,9 +233,12 @@ def _quantized_square(low, high, size: int):
     return side, centre
 
 
+_CORNER_BITS = np.array([[i >> k & 1 for k in range(3)] for i in range(8)], bool)
+
+
 def _box_corners(low, high) -> np.ndarray:
     low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
-    return np.array([[(low, high)[i >> k & 1][k] for k in range(3)] for i in range(8)])
+    return np.where(_CORNER_BITS, high, low)
 
 
 def _planes(clip: np.ndarray) -> np.ndarray:
@@ -252,24 +255,29 @@ def clip_box(low, high, planes: np.ndarray) -> np.ndarray:
     """The vertices of the box ``low``-``high`` cut by the half-spaces ``n . p + d >= 0``
     (rows ``(n, d)`` of ``planes``): (M, 3), empty when nothing is left.
 
-    Each face polygon is clipped by every plane (Sutherland-Hodgman); the cap polygons the
-    planes would add lie on the hull of the clipped faces' vertices together with the
-    box-edge crossings, which is enough for bounds (the intersection's extreme points).
+    Each face polygon is clipped by every plane that cuts the box (Sutherland-Hodgman), and
+    the points where three planes meet inside the box and every plane are added: together
+    they hold every vertex of the convex intersection, which is all bounds need.
     """
+    planes = np.asarray(planes, np.float64)
     corners = _box_corners(low, high)
+    distances = corners @ planes[:, :3].T + planes[:, 3]
+    if np.any(np.all(distances < 0, axis=0)):
+        return np.empty((0, 3))  # wholly outside one plane
+    cutting = planes[~np.all(distances >= 0, axis=0)]
+    if len(cutting) == 0:
+        return corners
     kept = []
     for face in _BOX_FACES:
         polygon = corners[list(face)]
-        for plane in planes:
+        for plane in cutting:
             polygon = _clip_polygon(polygon, plane)
             if len(polygon) == 0:
                 break
         if len(polygon):
             kept.append(polygon)
-    # The frustum's edges inside the box are vertices of the intersection too.
-    kept.append(_frustum_corners_inside(planes, low, high))
-    points = np.vstack([p for p in kept if len(p)]) if any(len(p) for p in kept) else []
-    return np.asarray(points, np.float64).reshape(-1, 3)
+    kept.append(_plane_corners_inside(planes, low, high))
+    return np.vstack(kept)
 
 
 def _clip_polygon(polygon: np.ndarray, plane: np.ndarray) -> np.ndarray:
@@ -290,21 +298,24 @@ def _clip_polygon(polygon: np.ndarray, plane: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def _frustum_corners_inside(planes: np.ndarray, low, high) -> np.ndarray:
-    """Points where three of the planes meet, inside every plane and the box."""
+_TRIPLES: dict[int, np.ndarray] = {}
+
+
+def _plane_corners_inside(planes: np.ndarray, low, high) -> np.ndarray:
+    """Points where three of the planes meet, inside every plane and the box (batched)."""
+    count = len(planes)
+    triples = _TRIPLES.get(count)
+    if triples is None:
+        triples = _TRIPLES[count] = np.array(
+            [(i, j, k) for i in range(count) for j in range(i + 1, count)
+             for k in range(j + 1, count)]
+        )  # fmt: skip
+    matrices = planes[triples, :3]
+    solvable = np.abs(np.linalg.det(matrices)) > 1e-12
+    matrices, offsets = matrices[solvable], -planes[triples[solvable], 3]
+    points = np.linalg.solve(matrices, offsets[..., None])[..., 0]
+    scale = np.linalg.norm(planes[:, :3], axis=1) * (1.0 + np.abs(points).max(axis=1))[:, None]
+    inside = np.all(points @ planes[:, :3].T + planes[:, 3] >= -1e-9 * scale, axis=1)
     low, high = np.asarray(low) - 1e-9, np.asarray(high) + 1e-9
-    found = []
-    n = len(planes)
-    for i in range(n):
-        for j in range(i + 1, n):
-            for k in range(j + 1, n):
-                matrix = planes[[i, j, k], :3]
-                if abs(np.linalg.det(matrix)) < 1e-12:
-                    continue
-                point = np.linalg.solve(matrix, -planes[[i, j, k], 3])
-                scale = np.linalg.norm(planes[:, :3], axis=1) * (1.0 + np.abs(point).max())
-                if np.all(planes[:, :3] @ point + planes[:, 3] >= -1e-9 * scale) and np.all(
-                    (point >= low) & (point <= high)
-                ):
-                    found.append(point)
-    return np.array(found).reshape(-1, 3)
+    inside &= np.all((points >= low) & (points <= high), axis=1)
+    return points[inside]

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.gl import visibility
-from luciole.gl.light_packing import light_kind
+from luciole.gl.light_packing import field_slice, light_kind
 from luciole.gl.shadow_fitting import (
     CUBE_SPOT_ANGLE,
     ShadowView,
@@ -70,12 +70,38 @@ class LightShadowPlan:
     views: list[PlannedView] = field(default_factory=list)
 
 
-def shadow_requests(packed, scene: SceneMeshes, view, projection) -> list[LightShadowPlan]:
+class FitCache:
+    """The last fit of each directional light, by the values it depends on: a still camera
+    (or a light and scene that did not change) costs no clipping at all."""
+
+    def __init__(self):
+        self._entries: dict[tuple, tuple[bytes, object]] = {}
+
+    def get(self, name: tuple, key: bytes, compute):
+        entry = self._entries.get(name)
+        if entry is None or entry[0] != key:
+            entry = self._entries[name] = (key, compute())
+        return entry[1]
+
+    def keep_only(self, names) -> None:
+        for name in set(self._entries) - set(names):
+            del self._entries[name]
+
+
+def _camera_key(view, projection, bounds, *extra) -> bytes:
+    parts = [np.asarray(view).tobytes(), np.asarray(projection).tobytes()]
+    parts += [np.asarray(b, np.float64).tobytes() for b in bounds]
+    return b"".join(parts) + repr(extra).encode()
+
+
+def shadow_requests(packed, scene: SceneMeshes, view, projection,
+                    cache: FitCache | None = None) -> list[LightShadowPlan]:  # fmt: skip
     """The shadowed lights of ``packed`` (PackedLights) and the maps each needs."""
     plans = []
     bounds = scene.bounds()
     if bounds is None:
         return plans
+    cache = cache or FitCache()
     for row, light in enumerate(packed.lights):
         if not light.cast_shadow:
             continue
@@ -83,7 +109,13 @@ def shadow_requests(packed, scene: SceneMeshes, view, projection) -> list[LightS
         kind = light_kind(light)
         size = shadow.map_size
         if kind == 0:
-            depth_range = shadowed_depth_range(view, projection, *bounds, shadow.max_distance)
+            depth_range = cache.get(
+                ("range", id(light)),
+                _camera_key(view, projection, bounds, shadow.max_distance),
+                lambda reach=shadow.max_distance: shadowed_depth_range(
+                    view, projection, *bounds, reach
+                ),
+            )
             if depth_range is None:
                 continue  # nothing of the scene in view: no map
             count = shadow.cascades or cascade_count(*depth_range)
@@ -96,16 +128,27 @@ def shadow_requests(packed, scene: SceneMeshes, view, projection) -> list[LightS
 
 
 def fit_views(
-    plan: LightShadowPlan, packed, scene: SceneMeshes, view, projection, sizes: list[int]
+    plan: LightShadowPlan,
+    packed,
+    scene: SceneMeshes,
+    view,
+    projection,
+    sizes: list[int],
+    cache: FitCache | None = None,
 ) -> None:
     """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling)."""
-    from luciole.gl.light_packing import field_slice
-
     record = packed.records[plan.row]
     bounds = scene.bounds()
     if plan.kind == 0:
         direction = -record[field_slice("position")].astype(np.float64)
-        fitted = directional_views(direction, view, projection, *bounds, sizes, plan.depth_range)
+        key = _camera_key(view, projection, bounds, direction.tolist(), sizes, plan.depth_range)
+        fitted = (cache or FitCache()).get(
+            ("cascades", id(plan.light)),
+            key,
+            lambda: directional_views(
+                direction, view, projection, *bounds, sizes, plan.depth_range
+            ),
+        )
     else:
         position = record[field_slice("position")].astype(np.float64)
         far = light_far(position, float(record[field_slice("range")][0]), *bounds)

@@ -12,7 +12,8 @@ A light's record (:mod:`~luciole.gl.light_packing`) holds ``shadow_first`` and
 * ``texel_uv``: one texel of this map in atlas uv;
 * ``light_size``: PCSS emitter diameter in world units (spot, point) or the tangent of its
   angular diameter (directional); 0 means plain PCF;
-* ``split``: a cascade's far view depth.
+* ``split``: a cascade's far view depth;
+* ``samples``: the filter's taps (1 to 16).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ SHADOW_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("texel_uv", 6, "y"),
     ("light_size", 6, "z"),
     ("split", 6, "w"),
+    ("samples", 7, "x"),
 )
 SHADOW_TEXELS = 1 + max(texel for _, texel, _ in SHADOW_LAYOUT)
 SHADOW_RECORD_BYTES = SHADOW_TEXELS * 16
@@ -48,6 +50,7 @@ def pack_shadow_view(
     radius: float,
     texel_uv: float,
     light_size: float,
+    samples: int = 16,
 ) -> np.ndarray:
     """One record, (SHADOW_TEXELS * 4,) float32."""
     record = np.zeros(SHADOW_TEXELS * 4, np.float64)
@@ -62,6 +65,7 @@ def pack_shadow_view(
         "texel_uv": texel_uv,
         "light_size": light_size,
         "split": view.split,
+        "samples": samples,
     }
     for name, value in values.items():
         start = _OFFSETS[name]

@@ -307,6 +307,7 @@ class ShadowSpec(Spec):
     light_size: Number | None = None
     cascades: integer(1) | None = None
     max_distance: Number | None = None
+    samples: integer(1) | None = None
 
 
 class LightNodeSpec(NodeSpec):

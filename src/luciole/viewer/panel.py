@@ -20,7 +20,8 @@ PANEL_WIDTH = 330
 
 item_rects: dict[str, tuple[float, float, float, float]] = {}
 """Window-pixel rectangles ``(x0, y0, x1, y1)`` of the last frame's light toggles, by
-``"light:<index>"`` (lets tests click them through the X server)."""
+``"light:<index>"`` (and ``"shadow:<index>"`` for an open light's cast-shadow box; lets
+tests click them through the X server)."""
 
 
 def draw_panel(
@@ -60,6 +61,12 @@ def _stats(stats: dict, window_ms: float) -> None:
             stats.get("spot_lights", 0),
         )
     )
+    if stats.get("shadow_maps"):
+        atlas = stats.get("shadow_atlas") or (0, 0)
+        imgui.text(
+            f"shadow maps {stats['shadow_maps']} ({stats.get('shadow_redraws', 0)} redrawn), "
+            f"atlas {atlas[0]}x{atlas[1]}, {stats.get('shadow_memory_bytes', 0) / 2**20:.0f} MiB"
+        )
 
 
 def _time(state: ViewerState) -> ViewerState:
@@ -130,6 +137,11 @@ def _lights(scene) -> None:
         item_rects[f"light:{i}"] = (lo.x, lo.y, hi.x, hi.y)
         imgui.same_line()
         if imgui.tree_node(f"{light.name or kind} ({kind})"):
+            _, light.cast_shadow = imgui.checkbox("cast shadow", light.cast_shadow)
+            lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+            item_rects[f"shadow:{i}"] = (lo.x, lo.y, hi.x, hi.y)
+            if light.cast_shadow:
+                _shadow_settings(light.shadow)
             _colour(light, "ambient", "ambient")
             _colour(light, "diffuse", "diffuse")
             _colour(light, "specular", "specular")
@@ -158,6 +170,20 @@ def _lights(scene) -> None:
                     _try_set(light, "direction", d)
             imgui.tree_pop()
         imgui.pop_id()
+
+
+def _shadow_settings(shadow) -> None:
+    changed, v = imgui.slider_float("softness (texels)", float(shadow.softness), 0.0, 16.0)
+    if changed:
+        _try_set(shadow, "softness", v)
+    for name in ("bias", "normal_bias"):
+        changed, v = imgui.slider_float(f"{name} (texels)", float(getattr(shadow, name)), 0.0, 8.0)
+        if changed:
+            _try_set(shadow, name, v)
+    pcss = shadow.filter == "pcss"
+    changed, pcss = imgui.checkbox("contact hardening (PCSS)", pcss)
+    if changed:
+        _try_set(shadow, "filter", "pcss" if pcss else "pcf")
 
 
 def _materials(scene) -> None:

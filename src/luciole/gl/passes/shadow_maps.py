@@ -26,6 +26,7 @@ from luciole.gl.instances import InstanceBuffers
 from luciole.gl.light_packing import field_slice
 from luciole.gl.shadow_atlas import AtlasAllocation, allocate_atlas
 from luciole.gl.shadow_planning import (
+    FitCache,
     SceneMeshes,
     fit_views,
     light_size_value,
@@ -80,6 +81,7 @@ class ShadowMaps:
             repeat_y=False,
         )  # fmt: skip
         self._signatures: list[bytes] = []  # per atlas square, what it holds
+        self._fits = FitCache()
         self.active = False
         self.redraws = 0
         self.stats: dict = _stats(0, 0, None, 0, 1, 0.0)
@@ -93,7 +95,9 @@ class ShadowMaps:
         packed = frame.lights
         plans = []
         if scene_meshes is not None:
-            plans = shadow_requests(packed, scene_meshes, frame.view, frame.projection)
+            plans = shadow_requests(packed, scene_meshes, frame.view, frame.projection, self._fits)
+        names = [(what, id(plan.light)) for plan in plans for what in ("range", "cascades")]
+        self._fits.keep_only(names)
         self.active = bool(plans)
         if not plans:
             self.stats = _stats(0, 0, self._size(), self._memory(), 1, 0.0)
@@ -107,7 +111,7 @@ class ShadowMaps:
         records, redrawn, square = [], 0, 0
         for plan in plans:
             sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
-            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes)
+            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits)
             first = len(records)
             settings = plan.light.shadow
             for planned in plan.views:
@@ -125,6 +129,7 @@ class ShadowMaps:
                         radius=settings.softness,
                         texel_uv=1.0 / width,
                         light_size=light_size_value(plan),
+                        samples=settings.samples,
                     )
                 )
                 square += 1
@@ -172,22 +177,26 @@ class ShadowMaps:
             self._framebuffer = self.ctx.framebuffer(depth_attachment=self._texture)
 
     def _draw_view(self, planned, scene: SceneMeshes, rect, distance_depth: bool) -> None:
-        ctx = self.ctx
         x, y, side = rect
         self._framebuffer.use()
-        ctx.viewport = (x, y, side, side)
+        self.ctx.viewport = (x, y, side, side)
         self._framebuffer.clear(depth=1.0, viewport=(x, y, side, side))
-        if not len(planned.casters):
+        self.draw_depth(planned.view, planned.casters, scene, distance_depth, ("atlas", x, y))
+
+    def draw_depth(self, view, casters, scene: SceneMeshes, distance_depth: bool, slot) -> None:
+        """Draw the depth of ``casters`` (indices into ``scene``) as ``view`` sees them into
+        the bound framebuffer and viewport; ``slot`` names the instance buffers to reuse."""
+        if not len(casters):
             return
+        ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         defines = {"DISTANCE_DEPTH": 1} if distance_depth else {}
         program = self._programs.get("shadow_depth.vert", "shadow_depth.frag", defines)
-        view = planned.view
         program["u_light_view_projection"].write(matrix_bytes(view.view_projection))
         set_uniform(program, "u_light_position", view.position.astype(np.float32))
         set_uniform(program, "u_depth_scale", float(view.depth_scale))
-        for key, members in _caster_groups(planned.casters, scene).items():
+        for key, members in _caster_groups(casters, scene).items():
             geometry, cull, mirrored = key
             models = scene.models[members]
             records = instance_records(models, np.broadcast_to(np.eye(3), (len(members), 3, 3)))
@@ -197,12 +206,15 @@ class ShadowMaps:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
-            instances = self._instances.buffer(("shadow", x, y, id(geometry), cull, mirrored),
-                                               records)  # fmt: skip
+            instances = self._instances.buffer((*slot, id(geometry), cull, mirrored), records)
             vao = self._geometries.vertex_array(geometry, program, instances)
             vao.render(moderngl.TRIANGLES, instances=len(members))
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
+
+    def invalidate(self) -> None:
+        """Forget what the atlas holds: every map is redrawn next frame."""
+        self._signatures = [b""] * len(self._signatures)
 
     def bind(self, program: moderngl.Program, receive: bool = True) -> None:
         """Point a shadowed lit program at the atlas and the view records."""

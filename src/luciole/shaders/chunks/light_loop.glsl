@@ -16,7 +16,10 @@
 // LIGHT_MATERIAL names the material struct, light_response() its per-light weights, so one
 // loop serves every lit material. With SHADOWS (a frame with shadow maps) a light's
 // diffuse and specular terms are scaled by its shadow factor (shadow_sampling), never its
-// ambient term; without it the loop is exactly the unshadowed one.
+// ambient term; without it the loop is exactly the unshadowed one. Only the kinds with a
+// shadowed light this frame (SHADOWED_DIRECTIONAL_LIGHTS, _POINT_, _SPOT_) look shadows up:
+// a CPU driver such as llvmpipe runs both sides of a branch, so a per-light test would make
+// every light pay for the lookup.
 // Needs: light_record, attenuation, cone_factor, cluster_lookup, shadow_record,
 // shadow_sampling, light_response and a light_response().
 #ifndef LIGHT_MATERIAL
@@ -53,7 +56,7 @@ void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                                            light.quadratic);
     vec3 surfel_to_light = offset / distance_to_light;
     float shadow = 1.0;
-#ifdef SHADOWS
+#ifdef SHADOWED_POINT_LIGHTS
     shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
@@ -70,7 +73,7 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
     float lit = falloff * cone_factor(dot(surfel_to_light, light.spot_axis), light.cone_scale,
                                       light.cone_bias);
     float shadow = 1.0;
-#ifdef SHADOWS
+#ifdef SHADOWED_SPOT_LIGHTS
     shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
@@ -82,7 +85,7 @@ void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material,
     for (int i = 0; i < u_directional_count; ++i) {
         Light light = fetch_light(i);  // position.xyz is the unit vector to the light
         float shadow = 1.0;
-#ifdef SHADOWS
+#ifdef SHADOWED_DIRECTIONAL_LIGHTS
         shadow = directional_shadow(light, surfel_position, surfel_normal, light.position.xyz);
 #endif
         add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,

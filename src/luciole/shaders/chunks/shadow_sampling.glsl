@@ -4,7 +4,7 @@
 // cascades), and each view record (shadow_record) its matrix, atlas rect, scales and biases.
 // Biases are in texels: one texel is `texel_scale` world units (times the distance to the
 // light for spot and point maps), so they mean the same at every scene scale.
-// The filter: 16 Poisson taps rotated per pixel (interleaved gradient noise, a function of
+// The filter: up to 16 Poisson taps (the Shadow's `samples`) rotated per pixel (interleaved gradient noise, a function of
 // the pixel only, so frames are deterministic), each a bilinear 2x2 comparison; with
 // SHADOW_PCSS, lights whose view has a light_size get a blocker search first and a radius
 // from the blocker distance (Fernando 2005).
@@ -17,14 +17,16 @@ uniform vec4 u_camera_depth_row;          // view depth = -(dot(row.xyz, p) + ro
 
 const int SHADOW_TAPS = 16;
 const float SHADOW_MAX_RADIUS = 32.0;  // texels
+// Any prefix of the disk is spread out: the first four taps are the outermost, one per
+// quadrant (a shadow with fewer `samples` takes the first ones).
 const vec2 POISSON_DISK[16] = vec2[](
     vec2(-0.94201624, -0.39906216), vec2(0.94558609, -0.76890725),
+    vec2(0.97484398, 0.75648379), vec2(-0.81409955, 0.91437590),
     vec2(-0.09418410, -0.92938870), vec2(0.34495938, 0.29387760),
     vec2(-0.91588581, 0.45771432), vec2(-0.81544232, -0.87912464),
-    vec2(-0.38277543, 0.27676845), vec2(0.97484398, 0.75648379),
+    vec2(-0.38277543, 0.27676845), vec2(-0.24188840, 0.99706507),
     vec2(0.44323325, -0.97511554), vec2(0.53742981, -0.47373420),
     vec2(-0.26496911, -0.41893023), vec2(0.79197514, 0.19090188),
-    vec2(-0.24188840, 0.99706507), vec2(-0.81409955, 0.91437590),
     vec2(0.19984126, 0.78641367), vec2(0.14383161, -0.14100790));
 
 // A pseudo-random number in [0, 1) per pixel (Jimenez's interleaved gradient noise).
@@ -32,10 +34,14 @@ float shadow_noise() {
     return fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
 }
 
+// A rotation by a pseudo-random angle in (-90, 90) degrees, from the rational parametrization
+// of the circle (no sin or cos: they cost as much as several taps on a CPU driver); half a
+// turn is enough, as the kernel rotated by 180 degrees serves as well.
 mat2 shadow_kernel_rotation() {
-    float angle = 6.2831853 * shadow_noise();
-    float c = cos(angle);
-    float s = sin(angle);
+    float u = 2.0 * shadow_noise() - 1.0;
+    float q = 1.0 / (1.0 + u * u);
+    float c = (1.0 - u * u) * q;
+    float s = 2.0 * u * q;
     return mat2(c, s, -s, c);
 }
 
@@ -44,8 +50,9 @@ vec2 shadow_texel(ShadowView view) {
     return vec2(view.texel_uv, view.texel_uv * view.rect.w / view.rect.z);
 }
 
-// The fraction of taps within `radius` texels of `local` (the map's [0, 1] coordinates)
-// whose stored depth is at least `reference`; taps stay inside the view's rect.
+// The fraction of the view's `samples` taps (at most SHADOW_TAPS) within `radius` texels of
+// `local` (the map's [0, 1] coordinates) whose stored depth is at least `reference`; taps
+// stay inside the view's rect.
 float shadow_pcf(ShadowView view, vec2 local, float reference, float radius) {
     vec2 texel = shadow_texel(view);
     vec2 low = view.rect.xy + 0.5 * texel;
@@ -53,12 +60,13 @@ float shadow_pcf(ShadowView view, vec2 local, float reference, float radius) {
     vec2 centre = view.rect.xy + local * view.rect.zw;
     mat2 rotation = shadow_kernel_rotation();
     vec2 reach = radius * texel;
+    int taps = int(view.samples);
     float lit = 0.0;
-    for (int i = 0; i < SHADOW_TAPS; ++i) {
+    for (int i = 0; i < taps; ++i) {
         vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * reach, low, high);
         lit += texture(u_shadow_atlas, vec3(uv, reference));
     }
-    return lit / float(SHADOW_TAPS);
+    return lit / float(taps);
 }
 
 #ifdef SHADOW_PCSS
@@ -168,9 +176,8 @@ float point_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
 }
 
 // One directional cascade: orthographic depth, constant texel size.
-float cascade_shadow(int index, vec3 surfel_position, vec3 surfel_normal,
+float cascade_shadow(ShadowView view, vec3 surfel_position, vec3 surfel_normal,
                      vec3 surfel_to_light) {
-    ShadowView view = fetch_shadow_view(index);
     float texel_world = view.texel_scale;
     vec2 slope = shadow_slope(surfel_normal, surfel_to_light);
     vec3 lookup = surfel_position + surfel_normal * (view.normal_bias * texel_world * slope.x);
@@ -184,6 +191,8 @@ float cascade_shadow(int index, vec3 surfel_position, vec3 surfel_normal,
 
 // The cascade holding the surfel's view depth; in the last CASCADE_BLEND of a cascade the
 // next one is chosen with a probability rising from 0 to 1 (a dithered blend, one lookup).
+// The records are read with indices every fragment shares (first + j) and the chosen one
+// kept, rather than read at first + k: a per-fragment index makes a CPU driver gather.
 float directional_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
                          vec3 surfel_to_light) {
     if (light.shadow_first < 0.0 || !u_receive_shadow) {
@@ -192,21 +201,27 @@ float directional_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
     int first = int(light.shadow_first);
     int count = int(light.shadow_count);
     float depth = -(dot(u_camera_depth_row.xyz, surfel_position) + u_camera_depth_row.w);
-    int k = 0;
+    int chosen = 0;
     float previous = 0.0;
-    while (k < count - 1 && depth > shadow_view_split(first + k)) {
-        previous = shadow_view_split(first + k);
-        ++k;
+    float split = shadow_view_split(first);
+    for (int j = 1; j < count; ++j) {
+        float past = float(depth > split);
+        chosen += int(past);
+        float next = shadow_view_split(first + j);
+        previous = mix(previous, split, past);
+        split = mix(split, next, past);
     }
-    float split = shadow_view_split(first + k);
-    if (k < count - 1) {
-        float band = CASCADE_BLEND * (split - previous);
-        if (shadow_noise() < (depth - (split - band)) / band) {
-            ++k;
+    float band = CASCADE_BLEND * (split - previous);
+    chosen += int(chosen < count - 1 && shadow_noise() < (depth - (split - band)) / band);
+    ShadowView view = fetch_shadow_view(first);
+    for (int j = 1; j < count; ++j) {
+        ShadowView other = fetch_shadow_view(first + j);
+        if (j == chosen) {
+            view = other;
         }
     }
     float beyond = float(depth > shadow_view_split(first + count - 1));
-    return mix(cascade_shadow(first + k, surfel_position, surfel_normal, surfel_to_light), 1.0,
+    return mix(cascade_shadow(view, surfel_position, surfel_normal, surfel_to_light), 1.0,
                beyond);
 }
 #endif
