@@ -7,8 +7,9 @@ smoothed normals, so the box's hard edges still get a closed line. The cone, the
 cylinder stand on the floor and use the screen-space pass (``method="screen"``), which also
 draws the contact line with the floor (hidden behind the floor for a hull) and the inner
 creases. The outline width is
-keyframed (it swells and relaxes over the 4 s loop) and the key light turns; a light linear
-fog blends the far floor into the sky.
+keyframed (it swells and relaxes over the 4 s loop) and the key light turns, casting shadows
+that move with it (toon-banded: a shadow is the lowest band); a light linear fog blends the
+far floor into the sky.
 
 Run ``python examples/toon_outlines.py [output.png] [--time T] [--size W H]``; the default
 writes ``out/toon_outlines.png`` at 1280 x 720.
@@ -65,8 +66,11 @@ def build_scene() -> tuple[lc.Scene, lc.PerspectiveCamera]:
         spin = lc.math.quat_from_axis_angle((0, 1, 0), angle)
         box.add_keyframe(4.0 * i / 3.0, rotation=lc.math.quat_multiply(spin, corner_up))
 
+    # The key light casts shadows: the toon bands take the shadowed light, so shadows fall in
+    # the lowest band (shadow_level) rather than to black, with a slightly soft edge.
     key = lc.DirectionalLight(direction=(-0.6, -1.0, -0.5), ambient=0.3, diffuse=0.9,
-                              specular=0.7)  # fmt: skip
+                              specular=0.7, cast_shadow=True,
+                              shadow=lc.Shadow(softness=1.0))  # fmt: skip
     key.animate("direction", [0.0, 2.0, 4.0], [(-0.6, -1.0, -0.5), (0.6, -1.0, -0.3),
                                                (-0.6, -1.0, -0.5)])  # fmt: skip
     scene.add(key)
