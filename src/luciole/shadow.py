@@ -77,8 +77,8 @@ class Shadow(Animatable):
     bias : float >= 0, default 1.0
         Depth bias, in texels: a receiver is lit when it is at most this much farther from
         the light than the stored depth, which removes acne. It grows with the surface's
-        slope to the light and the filter's reach: ``bias * (1 + tan(theta) * (1 +
-        softness))`` texels, ``tan(theta)`` capped at 9.
+        slope to the light and the filter's reach: ``bias * (1 + tan(theta)) + (softness +
+        1) * tan(theta)`` texels, ``tan(theta)`` capped at 9.
     normal_bias : float >= 0, default 1.0
         How far the lookup point moves along the surface normal, in texels, times
         ``sin(theta)`` (zero facing the light, full at grazing light) where ``theta`` is the
