@@ -19,9 +19,11 @@ Ratios: ``cached / no shadow`` (target <= 1.15) and ``(all moving - no shadow) /
 for spot lights (target <= 1). The renderers take turns in blocks of frames (bench_render's
 ``alternate``), so machine noise hits them alike; ``±`` is the spread of the cached frame.
 
-Other renderers' shadows (pygfx) are added as rows through ``PEER_ROWS``: a function
-``(scene_name, light_kind, scene, camera, width, height, budget_s, rounds) -> (label, ms)``
-or None when it cannot run.
+Other renderers' shadows are rows of their own, through ``PEER_ROWS``: functions
+``(scene_name, light_kind, scene, camera, light, width, height, budget_s, rounds)``
+returning ``(label, {column: ms})`` or a one-line reason why they cannot run (pygfx's,
+``peer_shadows.pygfx_shadow_row``, when the ``bench`` extra and a Vulkan driver are there).
+``--no-peers`` leaves them out.
 """
 
 from __future__ import annotations
@@ -44,6 +46,12 @@ from luciole.io.scene_file import load_scene
 ROOT = Path(__file__).resolve().parent.parent
 KINDS = ("spot", "point", "directional")
 PEER_ROWS: list = []  # functions adding other renderers' shadowed frames (see the docstring)
+try:
+    from peer_shadows import pygfx_shadow_row
+
+    PEER_ROWS.append(pygfx_shadow_row)
+except ImportError:  # pragma: no cover - the peers' modules are in this folder
+    pass
 
 
 def high_poly(kind: str):
@@ -60,13 +68,12 @@ def high_poly(kind: str):
 
 
 def practical6(kind: str):
+    """The report's scene with only one of its lights casting (the example casts from all)."""
     loaded = load_scene(ROOT / "examples" / "practical6.toml")
-    lights = {type(light).__name__: light for light in loaded.scene.lights()}
-    for light in lights.values():
+    for light in loaded.scene.lights():
         light.cast_shadow = False
-    light = {"spot": lights["SpotLight"], "point": lights["PointLight"],
-             "directional": lights["DirectionalLight"]}[kind]  # fmt: skip
-    return loaded.scene, loaded.camera, light
+    name = {"spot": "spot", "point": "red", "directional": "sun"}[kind]
+    return loaded.scene, loaded.camera, loaded.scene.find(name)
 
 
 SCENES = {"high-poly, 2 M triangles": high_poly, "practical-6 scene": practical6}
@@ -185,6 +192,7 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="fewer frames (a smoke run)")
     parser.add_argument("--only", help="only rows whose scene or light kind contains this")
     parser.add_argument("--size", default="1280x720")
+    parser.add_argument("--no-peers", action="store_true", help="luciole's rows only")
     args = parser.parse_args(argv)
     width, height = (int(v) for v in args.size.lower().split("x"))
     budget_s, rounds = (0.3, 2) if args.quick else (0.8, 5)
@@ -208,11 +216,18 @@ def main(argv=None) -> int:
             line += f"{dynamic:>10.2f}{stats['shadow_maps']:>6}"
             line += f"{stats['shadow_memory_bytes'] / 2**20:>6.0f}"
             print(line)
-            for peer_row in PEER_ROWS:
-                row = peer_row(scene_name, kind, scene, camera, width, height, budget_s, rounds)
-                if row is not None:
-                    label, ms = row
-                    print(f"{'':<26}{label:<12}{'':>24}{ms:>12.1f}")
+            for peer_row in [] if args.no_peers else PEER_ROWS:
+                row = peer_row(scene_name, kind, scene, camera, light, width, height,
+                               budget_s, rounds)  # fmt: skip
+                if isinstance(row, str):
+                    print(f"#   {scene_name}, {kind}: {row}")
+                    continue
+                label, times = row
+                cells = "".join(
+                    f"{times[c]:>12.1f}" if c in times else f"{'-':>12}" for c in columns
+                )
+                ratio = times["cached"] / times["no shadow"] if "no shadow" in times else 0
+                print(f"{'':<26}{label:<12}{cells}{ratio:>11.2f}")
             sys.stdout.flush()
     print("ms per frame, medians (render + read-back); the camera orbits in every column.")
     print("cached/off: the cached frame over the unshadowed one (target <= 1.15).")

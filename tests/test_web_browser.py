@@ -96,8 +96,12 @@ def export(example: str, folder: Path) -> Path:
 
 
 def desktop_image(example: str, time: float) -> np.ndarray:
-    """What ``luciole render EXAMPLE --time T --size 160x90`` writes."""
-    return load_scene(EXAMPLES / example).render(*SIZE, time=time)
+    """What ``luciole render EXAMPLE --time T --size 160x90`` writes, without shadows: the
+    page does not draw them yet (it warns, see ``luciole.web.scene_data``)."""
+    loaded = load_scene(EXAMPLES / example)
+    for light in loaded.scene.lights():
+        light.cast_shadow = False
+    return loaded.render(*SIZE, time=time)
 
 
 #: Frames worth comparing per example; any other example is compared at 1 s.
