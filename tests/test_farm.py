@@ -84,14 +84,33 @@ def test_workers_2_writes_the_serial_png_sequence_and_mp4(tmp_path, client):
     assert len(_files(serial)) == 37  # 12 frames, their depth and id files, the manifest
     assert _files(tmp_path / "farm") == _files(serial)  # bit for bit, manifest included
 
-    # MP4: x264 is deterministic for the same frames in the same order, so the files match.
+    # MP4 and GIF get the frames in order: x264 is deterministic for the same frames in the
+    # same order, and so is the GIF writer, so the files match too.
+    from luciole.io.export import export_video as export_serially
+
     options = {"fps": 3, "width": 64, "height": 36}
-    export_video(EXERCISE5, tmp_path / "farm.mp4", client=client, **options)
     loaded = load_scene(EXERCISE5)
-    lc_export = __import__("luciole.io.export", fromlist=["export_video"]).export_video
-    lc_export(loaded.scene, loaded.camera, tmp_path / "serial.mp4", samples=loaded.samples,
-              **options)  # fmt: skip
-    assert (tmp_path / "farm.mp4").read_bytes() == (tmp_path / "serial.mp4").read_bytes()
+    for name in ("ex5.mp4", "ex5.gif"):
+        export_video(EXERCISE5, tmp_path / "farm" / name, client=client, **options)
+        export_serially(loaded.scene, loaded.camera, tmp_path / "serial" / name,
+                        samples=loaded.samples, **options)  # fmt: skip
+        assert (tmp_path / "farm" / name).read_bytes() == (tmp_path / "serial" / name).read_bytes()
+
+
+def test_scheduler_address_renders_on_that_cluster(tmp_path, client):
+    """``--scheduler ADDRESS``: the CLI connects to a running cluster (this module's)."""
+    serial = _serial_frames(tmp_path)
+
+    def rendered_on_workers() -> int:
+        info = client.run(lambda: __import__("luciole.farm.worker").farm.worker.cache_info())
+        return sum(i["frames"] for i in info.values())
+
+    before = rendered_on_workers()
+    address = client.scheduler.address
+    code, out = _video(EXERCISE5, "-o", f"{tmp_path}/remote/", *SIZE, "--scheduler", address)
+    assert code == 0, out
+    assert rendered_on_workers() - before == 12  # the workers rendered them, not this process
+    assert _files(tmp_path / "remote") == _files(serial)
 
 
 def test_a_farm_run_resumes_a_serial_folder(tmp_path, client):

@@ -20,11 +20,17 @@ def require_dask(what: str = "the render farm"):
     """Import ``distributed``, or raise :class:`FarmError` saying how to install it."""
     try:
         import distributed
-    except ImportError:
+    except ModuleNotFoundError as exc:
+        if exc.name not in (None, "dask", "distributed") and not str(exc.name).startswith(
+            ("dask.", "distributed.")
+        ):
+            raise FarmError(f"{what}: Dask could not be imported: {exc}") from None
         raise FarmError(
             f"{what} runs on Dask, which is not installed: {INSTALL_HINT} "
             "(the 'farm' extra: dask[distributed])"
         ) from None
+    except ImportError as exc:  # installed, but broken: say why, not "install it"
+        raise FarmError(f"{what}: Dask could not be imported: {exc}") from None
     return distributed
 
 
@@ -58,16 +64,7 @@ def farm_client(client=None, workers: int | None = None, scheduler: str | None =
     if workers is not None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ValidationError(f"workers: expected a number of processes >= 1, got {workers!r}")
-        with (
-            distributed.LocalCluster(
-                n_workers=workers,
-                threads_per_worker=1,
-                processes=True,  # spawned processes: an EGL context must not cross a fork
-                dashboard_address=":0",  # any free port: never a clash with another cluster
-                silence_logs=logging.ERROR,
-            ) as cluster,
-            distributed.Client(cluster) as local,
-        ):
+        with _local_cluster(distributed, workers) as cluster, distributed.Client(cluster) as local:
             yield local
         return
     try:
@@ -84,6 +81,32 @@ def farm_client(client=None, workers: int | None = None, scheduler: str | None =
                 "--nthreads 1"
             ) from None
         yield remote
+
+
+def _local_cluster(distributed, workers: int):
+    """A LocalCluster of ``workers`` spawned processes; one interrupted while it starts
+    (Ctrl-C) is closed here, not left half started for Dask's exit hook to trip over."""
+    from distributed.deploy.spec import SpecCluster
+
+    registry = getattr(SpecCluster, "_instances", None)
+    before = set(registry) if registry is not None else set()
+    try:
+        return distributed.LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,  # spawned processes: an EGL context must not cross a fork
+            dashboard_address=":0",  # any free port: never a clash with another cluster
+            silence_logs=logging.ERROR,
+        )
+    except BaseException:
+        for cluster in set(registry or ()) - before:
+            with contextlib.suppress(Exception):
+                cluster.close(timeout=5)
+            registry.discard(cluster)
+        # The nannies' start tasks it cut short are collected later, and asyncio would log
+        # each one's traceback ("Task exception was never retrieved") under our message.
+        logging.getLogger("asyncio").setLevel(logging.CRITICAL)
+        raise
 
 
 def worker_count(client) -> int:
