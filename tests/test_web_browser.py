@@ -155,9 +155,30 @@ def _surfaces_scene():
     return scene, lc.PerspectiveCamera(position=(0, 3, 6), target=(0, 0, 0))
 
 
-def test_surface_maps_match_luciole_render(browser, tmp_path):
-    """Materials the page knows nothing about by name: the desktop's program and binder."""
-    scene, camera = _surfaces_scene()
+def _cube_scene():
+    """A skybox, a sphere reflecting it, a transparent box in front of both."""
+    faces = []
+    colours = [(1, 0, 0), (0, 1, 1), (0, 1, 0), (1, 0, 1), (0, 0, 1), (1, 1, 0)]
+    y, x = np.mgrid[0:16, 0:16]
+    checks = 0.4 + 0.6 * ((x // 4 + y // 4) % 2)
+    for colour in colours:
+        faces.append(np.round(255 * np.array(colour) * checks[..., None]).astype(np.uint8))
+    sky = lc.CubeTexture(faces, filter="linear")
+    scene = lc.Scene(background=sky)
+    mirror = lc.PhongMaterial(diffuse=0.3, specular=0.5, shininess=40.0, environment=sky,
+                              reflectivity=0.7)  # fmt: skip
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), mirror))
+    glass = lc.PhongMaterial(diffuse=(0.9, 0.5, 0.2), opacity=0.5)
+    scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), glass, translation=(1.6, 0, 0.5)))
+    scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.4)))
+    return scene, lc.PerspectiveCamera(position=(0.5, 1, 4), target=(0, 0, 0))
+
+
+@pytest.mark.parametrize("build", [_surfaces_scene, _cube_scene], ids=["maps", "cubes"])
+def test_surfaces_match_luciole_render(browser, tmp_path, build):
+    """Issue 10's surfaces, which the page knows nothing about by name: the desktop's
+    programs and binders, and cube maps as the desktop stores them."""
+    scene, camera = build()
     path = tmp_path / "surfaces.html"
     assert lc.export_html(scene, camera, path, size=SIZE) == []
     page = open_page(browser, path, "?still=1")
@@ -166,7 +187,7 @@ def test_surface_maps_match_luciole_render(browser, tmp_path):
     finally:
         page.close()
     expected = lc.render(scene, camera, *SIZE, samples=4)
-    assert_images_close("web_surfaces", actual, expected, **TOLERANCE)
+    assert_images_close(f"web_surfaces_{build.__name__}", actual, expected, **TOLERANCE)
 
 
 def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
@@ -191,7 +212,7 @@ def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
         )
     finally:
         page.close()
-    assert len(names) >= 12, names  # 5 material variants, 6 passes, the sRGB output
+    assert len(names) >= 13, names  # 5 material variants, 7 passes, the sRGB output
 
 
 def test_the_comparison_can_fail(browser, tmp_path):

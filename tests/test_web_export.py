@@ -88,10 +88,11 @@ def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():
     floor = next(m for m in data["materials"] if m["name"] == "floor")
     assert floor["samplers"] == ["u_normal_map"]  # bound by the desktop's own binder
     assert "a_tangent" in data["programs"][floor["program"]]["attributes"]
-    plain = next(m for m in data["materials"] if m["name"] == "mirror")
-    assert plain["uniforms"]["u_material.diffuse"] == [1.0, 0.0, 0.0]
+    reflecting = next(m for m in data["materials"] if m["name"] == "mirror")
+    assert reflecting["cubes"] == {"u_environment": 0} and len(data["cubes"]) == 1
+    assert "u_environment" not in reflecting["uniforms"]  # a unit, not a value to set
     listed = data["warnings"]
-    assert any("mirror" in message and "cube maps" in message for message in listed), listed
+    assert not any("mirror" in message for message in listed), listed
     assert any("key" in message and "shadows" in message for message in listed), listed
 
 

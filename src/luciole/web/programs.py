@@ -26,6 +26,7 @@ PASS_PROGRAMS: dict[str, tuple[str, str, dict]] = {
     "outline_screen": ("fullscreen.vert", "outline_screen.frag", {}),
     "fog": ("fullscreen.vert", "fog.frag", {}),
     "output_srgb": ("fullscreen.vert", "output_srgb.frag", {}),
+    "skybox": ("skybox.vert", "skybox.frag", {}),
 }
 
 _ATTRIBUTE = re.compile(r"^\s*in\s+\w+\s+(a_\w+)\s*;")

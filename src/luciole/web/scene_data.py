@@ -10,6 +10,7 @@ derives the same way. Everything the page cannot draw yet is listed in ``warning
 from __future__ import annotations
 
 import base64
+import re
 import zlib
 
 import numpy as np
@@ -18,6 +19,7 @@ from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.gl.batching import is_transparent
+from luciole.gl.cube_texture_cache import gl_face_data
 from luciole.gl.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.gl.passes.hull_mesh import weld_for_outline
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
@@ -92,11 +94,15 @@ class SceneExporter:
         self.material_index: dict[int, int] = {}
         self.textures: list[dict] = []
         self.texture_index: dict[int, int] = {}
+        self.cubes: list[dict] = []
+        self.cube_index: dict[int, int] = {}
+        self._cube_sources: list = []
         self.outlines: list[dict] = []
         self.outline_index: dict[int, int] = {}
         self.fogs: list[dict] = []
         self.fog_index: dict[int, int] = {}
         self.warnings: list[str] = []
+        self.skybox: int | None = None
 
     def warn(self, message: str) -> None:
         if message not in self.warnings:
@@ -129,8 +135,6 @@ class SceneExporter:
         elif isinstance(node, Camera):
             record["camera"] = camera_record(node)
         self.check_unsupported(node, record["name"])
-        if node is self.scene and getattr(node, "environment", None) is not None:
-            self.warn("scene.environment: environment reflections are not drawn in the page yet")
         for child in node.children:
             self.add_node(child, index)
 
@@ -214,11 +218,27 @@ class SceneExporter:
                 record["attributes"][attribute] = vertex_array(getattr(geometry, source))
 
     def background(self, scene) -> list[float]:
+        """The clear colour: the scene's, or black behind a skybox (as on the desktop)."""
         value = scene.background
         if isinstance(value, np.ndarray):
             return _floats(value)
-        self.warn("scene.background: a cube-map skybox is not drawn in the page yet (black)")
+        self.skybox = self.cube(value)
         return [0.0, 0.0, 0.0]
+
+    def cube(self, cube) -> int:
+        key = id(cube)
+        if key not in self.cube_index:
+            self.cube_index[key] = len(self.cubes)
+            self._cube_sources.append(cube)
+            self.cubes.append(
+                {
+                    "size": int(cube.size),
+                    "faces": blob(np.frombuffer(gl_face_data(cube), np.uint8)),
+                    "srgb": cube.colorspace == "srgb",
+                    "filter": cube.filter,
+                }
+            )
+        return self.cube_index[key]
 
     def hull(self, geometry) -> int:
         key = id(geometry)
@@ -257,20 +277,29 @@ class SceneExporter:
             bound.add(id(texture))
             return self.texture(texture)
 
+        environment = getattr(self.scene, "environment", None)
         try:
-            spec, uniforms, samplers = material_uniforms(material, register)
+            spec, uniforms, samplers, cubes = material_uniforms(
+                material, register, self.cube, environment
+            )
         except Exception as exc:  # noqa: BLE001 - reported, and drawn as its plain Phong
             self.warn(f"material {label}: drawn as a plain Phong material in the page ({exc})")
-            spec, uniforms, samplers = material_uniforms(_plain_phong(material), register)
+            spec, uniforms, samplers, cubes = material_uniforms(_plain_phong(material), register)
         name, defines = material_program_key(spec.vertex, spec.fragment, spec.defines)
         if name not in self.programs:
             self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
+        # Cube samplers: set to a unit by the binder; the page binds the cube found there.
+        cube_samplers = {}
+        for sampler in _CUBE_SAMPLER.findall(self.programs[name]["fragment"]):
+            unit = uniforms.pop(sampler, None)
+            if unit in cubes:
+                cube_samplers[sampler] = cubes[unit]
+        bound_cubes = {id(c) for c in self._cube_objects(cubes)}
         for attribute, value in sorted(vars(material).items()):
-            if isinstance(value, Texture) and id(value) not in bound:
+            image = isinstance(value, Texture) and id(value) not in bound
+            cube = type(value).__name__ == "CubeTexture" and id(value) not in bound_cubes
+            if image or cube:
                 self.warn(f"material {label}.{attribute.lstrip('_')}: not drawn in the page yet")
-            elif type(value).__name__ == "CubeTexture":
-                self.warn(f"material {label}.{attribute.lstrip('_')}: cube maps are not drawn "
-                          "in the page yet")  # fmt: skip
         self.material_index[key] = len(self.materials)
         self.materials.append(
             {
@@ -278,12 +307,17 @@ class SceneExporter:
                 "program": name,
                 "uniforms": uniforms,
                 "samplers": samplers,
+                "cubes": cube_samplers,
                 "side": getattr(material, "side", None),
                 "transparent": is_transparent(material),
                 "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
             }
         )
         return self.material_index[key]
+
+    def _cube_objects(self, cubes: dict[int, int]):
+        wanted = set(cubes.values())
+        return [obj for obj in self._cube_sources if self.cube_index[id(obj)] in wanted]
 
     def outline(self, outline: Outline) -> int:
         key = id(outline)
@@ -376,6 +410,9 @@ class SceneExporter:
                     continue
                 out.append(track_record(track, target[0], target[1]))
         return out
+
+
+_CUBE_SAMPLER = re.compile(r"^\s*uniform\s+samplerCube\s+(\w+)\s*;", re.M)
 
 
 def _plain_phong(material):
@@ -482,6 +519,8 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "geometries": exporter.geometries,
         "materials": exporter.materials,
         "textures": exporter.textures,
+        "cubes": exporter.cubes,
+        "skybox": exporter.skybox,
         "outlines": exporter.outlines,
         "fogs": exporter.fogs,
         "fog": fog,

@@ -95,16 +95,30 @@ class _RecordingTextures:
         program[f"{mapping}.mirror"].value = int(texture.wrap == "mirrored_repeat")
 
 
+class _RecordingCubes:
+    """The cube texture cache's ``use``: records which cube is bound to which unit."""
+
+    def __init__(self, register, bound: dict):
+        self._register, self._bound = register, bound
+
+    def use(self, cube, unit: int) -> None:
+        self._bound[int(unit)] = self._register(cube)
+
+
 class _RecordingRenderer:
-    def __init__(self, register):
+    def __init__(self, register, register_cube, environment, cubes_bound: dict):
         self.textures = _RecordingTextures(register)
+        self.cube_textures = _RecordingCubes(register_cube, cubes_bound)
+        self.frame_environment = environment  # the scene's, as the desktop renderer has it
 
 
-def material_uniforms(material, register_texture):
-    """The desktop program spec of ``material``, its uniform values and sampler uniforms.
+def material_uniforms(material, register_texture, register_cube=None, environment=None):
+    """The desktop program spec of ``material``, its uniform values, its 2D sampler uniforms
+    and the cube textures it bound (texture unit -> page index).
 
     ``register_texture(texture) -> int`` gives the index of a texture in the page; a sampler
-    uniform's recorded value is that index (the page assigns texture units itself).
+    uniform's recorded value is that index (the page assigns texture units itself). Cube
+    samplers are set to a unit by the binder, which ``cubes`` maps to the cube bound there.
 
     Raises
     ------
@@ -114,6 +128,8 @@ def material_uniforms(material, register_texture):
     """
     spec = material_program(material)
     recorder = RecordingProgram()
-    spec.bind(recorder, material, _RecordingRenderer(register_texture))
+    cubes: dict[int, int] = {}
+    renderer = _RecordingRenderer(register_texture, register_cube, environment, cubes)
+    spec.bind(recorder, material, renderer)
     samplers = recorder.values.pop("$samplers", [])
-    return spec, recorder.values, samplers
+    return spec, recorder.values, samplers, cubes

@@ -5,6 +5,9 @@
 "use strict";
 
 const LIGHT_UNIT = 0, CLUSTER_UNIT = 1, FIRST_MATERIAL_UNIT = 2, POST_UNIT = 0;
+// Every samplerCube no material binds points here (an empty cube): samplers of two types on
+// one unit would make WebGL refuse the draw.
+const EMPTY_CUBE_UNIT = 15;
 
 class LRenderer {
   constructor(canvas, data, blobs) {
@@ -23,6 +26,10 @@ class LRenderer {
     this.programs = {}; // compiled on first use (a page compiles only what it draws)
     this.geometries = data.geometries.map((g, i) => this.uploadGeometry(g, blobs.geometries[i]));
     this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
+    this.cubes = data.cubes.map((c, i) => this.uploadCube(c, blobs.cubes[i]));
+    gl.activeTexture(gl.TEXTURE0 + EMPTY_CUBE_UNIT);
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.uploadCube(
+      { size: 1, srgb: false, filter: "nearest" }, new Uint8Array(24)));
     this.lightTexture = gl.createTexture();
     this.lightRows = 0;
     this.clusterCells = gl.createTexture();
@@ -69,6 +76,10 @@ class LRenderer {
       const info = gl.getActiveUniform(program, i);
       const base = info.name.replace(/\[0\]$/, "");
       uniforms[base] = { location: gl.getUniformLocation(program, info.name), type: info.type };
+      if (info.type === gl.SAMPLER_CUBE) {
+        gl.useProgram(program);
+        gl.uniform1i(uniforms[base].location, EMPTY_CUBE_UNIT);
+      }
     }
     return { name, program, uniforms };
   }
@@ -111,6 +122,32 @@ class LRenderer {
     const wrap = record.repeat ? gl.REPEAT : gl.CLAMP_TO_EDGE;
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+    return texture;
+  }
+
+  // Faces in GL slot order, as gl/cube_texture_cache.gl_face_data lays them out.
+  uploadCube(record, faces) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    const n = record.size, faceBytes = n * n * 4;
+    const internal = record.srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8;
+    for (let i = 0; i < 6; i++) {
+      gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, 0, internal, n, n, 0, gl.RGBA,
+        gl.UNSIGNED_BYTE, faces.subarray(i * faceBytes, (i + 1) * faceBytes));
+    }
+    const filters = {
+      nearest: [gl.NEAREST, gl.NEAREST],
+      linear: [gl.LINEAR, gl.LINEAR],
+      mipmap: [gl.LINEAR_MIPMAP_LINEAR, gl.LINEAR],
+    }[record.filter];
+    if (record.filter === "mipmap") gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, filters[0]);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, filters[1]);
+    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) {
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
+    }
     return texture;
   }
 
@@ -231,6 +268,12 @@ class LRenderer {
         this.set(program, name, value);
       }
     }
+    for (const [name, index] of Object.entries(material.cubes)) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.cubes[index]);
+      this.set(program, name, unit);
+      unit += 1;
+    }
   }
 
   // -- the frame --------------------------------------------------------------------------
@@ -280,6 +323,7 @@ class LRenderer {
     });
     const opaque = items.filter((item) => !scene.materials[item.mesh.material].transparent);
     for (const item of opaque) draw(item, item.cull);
+    if (this.data.skybox !== null) this.drawSkybox(viewProjection);
     // Transparent meshes: premultiplied "over", back to front, depth tested but not written,
     // a two-sided one back faces first (gl/renderer.py and batching.two_sided_passes).
     const transparent = items.filter((item) => scene.materials[item.mesh.material].transparent)
@@ -322,6 +366,24 @@ class LRenderer {
     const fog = scene.activeFog(camera.eye);
     if (fog) image = this.applyFog(fog, camera, image);
     this.present(image);
+  }
+
+  // The background cube behind every opaque surface: a far-plane triangle, depth test <=.
+  drawSkybox(viewProjection) {
+    const gl = this.gl;
+    const program = this.program("skybox");
+    gl.useProgram(program.program);
+    gl.activeTexture(gl.TEXTURE0 + FIRST_MATERIAL_UNIT);
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.cubes[this.data.skybox]);
+    this.set(program, "u_skybox", FIRST_MATERIAL_UNIT);
+    this.set(program, "u_inverse_view_projection", LMath.glMat4(LMath.invert(viewProjection)));
+    this.set(program, "u_viewport", [this.width, this.height]);
+    gl.disable(gl.CULL_FACE);
+    gl.depthFunc(gl.LEQUAL);
+    gl.bindVertexArray(this.emptyVao);
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+    gl.bindVertexArray(null);
+    gl.depthFunc(gl.LESS);
   }
 
   drawSurface(item, cull) {

@@ -20,7 +20,9 @@ async function decodeBlobs(data) {
   }));
   const textures = await Promise.all(
     data.textures.map(async (t) => new Uint8Array(await inflate(t.pixels))));
-  return { geometries, textures };
+  const cubes = await Promise.all(
+    data.cubes.map(async (c) => new Uint8Array(await inflate(c.faces))));
+  return { geometries, textures, cubes };
 }
 
 // Turns about a pivot in front of the scene's camera; takes over from it on the first drag.
