@@ -32,6 +32,8 @@ CASES = {
     "toon_outlines.py": 0.0,
     "underwater_dive.py": 3.0,  # under water
     "gltf_orrery.py": 1.0,  # assets/orrery.glb, mid-animation
+    "skybox_monkey.py": 1.0,
+    "normal_mapped_floor.py": 0.6,
 }
 
 

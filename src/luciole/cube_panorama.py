@@ -57,3 +57,41 @@ def equirect_to_faces(panorama: np.ndarray, size: int) -> list[np.ndarray]:
         value = top * (1 - fy) + bottom * fy
         faces.append(np.clip(np.round(value), 0, 255).astype(np.uint8))
     return faces
+
+
+def sky_faces(size: int, zenith, horizon, ground, sun_direction, sun_color, sun_size: float,
+              ground_squares: float | None = None):  # fmt: skip
+    """Six (size, size, 3) float linear-RGB faces of a gradient sky with an optional sun.
+
+    Above the horizon the colour goes from ``horizon`` (elevation 0) to ``zenith`` (straight
+    up) as ``sqrt(sin(elevation))``; below, ``ground``, darkening slightly toward the nadir,
+    optionally a checkerboard on the plane one unit below the viewer with squares of
+    ``1 / ground_squares`` units, fading into the horizon colour far away. The sun is a disc
+    of angular radius ``sun_size`` degrees with a soft edge and a glow.
+    """
+    zenith, horizon, ground = (np.asarray(c, np.float64) for c in (zenith, horizon, ground))
+    faces = []
+    for face in range(6):
+        d = face_directions(face, size)
+        up = d[..., 1:2]
+        sky = horizon + (zenith - horizon) * np.sqrt(np.clip(up, 0.0, 1.0))
+        below = ground * (1.0 - 0.3 * np.clip(-up, 0.0, 1.0))
+        if ground_squares:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                hit = d / np.maximum(-up, 1e-9)  # on the plane y = -1
+            cells = np.floor(hit[..., 0] * ground_squares) + np.floor(hit[..., 2] * ground_squares)
+            dark = (np.mod(cells, 2.0) == 1.0)[..., None]
+            checker = np.where(dark, below * 0.45, below)
+            # far squares shrink below a texel: fade them into the horizon's haze
+            fade = np.clip(-up * 4.0, 0.0, 1.0)
+            below = checker * fade + horizon * 0.8 * (1.0 - fade)
+        colour = np.where(up >= 0.0, sky, below)
+        if sun_direction is not None:
+            sun = np.asarray(sun_direction, np.float64)
+            sun = sun / np.linalg.norm(sun)
+            angle = np.degrees(np.arccos(np.clip(d @ sun, -1.0, 1.0)))[..., None]
+            disc = np.clip((sun_size - angle) / (0.25 * sun_size) + 1.0, 0.0, 1.0)
+            glow = 0.25 * np.exp(-angle / (4.0 * sun_size))
+            colour = colour + (disc + glow) * np.asarray(sun_color, np.float64)
+        faces.append(np.clip(colour, 0.0, 1.0))
+    return faces

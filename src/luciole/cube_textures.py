@@ -180,6 +180,68 @@ class CubeTexture:
         return cls(faces, colorspace=colorspace, filter=filter, name=name)
 
 
+def sky(
+    size: int = 128,
+    zenith=(0.10, 0.25, 0.60),
+    horizon=(0.70, 0.80, 0.90),
+    ground=(0.25, 0.22, 0.20),
+    sun_direction=(0.4, 0.5, -0.6),
+    sun_color=(1.0, 0.9, 0.7),
+    sun_size: float = 3.0,
+    *,
+    ground_squares: float | None = None,
+    filter: str = "linear",
+) -> CubeTexture:
+    """A procedural sky: a gradient from the horizon to the zenith over a plain ground.
+
+    Parameters
+    ----------
+    size : int, default 128
+        Face edge in texels.
+    zenith, horizon, ground : RGB, linear in [0, 1]
+        The colour straight up, at the horizon (blended as the square root of the sine of
+        the elevation), and below the horizon (a little darker toward the nadir).
+    sun_direction : 3 numbers or None, default (0.4, 0.5, -0.6)
+        Toward the sun (world space; need not be unit); None: no sun.
+    sun_color : RGB, default (1, 0.9, 0.7)
+        Added over the disc and, fading, around it.
+    sun_size : float, default 3
+        Angular radius of the disc, degrees.
+    ground_squares : float, optional
+        A checkerboard on the ground (the plane one unit below the viewer), this many
+        squares per unit, fading into the haze far away; reflections show it well.
+    filter : {"nearest", "linear", "mipmap"}, default "linear"
+
+    Returns
+    -------
+    CubeTexture
+        Stored sRGB-encoded (``colorspace="srgb"``), so the dark end keeps its precision.
+    """
+    from luciole.cube_panorama import sky_faces
+    from luciole.math.vectors import as_colour, as_finite_vector
+
+    if not isinstance(size, (int, np.integer)) or isinstance(size, bool) or size < 1:
+        raise ValidationError(f"sky: size: expected a positive integer, got {size!r}")
+    colours = [as_colour(c, f"sky: {n}") for n, c in (("zenith", zenith), ("horizon", horizon),
+               ("ground", ground), ("sun_color", sun_color))]  # fmt: skip
+    sun = None
+    if sun_direction is not None:
+        sun = as_finite_vector(sun_direction, 3, "sky: sun_direction")
+        if not np.any(sun):
+            raise ValidationError("sky: sun_direction: expected a non-zero direction")
+    if not np.isfinite(sun_size) or sun_size <= 0:
+        raise ValidationError(f"sky: sun_size: expected degrees > 0, got {sun_size!r}")
+    if ground_squares is not None and not (np.isfinite(ground_squares) and ground_squares > 0):
+        raise ValidationError(f"sky: ground_squares: expected > 0, got {ground_squares!r}")
+    faces = sky_faces(int(size), *colours[:3], sun, colours[3], float(sun_size), ground_squares)
+    encoded = [np.round(_encode_srgb(f) * 255.0).astype(np.uint8) for f in faces]
+    return CubeTexture(encoded, colorspace="srgb", filter=filter, name="sky")
+
+
+def _encode_srgb(c: np.ndarray) -> np.ndarray:
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+
+
 def as_cube_texture(value, where: str) -> CubeTexture | None:
     """``None`` or a :class:`CubeTexture` (anything else is refused naming ``where``)."""
     if value is None or isinstance(value, CubeTexture):

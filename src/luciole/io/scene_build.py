@@ -149,8 +149,10 @@ class BuildContext:
     def build(self, spec) -> Scene:
         """The scene of a validated file, with ``scene.camera`` set."""
         scene_spec = spec.scene or schema.SceneSpec()
+        values = given_keys(scene_spec, *type(scene_spec).model_fields)
+        values = {k: build_value(v, self, ("scene", k)) for k, v in values.items()}
         with self.api(("scene",), scene_spec.model_fields_set):
-            self.scene = Scene(**given_keys(scene_spec, "background", "duration"))
+            self.scene = Scene(**values)
         for name, material_spec in (spec.materials or {}).items():
             material = build_material(material_spec, self, ("materials", name))
             material.name = name
@@ -378,6 +380,13 @@ def _phong(spec: schema.PhongMaterialSpec, ctx: BuildContext, loc: tuple) -> mat
     base = materials.preset(spec.preset)
     with ctx.api(loc, spec.model_fields_set):
         return base.copy(**values)
+
+
+@functools.singledispatch
+def build_value(spec, ctx: BuildContext, loc: tuple):
+    """The API value of a validated key: the value itself, or for a table model (a cube
+    texture...) the object an extension builds (``build_value.register``)."""
+    return spec
 
 
 @functools.singledispatch

@@ -92,6 +92,7 @@ except ImportError:  # pragma: no cover
 # Modules that register extra sections or node kinds when imported: one line per module.
 EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
+    "luciole.io.scene_surfaces",  # maps, environment, opacity; cube backgrounds
     "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
     "luciole.io.scene_gltf",  # [[node]] type = "gltf": a glTF file's scene as a node
     "luciole.io.scene_animation",  # [[animation]] keyframe tracks (after [fog], [effects])
