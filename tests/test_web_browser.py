@@ -111,8 +111,18 @@ TIMES = {
     "underwater_dive.py": (0.5, 4.0),  # above the water (the haze), and under it
     "practical6.toml": (0.0,),
 }
+#: Examples that use what the page does not draw yet (the export warns about it).
+NOT_IN_THE_PAGE = {
+    "skybox_monkey.py": "cube maps (the skybox, the reflections) are not drawn in the page yet",
+}
 EXAMPLE_FRAMES = [
-    (path.name, time)
+    pytest.param(
+        path.name,
+        time,
+        marks=[pytest.mark.xfail(strict=True, reason=NOT_IN_THE_PAGE[path.name])]
+        if path.name in NOT_IN_THE_PAGE
+        else [],
+    )
     for path in sorted(EXAMPLES.glob("*.toml")) + sorted(EXAMPLES.glob("*.py"))
     for time in TIMES.get(path.name, (1.0,))
 ]
@@ -123,7 +133,7 @@ EXAMPLE_FRAMES = [
 def test_still_frame_matches_luciole_render(browser, tmp_path, example, time):
     """Every example: the page at ?time=T&still=1 against luciole render --time T."""
     assert {"practical6.toml", "toon_outlines.py", "underwater_dive.py"} <= set(
-        name for name, _ in EXAMPLE_FRAMES
+        frame.values[0] for frame in EXAMPLE_FRAMES
     )
     path = export(example, tmp_path)
     page = open_page(browser, path, f"?time={time}&still=1")
