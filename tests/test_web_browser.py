@@ -111,9 +111,10 @@ TIMES = {
     "underwater_dive.py": (0.5, 4.0),  # above the water (the haze), and under it
     "practical6.toml": (0.0,),
 }
-#: Examples that use what the page does not draw yet (the export warns about it).
+#: Examples the page does not draw as luciole render does yet, and why.
 NOT_IN_THE_PAGE = {
-    "skybox_monkey.py": "cube maps (the skybox, the reflections) are not drawn in the page yet",
+    "skybox_monkey.py": "the reflections on the chrome head differ in the page (95 % of values "
+    "within 8/255 on 2026-12-16; the skybox itself matches)",
 }
 EXAMPLE_FRAMES = [
     pytest.param(
