@@ -226,6 +226,66 @@ def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
     assert len(names) >= 13, names  # 5 material variants, 7 passes, the sRGB output
 
 
+def _animated_scene():
+    """Tracks of every kind, interpolation and loop mode, and lights of every kind."""
+    scene = lc.Scene(duration=5.0)
+    box = scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), lc.materials.GOLD, name="box"))
+    keys = [0.0, 0.7, 1.5, 2.0]
+    box.animate("translation", keys, [(0, 0, 0), (1, 2, 0), (-1, 0.5, 3), (0, 1, 1)],
+                interpolation="smooth", loop="pingpong")  # fmt: skip
+    pairs = [((0, 1, 0), 0), ((1, 1, 0), 120), ((0, 0, 1), 250), ((1, 0, 0), 40)]
+    turns = [lc.math.quat_from_axis_angle(axis, angle) for axis, angle in pairs]
+    box.animate("rotation", keys, turns, interpolation="smooth", loop="repeat")
+    box.animate("scale", [0.0, 1.0], [(1, 1, 1), (2, 0.5, 1)], interpolation="step")
+    lamp = scene.add(lc.PointLight(position=(0, 3, 2), linear=0.3, name="lamp"))
+    lamp.animate("diffuse", [0.0, 1.0, 3.0], [0.2, 1.5, 0.4], interpolation="smooth")
+    spot = scene.add(lc.SpotLight(position=(2, 4, 0), direction=(0, -1, 0.2), quadratic=0.05))
+    spot.animate("outer_angle", [0.0, 2.0], [30.0, 50.0], loop="repeat")
+    spot.range = 12.0
+    sun = scene.add(lc.DirectionalLight(direction=(1, -1, 0)))
+    sun.animate("rotation", [0.0, 2.0], turns[:2])
+    box.add(lc.PointLight(position=(0, 1, 0), diffuse=(0.5, 0.2, 0.1)))  # follows the box
+    camera = lc.PerspectiveCamera(position=(0, 2, 8))
+    return scene, camera
+
+
+def test_the_page_evaluates_tracks_and_packs_lights_as_luciole_does(browser, tmp_path):
+    """The page's own runtime against luciole.animation and light_packing, to float64
+    rounding: every track at many times (past the ends, through the loops) and the light
+    records the shaders read."""
+    from luciole.gl.frame_state import build_frame_state
+
+    scene, camera = _animated_scene()
+    path = tmp_path / "tracks.html"
+    lc.export_html(scene, camera, path, size=SIZE)
+    page = open_page(browser, path, "?still=1")
+    times = [-1.0, 0.0, 0.35, 0.7, 1.0, 1.99, 2.0, 2.6, 3.3, 4.99, 5.0, 7.25, 11.4]
+    try:
+        values = page.evaluate(
+            "(times) => window.luciole.data.tracks.map((track) => times.map((t) =>"
+            " LAnimation.value(track, LAnimation.sceneTime(window.luciole.data.duration, t))))",
+            times,
+        )
+        records = page.evaluate(
+            "(times) => times.map((t) => { const s = window.luciole.scene; s.evaluate(t);"
+            " return Array.from(s.frame(16 / 9).lights.records); })",
+            times,
+        )
+    finally:
+        page.close()
+    tracks = [t for obj in lc.animation.evaluate.animatables(scene) for t in obj.tracks]
+    assert len(tracks) == len(values) == 6
+    for track, page_values in zip(tracks, values, strict=True):
+        for time, page_value in zip(times, page_values, strict=True):
+            expected = track.value_at(lc.animation.evaluate.scene_time(scene, time))
+            np.testing.assert_allclose(page_value, expected, rtol=1e-12, atol=1e-12,
+                                       err_msg=f"{track.name} at t={time}")  # fmt: skip
+    for time, page_records in zip(times, records, strict=True):
+        lc.evaluate_scene(scene, time)
+        packed = build_frame_state(scene, camera, 16 / 9).lights.records
+        assert np.array_equal(np.asarray(page_records, np.float32).reshape(packed.shape), packed)
+
+
 def test_the_comparison_can_fail(browser, tmp_path):
     """A desktop frame at another time (the white light elsewhere) is out of tolerance."""
     page = open_page(browser, export("exercise5.toml", tmp_path), "?time=1.3&still=1")
