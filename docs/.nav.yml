@@ -9,6 +9,7 @@ nav:
       - scene-files.md
       - effects.md
       - viewer.md
+      - notebooks.md
       - glob: "*.md"
         ignore_no_matches: true
   - reference

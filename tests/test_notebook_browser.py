@@ -11,27 +11,12 @@ import numpy as np
 import pytest
 
 import luciole as lc
+import test_web_browser
 from conftest import assert_images_close
-from test_web_browser import CHROMIUM_ARGS, TOLERANCE, chromium_path
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-
-
-@pytest.fixture(scope="module")
-def browser():
-    sync_api = pytest.importorskip(
-        "playwright.sync_api", reason="the browser tests need the 'web' extra (luciole[web])"
-    )
-    executable = chromium_path()
-    if executable is None:
-        pytest.skip("no system Chromium (apt-get install chromium)")
-    with sync_api.sync_playwright() as playwright:
-        try:
-            launched = playwright.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
-        except Exception as exc:  # noqa: BLE001 - any launch failure is a reason to skip
-            pytest.skip(f"Chromium at {executable} did not start: {exc}")
-        yield launched
-        launched.close()
+TOLERANCE = test_web_browser.TOLERANCE
+browser = test_web_browser.browser  # its Chromium fixture (skips, saying why, without one)
 
 
 def open_output(browser, view, folder: Path):
