@@ -40,6 +40,7 @@ def small_show(monkeypatch):
     return asked, shown
 
 
+@pytest.mark.filterwarnings("ignore::luciole.web.export.WebExportWarning")
 def test_the_readme_notebook_example_runs(small_show):
     asked, shown = small_show
     (block,) = python_blocks(ROOT / "README.md", "In a notebook")
@@ -49,6 +50,7 @@ def test_the_readme_notebook_example_runs(small_show):
     assert shown[2].mp4 is not None and "<video " in shown[2]._repr_html_()
 
 
+@pytest.mark.filterwarnings("ignore::luciole.web.export.WebExportWarning")
 def test_the_getting_started_code_runs(small_show):
     asked, shown = small_show
     namespace: dict = {}

@@ -39,7 +39,10 @@ def open_output(browser, view, folder: Path):
 def test_the_inline_page_draws_the_fallback_image(browser, tmp_path):
     from PIL import Image
 
-    view = lc.show(EXAMPLES / "practical6.toml", size=(160, 90))
+    loaded = lc.load_scene(EXAMPLES / "practical6.toml")
+    for light in loaded.scene.lights():
+        light.cast_shadow = False  # the page does not draw shadows yet (it warns)
+    view = lc.show(loaded, size=(160, 90))
     tab, frame = open_output(browser, view, tmp_path)
     canvas = np.asarray(Image.open(io.BytesIO(frame.locator("#luciole").screenshot())))
     assert_images_close("notebook_inline_page", canvas[..., :3], view.image, **TOLERANCE)

@@ -152,3 +152,15 @@ def test_load_scene_reads_scripts_and_names_bad_files(tmp_path):
     assert isinstance(loaded.scene, lc.Scene) and isinstance(loaded.camera, lc.Camera)
     with pytest.raises(lc.SceneFileError, match="missing.toml: scene file not found"):
         lc.load_scene(tmp_path / "missing.toml")
+
+
+def test_what_the_page_does_not_draw_is_said_from_the_callers_line():
+    from luciole.web.export import WebExportWarning
+
+    scene = small_scene()
+    lamp = scene.lights()[0]
+    lamp.cast_shadow = True
+    with pytest.warns(WebExportWarning, match=r"^lc.show: the interactive view: .*shadows") as got:
+        lc.show(scene, size=(32, 24))
+    assert all(Path(w.filename).name == "test_show.py" for w in got)
+    lc.show(scene, size=(32, 24), interactive=False)  # no page, nothing to say

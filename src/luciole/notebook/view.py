@@ -13,6 +13,7 @@ import html
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -214,9 +215,15 @@ def _web_page(scene, camera, width: int, height: int, *, samples: int, colorspac
 
     with tempfile.TemporaryDirectory(prefix="luciole-show-") as folder:
         path = Path(folder) / "view.html"
-        export_html(scene, camera, path, size=(width, height), samples=samples,
-                    colorspace=colorspace)  # fmt: skip
+        with warnings.catch_warnings(record=True) as missing:
+            warnings.simplefilter("always")
+            export_html(scene, camera, path, size=(width, height), samples=samples,
+                        colorspace=colorspace)  # fmt: skip
         page = path.read_text(encoding="utf-8")
+    for warning in missing:  # said again from the caller's line, without the temporary name
+        what = str(warning.message).removeprefix(f"{path.name}: ")
+        warnings.warn(f"lc.show: the interactive view: {what} (the still image under it has "
+                      "everything)", warning.category, stacklevel=3)  # fmt: skip
     inline = "<style>body { margin: 0; padding: 0; background: transparent; }</style>"
     if start is not None:
         # The page reads its start time from ?time=; an iframe's srcdoc has no query, and
