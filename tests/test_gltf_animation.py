@@ -196,3 +196,24 @@ def test_selecting_animations_and_zero_scale(tmp_path):
     assert [a.name for a in lc.load_gltf(path, animation=1).animations] == ["animation1"]
     with pytest.raises(lc.ValidationError, match=r"sel\.glb: animations: no animation named"):
         lc.load_gltf(path, animation="walk")
+
+
+def test_cubicspline_clips_hold_before_and_after_their_keys(tmp_path):
+    builder = GltfBuilder()
+    a, b = builder.node(name="a"), builder.node(name="b")
+    values = np.array([[1, 0, 0], [2, 0, 0]], float)
+    tangents = np.array([[5, 5, 5], [-5, -5, -5]], float)  # large, unused outside the keys
+    keys = np.stack([tangents, values, tangents], 1).reshape(-1, 3)
+    builder.animation(
+        [
+            (a, "translation", [1.0, 2.0], keys, "CUBICSPLINE"),
+            (b, "translation", [0.0, 3.0], [[0, 0, 0], [0, 3, 0]], "LINEAR"),
+        ]
+    )
+    model = lc.load_gltf(builder.save_glb(tmp_path / "hold.glb"))
+    for t, x in ((0.0, 1.0), (0.5, 1.0), (0.99, 1.0), (2.0, 2.0), (2.5, 2.0), (3.0, 2.0)):
+        lc.evaluate_scene(model.scene, t)
+        np.testing.assert_allclose(model.nodes[a].translation, (x, 0, 0), atol=1e-12)
+    lc.evaluate_scene(model.scene, 1.5)  # inside: the spline, with the file's tangents
+    expected = spec_cubic(np.array([1.0, 2.0]), values, tangents, tangents, 1.5)
+    np.testing.assert_allclose(model.nodes[a].translation, expected, atol=1e-6)

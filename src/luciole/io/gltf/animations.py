@@ -172,8 +172,15 @@ def _pad(times, values, tangents, duration):
         parts_t.append([duration])
         parts_v.append(values[-1:])
     if tangents is not None:
+        # the held spans are flat: the first key's in-tangent and the last key's
+        # out-tangent (which glTF never uses) become 0 with the padding keys'
+        in_tangents, out_tangents = (t.copy() for t in tangents)
+        if before:
+            in_tangents[0] = 0.0
+        if after:
+            out_tangents[-1] = 0.0
         tangents = tuple(
             np.concatenate(([zero] if before else []) + [t] + ([zero] if after else []))
-            for t in tangents
+            for t in (in_tangents, out_tangents)
         )
     return np.concatenate(parts_t), np.concatenate(parts_v), tangents

@@ -57,6 +57,7 @@ class Document:
         self.folder = self.path.resolve().parent
         data = _read_bytes(self.path, "glTF file")
         self._blob: bytes | None = None
+        self._warned: set[str] = set()
         text = self._split_glb(data) if data[:4] == _GLB_MAGIC else data
         try:
             self.raw = json.loads(text)
@@ -79,6 +80,10 @@ class Document:
         return ValidationError(f"{self.name}: {where}: {message}")
 
     def warn(self, where: str, message: str) -> None:
+        """A :class:`GltfWarning`; each message once per file (naming its first place)."""
+        if message in self._warned:
+            return
+        self._warned.add(message)
         warnings.warn(f"{self.name}: {where}: {message}", GltfWarning, stacklevel=4)
 
     def item(self, kind: str, index, where: str):
