@@ -110,6 +110,13 @@ def test_bad_indices(tmp_path):
     ):
         lc.load_gltf(small_gltf(tmp_path, "p.gltf", accessors=past_the_end))
 
+    def not_an_object(data):
+        data["nodes"].append(5)
+        data["scenes"][0]["nodes"].append(1)
+
+    with pytest.raises(lc.ValidationError, match=r"o\.gltf: nodes\[1\]: expected an object, got 5"):
+        lc.load_gltf(small_gltf(tmp_path, "o.gltf", nodes=not_an_object))
+
     def cycle(data):
         data["nodes"][0]["children"] = [0]
 

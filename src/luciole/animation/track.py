@@ -13,8 +13,15 @@ from luciole.animation.properties import (
     resolve_property,
 )
 from luciole.errors import AnimationError
+from luciole.math.vectors import FLOAT32_MAX
 
 _INTERPOLATION_ALIASES = {"cubic": "smooth"}
+#: the inherited and geometry-only transform of a node (see Track._transform_keys)
+NODE_TRANSFORM_PROPERTIES = frozenset(
+    f"{prefix}{part}"
+    for prefix in ("", "geometry_")
+    for part in ("translation", "rotation", "scale")
+)
 
 
 class Track:
@@ -274,21 +281,60 @@ class Track:
             raise AnimationError(
                 f"track '{self.name}': {len(times)} key times but {len(values)} values"
             )
-        for i, t in enumerate(times):
+        bad = np.flatnonzero(~np.isfinite(times) | np.r_[False, np.diff(times) <= 0])
+        if len(bad):  # the first offending key, as the message names it
+            i = int(bad[0])
+            t = times[i]
             if not np.isfinite(t):
                 raise AnimationError(f"track '{self.name}': key {i}: time is {t} (not finite)")
-            if i and t <= times[i - 1]:
-                problem = "repeats the time of" if t == times[i - 1] else "comes before"
-                raise AnimationError(
-                    f"track '{self.name}': key {i} (t={t:g}) {problem} key {i - 1} "
-                    f"(t={times[i - 1]:g}); key times must be strictly increasing"
-                )
+            problem = "repeats the time of" if t == times[i - 1] else "comes before"
+            raise AnimationError(
+                f"track '{self.name}': key {i} (t={t:g}) {problem} key {i - 1} "
+                f"(t={times[i - 1]:g}); key times must be strictly increasing"
+            )
+        fast = self._transform_keys(values)
+        if fast is not None:
+            return times, fast
         stored = [
             self._check_value(i, float(t), v)
             for i, (t, v) in enumerate(zip(times, values, strict=True))
         ]
         array = np.array(stored, dtype=np.float64).reshape(len(times), self._spec.size)
         return times, array
+
+    def _transform_keys(self, values) -> np.ndarray | None:
+        """All the keys of a node transform property checked at once, or None to check them
+        one by one (which names the first bad key).
+
+        Long tracks (a glTF file's thousands of keys) would otherwise try every value on the
+        property's setter. This holds only for ``translation``, ``rotation`` and ``scale`` (and
+        the geometry ones) as :class:`luciole.scene.Node` defines them, whose setters accept
+        exactly: finite numbers within float32, a non-zero quaternion (normalized), scale
+        factors of magnitude >= 1e-12.
+        """
+        name = self._spec.name
+        if name not in NODE_TRANSFORM_PROPERTIES or len(values) < 2:
+            return None
+        owner = next((c for c in type(self._target).__mro__ if name in vars(c)), None)
+        if owner is None or (owner.__module__, owner.__name__) != ("luciole.scene.node", "Node"):
+            return None
+        try:
+            array = np.asarray(values, dtype=np.float64)
+        except (TypeError, ValueError):
+            return None
+        size = self._spec.size
+        if array.shape != (len(values), size) or not np.all(np.isfinite(array)):
+            return None
+        if np.abs(array).max() > FLOAT32_MAX:
+            return None
+        if self._spec.kind == "rotation":
+            norms = np.linalg.norm(array, axis=1, keepdims=True)
+            if norms.min() < 1e-12:
+                return None
+            return array / norms
+        if name.endswith("scale") and np.abs(array).min() < 1e-12:
+            return None
+        return array.copy()
 
     def _check_tangents(self, tangents) -> tuple[np.ndarray, np.ndarray]:
         try:

@@ -5,9 +5,10 @@
 >>> model = lc.load_gltf("model.glb")          # doctest: +SKIP
 >>> image = lc.render(model.scene, model.camera, 640, 480, colorspace="srgb")  # doctest: +SKIP
 
-The file is parsed by pygltflib; accessors (strides, normalized integers, sparse ones),
-buffers (GLB chunk, data URIs, ``.bin`` files) and images are read here, each problem
-reported naming the file and the JSON path.
+The JSON, accessors (strides, normalized integers, sparse ones), buffers (GLB chunk, data
+URIs, ``.bin`` files) and images are read here (see :mod:`luciole.io.gltf.document` for why
+not through pygltflib, which writes the tests' files), each problem reported naming the file
+and the JSON path.
 """
 
 from luciole.io.gltf.animations import Animation

@@ -1,4 +1,10 @@
-"""A glTF 2.0 file read into memory: its JSON (through pygltflib), its buffers and images.
+"""A glTF 2.0 file read into memory: its JSON, its buffers and images.
+
+The JSON is read with :mod:`json` and seen through :class:`JsonObject` (attribute access, a
+missing key reads ``None``, so the specification's defaults are applied where values are
+used). pygltflib was the first choice and writes the tests' files; as a reader its
+dataclass decoding took about 1.5 ms per node (3 s for a file of 2000 nodes, against 10 ms
+here), and it decodes only ``application/octet-stream`` data URIs.
 
 Everything that can go wrong with the file itself is reported here, naming the file and the
 place in its JSON (``nodes[3].mesh``): a missing or unreadable ``.bin`` or image file, a
@@ -37,8 +43,44 @@ class GltfWarning(LucioleWarning):
     targets, vertex colours...): the scene still loads, without that part."""
 
 
+class JsonObject:
+    """A JSON object of the file with attribute access: ``node.mesh``, ``node.children``;
+    a missing key reads ``None``. Nested objects (and arrays of them) are wrapped too, once;
+    ``extensions`` and ``extras`` stay plain dicts."""
+
+    __slots__ = ("_data", "_wrapped")
+
+    def __init__(self, data: dict):
+        self._data = data
+        self._wrapped: dict = {}
+
+    def __getattr__(self, key: str):
+        if key.startswith("__"):
+            raise AttributeError(key)
+        wrapped = self._wrapped
+        if key not in wrapped:
+            value = self._data.get(key)
+            wrapped[key] = value if key in ("extensions", "extras") else _wrap(value)
+        return wrapped[key]
+
+    def keys(self):
+        """The keys the object has in the file."""
+        return self._data.keys()
+
+    def __repr__(self) -> str:
+        return f"JsonObject({self._data!r:.80})"
+
+
+def _wrap(value):
+    if isinstance(value, dict):
+        return JsonObject(value)
+    if isinstance(value, list) and any(isinstance(v, dict) for v in value):
+        return [_wrap(v) for v in value]
+    return value
+
+
 class Document:
-    """The parsed file: ``gltf`` (a ``pygltflib.GLTF2``), ``raw`` (the JSON as dicts) and
+    """The parsed file: ``gltf`` (the JSON as :class:`JsonObject`), ``raw`` (as dicts) and
     the bytes of its buffers, loaded on first use.
 
     Parameters
@@ -70,7 +112,7 @@ class Document:
                 f"{self.name}: a glTF file holds a JSON object, not {type(self.raw).__name__}"
             )
         self._check_asset()
-        self.gltf = _pygltflib_document(self.name, text)
+        self.gltf = JsonObject(self.raw)
         self._buffers: dict[int, memoryview] = {}
         self.check_required_extensions()
 
@@ -94,7 +136,10 @@ class Document:
         if not 0 <= index < len(items):
             have = f"has {len(items)}" if items else "has none"
             raise self.error(where, f"index {index} is out of range: the file {have} ({kind})")
-        return items[index]
+        item = items[index]
+        if not isinstance(item, JsonObject):
+            raise self.error(f"{kind}[{index}]", f"expected an object, got {item!r:.60}")
+        return item
 
     # -- structure ---------------------------------------------------------------------------
     def _check_asset(self) -> None:
@@ -193,16 +238,3 @@ def _read_bytes(path: Path, what: str) -> bytes:
         return path.read_bytes()
     except OSError as exc:
         raise ResourceError(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
-
-
-def _pygltflib_document(name: str, text):
-    """The JSON as pygltflib's typed document (defaults of the specification filled in)."""
-    import pygltflib
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return pygltflib.GLTF2.from_json(text, infer_missing=True)
-    except Exception as exc:  # dataclasses-json raises many kinds on a malformed document
-        reason = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
-        raise ResourceError(f"{name}: not a valid glTF document ({reason})") from None

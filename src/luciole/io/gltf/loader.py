@@ -314,18 +314,15 @@ def _place(doc: Document, obj: Node, spec, where: str) -> None:
 
 def _bounds(root: Scene) -> tuple[np.ndarray, float]:
     """Centre and diagonal of the axis-aligned box around every mesh, as placed now."""
-    corners = []
+    corners, boxes = [], {}
     for mesh in root.meshes():
-        low, high = mesh.geometry.bounds
-        box = np.array(
-            [
-                [x, y, z, 1.0]
-                for x in (low[0], high[0])
-                for y in (low[1], high[1])
-                for z in (low[2], high[2])
-            ]
-        )
-        corners.append((box @ mesh.geometry_world_matrix.T)[:, :3])
+        geometry = mesh.geometry
+        if id(geometry) not in boxes:  # meshes share geometries: each box once
+            low, high = geometry.bounds
+            boxes[id(geometry)] = np.array([[x, y, z, 1.0] for x in (low[0], high[0])
+                                            for y in (low[1], high[1])
+                                            for z in (low[2], high[2])])  # fmt: skip
+        corners.append((boxes[id(geometry)] @ mesh.geometry_world_matrix.T)[:, :3])
     if not corners:
         return np.zeros(3), 2.0
     points = np.concatenate(corners)

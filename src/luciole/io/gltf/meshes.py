@@ -132,8 +132,8 @@ def _unit_normals(positions, triangles, normals) -> np.ndarray:
 
 
 def _warn_unsupported(doc, primitive, attributes, where) -> None:
-    names = set(vars(attributes)) if attributes is not None else set()
-    present = {n for n in names if getattr(attributes, n, None) is not None}
+    names = set(attributes.keys()) if attributes is not None else set()
+    present = {n for n in names if getattr(attributes, n) is not None}
     if any(n.startswith("COLOR_") for n in present):
         doc.warn(where, "vertex colours (COLOR_0) are ignored")
     if any(n.startswith(("JOINTS_", "WEIGHTS_")) for n in present):
