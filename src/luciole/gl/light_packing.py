@@ -57,7 +57,17 @@ LIGHT_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("shadow_first", 5, "y"),
     ("shadow_count", 5, "z"),
 )
-LIGHT_TEXELS = 1 + max(texel for _, texel, _ in LIGHT_LAYOUT)
+
+
+def layout_offsets(layout) -> tuple[int, dict[str, int], dict[str, int]]:
+    """A ``(field, texel, swizzle)`` layout's texel count, and each field's first column
+    and component count in a record row (shared by every record layout)."""
+    texels = 1 + max(texel for _, texel, _ in layout)
+    offsets = {name: texel * 4 + "xyzw".index(sw[0]) for name, texel, sw in layout}
+    return texels, offsets, {name: len(sw) for name, _, sw in layout}
+
+
+LIGHT_TEXELS, _OFFSETS, _SIZES = layout_offsets(LIGHT_LAYOUT)
 LIGHT_RECORD_BYTES = LIGHT_TEXELS * 16
 LIGHTS_PER_ROW = 256  # data-texture layout: this many records per texture row
 HARD_EDGE = 1e-6  # width, in cosine, of a hard cut-off's transition
@@ -65,8 +75,6 @@ HARD_EDGE = 1e-6  # width, in cosine, of a hard cut-off's transition
 #: square is still a finite float32 (the shader compares squared distances), so no IEEE
 #: infinity is relied on in GLSL.
 INFINITE_RANGE = 2.0**63
-_OFFSETS = {name: texel * 4 + "xyzw".index(sw[0]) for name, texel, sw in LIGHT_LAYOUT}
-_SIZES = {name: len(sw) for name, _, sw in LIGHT_LAYOUT}
 
 
 def field_slice(name: str) -> slice:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from luciole.gl.light_packing import layout_offsets
 from luciole.gl.shadow_fitting import CASCADE_BLEND, ShadowView
 from luciole.shaders.compose import GENERATED_CHUNKS
 
@@ -35,10 +36,8 @@ SHADOW_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("split", 6, "w"),
     ("samples", 7, "x"),
 )
-SHADOW_TEXELS = 1 + max(texel for _, texel, _ in SHADOW_LAYOUT)
+SHADOW_TEXELS, _OFFSETS, _SIZES = layout_offsets(SHADOW_LAYOUT)
 SHADOW_RECORD_BYTES = SHADOW_TEXELS * 16
-_OFFSETS = {name: texel * 4 + "xyzw".index(sw[0]) for name, texel, sw in SHADOW_LAYOUT}
-_SIZES = {name: len(sw) for name, _, sw in SHADOW_LAYOUT}
 
 
 def pack_shadow_view(
