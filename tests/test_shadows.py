@@ -167,3 +167,38 @@ def test_shadow_settings_are_validated():
         lc.PointLight(cast_shadow=1)
     with pytest.raises(lc.ValidationError, match=r"Mesh.receive_shadow: expected True or"):
         lc.Mesh(lc.geometry.box()).receive_shadow = "yes"
+
+
+def _lamp_grid(count, **kw):
+    scene = lc.Scene(background=0.0)
+    scene.add(lc.Mesh(lc.geometry.plane(40.0, 40.0), lc.materials.PEARL))
+    for i in range(9):
+        scene.add(lc.Mesh(lc.geometry.box(0.6, 1.2, 0.6), lc.materials.GOLD,
+                          translation=((i % 3 - 1) * 6.0, 0.6, (i // 3 - 1) * 6.0)))  # fmt: skip
+    for k in range(count):
+        x, z = (k % 4 - 1.5) * 5.0, (k // 4 - 1.5) * 5.0
+        scene.add(lc.SpotLight(position=(x, 4.0, z), outer_angle=45, ambient=0.02,
+                               shadow=lc.Shadow(map_size=256), **kw))  # fmt: skip
+    return scene
+
+
+def test_sixteen_shadowed_lights_share_one_program(make_renderer):
+    renderer = make_renderer(64, 64)
+    camera = lc.PerspectiveCamera(position=(0, 30, 20), target=(0, 0, 0))
+    renderer.render(_lamp_grid(2, cast_shadow=True), camera)
+    programs = len(renderer.programs._programs)
+    image = renderer.render(_lamp_grid(16, cast_shadow=True), camera)
+    assert len(renderer.programs._programs) == programs  # no program per light
+    assert renderer.stats["shadow_maps"] == 16
+    unshadowed = renderer.render(_lamp_grid(16), camera)
+    assert (unshadowed.astype(int) - image).max() > 40  # the boxes' shadows are there
+
+
+def test_clustered_and_looped_lights_shadow_alike(make_renderer):
+    scene = _lamp_grid(16, cast_shadow=True, range=5.0)
+    camera = lc.PerspectiveCamera(position=(0, 26, 22), target=(0, 0, 0))
+    clustered = make_renderer(160, 120)
+    image = clustered.render(scene, camera)
+    assert clustered.stats["clustered"], "the frame should use cluster lists"
+    looped = make_renderer(160, 120, clustering=False)
+    np.testing.assert_array_equal(image, looped.render(scene, camera))
