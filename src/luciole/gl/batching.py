@@ -1,7 +1,7 @@
 """Draw order and instancing groups of a frame's visible meshes (pure data, no GL).
 
-Meshes that share a geometry, a material and the same face state (culled face, mirrored or
-not) become one :class:`DrawBatch`, drawn with one instanced call whatever their transforms
+Meshes that share a geometry, a material, the same face state (culled face, mirrored or
+not) and ``receive_shadow`` become one :class:`DrawBatch`, drawn with one instanced call whatever their transforms
 and parents. Opaque batches are ordered like three.js orders opaque items: grouped by
 program, then by material, and front to back (by view depth) within each group; the groups
 themselves come nearest first, so the whole frame runs as close to front to back as the
@@ -120,7 +120,7 @@ def build_batches(
             transparent.append(index)
             continue
         key = (id(item.mesh.geometry), id(material), item.cull, item.mirrored)
-        if not item.mesh.receive_shadow:
+        if not item.mesh._receive_shadow:  # the stored flag: no getter per mesh and frame
             key += (False,)
         groups.setdefault(key if instancing else (*key, index), []).append(index)
 
@@ -157,5 +157,5 @@ def _batch(items, records, members: np.ndarray, *, transparent: bool = False) ->
         items=members,
         instances=np.ascontiguousarray(records[members]),
         transparent=transparent,
-        receive_shadow=first.mesh.receive_shadow,
+        receive_shadow=first.mesh._receive_shadow,
     )
