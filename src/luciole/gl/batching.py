@@ -1,13 +1,13 @@
 """Draw order and instancing groups of a frame's visible meshes (pure data, no GL).
 
-Meshes that share a geometry, a material, the same face state (culled face, mirrored or
-not) and ``receive_shadow`` become one :class:`DrawBatch`, drawn with one instanced call whatever their transforms
-and parents. Opaque batches are ordered like three.js orders opaque items: grouped by
-program, then by material, and front to back (by view depth) within each group; the groups
-themselves come nearest first, so the whole frame runs as close to front to back as the
-grouping allows and the depth test rejects hidden fragments before they are shaded. The
-instances inside a batch are front to back too. Transparent materials (``opacity < 1``) are
-never instanced: each is its own batch, after every opaque one, back to front.
+Meshes that share a geometry, a material, the same face state (culled face, mirrored or not)
+and ``receive_shadow`` become one :class:`DrawBatch`, drawn with one instanced call whatever
+their transforms and parents. Opaque batches are ordered like three.js orders opaque items:
+grouped by program, then by material, and front to back (by view depth) within each group;
+the groups themselves come nearest first, so the whole frame runs as close to front to back
+as the grouping allows and the depth test rejects hidden fragments before they are shaded.
+The instances inside a batch are front to back too. Transparent materials (``opacity < 1``)
+are never instanced: each is its own batch, after every opaque one, back to front.
 """
 
 from __future__ import annotations
