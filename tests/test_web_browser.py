@@ -112,10 +112,7 @@ TIMES = {
     "practical6.toml": (0.0,),
 }
 #: Examples the page does not draw as luciole render does yet, and why.
-NOT_IN_THE_PAGE = {
-    "skybox_monkey.py": "the reflections on the chrome head differ in the page (95 % of values "
-    "within 8/255 on 2026-12-16; the skybox itself matches)",
-}
+NOT_IN_THE_PAGE: dict[str, str] = {}
 EXAMPLE_FRAMES = [
     pytest.param(
         path.name,

@@ -15,7 +15,8 @@ from luciole.gl.material_programs import material_program
 from luciole.textures import Texture
 
 #: Animatable material properties -> (uniform, how the binder derives it from the value).
-#: ``"max_1e-4"``: ``max(value, 1e-4)`` (shininess, as the binders do); ``""``: as is.
+#: ``"max_1e-4"``: ``max(value, 1e-4)`` (shininess, as the binders do); ``"environment"``:
+#: as is where the material reflects a cube, else 0 (as the binder does); ``""``: as is.
 ANIMATED_UNIFORMS = {
     "phong": {
         "ambient": ("u_material.ambient", ""),
@@ -24,6 +25,10 @@ ANIMATED_UNIFORMS = {
         "shininess": ("u_material.shininess", "max_1e-4"),
         "steps": ("u_steps", ""),
         "alpha_cutoff": ("u_alpha_cutoff", ""),
+        "emissive": ("u_emissive", ""),
+        "normal_scale": ("u_normal_scale", ""),
+        "reflectivity": ("u_reflectivity", "environment"),
+        "opacity": ("u_opacity", ""),
     },
     "toon": {
         "color": ("u_toon.color", ""),
@@ -35,6 +40,7 @@ ANIMATED_UNIFORMS = {
         "rim_threshold": ("u_rim_threshold", ""),
         "rim_color": ("u_rim_color", ""),
         "alpha_cutoff": ("u_alpha_cutoff", ""),
+        "opacity": ("u_opacity", ""),
     },
 }
 

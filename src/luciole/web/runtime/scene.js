@@ -38,7 +38,9 @@ class LScene {
     } else if (track.target === "material") {
       const material = this.materials[track.index];
       const [uniform, rule] = material.animated[name];
-      material.uniforms[uniform] = rule === "max_1e-4" ? Math.max(value, 1e-4) : value;
+      if (rule === "max_1e-4") value = Math.max(value, 1e-4);
+      else if (rule === "environment" && Object.keys(material.cubes).length === 0) value = 0.0;
+      material.uniforms[uniform] = value;
     } else if (track.target === "fog") {
       this.fogs[track.index][name] = value;
     } else if (track.target === "outline") {
