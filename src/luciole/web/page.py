@@ -47,7 +47,7 @@ def build_page(data: dict, title: str) -> str:
             '<div class="luciole-bar" style="width:{w}px">'
             '<button id="luciole-play" type="button">Pause</button>'
             '<input id="luciole-time" type="range" min="0" max="{end}" step="0.001" value="0">'
-            '<span id="luciole-time-label"></span></div>'
+            '<span id="luciole-time-label">0.00 s</span></div>'
         ).format(w=width, end=data["animation_end"])
     warnings = ""
     if data["warnings"]:

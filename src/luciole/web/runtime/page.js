@@ -104,7 +104,7 @@ class LPage {
     const end = this.data.animation_end;
     const shown = this.data.duration ? LAnimation.pyMod(this.time, end) : Math.min(this.time, end);
     this.slider.value = String(shown);
-    this.label.textContent = `${shown.toFixed(2)} / ${end.toFixed(2)} s`;
+    this.label.textContent = `${shown.toFixed(2)} s`; // the loop's time, as the slider shows
     this.play.textContent = this.playing ? "Pause" : "Play";
   }
 
