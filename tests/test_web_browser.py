@@ -224,7 +224,8 @@ def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
 
 
 def _animated_scene():
-    """Tracks of every kind, interpolation and loop mode, and lights of every kind."""
+    """Tracks of every kind, interpolation (glTF's cubicspline too) and loop mode, and lights
+    of every kind."""
     scene = lc.Scene(duration=5.0)
     box = scene.add(lc.Mesh(lc.geometry.box(1, 1, 1), lc.materials.GOLD, name="box"))
     keys = [0.0, 0.7, 1.5, 2.0]
@@ -242,6 +243,15 @@ def _animated_scene():
     sun = scene.add(lc.DirectionalLight(direction=(1, -1, 0)))
     sun.animate("rotation", [0.0, 2.0], turns[:2])
     box.add(lc.PointLight(position=(0, 1, 0), diffuse=(0.5, 0.2, 0.1)))  # follows the box
+    ball = scene.add(lc.Mesh(lc.geometry.sphere(0.5), lc.materials.GOLD, name="ball"))
+    spline_keys = [0.0, 1.0, 2.5]
+    ball.animate("translation", spline_keys, [(0, 0, 0), (1, 2, 0), (-1, 0, 1)],
+                 interpolation="cubicspline", loop="repeat",
+                 tangents=([(0, 0, 0), (1, -1, 2), (0, 3, 0)],
+                           [(2, 0, 0), (-1, 1, 0), (0, 0, 0)]))  # fmt: skip
+    ball.animate("rotation", spline_keys, turns[:3], interpolation="cubicspline",
+                 tangents=([(0, 0, 0, 0), (0.3, 0, 0.1, 0), (0, 0.2, 0, 0)],
+                           [(0.1, 0.4, 0, 0), (0, 0, 0.5, 0.1), (0, 0, 0, 0)]))  # fmt: skip
     camera = lc.PerspectiveCamera(position=(0, 2, 8))
     return scene, camera
 
@@ -271,7 +281,7 @@ def test_the_page_evaluates_tracks_and_packs_lights_as_luciole_does(browser, tmp
     finally:
         page.close()
     tracks = [t for obj in lc.animation.evaluate.animatables(scene) for t in obj.tracks]
-    assert len(tracks) == len(values) == 6
+    assert len(tracks) == len(values) == 8
     for track, page_values in zip(tracks, values, strict=True):
         for time, page_value in zip(times, page_values, strict=True):
             expected = track.value_at(lc.animation.evaluate.scene_time(scene, time))

@@ -456,7 +456,8 @@ def camera_record(camera: Camera) -> dict:
 
 def track_record(track, kind: str, index: int) -> dict:
     """Keys and the quantities the interpolation derives from them once (tangents, aligned
-    quaternions and squad controls), so the page only evaluates."""
+    quaternions and squad controls), so the page only evaluates; ``"cubicspline"`` tracks
+    carry the keys' own in and out tangents."""
     times = np.asarray(track.times, dtype=float)
     values = np.asarray(track.values, dtype=float).reshape(len(times), -1)
     record = {
@@ -468,7 +469,12 @@ def track_record(track, kind: str, index: int) -> dict:
         "loop": track.loop,
         "times": times.tolist(),
     }
-    if track.kind == "rotation":
+    if track.interpolation in interp.TANGENT_INTERPOLATIONS:  # the keys' own tangents
+        in_tangents, out_tangents = track.tangents
+        record["values"] = values.tolist()
+        record["in_tangents"] = np.asarray(in_tangents, float).reshape(values.shape).tolist()
+        record["out_tangents"] = np.asarray(out_tangents, float).reshape(values.shape).tolist()
+    elif track.kind == "rotation":
         aligned = interp.align_quaternions(values)
         record["values"] = aligned.tolist()
         record["controls"] = interp.squad_controls(aligned).tolist()

@@ -89,9 +89,36 @@ const LAnimation = {
     return LAnimation.slerpArc(outer, inner, 2.0 * u * (1.0 - u));
   },
 
+  // glTF's CUBICSPLINE (interpolation.py: sample_spline): Hermite with the keys' own
+  // tangents, quaternions divided by their length.
+  sampleSpline(track, time) {
+    const { times, values } = track;
+    const unit = track.kind === "rotation";
+    const segment = LAnimation.findSegment(times, time);
+    let value;
+    if (segment === null) {
+      value = values[LAnimation.endKey(times, time)].slice();
+    } else {
+      const [i, u] = segment;
+      const dt = times[i + 1] - times[i];
+      value = LAnimation.hermite(values[i], values[i + 1], track.out_tangents[i],
+                                 track.in_tangents[i + 1], dt, u);
+    }
+    if (unit) {
+      const length = LMath.norm(value);
+      value = length > 1e-300 ? value.map((v) => v / length)
+                              : values[segment === null ? 0 : segment[0]].slice();
+    }
+    return value;
+  },
+
   // The track's value at scene time `time`: a number or an array.
   value(track, time) {
     const local = LAnimation.loopTime(track.times, time, track.loop);
+    if (track.interpolation === "cubicspline") {
+      const value = LAnimation.sampleSpline(track, local);
+      return track.kind === "scalar" ? value[0] : value;
+    }
     if (track.kind === "rotation") return LAnimation.sampleRotations(track, local);
     const value = LAnimation.sampleVectors(track, local);
     return track.kind === "scalar" ? value[0] : value;
