@@ -52,12 +52,16 @@ vec2 shadow_texel(ShadowView view) {
 
 // The fraction of the view's `samples` taps (at most SHADOW_TAPS) within `radius` texels of
 // `local` (the map's [0, 1] coordinates) whose stored depth is at least `reference`; taps
-// stay inside the view's rect.
-float shadow_pcf(ShadowView view, vec2 local, float reference, float radius) {
+// stay inside the view's rect. With `early_out`, pixels whose four outermost taps agree stop
+// there (PCSS does not: its wide penumbrae would lose their inner gradient).
+float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, bool early_out) {
     vec2 texel = shadow_texel(view);
     vec2 low = view.rect.xy + 0.5 * texel;
     vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
     vec2 centre = view.rect.xy + local * view.rect.zw;
+    if (radius <= 0.0) {  // a hard edge: every tap would read the same texel
+        return texture(u_shadow_atlas, vec3(clamp(centre, low, high), reference));
+    }
     mat2 rotation = shadow_kernel_rotation();
     vec2 reach = radius * texel;
     int taps = int(view.samples);
@@ -65,6 +69,12 @@ float shadow_pcf(ShadowView view, vec2 local, float reference, float radius) {
     for (int i = 0; i < taps; ++i) {
         vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * reach, low, high);
         lit += texture(u_shadow_atlas, vec3(uv, reference));
+        // The first four taps are the outermost, one per quadrant: when they agree, the
+        // pixel is far from any edge (wholly lit or wholly shadowed), and the rest would
+        // agree too. Most pixels stop here, which matters most on CPU drivers.
+        if (early_out && i == 3 && taps > 4 && (lit == 0.0 || lit == 4.0)) {
+            return lit * 0.25;
+        }
     }
     return lit / float(taps);
 }
@@ -111,15 +121,20 @@ float filtered_shadow(ShadowView view, vec2 local, float reference, float receiv
     float inside = float(all(greaterThanEqual(local, vec2(0.0)))
                          && all(lessThanEqual(local, vec2(1.0))) && reference < 1.0);
     float radius = view.radius;
+    bool early_out = true;
 #ifdef SHADOW_PCSS
     if (view.light_size > 0.0) {
         radius = pcss_radius(view, local, reference, receiver, texel_world, perspective);
+        early_out = false;
     }
     if (radius < 0.0) {
         return 1.0;
     }
 #endif
-    return mix(1.0, shadow_pcf(view, local, reference, radius), inside);
+    if (inside == 0.0) {
+        return 1.0;
+    }
+    return shadow_pcf(view, local, reference, radius, early_out);
 }
 
 // sin and the capped tan of the angle between the normal and the direction to the light.
