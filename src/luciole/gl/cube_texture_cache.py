@@ -19,6 +19,7 @@ import numpy as np
 
 from luciole.cube_textures import CubeTexture
 from luciole.errors import ValidationError
+from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.texture_cache import _FILTERS, GL_SRGB8_ALPHA8
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
@@ -43,7 +44,7 @@ def gl_face_data(cube: CubeTexture) -> bytes:
     return b"".join(np.ascontiguousarray(face).tobytes() for face in slots)
 
 
-class CubeTextureCache:
+class CubeTextureCache(OwnedEntries):
     """Every cube texture drawn with one context, by :attr:`luciole.CubeTexture.id`."""
 
     def __init__(self, ctx: moderngl.Context):
@@ -82,12 +83,3 @@ class CubeTextureCache:
         )
         self.uploads += 1
         return GpuCubeTexture(texture, content, weakref.ref(cube))
-
-    def collect_garbage(self) -> None:
-        for key in [k for k, e in self._entries.items() if e.owner() is None]:
-            self._entries.pop(key).release()
-
-    def release(self) -> None:
-        for entry in self._entries.values():
-            entry.release()
-        self._entries.clear()

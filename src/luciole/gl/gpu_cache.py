@@ -12,6 +12,7 @@ import numpy as np
 
 from luciole.geometry.geometry import Geometry
 from luciole.gl.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
+from luciole.gl.owned_entries import OwnedEntries
 
 #: the per-vertex ``(T, w)`` attribute of normal-mapped programs (Geometry.tangents)
 TANGENT_ATTRIBUTE = "a_tangent"
@@ -50,7 +51,7 @@ class GpuGeometry:
             self.tangents.release()
 
 
-class GeometryCache:
+class GeometryCache(OwnedEntries):
     """Vertex/index buffers and vertex arrays of every geometry drawn with this context.
 
     A geometry is uploaded on first use, again when its ``version`` changes, and freed by
@@ -139,17 +140,7 @@ class GeometryCache:
         ibo = self.ctx.buffer(np.ascontiguousarray(data.indices, np.uint32).tobytes())
         return GpuGeometry(geometry.version, vbo, ibo, data.indices.size, weakref.ref(geometry))
 
-    def collect_garbage(self) -> None:
-        """Free the buffers of geometries that no longer exist."""
-        for key in [k for k, e in self._entries.items() if e.owner() is None]:
-            self._entries.pop(key).release()
-
     def forget_all_programs(self) -> None:
         """Drop every vertex array (after programs were rebuilt: their ids may be reused)."""
         for entry in self._entries.values():
             entry.forget_programs()
-
-    def release(self) -> None:
-        for entry in self._entries.values():
-            entry.release()
-        self._entries.clear()

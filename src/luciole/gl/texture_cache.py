@@ -24,6 +24,7 @@ import moderngl
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.uniforms import set_uniform
 from luciole.textures import Texture
 
@@ -51,7 +52,7 @@ class GpuTexture:
         self.texture.release()
 
 
-class TextureCache:
+class TextureCache(OwnedEntries):
     """Every texture drawn with one context, by :attr:`luciole.Texture.id`."""
 
     def __init__(self, ctx: moderngl.Context):
@@ -136,17 +137,6 @@ class TextureCache:
         entry.texture.filter = _FILTERS[texture.filter]
         entry.texture.repeat_x = entry.texture.repeat_y = repeat
         entry.state = state
-
-    # -- lifetime --------------------------------------------------------------------------
-    def collect_garbage(self) -> None:
-        """Free the GL textures of Texture objects that no longer exist."""
-        for key in [k for k, e in self._entries.items() if e.owner() is None]:
-            self._entries.pop(key).release()
-
-    def release(self) -> None:
-        for entry in self._entries.values():
-            entry.release()
-        self._entries.clear()
 
 
 def linear_to_srgb(value) -> np.ndarray:
