@@ -109,18 +109,23 @@ class SceneExporter:
             self.warnings.append(message)
 
     # -- nodes -------------------------------------------------------------------------------
-    def add_node(self, node, parent: int) -> None:
-        index = len(self.nodes)
-        self.node_index[id(node)] = index
-        transform, shape = node.transform, getattr(node, "geometry_transform", None)
-        record = {
+    def node_record(self, node, parent: int, visible: bool) -> dict:
+        """Register ``node`` at the next index and return its name, parent and transform."""
+        self.node_index[id(node)] = len(self.nodes)
+        transform = node.transform
+        return {
             "name": node.name or type(node).__name__,
             "parent": parent,
             "translation": _floats(transform.translation),
             "rotation": _floats(transform.rotation),
             "scale": _floats(transform.scale),
-            "visible": bool(node.visible),
+            "visible": visible,
         }
+
+    def add_node(self, node, parent: int) -> None:
+        index = len(self.nodes)
+        record = self.node_record(node, parent, bool(node.visible))
+        shape = getattr(node, "geometry_transform", None)
         if shape is not None:
             record["geometry_translation"] = _floats(shape.translation)
             record["geometry_rotation"] = _floats(shape.rotation)
@@ -544,16 +549,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
 
 def _add_alone(exporter: SceneExporter, node, parent: int) -> None:
     """Add ``node`` without its children: a link of a camera's chain outside the scene."""
-    exporter.node_index[id(node)] = len(exporter.nodes)
-    transform = node.transform
-    record = {
-        "name": node.name or type(node).__name__,
-        "parent": parent,
-        "translation": _floats(transform.translation),
-        "rotation": _floats(transform.rotation),
-        "scale": _floats(transform.scale),
-        "visible": True,
-    }
+    record = exporter.node_record(node, parent, True)
     if isinstance(node, Camera):
         record["camera"] = camera_record(node)
     exporter.nodes.append(record)
