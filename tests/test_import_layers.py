@@ -40,3 +40,9 @@ def test_the_animation_package_imports_no_scene_class(path):
     animated = ("luciole.scene", "luciole.lights", "luciole.materials", "luciole.effects",
                 "luciole.textures")  # fmt: skip
     assert offending(path, animated) == []
+
+
+@pytest.mark.parametrize("path", sorted((SRC / "dynamics").glob("*.py")), ids=lambda p: p.name)
+def test_the_dynamics_package_is_plain_numpy(path):
+    """lc.dynamics is scene data and a NumPy solver: no GL, no renderer, no I/O."""
+    assert offending(path, ("luciole.gl", "luciole.render", "luciole.io", "moderngl")) == []

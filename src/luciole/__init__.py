@@ -8,7 +8,7 @@ Importing luciole never creates an OpenGL context; the first render does.
 >>> img = lc.render(scene, lc.PerspectiveCamera(position=(0, 0, 5)), 640, 480)  # doctest: +SKIP
 """
 
-from luciole import animation, geometry, materials, math, textures
+from luciole import animation, dynamics, geometry, materials, math, textures
 from luciole.animation import Track, animation_duration, evaluate_scene
 from luciole.cube_textures import CubeTexture
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
@@ -90,6 +90,7 @@ __all__ = [
     "ValidationError",
     "animation",
     "animation_duration",
+    "dynamics",
     "evaluate_scene",
     "export_html",
     "geometry",
