@@ -44,6 +44,8 @@ REFERENCE_PAGES = [
     ("geometry", "Geometry", ("luciole.geometry",), ("luciole.geometry",)),
     ("animation", "Animation", ("luciole.animation",), ("luciole.animation",)),
     ("effects", "Effects", ("luciole.effects",), ()),
+    ("dynamics", "Physics: particles, forces, collisions", ("luciole.dynamics",),
+     ("luciole.dynamics",)),
     ("rendering", "Rendering and export", ("luciole.gl", "luciole.io.export"),
      ("luciole.io.export",)),
     ("files", "Scene files and glTF", ("luciole.io",), ("luciole.io.scene_script",)),
