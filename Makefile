@@ -1,45 +1,62 @@
 # The commands of the README: `make demo`, `make test` and `make docs`.
-# Each creates or reuses .venv and installs what it needs (idempotent: pip runs
-# again only when pyproject.toml changes).
+# Each creates or reuses .venv and installs what it needs, and no more: `make demo` luciole
+# alone (its base dependencies), the others their extras on top. Each set has its own stamp,
+# so every step is idempotent, and pip runs again only when pyproject.toml changes.
 PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.luciole-installed
 OUT ?= out
+PIP := $(PY) -m pip install --quiet --disable-pip-version-check
 
-.PHONY: demo test lint format bench docs clean
+# The extras each command adds to the base install (pyproject.toml's optional-dependencies).
+EXTRAS_test := dev,viewer,bench,notebook,farm,web,docs
+EXTRAS_lint := dev
+EXTRAS_docs := docs,notebook
+EXTRAS_bench := bench
+EXTRAS_dist := dist
 
-$(STAMP): pyproject.toml
+BASE := $(VENV)/.luciole-base
+extras = $(VENV)/.luciole-extras-$(1)
+
+.PHONY: demo test lint format bench docs package clean
+
+$(BASE): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check --upgrade pip
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev,viewer,bench,notebook,docs,farm,web]'
-	@touch $(STAMP)
+	$(PIP) -e .
+	@touch $@
+
+# One stamp per extra set: `make test` after `make demo` installs the test extras only.
+$(VENV)/.luciole-extras-%: pyproject.toml $(BASE)
+	$(PIP) -e '.[$(EXTRAS_$*)]'
+	@touch $@
 
 # The report's scene, then its exercise 5 (the swept white light): a 4 s MP4 and a poster frame.
-demo: $(STAMP)
-	@mkdir -p $(OUT)
-	$(VENV)/bin/luciole render examples/practical6.toml -o $(OUT)/practical6.png
-	$(VENV)/bin/luciole video examples/exercise5.toml -o $(OUT)/exercise5.mp4
-	$(VENV)/bin/luciole render examples/exercise5.toml -o $(OUT)/exercise5.png --time 0.5
+demo: $(BASE)
+	$(VENV)/bin/luciole demo -o $(OUT)
 
-test: $(STAMP)
+test: $(call extras,test)
 	$(PY) -m pytest -q
 
-lint: $(STAMP)
+lint: $(call extras,lint)
 	$(VENV)/bin/ruff check src tests benchmarks examples tools
 	$(VENV)/bin/ruff format --check src tests benchmarks examples tools
 
-format: $(STAMP)
+format: $(call extras,lint)
 	$(VENV)/bin/ruff format src tests benchmarks examples tools
 	$(VENV)/bin/ruff check --fix src tests benchmarks examples tools
 
 # The documentation site, strict, into build/site (tools/build_docs.py says what it stages).
-docs: $(STAMP)
+docs: $(call extras,docs)
 	$(PY) tools/build_docs.py
 
-bench: $(STAMP)
+bench: $(call extras,bench)
 	$(PY) benchmarks/bench_render.py
 	$(PY) benchmarks/bench_export.py
 
+# The wheel and the sdist into dist/, then the wheel alone in a clean venv outside the
+# repository running `luciole demo` (tools/check_package.sh; CI runs it).
+package: $(call extras,dist)
+	PYTHON=$(PY) tools/check_package.sh
+
 clean:
-	rm -rf $(VENV) $(OUT) build src/*.egg-info
+	rm -rf $(VENV) $(OUT) build dist src/*.egg-info

@@ -17,7 +17,15 @@ import typer
 from luciole import __version__
 
 # Command modules of this package, registered in this order (one line per command).
-COMMANDS = ("render_cmd", "info_cmd", "view_cmd", "video_cmd", "web_cmd")
+COMMANDS = (
+    "render_cmd",
+    "info_cmd",
+    "view_cmd",
+    "video_cmd",
+    "web_cmd",
+    "demo_cmd",
+    "examples_cmd",
+)
 
 app = typer.Typer(
     name="luciole",

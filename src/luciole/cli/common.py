@@ -71,6 +71,26 @@ def check_not_input(output, scene_file) -> None:
         )
 
 
+def scene_argument(value: Path) -> Path:
+    """Callback of a SCENE argument: ``example:NAME`` names a shipped example
+    (``luciole examples`` lists them); anything else is a path, as given."""
+    from luciole.example_files import resolve_scene_argument
+
+    try:
+        return resolve_scene_argument(value)
+    except LucioleError as exc:
+        raise typer.BadParameter(str(exc)) from None
+
+
+SceneArgument = Annotated[
+    Path,
+    typer.Argument(metavar="SCENE", show_default=False, callback=scene_argument,
+                   help="Scene file: .toml, .py scene script, .gltf or .glb; or example:NAME "
+                        "(a shipped example: luciole examples lists them)."),
+]  # fmt: skip
+"""The SCENE argument of the commands that read a scene file."""
+
+
 def size_option(value: str | None) -> tuple[int, int] | None:
     """Callback of a ``--size WxH`` option: ``"1280x720"`` -> ``(1280, 720)``."""
     if value is None:

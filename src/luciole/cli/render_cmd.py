@@ -13,6 +13,7 @@ from luciole.cli.common import (
     DeviceOption,
     OutputsOption,
     SamplesOption,
+    SceneArgument,
     check_not_input,
     finite_option,
     reports_errors,
@@ -30,10 +31,7 @@ def _png_path(value: Path | None) -> Path | None:
 
 @reports_errors
 def render(
-    scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file: .toml, .py scene script, .gltf or .glb.")
-    ],
+    scene_file: SceneArgument,
     output: Annotated[
         Path | None,
         typer.Option(

@@ -31,6 +31,7 @@ from luciole.cli.common import (
     DeviceOption,
     OutputsOption,
     SamplesOption,
+    SceneArgument,
     check_not_input,
     finite_option,
     report_error,
@@ -84,11 +85,7 @@ def _positive(value: float | None) -> float | None:
 
 @reports_errors
 def video(
-    scene_file: Annotated[
-        Path,
-        typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file: .toml, .py scene script, .gltf or .glb."),
-    ],
+    scene_file: SceneArgument,
     output: Annotated[
         str | None,  # a str, not a Path: "take.2/" keeps the slash that makes it a folder
         typer.Option("--output", "-o", metavar="OUT",

@@ -10,6 +10,7 @@ import typer
 from luciole.cli.common import (
     ColorspaceOption,
     SamplesOption,
+    SceneArgument,
     finite_option,
     reports_errors,
     size_option,
@@ -18,10 +19,7 @@ from luciole.cli.common import (
 
 @reports_errors
 def view(
-    scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE", show_default=False,
-                       help="Scene file: .toml, .py scene script, .gltf or .glb.")
-    ],
+    scene_file: SceneArgument,
     size: Annotated[
         str | None,
         typer.Option(callback=size_option, metavar="WxH",

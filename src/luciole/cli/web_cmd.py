@@ -13,6 +13,7 @@ from luciole.cli.common import (
     SamplesOption,
     check_not_input,
     reports_errors,
+    scene_argument,
     size_option,
     stdout,
 )
@@ -28,8 +29,8 @@ def _html_path(value: Path | None) -> Path | None:
 @reports_errors
 def web(
     scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE", show_default=False,
-                             help="Scene file (.toml) or Python scene script (.py).")
+        Path, typer.Argument(metavar="SCENE", show_default=False, callback=scene_argument,
+                             help="Scene file (.toml), Python scene script (.py) or example:NAME.")
     ],
     output: Annotated[
         Path | None,
