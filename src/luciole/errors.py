@@ -51,6 +51,11 @@ class PrecisionWarning(LucioleWarning):
     (a perspective camera whose far / near ratio exceeds the depth buffer's resolution)."""
 
 
+class ExportWarning(LucioleWarning):
+    """An export replaced something it was not asked to: the partial file an earlier,
+    unfinished export to the same name had left (``NAME.partial.mp4``)."""
+
+
 class FarmError(LucioleError):
     """A render-farm run failed: a frame failed on a worker (the message names the frame,
     the worker and the worker's message), the cluster could not be reached, or Dask (the

@@ -58,4 +58,7 @@ for _name in COMMANDS:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``luciole`` script and of ``python -m luciole``."""
-    app(args=argv, prog_name="luciole")
+    from luciole.cli.signals import signals_as_interrupts
+
+    with signals_as_interrupts():  # SIGTERM, SIGHUP: as Ctrl-C, exit status 143, 129
+        app(args=argv, prog_name="luciole")

@@ -47,9 +47,11 @@ def reports_errors(command):
         except LucioleError as exc:
             report_error(str(exc))
             raise typer.Exit(1) from None
-        except KeyboardInterrupt:
-            report_error("interrupted")
-            raise typer.Exit(130) from None
+        except KeyboardInterrupt as interrupt:  # also SIGTERM and SIGHUP (cli/signals.py)
+            from luciole.cli.signals import describe, exit_status
+
+            report_error(describe(interrupt))
+            raise typer.Exit(exit_status(interrupt)) from None
 
     return wrapper
 

@@ -188,7 +188,9 @@ def video(
     except LucioleError as exc:
         from_file = {"samples": samples is None, "size": size is None}
         raise loaded.attribute(exc, from_file=from_file) from exc
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as interrupt:  # Ctrl-C, SIGTERM, SIGHUP (cli/signals.py)
+        from luciole.cli.signals import describe, exit_status
+
         if display is not None:
             display.stop()
         if spec.kind == "png":
@@ -198,8 +200,8 @@ def video(
             before = "left as it was" if spec.path.exists() else "not written"
             where = f"are in {kept}" if kept.exists() else "were not kept"
             where += f" ({spec.path} was {before})"
-        report_error(f"interrupted: the frames written so far {where}")
-        raise typer.Exit(130) from None
+        report_error(f"{describe(interrupt)}: the frames written so far {where}")
+        raise typer.Exit(exit_status(interrupt)) from None
     finally:
         if display is not None:
             display.stop()

@@ -13,12 +13,16 @@ path without a suffix)
 ========================================  ==================================================
 
 Every writer takes (H, W, 3) uint8 frames, row 0 at the top, through :meth:`FrameWriter.write`
-and finishes the file in :meth:`FrameWriter.close`. MP4 and GIF files are written to a
-temporary file beside the target (``.NAME.XXXX.tmp``) and moved over it only when finished, so
-an existing file is never replaced by a partial one: :meth:`FrameWriter.abort` (called on
-errors and interrupts, and by ``with`` when its block raises) finishes the partial file as
-``NAME.partial.mp4`` (still playable) or deletes it, and leaves ``NAME.mp4`` as it was.
-Failures raise :class:`luciole.errors.ExportError` naming the file.
+and finishes the file in :meth:`FrameWriter.close`. MP4 and GIF files are written to
+``NAME.partial.mp4`` (``.gif``) beside the target from the first frame and moved over it only
+when finished, so an existing file is never replaced by a partial one, and a run that is
+killed (SIGKILL, a lost machine) still leaves its frames under a visible name: ffmpeg runs in
+a session of its own and finishes the MP4 when its input closes, and each GIF frame is flushed
+whole. :meth:`FrameWriter.abort` (called on errors and interrupts, and by ``with`` when its
+block raises) finishes the partial file (still playable) or deletes it, and leaves
+``NAME.mp4`` as it was; the next export to the same name replaces an earlier partial file and
+says so (:class:`luciole.errors.ExportWarning`). Failures raise
+:class:`luciole.errors.ExportError` naming the file.
 """
 
 from __future__ import annotations
@@ -29,19 +33,19 @@ import re
 import subprocess
 import sys
 import tempfile
+import warnings
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
 
-from luciole.errors import ExportError, ValidationError
+from luciole.errors import ExportError, ExportWarning, ValidationError
 from luciole.io.images import (
     as_rgb8,
     png_size,
     publish,
     remove_stale_temporaries,
-    temporary_prefix,
     write_bytes_atomic,
     write_png_atomic,
 )
@@ -194,6 +198,30 @@ def partial_path(path) -> Path:
     return path.with_name(f"{path.stem}.partial{path.suffix}")
 
 
+def start_partial(path) -> Path:
+    """Create (empty) the file an MP4 or GIF export of ``path`` is written to until it is
+    finished, :func:`partial_path`; an earlier one, left by an export that was interrupted or
+    killed, is replaced with an :class:`~luciole.errors.ExportWarning` saying so.
+
+    Hidden temporary files of older luciole versions (``.NAME.XXXX.tmp``) are deleted.
+    """
+    path = Path(path)
+    remove_stale_temporaries(path.parent, path.name)
+    partial = partial_path(path)
+    if partial.exists():
+        warnings.warn(
+            f"{partial}: an earlier unfinished export of {path.name} was found and replaced "
+            "(rename it before exporting again to keep it)",
+            ExportWarning, stacklevel=3,
+        )  # fmt: skip
+    try:
+        with open(partial, "wb"):
+            pass
+    except OSError as exc:
+        raise ExportError(f"cannot write {partial}: {exc.strerror or exc}") from exc
+    return partial
+
+
 def _publish_finished(temp: Path, path: Path) -> None:
     """Move the finished ``temp`` over ``path``; on failure delete it and say why."""
     try:
@@ -209,15 +237,12 @@ def _discard(temp: Path, path: Path, exc: OSError):
     raise ExportError(f"cannot write {path}: {exc.strerror or exc}") from exc
 
 
-def _keep_or_delete(temp: Path, path: Path, keep: bool) -> Path | None:
-    """Move the unfinished ``temp`` of ``path`` to its partial path (``keep``) or delete it."""
-    if keep:
-        target = partial_path(path)
-        with contextlib.suppress(OSError):
-            publish(temp, target)
-            return target
+def _keep_or_delete(partial: Path, keep: bool) -> Path | None:
+    """Leave the unfinished ``partial`` file where it is (``keep``: returned) or delete it."""
+    if keep and partial.exists():
+        return partial
     with contextlib.suppress(OSError):
-        temp.unlink()
+        partial.unlink()
     return None
 
 
@@ -252,15 +277,7 @@ class Mp4Writer(FrameWriter):
         super().__init__(path, width, height, fps)
         import imageio_ffmpeg
 
-        remove_stale_temporaries(self.path.parent, self.path.name)
-        try:
-            fd, name = tempfile.mkstemp(
-                prefix=temporary_prefix(self.path), suffix=".tmp", dir=self.path.parent
-            )
-        except OSError as exc:
-            raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
-        os.close(fd)
-        self._temp = Path(name)  # ffmpeg writes here; close() moves it over self.path
+        self._temp = start_partial(self.path)  # ffmpeg writes here; close() publishes it
         self._finished = False
 
         rate = Fraction(self.fps).limit_denominator(1001000)
@@ -306,7 +323,7 @@ class Mp4Writer(FrameWriter):
         except ExportError:
             finished = False  # ffmpeg failed: what it wrote is not a playable file
         if finished:
-            return _keep_or_delete(self._temp, self.path, keep and self.frames_written > 0)
+            return _keep_or_delete(self._temp, keep and self.frames_written > 0)
         with contextlib.suppress(OSError):
             self._temp.unlink()
         return None
@@ -368,9 +385,8 @@ class GifWriter(FrameWriter):
                 "write an MP4"
             )
         super().__init__(path, width, height, fps)
-        remove_stale_temporaries(self.path.parent, self.path.name)
-        self._temp: Path | None = None
-        self._stream = None
+        self._temp = start_partial(self.path)
+        self._stream = None  # opened at the first frame
         self._previous: np.ndarray | None = None
 
     def _write(self, index: int, frame: np.ndarray) -> None:
@@ -383,23 +399,23 @@ class GifWriter(FrameWriter):
         delay = 10 * max(1, round(100 * (n + 1) / self.fps) - round(100 * n / self.fps))
         try:
             if self._stream is None:
-                fd, name = tempfile.mkstemp(
-                    prefix=temporary_prefix(self.path), suffix=".tmp", dir=self.path.parent
-                )
-                self._temp, self._stream = Path(name), os.fdopen(fd, "wb")
+                self._stream = open(self._temp, "wb")  # noqa: SIM115 (closed in close())
                 header, _ = GifImagePlugin.getheader(image.copy(), info={"loop": 0})
                 self._stream.writelines(header)
             chunks = GifImagePlugin.getdata(
                 image.crop(box), offset=box[:2], duration=delay, disposal=1,
                 include_color_table=True,
             )  # fmt: skip
-            self._stream.writelines(chunks)
+            # One write and a flush per frame: a killed run leaves whole frames on disk.
+            self._stream.write(b"".join(chunks))
+            self._stream.flush()
         except OSError as exc:
             raise ExportError(f"cannot write {self.path}: {exc.strerror or exc}") from exc
 
     def close(self) -> None:
         stream, self._stream = self._stream, None
-        if stream is None:
+        if stream is None:  # no frame written (or closed already): no GIF, no partial file
+            _keep_or_delete(self._temp, keep=False)
             return
         try:
             with stream:
@@ -410,14 +426,14 @@ class GifWriter(FrameWriter):
 
     def abort(self, keep: bool = True) -> Path | None:
         stream, self._stream = self._stream, None
-        if stream is None:
-            return None
+        if stream is None:  # no frame written
+            return _keep_or_delete(self._temp, keep=False)
         try:
             with stream:
                 stream.write(b";")  # a valid GIF of the frames so far
         except OSError:
             keep = False
-        return _keep_or_delete(self._temp, self.path, keep)
+        return _keep_or_delete(self._temp, keep)
 
 
 def _changed_box(previous: np.ndarray | None, frame: np.ndarray) -> tuple[int, int, int, int]:
