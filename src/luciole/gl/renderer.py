@@ -30,8 +30,10 @@ from luciole.gl.light_store import LightStore
 from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.plan import chain_settings
+from luciole.gl.passes.points import PointsPass
 from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.passes.skybox import Skybox
+from luciole.gl.point_draws import plan_point_draws
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.surface_outputs import Pick, check_outputs
@@ -138,6 +140,7 @@ class Renderer:
         self.cube_textures = CubeTextureCache(self.ctx)
         self.ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)  # filter across cube edges
         self.skybox = Skybox(self.ctx, self.programs, self.cube_textures)
+        self.points = PointsPass(self.ctx, self.programs, self.textures)
         self.frame_environment = None  # scene.environment of the frame being drawn
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
@@ -217,6 +220,7 @@ class Renderer:
                 self.textures.release()
                 self.cube_textures.release()
                 self.skybox.release()
+                self.points.release()
                 self.effect_chain.release()
                 self.programs.release()
                 self.lights.release()
@@ -441,6 +445,7 @@ class Renderer:
         self.stats["draw_calls"] = draw_calls
         self.stats["effects"] = plan.stages
         self.surfaces.end_frame()
+        self.points.end_frame()
         self.shadows.end_frame()
         self.effect_chain.collect_garbage()
         return frame
@@ -501,6 +506,10 @@ class Renderer:
 
         opaque = [batch for batch in frame.batches if not batch.transparent]
         draws = self.surfaces.draw(opaque, program_for, before)
+        # points (luciole.gl.point_draws): opaque ones with the opaque surfaces, before the
+        # sky; translucent and additive ones after the transparent surfaces
+        points = plan_point_draws(frame.scene._visible_nodes(), frame.view)
+        draws += self.points.draw(points, "opaque", frame, self._target.draw)
         if isinstance(frame.background, CubeTexture):
             self.skybox.draw(frame.background, frame.view_projection, self._target.size)
             ctx.enable_only(moderngl.DEPTH_TEST)
@@ -516,6 +525,8 @@ class Renderer:
             draws += self.surfaces.draw(two_sided_passes(transparent), program_for, before)
             target.depth_mask = True
             ctx.disable(moderngl.BLEND)
+        for phase in ("blended", "additive"):
+            draws += self.points.draw(points, phase, frame, self._target.draw)
         ctx.wireframe = False
         return draws
 

@@ -1,8 +1,10 @@
 """Scene graph: nodes, meshes, cameras and the scene root (pure data, no GL)."""
 
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.emitter import ParticleEmitter
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
+from luciole.scene.points import Points
 from luciole.scene.scene import Scene
 from luciole.scene.transform import Transform
 
@@ -11,7 +13,9 @@ __all__ = [
     "Mesh",
     "Node",
     "OrthographicCamera",
+    "ParticleEmitter",
     "PerspectiveCamera",
+    "Points",
     "Scene",
     "Transform",
 ]

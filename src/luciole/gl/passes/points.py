@@ -1,0 +1,151 @@
+"""Draws a frame's points (:mod:`luciole.gl.point_draws`) into the bound scene framebuffer."""
+
+from __future__ import annotations
+
+import weakref
+
+import moderngl
+import numpy as np
+
+from luciole.gl.point_draws import PointDraw
+from luciole.gl.programs import ProgramCache
+from luciole.gl.texture_cache import TextureCache
+from luciole.gl.uniforms import matrix_bytes, set_uniform
+
+SPRITE_UNIT = 13  # a unit no surface program uses
+_RECORD = np.dtype([("position", "f4", 3), ("color", "f4", 4), ("size", "f4")])
+_LAYOUT = ("3f 4f 1f", "a_position", "a_color", "a_size")
+
+
+class _PointBuffer:
+    """One source's vertex buffer and its vertex arrays (one per program)."""
+
+    def __init__(self, ctx: moderngl.Context, owner):
+        self.ctx = ctx
+        self.owner = weakref.ref(owner)
+        self.buffer: moderngl.Buffer | None = None
+        self.content: tuple | None = None
+        self.vaos: dict[int, moderngl.VertexArray] = {}
+
+    def fill(self, draw: PointDraw) -> None:
+        if draw.content is not None and draw.content == self.content:
+            return
+        records = np.empty(draw.count, _RECORD)
+        records["position"] = draw.positions
+        records["color"] = draw.colors
+        records["size"] = draw.sizes
+        data = records.tobytes()
+        if self.buffer is None or self.buffer.size < len(data):
+            self.release()
+            self.buffer = self.ctx.buffer(reserve=max(len(data), _RECORD.itemsize))
+        self.buffer.write(data)
+        self.content = draw.content
+
+    def vao(self, program: moderngl.Program, quads: bool) -> moderngl.VertexArray:
+        vao = self.vaos.get(program.glo)
+        if vao is None:
+            layout = _LAYOUT[0] + ("/i" if quads else "")
+            vao = self.vaos[program.glo] = self.ctx.vertex_array(
+                program, [(self.buffer, layout, *_LAYOUT[1:])]
+            )
+        return vao
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        self.vaos.clear()
+        if self.buffer is not None:
+            self.buffer.release()
+            self.buffer = None
+        self.content = None
+
+
+class PointsPass:
+    """Points as GL_POINTS where ``gl_PointSize`` reaches their size, else as quads.
+
+    Blend state per phase: ``"opaque"`` none (depth written), ``"blended"`` premultiplied
+    "over" (``ONE, ONE_MINUS_SRC_ALPHA``), ``"additive"`` ``ONE, ONE``; the last two test
+    depth without writing it. Buffers are kept per source and written again only when its
+    content changes (a Points node's version) or when it is sorted or an emitter.
+    """
+
+    def __init__(self, ctx: moderngl.Context, programs: ProgramCache, textures: TextureCache):
+        self.ctx = ctx
+        self.programs = programs
+        self.textures = textures
+        self.max_point_size = float(ctx.info.get("GL_POINT_SIZE_RANGE", (1.0, 1.0))[1])
+        self._buffers: dict[int, _PointBuffer] = {}
+        self._seen: set[int] = set()
+
+    def draw(self, draws: list[PointDraw], phase: str, frame,
+             target: moderngl.Framebuffer) -> int:  # fmt: skip
+        """Draw the ``phase`` draws of ``draws`` with ``frame``'s camera; returns the count."""
+        chosen = [d for d in draws if d.phase == phase]
+        if not chosen:
+            return 0
+        ctx = self.ctx
+        ctx.enable_only(moderngl.DEPTH_TEST | moderngl.PROGRAM_POINT_SIZE)
+        if phase != "opaque":
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = (moderngl.ONE, moderngl.ONE) if phase == "additive" else (
+                moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)  # fmt: skip
+            target.depth_mask = False
+        viewport = target.size
+        view_projection = frame.view_projection
+        world_to_pixels = float(frame.projection[1, 1]) * viewport[1] / 2.0
+        for draw in chosen:
+            self._draw_one(draw, phase, view_projection, viewport, world_to_pixels)
+        target.depth_mask = True
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        return len(chosen)
+
+    def _draw_one(self, draw: PointDraw, phase, view_projection, viewport, world_to_pixels):
+        style = draw.source
+        world = style.size_space == "world"
+        quads = world or float(draw.sizes.max()) > self.max_point_size
+        defines = {}
+        if quads:
+            defines["POINT_QUADS"] = 1
+        if world:
+            defines["WORLD_SIZE"] = 1
+        if style.shape == "circle":
+            defines["CIRCLE"] = 1
+        if style.sprite is not None:
+            defines["SPRITE"] = 1
+        if phase == "blended":
+            defines["BLENDED"] = 1
+        elif phase == "additive":
+            defines["ADDITIVE"] = 1
+        program = self.programs.get("points.vert", "points.frag", defines)
+        mvp = np.asarray(view_projection, np.float64) @ draw.model
+        program["u_model_view_projection"].write(matrix_bytes(mvp))
+        set_uniform(program, "u_viewport", (float(viewport[0]), float(viewport[1])))
+        set_uniform(program, "u_world_to_pixels", world_to_pixels)
+        set_uniform(program, "u_opacity", float(draw.opacity))
+        if style.sprite is not None:
+            self.textures.use(style.sprite, SPRITE_UNIT)
+            set_uniform(program, "u_sprite", SPRITE_UNIT)
+        key = id(draw.source)
+        entry = self._buffers.get(key)
+        if entry is None or entry.owner() is not draw.source:
+            if entry is not None:
+                entry.release()
+            entry = self._buffers[key] = _PointBuffer(self.ctx, draw.source)
+        entry.fill(draw)
+        self._seen.add(key)
+        vao = entry.vao(program, quads)
+        if quads:
+            vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=draw.count)
+        else:
+            vao.render(moderngl.POINTS, vertices=draw.count)
+
+    def end_frame(self) -> None:
+        """Release the buffers of sources not drawn this frame."""
+        for key in [k for k in self._buffers if k not in self._seen]:
+            self._buffers.pop(key).release()
+        self._seen = set()
+
+    def release(self) -> None:
+        for entry in self._buffers.values():
+            entry.release()
+        self._buffers.clear()

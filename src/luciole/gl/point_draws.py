@@ -1,0 +1,81 @@
+"""What a frame draws of its points: one record per Points node or emitter (no GL).
+
+Each :class:`PointDraw` holds local positions with the model matrix that places them (an
+emitter's particles are already in world space: identity), colours, sizes and the style, in
+the order to draw them (back to front when the style sorts). Draws go in three phases after
+the opaque surfaces: ``"opaque"`` (normal blending, every point opaque: depth written),
+``"blended"`` (normal blending with translucency: "over", after the transparent surfaces)
+and ``"additive"`` (added last, depth tested, never written).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from luciole.scene.emitter import ParticleEmitter
+from luciole.scene.points import Points
+
+PHASES = ("opaque", "blended", "additive")
+_IDENTITY = np.eye(4)
+
+
+@dataclass
+class PointDraw:
+    """One set of points to draw (see the module notes)."""
+
+    source: object
+    model: np.ndarray
+    positions: np.ndarray  # (N, 3) float32, local
+    colors: np.ndarray  # (N, 4) float32 linear RGBA
+    sizes: np.ndarray  # (N,) float32
+    phase: str
+    opacity: float = 1.0  # multiplies every alpha (an emitter's is in its colours)
+    #: (id, version) when the arrays are the source's own, unsorted (kept on the GPU), else None
+    content: tuple | None = None
+
+    @property
+    def count(self) -> int:
+        return len(self.positions)
+
+
+def point_phase(style) -> str:
+    if style.blending == "additive":
+        return "additive"
+    return "blended" if style.translucent() else "opaque"
+
+
+def back_to_front(positions: np.ndarray, model_view: np.ndarray) -> np.ndarray:
+    """The order drawing ``positions`` farthest first (view-space z ascending; stable)."""
+    z = positions.astype(np.float64) @ model_view[2, :3] + model_view[2, 3]
+    return np.argsort(z, kind="stable")
+
+
+def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
+    """The :class:`PointDraw` of every visible Points node and emitter in ``nodes``."""
+    draws = []
+    for node in nodes:
+        if isinstance(node, Points):
+            if node.count == 0:
+                continue
+            draw = PointDraw(node, node.world_matrix, node._positions, node._colors,
+                             node._sizes, point_phase(node), node.opacity,
+                             (id(node), node.version))  # fmt: skip
+        elif isinstance(node, ParticleEmitter):
+            frame = node.frame_at(node.time)
+            if frame.count == 0:
+                continue
+            draw = PointDraw(node, _IDENTITY, frame.positions.astype(np.float32),
+                             frame.colors.astype(np.float32), frame.sizes.astype(np.float32),
+                             point_phase(node))  # fmt: skip
+        else:
+            continue
+        if node.resolved_sort == "back_to_front" and draw.count > 1:
+            order = back_to_front(draw.positions, view @ draw.model)
+            draw.positions = draw.positions[order]
+            draw.colors = draw.colors[order]
+            draw.sizes = draw.sizes[order]
+            draw.content = None
+        draws.append(draw)
+    return draws

@@ -1,0 +1,177 @@
+"""Points: N unlit points drawn from NumPy arrays (screen- or world-size, square or round)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.scene.node import Node
+from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.point_style import PointStyle
+
+
+def as_positions(value, where: str) -> np.ndarray:
+    """(N, 3) float32 finite positions (N may be 0)."""
+    try:
+        array = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{where}: expected (N, 3) numbers, got {value!r}") from None
+    if array.size == 0:
+        return np.zeros((0, 3), dtype=np.float32)
+    if array.ndim == 1 and array.shape == (3,):
+        array = array[None]
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ValidationError(f"{where}: expected (N, 3) numbers, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValidationError(f"{where}: expected finite numbers (NaN or infinity found)")
+    return array.astype(np.float32)
+
+
+def as_point_colours(value, count: int, where: str) -> np.ndarray:
+    """(count, 4) float32 linear RGBA from None (white), one RGB(A) or (count, 3 | 4)."""
+    if value is None:
+        return np.ones((count, 4), dtype=np.float32)
+    try:
+        array = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{where}: expected RGB or RGBA numbers, got {value!r}") from None
+    if array.ndim == 0:
+        array = np.full(3, float(array))
+    if array.ndim == 1:
+        if array.shape[0] not in (3, 4):
+            raise ValidationError(f"{where}: expected 3 or 4 numbers, got {array.shape[0]}")
+        array = np.broadcast_to(array, (count, array.shape[0]))
+    if array.ndim != 2 or array.shape[0] != count or array.shape[1] not in (3, 4):
+        raise ValidationError(
+            f"{where}: expected ({count}, 3) or ({count}, 4) colours, got shape {array.shape}"
+        )
+    if not np.all(np.isfinite(array)) or np.any(array < 0):
+        raise ValidationError(f"{where}: expected finite colours >= 0")
+    if array.shape[1] == 3:
+        array = np.concatenate([array, np.ones((count, 1))], axis=1)
+    if np.any(array[:, 3] > 1):
+        raise ValidationError(f"{where}: alpha must be in [0, 1]")
+    return np.ascontiguousarray(array, dtype=np.float32)
+
+
+def as_point_sizes(value, count: int, where: str) -> np.ndarray:
+    """(count,) float32 diameters > 0 from one number or (count,)."""
+    try:
+        array = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValidationError(f"{where}: expected a number or {count} numbers") from None
+    if array.ndim == 0:
+        array = np.full(count, float(array))
+    if array.shape != (count,):
+        raise ValidationError(f"{where}: expected one number or {count}, got shape {array.shape}")
+    if not np.all(np.isfinite(array)) or np.any(array <= 0):
+        raise ValidationError(f"{where}: expected sizes > 0")
+    return array.astype(np.float32)
+
+
+class Points(Node, PointStyle):
+    """A node drawing N points from NumPy arrays, unlit.
+
+    Parameters
+    ----------
+    positions : (N, 3) numbers
+        Local-space centres (the node's world matrix places them).
+    colors : None, one RGB/RGBA, or (N, 3) / (N, 4)
+        Linear RGB(A) added as it is (no lighting), then fog and the clamp as for surfaces;
+        None: white.
+    sizes : float or (N,) floats > 0, default 4
+        Diameters: pixels (``size_space="screen"``: a point of size ``s`` covers the
+        ``s x s`` pixels centred on its projection) or world units (``"world"``: the
+        projected diameter is ``s * focal_px / depth`` for a perspective camera,
+        ``s * height_px / (top - bottom)`` for an orthographic one).
+    size_space, shape, sprite, opacity, blending, sort, soft
+        See :class:`~luciole.scene.point_style.PointStyle`.
+    object_id : int, optional
+        The number the points write into the ``id`` output.
+
+    Assigning ``positions``, ``colors`` or ``sizes`` uploads them again (their ``version``
+    grows).
+    """
+
+    animation_excluded = {
+        "positions": "per-point arrays are assigned, not keyed",
+        "colors": "per-point arrays are assigned, not keyed",
+        "sizes": "per-point arrays are assigned, not keyed",
+        "object_id": "an object id is a label, not a quantity",
+    }
+
+    def __init__(self, positions, colors=None, sizes=4.0, *, size_space="screen",
+                 shape="square", sprite=None, opacity=1.0, blending="normal", sort=None,
+                 soft=0.0, object_id: int | None = None, **node_kwargs):  # fmt: skip
+        super().__init__(**node_kwargs)
+        self.version = 0
+        self._positions = as_positions(positions, "Points.positions")
+        self._colors = as_point_colours(colors, self.count, "Points.colors")
+        self._sizes = as_point_sizes(sizes, self.count, "Points.sizes")
+        self._set_style(size_space, shape, sprite, opacity, blending, sort, soft)
+        self._object_id = next_object_id() if object_id is None else check_object_id(
+            object_id, "Points.object_id")  # fmt: skip
+
+    @property
+    def count(self) -> int:
+        return len(self._positions)
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, 3) float32 local positions (read-only view; assign to change)."""
+        view = self._positions.view()
+        view.flags.writeable = False
+        return view
+
+    @positions.setter
+    def positions(self, value) -> None:
+        positions = as_positions(value, "Points.positions")
+        if len(positions) != self.count:  # new count: colours and sizes follow if uniform
+            self._colors = _resized(self._colors, len(positions), "Points.colors")
+            self._sizes = _resized(self._sizes, len(positions), "Points.sizes")
+        self._positions = positions
+        self.version += 1
+
+    @property
+    def colors(self) -> np.ndarray:
+        """(N, 4) float32 linear RGBA (read-only view; assign to change)."""
+        view = self._colors.view()
+        view.flags.writeable = False
+        return view
+
+    @colors.setter
+    def colors(self, value) -> None:
+        self._colors = as_point_colours(value, self.count, "Points.colors")
+        self.version += 1
+
+    @property
+    def sizes(self) -> np.ndarray:
+        """(N,) float32 diameters (read-only view; assign to change)."""
+        view = self._sizes.view()
+        view.flags.writeable = False
+        return view
+
+    @sizes.setter
+    def sizes(self, value) -> None:
+        self._sizes = as_point_sizes(value, self.count, "Points.sizes")
+        self.version += 1
+
+    @property
+    def object_id(self) -> int:
+        return self._object_id
+
+    @object_id.setter
+    def object_id(self, value: int) -> None:
+        self._object_id = check_object_id(value, "Points.object_id")
+
+    def translucent(self) -> bool:
+        return super().translucent() or bool(np.any(self._colors[:, 3] < 1.0))
+
+
+def _resized(values: np.ndarray, count: int, where: str) -> np.ndarray:
+    if len(values) and np.all(values == values[0]):
+        return np.repeat(values[:1], count, axis=0)
+    raise ValidationError(
+        f"{where}: the new positions hold {count} points; assign matching per-point values "
+        f"first or give uniform ones"
+    )

@@ -1,0 +1,32 @@
+#version 330 core
+// Points: one vertex per point drawn as GL_POINTS, or with POINT_QUADS an instanced
+// four-vertex triangle strip per point (world sizes, or sizes past the driver's point size
+// limit) covering the same pixels: the square of the diameter centred on the projection.
+#include "point_size"
+
+uniform mat4 u_model_view_projection;  // local -> clip
+uniform vec2 u_viewport;               // pixels
+
+in vec3 a_position;  // local space
+in vec4 a_color;     // linear RGBA
+in float a_size;     // pixels or world units (WORLD_SIZE)
+
+out vec4 v_color;
+#ifdef POINT_QUADS
+out vec2 v_point_coord;
+#endif
+
+void main() {
+    vec4 clip = u_model_view_projection * vec4(a_position, 1.0);
+    float diameter = point_diameter_px(a_size, clip.w);
+    v_color = a_color;
+#ifdef POINT_QUADS
+    // strip order (0, 0), (1, 0), (0, 1), (1, 1); y up in the window, down in point coords
+    vec2 corner = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
+    v_point_coord = vec2(corner.x, 1.0 - corner.y);
+    clip.xy += (corner - 0.5) * diameter * (2.0 / u_viewport) * clip.w;
+#else
+    gl_PointSize = diameter;
+#endif
+    gl_Position = clip;
+}
