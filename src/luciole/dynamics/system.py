@@ -35,6 +35,11 @@ class DynamicSystem(Node):
         Seconds per step.
     material : Material, optional
         The spheres' material (a white :class:`~luciole.PhongMaterial` by default).
+    sphere_segments : int >= 3, default 16
+        Segments around each drawn sphere (half as many rings).
+
+    A render at time ``t`` (``render(..., time=t)``, videos, the viewer) draws the particles
+    at ``positions_at(t)``; without a time, at the last time evaluated (0 at first).
 
     Examples
     --------
@@ -51,8 +56,16 @@ class DynamicSystem(Node):
 
     animation_excluded = {"dt": "the step of a simulation is fixed"}
 
-    def __init__(self, dt: float = 1.0 / 120.0, material: Material | None = None, **node_kwargs):
+    def __init__(self, dt: float = 1.0 / 120.0, material: Material | None = None, *,
+                 sphere_segments: int = 16, **node_kwargs):  # fmt: skip
         super().__init__(**node_kwargs)
+        if not isinstance(sphere_segments, int) or sphere_segments < 3:
+            raise ValidationError(
+                f"DynamicSystem.sphere_segments: expected an integer >= 3, got {sphere_segments!r}"
+            )
+        self._sphere_segments = sphere_segments
+        self._sphere = None
+        self._time = 0.0
         dt = as_finite_scalar(dt, "DynamicSystem.dt")
         if dt <= 0:
             raise ValidationError(f"DynamicSystem.dt: expected > 0 seconds, got {dt}")
@@ -70,6 +83,25 @@ class DynamicSystem(Node):
         self._seen_revisions: dict[int, int] = {}
 
     # -- properties ----------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """The scene time of the last evaluated frame (0 before any): what is drawn."""
+        return self._time
+
+    def evaluate_animation(self, time: float) -> None:
+        super().evaluate_animation(time)
+        self._time = float(time)
+
+    @property
+    def sphere_geometry(self):
+        """The unit sphere each particle is drawn with (scaled by its radius)."""
+        if self._sphere is None:
+            from luciole.geometry import sphere
+
+            n = self._sphere_segments
+            self._sphere = sphere(1.0, segments=n, rings=max(2, n // 2))
+        return self._sphere
+
     @property
     def dt(self) -> float:
         """Seconds per solver step (read-only)."""

@@ -23,6 +23,7 @@ from luciole.gl.context import (
 )
 from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
 from luciole.gl.debug_targets import SurfaceDataPass
+from luciole.gl.dynamics_batches import dynamics_batches
 from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_packing import LIGHT_TEXELS, light_kind
@@ -504,16 +505,19 @@ class Renderer:
                 material_program(material).bind(program, material, self)
                 previous = (program, material)
 
-        opaque = [batch for batch in frame.batches if not batch.transparent]
-        draws = self.surfaces.draw(opaque, program_for, before)
-        # points (luciole.gl.point_draws): opaque ones with the opaque surfaces, before the
+        # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
+        # points (luciole.gl.point_draws): opaque points with the opaque surfaces, before the
         # sky; translucent and additive ones after the transparent surfaces
-        points = plan_point_draws(frame.scene._visible_nodes(), frame.view)
+        nodes = list(frame.scene._visible_nodes())
+        spheres = dynamics_batches(nodes)
+        opaque = [batch for batch in frame.batches + spheres if not batch.transparent]
+        draws = self.surfaces.draw(opaque, program_for, before)
+        points = plan_point_draws(nodes, frame.view)
         draws += self.points.draw(points, "opaque", frame, self._target.draw)
         if isinstance(frame.background, CubeTexture):
             self.skybox.draw(frame.background, frame.view_projection, self._target.size)
             ctx.enable_only(moderngl.DEPTH_TEST)
-        transparent = [batch for batch in frame.batches if batch.transparent]
+        transparent = [batch for batch in frame.batches + spheres if batch.transparent]
         if transparent:
             # "over", premultiplied, back to front (batching's order), testing depth against
             # the opaque surfaces without writing it; a mesh drawn on both sides draws its
