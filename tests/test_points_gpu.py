@@ -184,3 +184,17 @@ def test_reassigned_arrays_are_uploaded_again(make_renderer):
     second = renderer.render(scene, ortho_camera())
     np.testing.assert_array_equal(second, reference(points, ortho_camera()))
     assert (first != second).any()
+
+
+def test_a_sprite_is_a_world_sized_upright_quad(make_renderer):
+    texels = np.zeros((1, 2, 4), np.uint8)
+    texels[0, 0] = (255, 0, 0, 255)
+    texels[0, 1] = (0, 0, 255, 255)
+    texture = lc.Texture(texels, filter="nearest", wrap="clamp_to_edge")
+    sprite = lc.Sprite(texture, size=(8, 4), translation=(0, 0, 0))
+    _, image = render(make_renderer, sprite)
+    red = (image == (255, 0, 0)).all(axis=2)
+    blue = (image == (0, 0, 255)).all(axis=2)
+    rows, cols = np.nonzero(red | blue)
+    assert (rows.min(), rows.max(), cols.min(), cols.max()) == (10, 13, 12, 19)  # 8 x 4 px
+    assert red[10:14, 12:16].all() and blue[10:14, 16:20].all()

@@ -33,6 +33,7 @@ from luciole.math.transforms import rotation, scaling, translation
 from luciole.notebook import SceneView, show
 from luciole.scene import (
     Camera,
+    Lines,
     Mesh,
     Node,
     OrthographicCamera,
@@ -40,6 +41,7 @@ from luciole.scene import (
     PerspectiveCamera,
     Points,
     Scene,
+    Sprite,
     Transform,
 )
 from luciole.shadow import Shadow
@@ -64,6 +66,7 @@ __all__ = [
     "Fog",
     "GltfScene",
     "Light",
+    "Lines",
     "LoadedScene",
     "LucioleError",
     "Material",
@@ -86,6 +89,7 @@ __all__ = [
     "ShaderError",
     "Shadow",
     "SpotLight",
+    "Sprite",
     "Texture",
     "ToonMaterial",
     "Track",

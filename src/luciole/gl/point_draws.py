@@ -16,6 +16,7 @@ import numpy as np
 
 from luciole.scene.emitter import ParticleEmitter
 from luciole.scene.points import Points
+from luciole.scene.sprite import Sprite
 
 PHASES = ("opaque", "blended", "additive")
 _IDENTITY = np.eye(4)
@@ -32,6 +33,7 @@ class PointDraw:
     sizes: np.ndarray  # (N,) float32
     phase: str
     opacity: float = 1.0  # multiplies every alpha (an emitter's is in its colours)
+    aspect: float = 1.0  # width / height of each quad (a Sprite's; points are square)
     #: (id, version) when the arrays are the source's own, unsorted (kept on the GPU), else None
     content: tuple | None = None
 
@@ -53,7 +55,7 @@ def back_to_front(positions: np.ndarray, model_view: np.ndarray) -> np.ndarray:
 
 
 def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
-    """The :class:`PointDraw` of every visible Points node and emitter in ``nodes``."""
+    """The :class:`PointDraw` of every visible Points node, emitter and Sprite in ``nodes``."""
     draws = []
     for node in nodes:
         if isinstance(node, Points):
@@ -61,7 +63,7 @@ def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
                 continue
             draw = PointDraw(node, node.world_matrix, node._positions, node._colors,
                              node._sizes, point_phase(node), node.opacity,
-                             (id(node), node.version))  # fmt: skip
+                             content=(id(node), node.version))  # fmt: skip
         elif isinstance(node, ParticleEmitter):
             frame = node.frame_at(node.time)
             if frame.count == 0:
@@ -69,6 +71,12 @@ def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
             draw = PointDraw(node, _IDENTITY, frame.positions.astype(np.float32),
                              frame.colors.astype(np.float32), frame.sizes.astype(np.float32),
                              point_phase(node))  # fmt: skip
+        elif isinstance(node, Sprite):
+            width, height = node.size
+            colour = np.append(node.color, 1.0).astype(np.float32)[None]
+            draw = PointDraw(node, node.world_matrix, np.zeros((1, 3), np.float32), colour,
+                             np.array([height], np.float32), point_phase(node), node.opacity,
+                             aspect=float(width / height))  # fmt: skip
         else:
             continue
         if node.resolved_sort == "back_to_front" and draw.count > 1:

@@ -30,6 +30,7 @@ from luciole.gl.light_packing import LIGHT_TEXELS, light_kind
 from luciole.gl.light_store import LightStore
 from luciole.gl.material_programs import material_program
 from luciole.gl.passes.chain import EffectChain
+from luciole.gl.passes.lines import LinesPass
 from luciole.gl.passes.plan import chain_settings
 from luciole.gl.passes.points import PointsPass
 from luciole.gl.passes.shadow_maps import ShadowMaps
@@ -142,6 +143,7 @@ class Renderer:
         self.ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)  # filter across cube edges
         self.skybox = Skybox(self.ctx, self.programs, self.cube_textures)
         self.points = PointsPass(self.ctx, self.programs, self.textures)
+        self.lines = LinesPass(self.ctx, self.programs)
         self.frame_environment = None  # scene.environment of the frame being drawn
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
@@ -222,6 +224,7 @@ class Renderer:
                 self.cube_textures.release()
                 self.skybox.release()
                 self.points.release()
+                self.lines.release()
                 self.effect_chain.release()
                 self.programs.release()
                 self.lights.release()
@@ -447,6 +450,7 @@ class Renderer:
         self.stats["effects"] = plan.stages
         self.surfaces.end_frame()
         self.points.end_frame()
+        self.lines.end_frame()
         self.shadows.end_frame()
         self.effect_chain.collect_garbage()
         return frame
@@ -514,6 +518,7 @@ class Renderer:
         draws = self.surfaces.draw(opaque, program_for, before)
         points = plan_point_draws(nodes, frame.view)
         draws += self.points.draw(points, "opaque", frame, self._target.draw)
+        draws += self.lines.draw(nodes, frame)
         if isinstance(frame.background, CubeTexture):
             self.skybox.draw(frame.background, frame.view_projection, self._target.size)
             ctx.enable_only(moderngl.DEPTH_TEST)

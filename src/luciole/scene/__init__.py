@@ -2,14 +2,17 @@
 
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.emitter import ParticleEmitter
+from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
 from luciole.scene.points import Points
 from luciole.scene.scene import Scene
+from luciole.scene.sprite import Sprite
 from luciole.scene.transform import Transform
 
 __all__ = [
     "Camera",
+    "Lines",
     "Mesh",
     "Node",
     "OrthographicCamera",
@@ -17,5 +20,6 @@ __all__ = [
     "PerspectiveCamera",
     "Points",
     "Scene",
+    "Sprite",
     "Transform",
 ]

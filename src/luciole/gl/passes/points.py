@@ -102,7 +102,7 @@ class PointsPass:
     def _draw_one(self, draw: PointDraw, phase, view_projection, viewport, world_to_pixels):
         style = draw.source
         world = style.size_space == "world"
-        quads = world or float(draw.sizes.max()) > self.max_point_size
+        quads = world or draw.aspect != 1.0 or float(draw.sizes.max()) > self.max_point_size
         defines = {}
         if quads:
             defines["POINT_QUADS"] = 1
@@ -121,6 +121,7 @@ class PointsPass:
         program["u_model_view_projection"].write(matrix_bytes(mvp))
         set_uniform(program, "u_viewport", (float(viewport[0]), float(viewport[1])))
         set_uniform(program, "u_world_to_pixels", world_to_pixels)
+        set_uniform(program, "u_aspect", float(draw.aspect))
         set_uniform(program, "u_opacity", float(draw.opacity))
         if style.sprite is not None:
             self.textures.use(style.sprite, SPRITE_UNIT)

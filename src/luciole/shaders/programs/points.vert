@@ -6,6 +6,9 @@
 
 uniform mat4 u_model_view_projection;  // local -> clip
 uniform vec2 u_viewport;               // pixels
+#ifdef POINT_QUADS
+uniform float u_aspect;  // quad width / height: 1 for points, a Sprite's own
+#endif
 
 in vec3 a_position;  // local space
 in vec4 a_color;     // linear RGBA
@@ -24,7 +27,7 @@ void main() {
     // strip order (0, 0), (1, 0), (0, 1), (1, 1); y up in the window, down in point coords
     vec2 corner = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1));
     v_point_coord = vec2(corner.x, 1.0 - corner.y);
-    clip.xy += (corner - 0.5) * diameter * (2.0 / u_viewport) * clip.w;
+    clip.xy += (corner - 0.5) * vec2(diameter * u_aspect, diameter) * (2.0 / u_viewport) * clip.w;
 #else
     gl_PointSize = diameter;
 #endif

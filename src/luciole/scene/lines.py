@@ -1,0 +1,101 @@
+"""Lines: polylines or segment lists with a width in pixels (drawn as screen-space quads)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.errors import ValidationError
+from luciole.scene.node import Node
+from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.points import as_point_colours, as_positions
+from luciole.validated import scalar_property
+
+
+class Lines(Node):
+    """A node drawing lines through ``points``, unlit, ``width`` pixels wide.
+
+    Each segment from ``a`` to ``b`` covers the pixels whose centres lie within ``width / 2``
+    of the projected segment, measured across it, and between its ends (a rectangle: no caps,
+    so thick polylines show notches at sharp corners). Colours are interpolated along each
+    segment. Core profiles cap ``glLineWidth`` at 1, so every segment is two triangles.
+
+    Parameters
+    ----------
+    points : (N, 3) numbers
+        Local-space points.
+    colors : None, one RGB, or (N, 3) / (N, 4) per point
+        Linear RGB (alpha ignored); None: white.
+    width : float > 0, default 1
+        Pixels.
+    segments : bool, default False
+        False: one polyline through the points in order (N - 1 segments); True: the pairs
+        ``(points[0], points[1]), (points[2], points[3]), ...`` (N even).
+
+    Segment ends behind the camera are not clipped: keep lines in front of the near plane.
+    """
+
+    animation_excluded = {
+        "points": "per-point arrays are assigned, not keyed",
+        "colors": "per-point arrays are assigned, not keyed",
+        "object_id": "an object id is a label, not a quantity",
+    }
+
+    width = scalar_property("width", "Line width in pixels (> 0).", minimum=0,
+                            exclusive_minimum=True)  # fmt: skip
+
+    def __init__(self, points, colors=None, width: float = 1.0, *, segments: bool = False,
+                 object_id: int | None = None, **node_kwargs):  # fmt: skip
+        super().__init__(**node_kwargs)
+        self._segments = bool(segments)
+        self.version = 0
+        self.points = points
+        self.colors = colors
+        self.width = width
+        self._object_id = next_object_id() if object_id is None else check_object_id(
+            object_id, "Lines.object_id")  # fmt: skip
+
+    @property
+    def segments(self) -> bool:
+        return self._segments
+
+    @property
+    def points(self) -> np.ndarray:
+        view = self._points.view()
+        view.flags.writeable = False
+        return view
+
+    @points.setter
+    def points(self, value) -> None:
+        points = as_positions(value, "Lines.points")
+        if self._segments and len(points) % 2:
+            raise ValidationError(
+                f"Lines.points: segments=True takes pairs of points, got {len(points)} points"
+            )
+        self._points = points
+        if getattr(self, "_colors", None) is not None and len(self._colors) != len(points):
+            self._colors = np.repeat(self._colors[:1], len(points), axis=0)
+        self.version += 1
+
+    @property
+    def colors(self) -> np.ndarray:
+        view = self._colors.view()
+        view.flags.writeable = False
+        return view
+
+    @colors.setter
+    def colors(self, value) -> None:
+        self._colors = as_point_colours(value, len(self._points), "Lines.colors")
+        self.version += 1
+
+    @property
+    def object_id(self) -> int:
+        return self._object_id
+
+    def segment_ends(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(starts, ends)``: index arrays of each segment's two points."""
+        n = len(self._points)
+        if self._segments:
+            first = np.arange(0, n - 1, 2)
+            return first, first + 1
+        first = np.arange(max(n - 1, 0))
+        return first, first + 1
