@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import luciole as lc
 from luciole.dynamics import (
     ControlledForce,
     Damping,
@@ -242,3 +243,29 @@ def test_a_spring_to_a_missing_particle_is_named():
     system.add_force(Spring(0, 5, 1.0))
     with pytest.raises(ValidationError, match="outside 0..0"):
         system.positions_at(1.0)
+
+
+def test_the_viewer_arrows_steer_and_f5_forgets_the_steering():
+    from luciole.viewer import steering
+
+    scene = lc.Scene()
+    system = DynamicSystem(dt=0.01)
+    system.add_particle((0, 0, 0))
+    push = ControlledForce(strength=3.0)
+    system.add_force(push)
+    scene.add(system)
+    forces = steering.controlled_forces(scene)
+    assert forces == [push]
+    steering.steer(forces, 0.2, {"right", "w"})
+    steering.steer(forces, 0.3, {"right"})  # unchanged: nothing recorded
+    steering.steer(forces, 0.5, {"right", "up"})
+    steering.steer(forces, 0.7, set())
+    assert push.force_at(0.1).tolist() == [0, 0, 0]
+    assert push.force_at(0.4).tolist() == [3, 0, 0]
+    assert push.force_at(0.6).tolist() == [3, 3, 0]
+    assert push.force_at(0.8).tolist() == [0, 0, 0]
+    moved = system.positions_at(1.0)
+    assert moved[0, 0] > 0 and moved[0, 1] > 0
+    steering.restart(forces)
+    assert push.force_at(0.6).tolist() == [0, 0, 0]
+    assert system.positions_at(1.0).tolist() == [[0.0, 0.0, 0.0]]

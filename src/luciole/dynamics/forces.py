@@ -157,9 +157,15 @@ class ControlledForce(Force):
         The particles pushed (None: all).
     force : 3 numbers, default (0, 0, 0)
         The force from time 0, in newtons (the system's local space).
+    strength : float >= 0, default 1
+        Newtons per unit of :meth:`steer`'s direction (the viewer's arrow keys steer with
+        directions of length 1: left/right along -x/+x, up/down along +y/-y).
     """
 
-    def __init__(self, particles=None, force=(0.0, 0.0, 0.0)):
+    def __init__(self, particles=None, force=(0.0, 0.0, 0.0), strength: float = 1.0):
+        self.strength = as_finite_scalar(strength, "ControlledForce.strength")
+        if self.strength < 0:
+            raise ValidationError(f"ControlledForce.strength: expected >= 0, got {self.strength}")
         self.particles = None if particles is None else np.atleast_1d(
             np.asarray(particles, dtype=np.int64))  # fmt: skip
         self._times: list[float] = [0.0]
@@ -178,6 +184,18 @@ class ControlledForce(Force):
             self._times.append(time)
             self._values.append(value)
         self._changes.append((len(self._changes) + 1, time))
+
+    def steer(self, time: float, direction) -> None:
+        """From ``time`` on, push with ``strength * direction`` (recorded only if it changes)."""
+        value = self.strength * as_finite_vector(direction, 3, "ControlledForce.steer direction")
+        if not np.array_equal(value, self.force_at(time)):
+            self.set(time, value)
+
+    def clear(self) -> None:
+        """Forget every change since time 0 (the viewer's F5 restart): the initial force only."""
+        if len(self._times) > 1:
+            del self._times[1:], self._values[1:]
+            self._changes.append((len(self._changes) + 1, 0.0))
 
     def force_at(self, time: float) -> np.ndarray:
         """The force applied at ``time`` (newtons)."""

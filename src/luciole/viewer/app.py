@@ -21,6 +21,7 @@ from luciole.animation import animation_duration, evaluate_scene
 from luciole.errors import LucioleError, ShaderError
 from luciole.scene.camera import Camera, PerspectiveCamera
 from luciole.scene.framing import scene_bounds
+from luciole.viewer import steering
 from luciole.viewer.controllers import make_controller, pose_from_camera
 from luciole.viewer.gizmos import light_gizmos
 from luciole.viewer.state import (
@@ -112,6 +113,7 @@ class ViewerApp:
         self.source_camera = source or PerspectiveCamera(position=(0.0, 0.0, 5.0))
         self.centre, self.radius = scene_bounds(scene)
         self.state = replace(self.state, duration=animation_duration(scene) or None)
+        self.controlled = steering.controlled_forces(scene)  # what the arrow keys steer
         if not self.user_camera:
             self._evaluate()
             self.view_camera = mirror_camera(self.source_camera, getattr(self, "view_camera", None))
@@ -217,7 +219,11 @@ class ViewerApp:
 
     def press(self, key: str, modifiers=()) -> None:
         """Act on one key press, as the keyboard would (used by tests too)."""
+        if self.controlled and key in steering.STEER_KEYS:
+            return  # held arrows steer the scene's ControlledForce (see frame)
         result = handle_key(self.state, key, modifiers)
+        if key == "f5":  # restart: the time at 0 and the simulation's steering forgotten
+            steering.restart(self.controlled)
         self._apply_state(result.state)
         for command in result.commands:
             if command is Command.SCREENSHOT:
@@ -303,6 +309,8 @@ class ViewerApp:
             else:
                 self.reload_shaders()
         self.state = advance(self.state, dt)
+        if self.controlled:
+            steering.steer(self.controlled, self.state.time, self._held)
         movement = movement_from_keys(self._held, ("shift",) if self._shift else ())
         if not movement.is_still:
             self.controller.update(dt, movement)
