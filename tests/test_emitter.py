@@ -131,3 +131,42 @@ def test_emitter_style_defaults_and_errors():
         lc.ParticleEmitter(1.0, 1.0, blending="screen")
     with pytest.raises(ValidationError, match="seed"):
         lc.ParticleEmitter(1.0, 1.0, seed=1.5)
+
+
+def test_emitter_lights_follow_and_fade_with_their_particles():
+    emitter = lc.ParticleEmitter(5.0, 2.0, velocity=(0, 1, 0), spread=90, opacity_end=0.0,
+                                 max_particles=8, seed=2)  # fmt: skip
+    group = lc.Node(translation=(1, 0, 0))
+    lights = lc.EmitterLights(emitter, diffuse=2.0)
+    group.add(lights)
+    scene = lc.Scene()
+    scene.add(emitter, group)
+    assert len(lights.lights) == emitter.capacity == 8
+    lc.evaluate_scene(scene, 3.1)
+    frame = emitter.frame_at(3.1)
+    on = [light for light in lights.lights if light.enabled]
+    assert len(on) == frame.count == 8
+    for row, k in enumerate(frame.ids):
+        light = lights.lights[k % 8]
+        np.testing.assert_allclose(light.world_position, frame.positions[row])
+        np.testing.assert_allclose(light.diffuse, 2.0 * frame.colors[row, 3])
+    lc.evaluate_scene(scene, 0.05)
+    assert sum(light.enabled for light in lights.lights) == 1
+    with pytest.raises(ValidationError, match="max_particles <= 256"):
+        lc.EmitterLights(lc.ParticleEmitter(1000.0, 1.0))
+
+
+def test_spring_lines_follow_the_particles():
+    from luciole import dynamics
+
+    system = dynamics.DynamicSystem(dt=0.01)
+    system.add_particles([(0, 0, 0), (1, 0, 0), (2, 0, 0)], fixed=[True, False, False])
+    system.add_force(dynamics.Spring([0, 1], [1, 2], 20.0))
+    system.add_force(dynamics.Gravity())
+    lines = dynamics.SpringLines(system)
+    system.add(lines)
+    scene = lc.Scene()
+    scene.add(system)
+    lc.evaluate_scene(scene, 0.7)
+    x = system.positions_at(0.7)
+    np.testing.assert_allclose(lines.points, x[[0, 1, 1, 2]].astype(np.float32))

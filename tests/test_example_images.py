@@ -34,6 +34,10 @@ CASES = {
     "gltf_orrery.py": 1.0,  # assets/orrery.glb, mid-animation
     "skybox_monkey.py": 1.0,
     "normal_mapped_floor.py": 0.6,
+    "particles_fountain.py": 2.0,
+    "spring_net.py": 2.0,
+    "bouncing_balls.py": 1.5,
+    "fireflies.py": 6.0,
 }
 
 

@@ -33,6 +33,7 @@ from luciole.math.transforms import rotation, scaling, translation
 from luciole.notebook import SceneView, show
 from luciole.scene import (
     Camera,
+    EmitterLights,
     Lines,
     Mesh,
     Node,
@@ -62,6 +63,7 @@ __all__ = [
     "ContextError",
     "CubeTexture",
     "DirectionalLight",
+    "EmitterLights",
     "FarmError",
     "Fog",
     "GltfScene",

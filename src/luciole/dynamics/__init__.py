@@ -6,6 +6,7 @@
 from luciole.dynamics.bake import DynamicsBake
 from luciole.dynamics.collisions import Collision, ParticleCollision, PlaneCollision
 from luciole.dynamics.forces import ControlledForce, Damping, Force, Gravity, Spring
+from luciole.dynamics.spring_lines import SpringLines
 from luciole.dynamics.system import DynamicSystem
 
 __all__ = [
@@ -19,4 +20,5 @@ __all__ = [
     "ParticleCollision",
     "PlaneCollision",
     "Spring",
+    "SpringLines",
 ]

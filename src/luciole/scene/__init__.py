@@ -2,6 +2,7 @@
 
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.emitter import ParticleEmitter
+from luciole.scene.emitter_lights import EmitterLights
 from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
@@ -12,6 +13,7 @@ from luciole.scene.transform import Transform
 
 __all__ = [
     "Camera",
+    "EmitterLights",
     "Lines",
     "Mesh",
     "Node",
