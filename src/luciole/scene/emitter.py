@@ -193,12 +193,16 @@ class ParticleEmitter(Node, PointStyle):
                                          uniforms(seed, k, 0), uniforms(seed, k, 1))  # fmt: skip
             speeds = speed * (1.0 + self.speed_spread * (2.0 * uniforms(seed, k, 2) - 1.0))
             local_v = directions * speeds[:, None]
-            rot = poses[:, :3, :3]
-            rot = rot / np.linalg.norm(rot, axis=1, keepdims=True)  # columns: drop the scale
-            v = np.einsum("kij,kj->ki", rot, local_v)
+            if poses.ndim == 2:  # a still emitter: one rotation for all
+                rot = poses[:3, :3] / np.linalg.norm(poses[:3, :3], axis=0)
+                v = local_v @ rot.T
+            else:
+                rot = poses[:, :3, :3]
+                rot = rot / np.linalg.norm(rot, axis=1, keepdims=True)  # columns: no scale
+                v = np.einsum("kij,kj->ki", rot, local_v)
         else:
             v = np.zeros((len(k), 3))
-        p0 = poses[:, :3, 3].copy()
+        p0 = np.broadcast_to(poses[..., :3, 3], (len(k), 3)).copy()
         if self.emit_radius > 0:
             p0 += ball_offsets(self.emit_radius, uniforms(seed, k, 3), uniforms(seed, k, 4),
                                uniforms(seed, k, 5))  # fmt: skip
@@ -214,7 +218,8 @@ class ParticleEmitter(Node, PointStyle):
                             colors)  # fmt: skip
 
     def _birth_poses(self, k: np.ndarray, births: np.ndarray) -> np.ndarray:
-        """(M, 4, 4) world matrices of the emitter at each birth time (memoized per k)."""
+        """(M, 4, 4) world matrices of the emitter at each birth time (memoized per k), or
+        its one (4, 4) world matrix when no transform of its chain is animated."""
         chain = []
         node = self
         while node is not None:
@@ -222,7 +227,7 @@ class ParticleEmitter(Node, PointStyle):
             node = node.parent
         tracks = [[n.track(name) for name in _TRS] for n in chain]
         if not any(t is not None for row in tracks for t in row):
-            return np.broadcast_to(self.world_matrix, (len(k), 4, 4))
+            return self.world_matrix
         key = tuple((id(t), len(t), t.interpolation, t.loop) if t is not None else None
                     for row in tracks for t in row)  # fmt: skip
         memo = self._poses
