@@ -38,6 +38,8 @@ class DynamicSystem(Node):
     sphere_segments : int >= 3, default 16
         Segments around each drawn sphere (half as many rings).
 
+    Notes
+    -----
     A render at time ``t`` (``render(..., time=t)``, videos, the viewer) draws the particles
     at ``positions_at(t)``; without a time, at the last time evaluated (0 at first).
 

@@ -68,6 +68,8 @@ class ParticleEmitter(Node, PointStyle):
     size_space, shape, sprite, blending, sort, soft
         As :class:`~luciole.Points`.
 
+    Notes
+    -----
     Animated properties (``color``, ``velocity``, ``gravity``, ...) apply to every live
     particle with their value at the frame's time; ``rate``, ``lifetime``, ``seed``,
     ``max_particles`` and ``start`` define which particles exist and are not animatable.

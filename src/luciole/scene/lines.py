@@ -31,6 +31,8 @@ class Lines(Node):
         False: one polyline through the points in order (N - 1 segments); True: the pairs
         ``(points[0], points[1]), (points[2], points[3]), ...`` (N even).
 
+    Notes
+    -----
     Segment ends behind the camera are not clipped: keep lines in front of the near plane.
     """
 

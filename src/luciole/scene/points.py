@@ -87,8 +87,10 @@ class Points(Node, PointStyle):
     size_space, shape, sprite, opacity, blending, sort, soft
         See :class:`~luciole.scene.point_style.PointStyle`.
     object_id : int, optional
-        The number the points write into the ``id`` output.
+        A label for the points (the ``id`` output does not draw points yet).
 
+    Notes
+    -----
     Assigning ``positions``, ``colors`` or ``sizes`` uploads them again (their ``version``
     grows).
     """

@@ -57,6 +57,16 @@ FIXED_LOCATIONS = {"a_position": 0, "a_normal": 1, "a_smooth_normal": 1, "a_uv":
                    "i_model": 3, "i_normal_matrix": 7, "i_item": 10}  # fmt: skip
 
 
+def _not_in_the_page() -> tuple:
+    from luciole.dynamics import DynamicSystem
+    from luciole.scene import Lines, ParticleEmitter, Points, Sprite
+
+    return (Points, ParticleEmitter, Sprite, Lines, DynamicSystem)
+
+
+_NOT_IN_THE_PAGE = _not_in_the_page()
+
+
 def blob(array: np.ndarray) -> str:
     """Little-endian bytes of ``array``, zlib-compressed, base64 (the page inflates them)."""
     data = np.ascontiguousarray(array)
@@ -182,9 +192,12 @@ class SceneExporter:
         return record
 
     def check_unsupported(self, obj, label: str) -> None:
-        """Report what of ``obj`` the page does not draw: shadows cast by a light."""
+        """Report what of ``obj`` the page does not draw: shadows cast by a light; points,
+        sprites, lines, emitters and dynamic systems."""
         if isinstance(obj, Light) and getattr(obj, "cast_shadow", False) is True:
             self.warn(f"{label}: its shadows (cast_shadow=True) are not drawn in the page yet")
+        if isinstance(obj, _NOT_IN_THE_PAGE):
+            self.warn(f"{label}: {type(obj).__name__} nodes are not drawn in the page yet")
 
     # -- resources ---------------------------------------------------------------------------
     def geometry(self, geometry, attributes=("a_position", "a_normal", "a_uv")) -> int:
