@@ -198,3 +198,26 @@ def test_a_sprite_is_a_world_sized_upright_quad(make_renderer):
     rows, cols = np.nonzero(red | blue)
     assert (rows.min(), rows.max(), cols.min(), cols.max()) == (10, 13, 12, 19)  # 8 x 4 px
     assert red[10:14, 12:16].all() and blue[10:14, 16:20].all()
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_soft_points_fade_near_the_surface_behind_them(make_renderer, samples):
+    from luciole.reference.points import soft_fade
+
+    wall = lc.Mesh(lc.geometry.plane(40, 40), lc.PhongMaterial(ambient=0, diffuse=0,
+                                                              specular=0))  # fmt: skip
+    wall.rotation = lc.math.quaternion.quat_from_axis_angle((1, 0, 0), 90)  # facing +z at z = 0
+    gaps = [0.1, 0.25, 0.4, 1.0]  # the wall is at z = 0, the camera at z = 10
+    points = lc.Points([(-9.5 + 6 * k, 0.5, g) for k, g in enumerate(gaps)], colors=(1, 1, 1),
+                       sizes=3, blending="additive", soft=0.5)  # fmt: skip
+    _, image = render(make_renderer, wall, points, samples=samples)
+    centres = image[11, [6 + 6 * k for k in range(4)], 0]
+    expected = np.round(soft_fade(np.zeros(4), -np.array(gaps), 0.5) * 255)
+    np.testing.assert_allclose(centres, expected, atol=2)
+    hard = render(
+        make_renderer,
+        wall,
+        lc.Points(points.positions, points.colors, 3, blending="additive"),
+        samples=samples,
+    )[1]
+    assert (hard[11, [6 + 6 * k for k in range(4)], 0] == 255).all()

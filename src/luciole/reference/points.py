@@ -68,3 +68,8 @@ def draw_points(image, xy, diameters, colors, *, shape="square", blending="opaqu
             image[mask] = blend_additive(image[mask], rgb, alpha)
         image[mask] = np.round(image[mask] * 255.0) / 255.0
     return image
+
+
+def soft_fade(surface_depth, point_depth, soft: float):
+    """The soft-particle alpha factor: ``clamp((surface - point) / soft, 0, 1)`` (view depths)."""
+    return np.clip((np.asarray(surface_depth) - np.asarray(point_depth)) / soft, 0.0, 1.0)

@@ -34,8 +34,9 @@ class PointStyle:
     written when opaque) or ``"additive"`` (``dst + alpha * src``, depth tested, never
     written: fire, sparks, glow). ``sort``: ``"back_to_front"``, ``"none"``, or ``None``
     (back to front for normal blending when a point can be translucent). ``soft`` >= 0
-    (world units): points fade as ``clamp((d_surface - d_point) / soft, 0, 1)`` near the
-    surface behind them (0: off).
+    (world units): translucent and additive points fade as
+    ``clamp((z_surface - z_point) / soft, 0, 1)`` (view depths) near the surface behind
+    them (0: off; the depth drawn before them is copied once per frame for it).
     """
 
     size_space = validated_property("size_space", _choice(SIZE_SPACES), "'screen' or 'world'.")

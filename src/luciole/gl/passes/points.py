@@ -12,7 +12,8 @@ from luciole.gl.programs import ProgramCache
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 
-SPRITE_UNIT = 13  # a unit no surface program uses
+SPRITE_UNIT = 13  # units no surface program uses
+DEPTH_UNIT = 14
 _RECORD = np.dtype([("position", "f4", 3), ("color", "f4", 4), ("size", "f4")])
 _LAYOUT = ("3f 4f 1f", "a_position", "a_color", "a_size")
 
@@ -76,6 +77,7 @@ class PointsPass:
         self.max_point_size = float(ctx.info.get("GL_POINT_SIZE_RANGE", (1.0, 1.0))[1])
         self._buffers: dict[int, _PointBuffer] = {}
         self._seen: set[int] = set()
+        self._depth_copy: tuple | None = None  # (size, texture, framebuffer) for soft points
 
     def draw(self, draws: list[PointDraw], phase: str, frame,
              target: moderngl.Framebuffer) -> int:  # fmt: skip
@@ -93,13 +95,43 @@ class PointsPass:
         viewport = target.size
         view_projection = frame.view_projection
         world_to_pixels = float(frame.projection[1, 1]) * viewport[1] / 2.0
+        soft = phase != "opaque" and any(d.source.soft > 0 for d in chosen)
+        if soft:
+            self._copy_depth(target)
         for draw in chosen:
-            self._draw_one(draw, phase, view_projection, viewport, world_to_pixels)
+            program = self._draw_one(
+                draw,
+                phase,
+                view_projection,
+                viewport,
+                world_to_pixels,
+                frame if soft and draw.source.soft > 0 else None,
+            )
         target.depth_mask = True
         ctx.enable_only(moderngl.DEPTH_TEST)
         return len(chosen)
 
-    def _draw_one(self, draw: PointDraw, phase, view_projection, viewport, world_to_pixels):
+    def _copy_depth(self, target: moderngl.Framebuffer) -> None:
+        """Copy the depth drawn so far (resolved from MSAA) for soft points to sample."""
+        size = target.size
+        if self._depth_copy is None or self._depth_copy[0] != size:
+            self.release_depth_copy()
+            texture = self.ctx.depth_texture(size)
+            texture.compare_func = ""
+            colour = self.ctx.renderbuffer(size, 4)  # the blit copies colour too: a sink
+            framebuffer = self.ctx.framebuffer([colour], texture)
+            self._depth_copy = (size, texture, framebuffer, colour)
+        self.ctx.copy_framebuffer(self._depth_copy[2], target)
+        target.use()
+
+    def release_depth_copy(self) -> None:
+        if self._depth_copy is not None:
+            for resource in self._depth_copy[:0:-1]:
+                resource.release()
+            self._depth_copy = None
+
+    def _draw_one(self, draw: PointDraw, phase, view_projection, viewport, world_to_pixels,
+                  soft_frame=None):  # fmt: skip
         style = draw.source
         world = style.size_space == "world"
         quads = world or draw.aspect != 1.0 or float(draw.sizes.max()) > self.max_point_size
@@ -116,7 +148,16 @@ class PointsPass:
             defines["BLENDED"] = 1
         elif phase == "additive":
             defines["ADDITIVE"] = 1
+        if soft_frame is not None:
+            defines["SOFT"] = 1
         program = self.programs.get("points.vert", "points.frag", defines)
+        if soft_frame is not None:
+            self._depth_copy[1].use(DEPTH_UNIT)
+            set_uniform(program, "u_scene_depth", DEPTH_UNIT)
+            set_uniform(program, "u_soft", float(style.soft))
+            set_uniform(program, "u_camera_near", float(soft_frame.camera.near))
+            set_uniform(program, "u_camera_far", float(soft_frame.camera.far))
+            set_uniform(program, "u_perspective", bool(soft_frame.projection[3, 3] == 0.0))
         mvp = np.asarray(view_projection, np.float64) @ draw.model
         program["u_model_view_projection"].write(matrix_bytes(mvp))
         set_uniform(program, "u_viewport", (float(viewport[0]), float(viewport[1])))
@@ -139,6 +180,7 @@ class PointsPass:
             vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=draw.count)
         else:
             vao.render(moderngl.POINTS, vertices=draw.count)
+        return program
 
     def end_frame(self) -> None:
         """Release the buffers of sources not drawn this frame."""
@@ -147,6 +189,7 @@ class PointsPass:
         self._seen = set()
 
     def release(self) -> None:
+        self.release_depth_copy()
         for entry in self._buffers.values():
             entry.release()
         self._buffers.clear()

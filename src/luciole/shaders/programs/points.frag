@@ -3,6 +3,15 @@
 // written opaque, premultiplied for "over" (BLENDED) or premultiplied and added (ADDITIVE:
 // blend ONE, ONE; alpha 0 leaves the target's alpha alone).
 #include "point_shape"
+#ifdef SOFT
+#include "linear_depth"
+uniform sampler2D u_scene_depth;  // a copy of the depth of what was drawn before
+uniform float u_soft;             // fade distance, scene units (> 0)
+uniform float u_camera_near;
+uniform float u_camera_far;
+uniform bool u_perspective;
+uniform vec2 u_viewport;
+#endif
 
 uniform float u_opacity;
 #ifdef SPRITE
@@ -31,6 +40,13 @@ void main() {
 #endif
     vec3 rgb = clamp(color.rgb, 0.0, 1.0);
     float alpha = color.a * u_opacity;
+#ifdef SOFT
+    // soft particles: fade with the view-depth gap to the surface behind the fragment
+    float behind = texture(u_scene_depth, gl_FragCoord.xy / u_viewport).r;
+    float gap = linearize_depth(behind, u_camera_near, u_camera_far, u_perspective)
+              - linearize_depth(gl_FragCoord.z, u_camera_near, u_camera_far, u_perspective);
+    alpha *= clamp(gap / u_soft, 0.0, 1.0);
+#endif
 #if defined(ADDITIVE)
     f_color = vec4(rgb * alpha, 0.0);
 #elif defined(BLENDED)
