@@ -99,14 +99,8 @@ class PointsPass:
         if soft:
             self._copy_depth(target)
         for draw in chosen:
-            program = self._draw_one(
-                draw,
-                phase,
-                view_projection,
-                viewport,
-                world_to_pixels,
-                frame if soft and draw.source.soft > 0 else None,
-            )
+            soft_frame = frame if soft and draw.source.soft > 0 else None
+            self._draw_one(draw, phase, view_projection, viewport, world_to_pixels, soft_frame)
         target.depth_mask = True
         ctx.enable_only(moderngl.DEPTH_TEST)
         return len(chosen)
@@ -180,7 +174,6 @@ class PointsPass:
             vao.render(moderngl.TRIANGLE_STRIP, vertices=4, instances=draw.count)
         else:
             vao.render(moderngl.POINTS, vertices=draw.count)
-        return program
 
     def end_frame(self) -> None:
         """Release the buffers of sources not drawn this frame."""
