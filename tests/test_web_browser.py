@@ -112,7 +112,18 @@ TIMES = {
     "practical6.toml": (0.0,),
 }
 #: Examples the page does not draw as luciole render does yet, and why.
-NOT_IN_THE_PAGE: dict[str, str] = {}
+NOT_IN_THE_PAGE: dict[str, str] = {
+    "spring_net.py": "the page does not draw dynamic systems or lines yet",
+    "bouncing_balls.py": "the page does not draw dynamic systems yet",
+    "fireflies.py": "the page does not move EmitterLights' lights yet",
+}
+#: Examples compared with another tolerance, and why.
+TOLERANCE_FOR = {
+    # hundreds of 2-4 px sparks are nearly all edge pixels, whose 4x MSAA coverage differs
+    # between SwiftShader and llvmpipe; the closed form itself is compared number for number
+    # (test_the_page_evaluates_the_emitters_closed_form_as_luciole_does)
+    "particles_fountain.py": {"tolerance": 8, "fraction": 0.98, "mean": 1.5},
+}
 EXAMPLE_FRAMES = [
     pytest.param(
         path.name,
@@ -140,7 +151,8 @@ def test_still_frame_matches_luciole_render(browser, tmp_path, example, time):
     finally:
         page.close()
     name = f"web_{Path(example).stem}_{time:g}"
-    assert_images_close(name, actual, desktop_image(example, time), **TOLERANCE)
+    tolerance = TOLERANCE_FOR.get(example, TOLERANCE)
+    assert_images_close(name, actual, desktop_image(example, time), **tolerance)
 
 
 def _surfaces_scene():
@@ -340,3 +352,95 @@ def test_time_slider_changes_an_animated_scene(browser, tmp_path):
         page.close()
     assert 0.5 < shown < 2.0  # about 0.3 of the 4 s loop
     assert np.abs(after.astype(int) - before).mean() > 1.0
+
+
+def _points_scene():
+    """Points of every style, a sprite and an emitter, centred on pixel centres."""
+    scene = lc.Scene(background=(0.1, 0.1, 0.15))
+    scene.add(lc.Mesh(lc.geometry.box(30, 2, 1), lc.PhongMaterial(ambient=0.4, diffuse=0,
+                                                                 specular=0)))  # fmt: skip
+    scene.add(lc.Points([(-60.5, 20.5, 2), (-40, 20, 2), (-20.5, 20.5, -2)], sizes=[5, 6, 9],
+                        colors=[(1, 0.5, 0), (0, 1, 0.25), (0.25, 0.5, 1)]))  # fmt: skip
+    scene.add(lc.Points([(0.5, 20.5, 2), (20, 20, 2)], sizes=[9, 10], shape="circle",
+                        colors=(1, 0.9, 0.2)))  # fmt: skip
+    scene.add(lc.Points([(40.5, 20.5, 0), (42.5, 22.5, 1)], sizes=7, colors=[
+        (1, 0, 0, 0.6), (0, 0, 1, 0.6)]))  # fmt: skip
+    scene.add(lc.Points([(-50.5, -20.5, 0), (-48.5, -18.5, 1)], sizes=5, blending="additive",
+                        colors=[(0.5, 0.2, 0.0), (0.2, 0.5, 0.25)]))  # fmt: skip
+    scene.add(lc.Points([(-20.5, -20.5, 0)], sizes=4.4, size_space="world", colors=(0, 1, 1)))
+    texels = np.zeros((2, 2, 4), np.uint8)
+    texels[0, 0], texels[0, 1] = (255, 0, 0, 255), (0, 255, 0, 255)
+    texels[1, 0], texels[1, 1] = (0, 0, 255, 255), (255, 255, 255, 255)
+    sprite = lc.Texture(texels, filter="nearest", wrap="clamp_to_edge")
+    scene.add(lc.Sprite(sprite, size=(8, 4), translation=(0, -20, 2)))
+    emitter = lc.ParticleEmitter(
+        20.0,
+        1.0,
+        velocity=(30, 20, 0),
+        spread=60,
+        speed_spread=0.3,
+        gravity=(0, -30, 0),
+        emit_radius=3.0,
+        size=3.0,
+        color=(1, 0.6, 0.1),
+        color_end=(0.2, 0, 0.4),
+        opacity_end=0.3,
+        blending="additive",
+        seed=4,
+        translation=(40, -25, 3),
+    )
+    emitter.animate("translation", [0.0, 2.0], [(30, -25, 3), (50, -30, 3)])
+    scene.add(emitter)
+    camera = lc.OrthographicCamera(height=SIZE[1], position=(0, 0, 10), target=(0, 0, 0))
+    return scene, camera
+
+
+def test_points_sprites_and_emitters_match_luciole_render(browser, tmp_path):
+    """The page's points pass and its port of the emitter's closed form (hash, births,
+    motion) against the desktop: one world unit per pixel, both with 4x MSAA."""
+    scene, camera = _points_scene()
+    path = tmp_path / "points.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    page = open_page(browser, path, "?still=1&time=1.7")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    expected = lc.render(scene, camera, *SIZE, time=1.7, samples=4)  # the page default
+    assert_images_close("web_points", actual, expected, **TOLERANCE)
+
+
+def test_the_page_evaluates_the_emitters_closed_form_as_luciole_does(browser, tmp_path):
+    """LEmission.frame (points.js) against ParticleEmitter.frame_at: the same particles,
+    positions, colours and sizes, with an animated emitter (poses at the birth times)."""
+    scene, camera = _points_scene()
+    emitter = next(n for n in scene.children if isinstance(n, lc.ParticleEmitter))
+    path = tmp_path / "emitter.html"
+    lc.export_html(scene, camera, path, size=SIZE)
+    page = open_page(browser, path, "?still=1")
+    try:
+        rows = page.evaluate(
+            """() => {
+                const scene = window.luciole.scene;
+                const index = scene.data.nodes.findIndex((n) => n.points
+                    && n.points.kind === "emitter");
+                const out = {};
+                for (const t of [0.3, 1.7, 2.9]) {
+                    scene.evaluate(t);
+                    const frame = scene.frame(1.0);
+                    const item = frame.points.find((p) => p.node === index);
+                    out[t] = Array.from(LEmission.frame(item.record, scene.time,
+                        scene.poseAt(index, item.world)));
+                }
+                return out;
+            }"""
+        )
+    finally:
+        page.close()
+    for t in (0.3, 1.7, 2.9):
+        frame = emitter.frame_at(t)
+        got = np.array(rows[str(t)], dtype=np.float64).reshape(-1, 8)
+        assert len(got) == frame.count > 0
+        np.testing.assert_allclose(got[:, :3], frame.positions, rtol=0, atol=1e-4)
+        np.testing.assert_allclose(got[:, 3:7], frame.colors, rtol=0, atol=1e-6)
+        np.testing.assert_allclose(got[:, 7], frame.sizes, rtol=0, atol=1e-6)

@@ -27,6 +27,7 @@ from luciole.reference.fog import FOG_MODE_CODES
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
+from luciole.web.points_data import POINT_KINDS, point_record
 from luciole.web.programs import PASS_PROGRAMS, material_program_key, web_program
 from luciole.web.textures import texture_record
 from luciole.web.uniforms import ANIMATED_UNIFORMS, material_uniforms
@@ -59,9 +60,9 @@ FIXED_LOCATIONS = {"a_position": 0, "a_normal": 1, "a_smooth_normal": 1, "a_uv":
 
 def _not_in_the_page() -> tuple:
     from luciole.dynamics import DynamicSystem
-    from luciole.scene import Lines, ParticleEmitter, Points, Sprite
+    from luciole.scene import Lines
 
-    return (Points, ParticleEmitter, Sprite, Lines, DynamicSystem)
+    return (Lines, DynamicSystem)
 
 
 _NOT_IN_THE_PAGE = _not_in_the_page()
@@ -149,6 +150,8 @@ class SceneExporter:
             record["light"] = self.light_record(node)
         elif isinstance(node, Camera):
             record["camera"] = camera_record(node)
+        elif isinstance(node, POINT_KINDS):
+            record["points"] = point_record(self, node, blob)
         self.check_unsupported(node, record["name"])
         for child in node.children:
             self.add_node(child, index)
@@ -192,8 +195,8 @@ class SceneExporter:
         return record
 
     def check_unsupported(self, obj, label: str) -> None:
-        """Report what of ``obj`` the page does not draw: shadows cast by a light; points,
-        sprites, lines, emitters and dynamic systems."""
+        """Report what of ``obj`` the page does not draw: shadows cast by a light; lines and
+        dynamic systems."""
         if isinstance(obj, Light) and getattr(obj, "cast_shadow", False) is True:
             self.warn(f"{label}: its shadows (cast_shadow=True) are not drawn in the page yet")
         if isinstance(obj, _NOT_IN_THE_PAGE):

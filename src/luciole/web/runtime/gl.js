@@ -27,6 +27,7 @@ class LRenderer {
     this.geometries = data.geometries.map((g, i) => this.uploadGeometry(g, blobs.geometries[i]));
     this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
     this.cubes = data.cubes.map((c, i) => this.uploadCube(c, blobs.cubes[i]));
+    this.pointsPass = new LPointsPass(this, blobs.points || {});
     gl.activeTexture(gl.TEXTURE0 + EMPTY_CUBE_UNIT);
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.uploadCube(
       { size: 1, srgb: false, filter: "nearest" }, new Uint8Array(24)));
@@ -323,6 +324,7 @@ class LRenderer {
     });
     const opaque = items.filter((item) => !scene.materials[item.mesh.material].transparent);
     for (const item of opaque) draw(item, item.cull);
+    this.pointsPass.draw(scene, frame, "opaque", viewProjection);
     if (this.data.skybox !== null) this.drawSkybox(viewProjection);
     // Transparent meshes: premultiplied "over", back to front, depth tested but not written,
     // a two-sided one back faces first (gl/renderer.py and batching.two_sided_passes).
@@ -343,6 +345,8 @@ class LRenderer {
       gl.depthMask(true);
       gl.disable(gl.BLEND);
     }
+    this.pointsPass.draw(scene, frame, "blended", viewProjection);
+    this.pointsPass.draw(scene, frame, "additive", viewProjection);
     if (scene.chain.outlines) this.drawHulls(scene, frame, viewProjection);
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.DEPTH_TEST);

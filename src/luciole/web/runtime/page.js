@@ -22,7 +22,14 @@ async function decodeBlobs(data) {
     data.textures.map(async (t) => new Uint8Array(await inflate(t.pixels))));
   const cubes = await Promise.all(
     data.cubes.map(async (c) => new Uint8Array(await inflate(c.faces))));
-  return { geometries, textures, cubes };
+  const points = {}; // node index -> a Points node's interleaved records
+  await Promise.all(data.nodes.map(async (node, i) => {
+    if (!node.points || node.points.kind !== "points") return;
+    const [positions, colors, sizes] = await Promise.all(["positions", "colors", "sizes"].map(
+      async (key) => new Float32Array(await inflate(node.points[key]))));
+    points[i] = LPointsPass.interleave(positions, colors, sizes);
+  }));
+  return { geometries, textures, cubes, points };
 }
 
 // Turns about a pivot in front of the scene's camera; takes over from it on the first drag.

@@ -24,7 +24,33 @@ class LScene {
   evaluate(time) {
     const local = LAnimation.sceneTime(this.data.duration, time);
     for (const track of this.data.tracks) this.apply(track, LAnimation.value(track, local));
+    this.time = local; // what emitters are drawn at
     return local;
+  }
+
+  // The world matrix of node `index` at any time, from its chain's transform tracks
+  // (emitters place each particle where the emitter was at its birth); `world` when none
+  // of the chain is animated.
+  poseAt(index, world) {
+    const chain = [];
+    for (let i = index; i >= 0; i = this.data.nodes[i].parent) chain.push(i);
+    const moving = this.data.tracks.filter((t) => t.target === "node" && chain.includes(t.index)
+      && ["translation", "rotation", "scale"].includes(t.property));
+    if (!moving.length) return () => world;
+    return (time) => {
+      let pose = LMath.identity();
+      for (const i of chain) {
+        const base = this.data.nodes[i];
+        const trs = { translation: base.translation, rotation: base.rotation, scale: base.scale };
+        for (const t of moving) {
+          if (t.index !== i) continue;
+          const value = LAnimation.value(t, time);
+          trs[t.property] = t.property === "rotation" ? LMath.normalize(value) : value;
+        }
+        pose = LMath.multiply(LMath.composeTRS(trs.translation, trs.rotation, trs.scale), pose);
+      }
+      return pose;
+    };
   }
 
   apply(track, value) {
@@ -52,7 +78,7 @@ class LScene {
 
   // World matrices (parents come before children in the node list) and what is visible.
   frame(aspect) {
-    const worlds = [], shown = [], meshes = [], lights = [];
+    const worlds = [], shown = [], meshes = [], lights = [], points = [];
     this.nodes.forEach((node, i) => {
       const local = LMath.composeTRS(node.translation, node.rotation, node.scale);
       const parent = node.parent;
@@ -78,12 +104,15 @@ class LScene {
         meshes.push({ node: i, mesh: node.mesh, model, centre, radius, closed: g.closed });
       } else if (node.light && node.light.enabled) {
         lights.push({ light: node.light, world });
+      } else if (node.points) {
+        points.push({ node: i, record: node.points, world });
       }
     });
     const cameraNode = this.nodes[this.data.camera];
     const cameraWorld = worlds[this.data.camera];
     return {
       meshes,
+      points,
       lights: this.packLights(lights),
       camera: this.cameraMatrices(cameraNode.camera, cameraWorld, aspect),
     };

@@ -1,0 +1,85 @@
+"""The page's records of points, sprites and particle emitters (``runtime/points.js``).
+
+A Points node sends its arrays (float32, compressed); an emitter sends its parameters, and
+the page evaluates the same closed form (:mod:`luciole.scene.emission`: the births, the
+``lowbias32`` draws, the motion and the interpolations) at each frame's time; a Sprite
+sends its size and tint. All three draw through ``points.vert`` / ``points.frag`` as quads
+(the page never relies on the browser's point size limit), with the desktop's blending and
+back-to-front order. Soft points are drawn hard in the page (it warns).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from luciole.scene.emitter import ParticleEmitter
+from luciole.scene.points import Points
+from luciole.scene.sprite import Sprite
+from luciole.web.programs import web_program
+
+POINT_KINDS = (Points, ParticleEmitter, Sprite)
+
+
+def _phase(style) -> str:
+    if style.blending == "additive":
+        return "additive"
+    return "blended" if style.translucent() else "opaque"
+
+
+def point_program(exporter, style) -> str:
+    """Register (once) and name the quad program variant a style draws with."""
+    defines = {"POINT_QUADS": 1}
+    if style.size_space == "world":
+        defines["WORLD_SIZE"] = 1
+    if style.shape == "circle":
+        defines["CIRCLE"] = 1
+    if style.sprite is not None:
+        defines["SPRITE"] = 1
+    phase = _phase(style)
+    if phase == "blended":
+        defines["BLENDED"] = 1
+    elif phase == "additive":
+        defines["ADDITIVE"] = 1
+    name = "points" + "".join(f",{k}" for k in sorted(defines))
+    if name not in exporter.programs:
+        exporter.programs[name] = web_program("points.vert", "points.frag", defines)
+    return name
+
+
+def point_record(exporter, node, blob) -> dict:
+    """What the page needs to draw ``node`` (a Points node, an emitter or a Sprite)."""
+    record = {
+        "program": point_program(exporter, node),
+        "phase": _phase(node),
+        "sort": node.resolved_sort == "back_to_front",
+        "opacity": 1.0 if isinstance(node, ParticleEmitter) else float(node.opacity),
+        "sprite": None if node.sprite is None else exporter.texture(node.sprite),
+        "aspect": 1.0,
+    }
+    if node.soft > 0:
+        exporter.warn(f"{node.name or type(node).__name__}: soft points are drawn hard in "
+                      "the page")  # fmt: skip
+    if isinstance(node, Points):
+        record.update(kind="points", count=node.count,
+                      positions=blob(np.asarray(node.positions, np.float32)),
+                      colors=blob(np.asarray(node.colors, np.float32)),
+                      sizes=blob(np.asarray(node.sizes, np.float32)))  # fmt: skip
+    elif isinstance(node, Sprite):
+        width, height = node.size
+        record.update(kind="sprite", color=[*map(float, node.color), 1.0],
+                      size=float(height), aspect=float(width / height))  # fmt: skip
+    else:
+        e = node
+
+        def maybe(value):
+            return None if value is None else np.asarray(value, float).tolist()
+
+        record.update(
+            kind="emitter", rate=e.rate, lifetime=e.lifetime, start=e.start, seed=e.seed,
+            max_particles=e.max_particles, velocity=e.velocity.tolist(), spread=e.spread,
+            speed_spread=e.speed_spread, gravity=e.gravity.tolist(),
+            emit_radius=e.emit_radius, size=e.size, size_end=e.size_end,
+            color=e.color.tolist(), color_end=maybe(e.color_end), opacity=e.opacity,
+            opacity_end=e.opacity_end,
+        )  # fmt: skip
+    return record
