@@ -12,7 +12,11 @@ renderers so machine noise hits them alike; median ms/frame):
    1280x720.
 5. 1000 separate meshes sharing one geometry and material, 8 lights, 1280x720: the
    baseline draws them with one instanced call.
-6. Ranged point lights over a 160 m floor with 500 objects, 1280x720: 8, 1024 and 4096
+6. Issue 20's scenes: 25 icospheres read from a PLY file, one material object each, 8
+   attenuated lights; 16 tilted tori of 131,072 triangles, 16 lights (1280x720;
+   ``bench_unshadowed.py`` times them against a per-object hand-written pass, in processes
+   of their own).
+7. Ranged point lights over a 160 m floor with 500 objects, 1280x720: 8, 1024 and 4096
    lights with their automatic range, and 1024 with ``range=math.inf``; these rows are
    timed against the 8-light row (luciole / luciole).
 
@@ -151,6 +155,10 @@ def main(argv=None) -> int:
                      lambda c=count: bench_scenes.high_poly(c), 1280, 720, True))  # fmt: skip
     rows.append(("1000 meshes, one geometry, 8 lights", bench_scenes.many_meshes, 1280, 720,
                  True))  # fmt: skip
+    rows.append(("25 PLY spheres, 8 attenuated lights", lambda: bench_scenes.ply_spheres(8),
+                 1280, 720, False))  # fmt: skip
+    rows.append(("16 tilted tori, 16 lights", lambda: bench_scenes.tilted_tori(16), 1280, 720,
+                 False))  # fmt: skip
     for name, build, width, height, with_peers in rows:
         if not selected(name):
             continue

@@ -7,6 +7,8 @@ Each builder returns ``(scene, camera)``; every scene is what users render, at i
 * :func:`many_meshes`: 1000 separate meshes sharing one geometry and one material, 8 lights.
 * :func:`ranged_lights`: hundreds to thousands of small point lights with a finite range
   (a town square at night) over a 160 m floor with objects.
+* :func:`ply_spheres`, :func:`tilted_tori`: issue 20's unshadowed scenes (spheres read from a
+  PLY file, one material object per mesh, attenuated lights; 16 tilted tori of 131 k triangles).
 * :func:`light_sweep`, :func:`grid_of_boxes`: the earlier low-poly rows (light-bound and
   per-draw-bound).
 """
@@ -14,6 +16,9 @@ Each builder returns ``(scene, camera)``; every scene is what users render, at i
 from __future__ import annotations
 
 import math
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -156,4 +161,92 @@ def grid_of_boxes(count: int):
     scene.add(lc.PointLight(position=(-8, 5, 5), diffuse=(1, 0, 0), specular=(1, 0, 0), linear=0.5))
     scene.add(lc.PointLight(position=(8, 5, 5), diffuse=(0, 0, 1), specular=(0, 0, 1), linear=0.5))
     camera = lc.PerspectiveCamera(fov=45.0, position=(0, 0, 12), target=(0, 0, 0))
+    return scene, camera
+
+
+#: The five colours of :func:`ply_spheres` (linear RGB diffuse; ambient a tenth of it).
+SPHERE_COLOURS = ((0.8, 0.3, 0.2), (0.2, 0.7, 0.3), (0.2, 0.3, 0.8), (0.8, 0.7, 0.2),
+                  (0.6, 0.6, 0.6))  # fmt: skip
+
+
+def icosphere_ply(subdivisions: int = 6) -> Path:
+    """trimesh's unit icosphere written once as a binary PLY file (in the temp folder)."""
+    import trimesh
+
+    folder = Path(tempfile.gettempdir()) / "luciole-bench"
+    folder.mkdir(exist_ok=True)
+    path = folder / f"icosphere{subdivisions}.ply"
+    if not path.exists():
+        mesh = trimesh.creation.icosphere(subdivisions=subdivisions)
+        partial = path.with_suffix(f".{os.getpid()}.part")
+        partial.write_bytes(trimesh.exchange.ply.export_ply(mesh, encoding="binary"))
+        partial.replace(path)
+    return path
+
+
+def _attenuated_lights(count: int, rng, spread: float = 6.0) -> list:
+    """1 directional light, then point and spot lights (4 + 3 of 8; 48 + 15 of 64), each with
+    attenuation 1 / 0.35 / 0.44 (constant, linear, quadratic)."""
+    lights = [lc.DirectionalLight(direction=(-0.3, -1, -0.5), diffuse=0.5, specular=0.4)]
+    spots = 3 if count <= 8 else (count - 1) // 4
+    points = count - 1 - spots
+    falloff = {"constant": 1.0, "linear": 0.35, "quadratic": 0.44}
+    for _ in range(points):
+        colour = rng.uniform(0.5, 1.0, 3) * 3.0
+        x, z = rng.uniform(-spread, spread, 2)
+        lights.append(lc.PointLight(position=(x, rng.uniform(1, 3), z), diffuse=colour,
+                                    specular=colour, ambient=0.02 * colour, **falloff))  # fmt: skip
+    for _ in range(spots):
+        colour = rng.uniform(0.5, 1.0, 3) * 6.0
+        x, z = rng.uniform(-spread, spread, 2)
+        lights.append(
+            lc.SpotLight(position=(x, 3, z), direction=(-x * 0.2, -1, -z * 0.2), diffuse=colour,
+                         specular=colour, inner_angle=25, outer_angle=40, **falloff)
+        )  # fmt: skip
+    return lights
+
+
+def ply_spheres(light_count: int = 8, seed: int = 4):
+    """Issue 20's unshadowed scene: 25 icospheres of 81,920 triangles read from a PLY file
+    through ``lc.geometry.load``, one PhongMaterial object per sphere (5 colours, Blinn-Phong),
+    on a 40 x 40 floor, under 8 (1 directional, 4 point, 3 spot) or 64 attenuated lights."""
+    rng = np.random.default_rng(seed)
+    scene = lc.Scene(background=0.8)
+    floor = lc.PhongMaterial(ambient=0.08, diffuse=0.7, specular=0.2, shininess=16,
+                             shading="blinn")  # fmt: skip
+    scene.add(lc.Mesh(lc.geometry.plane(40, 40), floor, translation=(0, -1, 0)))
+    sphere = lc.geometry.load(icosphere_ply(6))
+    for i in range(25):
+        colour = np.array(SPHERE_COLOURS[i % 5])
+        material = lc.PhongMaterial(ambient=0.1 * colour, diffuse=colour, specular=0.5,
+                                    shininess=40, shading="blinn")  # fmt: skip
+        x, z = (i % 5 - 2) * 2.4, (i // 5 - 2) * 2.4
+        scene.add(lc.Mesh(sphere, material, translation=(x, 0, z)))
+    for light in _attenuated_lights(light_count, rng):
+        scene.add(light)
+    camera = lc.PerspectiveCamera(fov=45.0, position=(0, 7, 13), target=(0, -0.5, 0))
+    return scene, camera
+
+
+def tilted_tori(light_count: int = 16, seed: int = 5):
+    """16 tori of 131,072 triangles (256 x 256 segments), each tilted its own way, one
+    PhongMaterial each (Blinn-Phong), on a 40 x 40 floor, under 16 attenuated lights."""
+    rng = np.random.default_rng(seed)
+    scene = lc.Scene(background=0.8)
+    floor = lc.PhongMaterial(ambient=0.08, diffuse=0.7, specular=0.2, shininess=16,
+                             shading="blinn")  # fmt: skip
+    scene.add(lc.Mesh(lc.geometry.plane(40, 40), floor, translation=(0, -1.2, 0)))
+    torus = lc.geometry.torus(1.0, 0.3, 256, 256)
+    for i in range(16):
+        colour = np.array(SPHERE_COLOURS[i % 5])
+        material = lc.PhongMaterial(ambient=0.1 * colour, diffuse=colour, specular=0.5,
+                                    shininess=40, shading="blinn")  # fmt: skip
+        x, z = (i % 4 - 1.5) * 3.0, (i // 4 - 1.5) * 3.0
+        axis = rng.normal(size=3)
+        half = math.radians(rng.uniform(20, 70)) / 2
+        tilt = (*(math.sin(half) * axis / np.linalg.norm(axis)), math.cos(half))  # quaternion
+        scene.add(lc.Mesh(torus, material, translation=(x, 0, z), rotation=tilt))
+    for light in _attenuated_lights(light_count, rng, spread=7.0):
+        scene.add(light)
+    camera = lc.PerspectiveCamera(fov=45.0, position=(0, 8, 14), target=(0, -0.5, 0))
     return scene, camera

@@ -19,6 +19,12 @@ Ratios: ``cached / no shadow`` (target <= 1.15) and ``(all moving - no shadow) /
 for spot lights (target <= 1). The renderers take turns in blocks of frames (bench_render's
 ``alternate``), so machine noise hits them alike; ``±`` is the spread of the cached frame.
 
+A second table, issue 20's whole frames (``shadow_scenes.py``): exercise 5 as ``make demo``
+renders it, practical-6 with a still camera (every light casting, 4x MSAA), 2 M triangles
+under a moving point light, 16 shadow-casting point lights; each against the same frames with
+``cast_shadow`` off (targets: <= 1.5x for exercise 5, <= 1.25x for the still frames).
+``--only`` selects its rows too.
+
 Other renderers' shadows are rows of their own, through ``PEER_ROWS``: functions
 ``(scene_name, light_kind, scene, camera, light, width, height, budget_s, rounds)``
 returning ``(label, {column: ms})`` or a one-line reason why they cannot run (pygfx's,
@@ -36,6 +42,7 @@ from pathlib import Path
 import bench_scenes
 import moderngl
 import numpy as np
+import shadow_scenes
 from bench_render import alternate, spread
 
 import luciole as lc
@@ -232,7 +239,51 @@ def main(argv=None) -> int:
     print("ms per frame, medians (render + read-back); the camera orbits in every column.")
     print("cached/off: the cached frame over the unshadowed one (target <= 1.15).")
     print("dyn/depth: what a fully moving shadow adds, over one depth-only pass (target <= 1).")
+    whole_frames(ctx, args.only, budget_s, rounds)
     return 0
+
+
+def whole_frames(ctx, only, budget_s, rounds) -> None:
+    """Issue 20's rows: whole frames with their casting lights on and off (1280x720)."""
+    width, height = 1280, 720
+    print()
+    columns = f"{'target':>7}{'±':>5}{'depth':>7}{'dyn/depth':>10}{'maps':>6}{'redrawn':>8}"
+    print(f"{'frame':<30}{'MSAA':>5}{'no shadow':>11}{'shadowed':>10}{'ratio':>7}{columns}")
+    for name, build in shadow_scenes.CASES.items():
+        if only and only not in name:
+            continue
+        case = build()
+        plain = lc.Renderer(width, height, samples=case.samples, ctx=ctx)
+        shadowed = lc.Renderer(width, height, samples=case.samples, ctx=ctx)
+        depth = DepthPass(plain, width, height)
+
+        def frame(renderer, cast, case=case):
+            def run():
+                time = case.advance()
+                for light in case.casting:
+                    light.cast_shadow = cast
+                renderer.render(case.scene, case.camera, time=time)
+
+            return run
+
+        timers = {"no shadow": frame(plain, False), "shadowed": frame(shadowed, True),
+                  "depth pass": lambda c=case, d=depth: d.render(c.scene, c.camera)}  # fmt: skip
+        medians, samples = alternate(timers, budget_s, rounds)
+        stats = dict(shadowed.stats)
+        off, on, depth_ms = medians["no shadow"], medians["shadowed"], medians["depth pass"]
+        target = shadow_scenes.TARGETS[name]
+        print(f"{name:<30}{case.samples:>5}{off:>11.1f}{on:>10.1f}{on / off:>7.2f}"
+              f"{f'{target:.2f}' if target else '-':>7}{spread(samples['shadowed']):>5.0%}"
+              f"{depth_ms:>7.1f}{(on - off) / depth_ms:>10.2f}{stats['shadow_maps']:>6}"
+              f"{stats['shadow_redraws']:>8}")  # fmt: skip
+        sys.stdout.flush()
+        depth.release()
+        plain.release()
+        shadowed.release()
+    print("ratio: shadowed / no shadow, the same frames (render + read-back), medians.")
+    print("depth: one depth-only pass of the scene at 1280x720; dyn/depth = (shadowed - no "
+          "shadow) / depth;")  # fmt: skip
+    print("maps and redrawn: the shadowed renderer's last frame (renderer.stats).")
 
 
 if __name__ == "__main__":
