@@ -67,19 +67,60 @@ def test_geometry_reuploaded_after_change(make_renderer):
     assert renderer.geometries.uploads == 2
 
 
-def test_adding_and_removing_lights_never_recompiles(make_renderer):
+def test_light_counts_compile_once_and_large_sets_never(make_renderer):
+    """Up to COMPILED_COUNT_LIMIT lights in the block, the counts are compiled in: one program
+    per set of counts, kept. Past it (or in the texture) the run-time-count programs, compiled
+    with the first frame, serve any number of lights: nothing compiles."""
     renderer = make_renderer(32, 24)
     scene, _, camera = _scene()
     renderer.render(scene, camera)
     programs = dict(renderer.programs._programs)
     extra = [scene.add(lc.SpotLight(position=(0, 3, 0))) for _ in range(40)]
     renderer.render(scene, camera)
+    assert renderer.lights.compiled_counts is None
     for light in extra:
         scene.remove(light)
-    scene.add(lc.DirectionalLight())
+    renderer.render(scene, camera)
+    assert renderer.programs._programs == programs
+    sun = scene.add(lc.DirectionalLight())
+    renderer.render(scene, camera)
+    assert renderer.lights.compiled_counts == (1, 1, 0, 0)
+    assert len(renderer.programs._programs) == len(programs) + 1  # the new set of counts
+    programs = dict(renderer.programs._programs)
+    scene.remove(sun)
+    renderer.render(scene, camera)
+    scene.add(sun)
     renderer.render(scene, camera)
     assert renderer.programs._programs == programs
     assert renderer.stats["spot_lights"] == 0 and renderer.stats["directional_lights"] == 1
+
+
+def test_compiled_light_counts_draw_what_run_time_counts_draw(make_renderer, monkeypatch):
+    """Every kind, one spot and the directional light casting: compiled counts (unrolled
+    loops, only the casting records looking up shadows) give the run-time counts' image bit
+    for bit."""
+    from luciole.gl import light_store
+
+    scene, _, camera = _scene()
+    scene.add(lc.Mesh(lc.geometry.plane(8, 8), lc.materials.PEARL, translation=(0, -1.2, 0)))
+    scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.2), diffuse=0.2, specular=0.0,
+                                  cast_shadow=True))  # fmt: skip
+    lamp = scene.add(lc.SpotLight(position=(-1, 3, 1), direction=(0.3, -1, -0.3), diffuse=0.6,
+                                  specular=0.0, cast_shadow=True))  # fmt: skip
+    scene.add(lc.SpotLight(position=(1, 3, 2), direction=(-0.3, -1, -0.5), diffuse=0.5))
+    scene.add(lc.PointLight(position=(-2, 1, 2), diffuse=(0.2, 0.3, 0.6), linear=0.4))
+    compiled = make_renderer(64, 48)
+    image = compiled.render(scene, camera)
+    assert compiled.lights.compiled_counts == (1, 2, 2, 0b1001)  # the sun and the first spot
+    monkeypatch.setattr(light_store, "COMPILED_COUNT_LIMIT", 0)
+    run_time = make_renderer(64, 48)
+    reference = run_time.render(scene, camera)
+    assert run_time.lights.compiled_counts is None
+    np.testing.assert_array_equal(image, reference)
+    monkeypatch.undo()
+    lamp.cast_shadow = False  # the spot's shadow is in the picture: its mask bit matters
+    unshadowed = compiled.render(scene, camera)
+    assert (unshadowed.astype(int) - image).max() > 30
 
 
 def test_zero_lights_is_black_not_stale(make_renderer):

@@ -188,7 +188,9 @@ def test_sixteen_shadowed_lights_share_one_program(make_renderer):
     renderer.render(_lamp_grid(2, cast_shadow=True), camera)
     programs = len(renderer.programs._programs)
     image = renderer.render(_lamp_grid(16, cast_shadow=True), camera)
-    assert len(renderer.programs._programs) == programs  # no program per light
+    # One program for the new set of light counts (compiled in up to 16 lights), none per
+    # shadowed light.
+    assert len(renderer.programs._programs) == programs + 1
     assert renderer.stats["shadow_maps"] == 16
     unshadowed = renderer.render(_lamp_grid(16), camera)
     assert (unshadowed.astype(int) - image).max() > 40  # the boxes' shadows are there

@@ -1,7 +1,12 @@
 """The GPU side of the light records: a uniform block, or a data texture past its capacity.
 
-Every lit program is compiled in two variants, one per storage, at the same time, so a
-scene that grows past the block's capacity switches variant without compiling anything.
+Every lit program is compiled in two variants with run-time light counts, one per storage,
+at the same time, so a scene that grows past the block's capacity switches variant without
+compiling anything. Up to :data:`COMPILED_COUNT_LIMIT` lights in the block, a third variant
+has the frame's counts and shadow-casting records compiled in (:attr:`LightStore.
+compiled_counts`), one per set of counts seen: on llvmpipe, which runs one masked pass of
+every loop (an empty one too) and gathers records read at a loop index, unrolled loops with
+constant offsets make the unshadowed frame 1.2-1.35x faster.
 
 Each frame the store also plans the lights for the camera (:func:`~luciole.gl.clusters.
 plan_lights`): records are reordered so that each kind's global lights come first and lights
@@ -19,7 +24,7 @@ import numpy as np
 
 from luciole.gl.cluster_textures import ClusterTextures, cluster_records
 from luciole.gl.clusters import ClusterSettings, LightPlan, plan_lights
-from luciole.gl.light_packing import LIGHT_RECORD_BYTES, LIGHTS_PER_ROW, PackedLights
+from luciole.gl.light_packing import LIGHT_RECORD_BYTES, LIGHTS_PER_ROW, PackedLights, field_slice
 from luciole.gl.uniforms import set_uniform
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
@@ -32,6 +37,11 @@ _COUNT_UNIFORMS = (
     "u_global_spot_count",
 )
 _BLOCK_CAP_BYTES = 65536  # do not assume more than the common limit, even where allowed
+#: Up to this many lights in the uniform block, the programs have the light counts compiled
+#: in (``LIGHT_COUNTS``): unrolled loops, records at constant offsets, no loop for an absent
+#: kind, no shadow lookup for a light casting none (``bench_unshadowed.py``).
+COMPILED_COUNT_LIMIT = 16
+_SHADOW_FIRST = field_slice("shadow_first").start
 
 
 class LightStore:
@@ -64,16 +74,34 @@ class LightStore:
         self.uploads = 0
         self.in_texture = False
         self._counts = (0, 0, 0, 0, 0)
+        self._casting = 0  # bit i: record i casts a shadow (compiled_counts)
         self.clustering = True
         self.cluster_settings = ClusterSettings()
         self.clusters = ClusterTextures(ctx)
         self.stats: dict = {}
 
-    def defines(self, in_texture: bool) -> dict[str, object]:
-        """The preprocessor definitions of the light storage variant."""
+    @property
+    def compiled_counts(self) -> tuple[int, int, int, int] | None:
+        """What the programs of this frame have compiled in: the (directional, point, spot)
+        counts and the set of shadow-casting records (bit ``i``: record ``i``), or None
+        (run-time counts: records in the texture, or more than :data:`COMPILED_COUNT_LIMIT`
+        lights)."""
+        if self.in_texture or sum(self._counts[:3]) > COMPILED_COUNT_LIMIT:
+            return None
+        return (*self._counts[:3], self._casting)
+
+    def defines(self, in_texture: bool, compiled: tuple | None = None) -> dict[str, object]:
+        """The preprocessor definitions of the light storage variant (``compiled``: what
+        :attr:`compiled_counts` gives, block storage only)."""
         if in_texture:
             return {"LIGHTS_IN_TEXTURE": 1}
-        return {"LIGHT_BLOCK_CAPACITY": self.capacity}
+        defines: dict[str, object] = {"LIGHT_BLOCK_CAPACITY": self.capacity}
+        if compiled is not None:
+            directional, point, spot, casting = compiled
+            defines |= {"LIGHT_COUNTS": 1, "LIGHT_DIRECTIONAL_COUNT": directional,
+                        "LIGHT_POINT_COUNT": point, "LIGHT_SPOT_COUNT": spot,
+                        "SHADOWED_LIGHT_MASK": casting}  # fmt: skip
+        return defines
 
     def upload(self, frame, viewport: tuple[int, int]) -> None:
         """Send the lights of ``frame`` (a FrameState) for a ``viewport`` (width, height) in
@@ -109,6 +137,8 @@ class LightStore:
             plan.global_spot_count if clustered else plan.spot_count,
         )
         self._store_records(records, in_texture=clustered or lights.count > self.capacity)
+        casting = np.flatnonzero(records[:COMPILED_COUNT_LIMIT, _SHADOW_FIRST] >= 0.0)
+        self._casting = int(sum(1 << int(k) for k in casting))
         self.stats = _stats(plan, (time.perf_counter() - start) * 1000.0)
 
     def _texture_fits(self, count: int) -> bool:

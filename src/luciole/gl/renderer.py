@@ -554,10 +554,15 @@ class Renderer:
         """The program of a material spec, in the variant reading the current light storage
         and, with ``shadows`` (see :meth:`_shadow_variant`), sampling shadow maps.
 
-        Both storage variants are compiled together, so switching storage never compiles;
-        a shadowed variant is compiled the first time a frame needs it.
+        Both run-time-count variants (block and texture) are compiled together with the
+        first frame, so switching storage or growing past
+        :data:`~luciole.gl.light_store.COMPILED_COUNT_LIMIT` lights never compiles; up to
+        that many lights in the block, the frame's counts and casting records are compiled
+        in (:attr:`LightStore.compiled_counts`), one program per set seen; a shadowed
+        variant is compiled the first time a frame needs it.
         """
-        key = (spec, self.lights.in_texture, shadows)
+        counts = self.lights.compiled_counts
+        key = (spec, self.lights.in_texture, shadows, counts)
         program = self._lit_programs.get(key)
         if program is None:
             defines = dict(spec.defines)
@@ -567,10 +572,16 @@ class Renderer:
                     defines["SHADOW_PCSS"] = 1
                 for kind in shadows[1:]:
                     defines[_SHADOWED_KIND_DEFINES[kind]] = 1
-            for in_texture in (False, True):
-                self._lit_programs[spec, in_texture, shadows] = self.programs.get(
-                    spec.vertex, spec.fragment, defines | self.lights.defines(in_texture)
-                )
+            variants = [(False, None), (True, None)]  # run-time counts: compiled together
+            if (spec, False, shadows, None) in self._lit_programs:
+                variants = []
+            if counts is not None:
+                variants.append((False, counts))
+            for in_texture, compiled in variants:
+                self._lit_programs[spec, in_texture, shadows, compiled] = self.programs.get(
+                    spec.vertex, spec.fragment,
+                    defines | self.lights.defines(in_texture, compiled),
+                )  # fmt: skip
             program = self._lit_programs[key]
         return program
 

@@ -2,8 +2,8 @@
 // material's coefficients multiply the sums afterwards (Ka*sum + Kd*sum + Ks*sum is the
 // per-light formula factored, and saves nine multiplications per light and pixel).
 // Records are sorted by kind (light_packing) and each kind has its own loop doing only its
-// own work; counts are uniforms, so no light count is compiled in. A point or spot light adds
-// nothing from its range on (distance >= range).
+// own work; the counts are uniforms, or compiled in for a few lights (LIGHT_COUNTS, below).
+// A point or spot light adds nothing from its range on (distance >= range).
 //
 // The two storages loop differently, each the fastest way for the frames that use it:
 // * uniform block (a few hundred lights, not clustered): every fragment loops over every
@@ -24,6 +24,28 @@
 // shadow_sampling, light_response and a light_response().
 #ifndef LIGHT_MATERIAL
 #define LIGHT_MATERIAL PhongMaterial
+#endif
+
+// With LIGHT_COUNTS (a few lights in the uniform block: luciole.gl.light_store) the counts
+// are compiled in, so the compiler unrolls the loops, reads the records at constant offsets
+// and drops the loop of a kind with no light: llvmpipe runs one masked pass of every loop,
+// even an empty one, and gathers records read at a loop index.
+#ifdef LIGHT_COUNTS
+#define DIRECTIONAL_LOOP_COUNT LIGHT_DIRECTIONAL_COUNT
+#define POINT_LOOP_COUNT LIGHT_POINT_COUNT
+#define SPOT_LOOP_COUNT LIGHT_SPOT_COUNT
+#else
+#define DIRECTIONAL_LOOP_COUNT u_directional_count
+#define POINT_LOOP_COUNT u_point_count
+#define SPOT_LOOP_COUNT u_spot_count
+#endif
+// Whether record i casts a shadow: with compiled counts the CPU passes the set of shadowed
+// records (bit i: record i), so after unrolling only those look their shadow up; otherwise
+// every light of a shadowed kind does (and finds shadow_first < 0 if it casts none).
+#ifdef SHADOWED_LIGHT_MASK
+#define LIGHT_CASTS(i) (((SHADOWED_LIGHT_MASK >> (i)) & 1) != 0)
+#else
+#define LIGHT_CASTS(i) true
 #endif
 
 // `shadow` (1 without SHADOWS) is the light's shadow factor; a material defining
@@ -50,14 +72,16 @@ void add_light(inout LightSums sums, Light light, LIGHT_MATERIAL material, vec3 
 // A point light `offset` (surfel to light, world space) away; `in_range` 0 or 1.
 void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                      vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
-                     float distance_squared, float in_range) {
+                     float distance_squared, float in_range, bool casts) {
     float distance_to_light = sqrt(distance_squared);
     float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
                                            light.quadratic);
     vec3 surfel_to_light = offset / distance_to_light;
     float shadow = 1.0;
 #ifdef SHADOWED_POINT_LIGHTS
-    shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    if (casts) {
+        shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    }
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
               falloff, shadow);
@@ -65,7 +89,7 @@ void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
 
 void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                     vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
-                    float distance_squared, float in_range) {
+                    float distance_squared, float in_range, bool casts) {
     float distance_to_light = sqrt(distance_squared);
     vec3 surfel_to_light = offset / distance_to_light;
     float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
@@ -74,7 +98,9 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                                       light.cone_bias);
     float shadow = 1.0;
 #ifdef SHADOWED_SPOT_LIGHTS
-    shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    if (casts) {
+        shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    }
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
               lit, shadow);
@@ -82,11 +108,14 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
 
 void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material,
                             vec3 surfel_position, vec3 surfel_normal, vec3 surfel_to_camera) {
-    for (int i = 0; i < u_directional_count; ++i) {
+    for (int i = 0; i < DIRECTIONAL_LOOP_COUNT; ++i) {
         Light light = fetch_light(i);  // position.xyz is the unit vector to the light
         float shadow = 1.0;
 #ifdef SHADOWED_DIRECTIONAL_LIGHTS
-        shadow = directional_shadow(light, surfel_position, surfel_normal, light.position.xyz);
+        if (LIGHT_CASTS(i)) {
+            shadow = directional_shadow(light, surfel_position, surfel_normal,
+                                        light.position.xyz);
+        }
 #endif
         add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,
                   1.0, 1.0, shadow);
@@ -133,7 +162,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                          surfel_position, slot, position_range, offset, distance_squared)) {
         Light light = fetch_light_rest(slot, position_range);
         add_point_light(sums, light, material, surfel_normal, surfel_to_camera,
-                        offset, distance_squared, 1.0);
+                        offset, distance_squared, 1.0, true);
     }
     k = 0;
     int spot_total = u_global_spot_count + cluster.spot_count;
@@ -142,7 +171,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                          surfel_position, slot, position_range, offset, distance_squared)) {
         Light light = fetch_light_rest(slot, position_range);
         add_spot_light(sums, light, material, surfel_normal, surfel_to_camera,
-                       offset, distance_squared, 1.0);
+                       offset, distance_squared, 1.0, true);
     }
     return sums;
 }
@@ -151,23 +180,23 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
-    int first_point = u_directional_count;
-    int first_spot = first_point + u_point_count;
+    int first_point = DIRECTIONAL_LOOP_COUNT;
+    int first_spot = first_point + POINT_LOOP_COUNT;
     for (int i = first_point; i < first_spot; ++i) {
         Light light = fetch_light(i);
         vec3 offset = light.position - surfel_position;
         float distance_squared = dot(offset, offset);
         float in_range = float(distance_squared < light.range * light.range);
         add_point_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
-                        distance_squared, in_range);
+                        distance_squared, in_range, LIGHT_CASTS(i));
     }
-    for (int i = first_spot; i < first_spot + u_spot_count; ++i) {
+    for (int i = first_spot; i < first_spot + SPOT_LOOP_COUNT; ++i) {
         Light light = fetch_light(i);
         vec3 offset = light.position - surfel_position;
         float distance_squared = dot(offset, offset);
         float in_range = float(distance_squared < light.range * light.range);
         add_spot_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
-                       distance_squared, in_range);
+                       distance_squared, in_range, LIGHT_CASTS(i));
     }
     return sums;
 }
