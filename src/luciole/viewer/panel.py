@@ -67,6 +67,12 @@ def _stats(stats: dict, window_ms: float) -> None:
             f"shadow maps {stats['shadow_maps']} ({stats.get('shadow_redraws', 0)} redrawn), "
             f"atlas {atlas[0]}x{atlas[1]}, {stats.get('shadow_memory_bytes', 0) / 2**20:.0f} MiB"
         )
+        sizes = stats.get("shadow_map_sizes", ())
+        counts = {side: sizes.count(side) for side in sorted(set(sizes), reverse=True)}
+        imgui.text(
+            "  sizes " + ", ".join(f"{side} x{n}" for side, n in counts.items())
+            + f"; {stats.get('shadow_empty_views', 0)} empty (not drawn)"
+        )  # fmt: skip
 
 
 def _time(state: ViewerState) -> ViewerState:

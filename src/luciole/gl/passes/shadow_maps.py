@@ -7,7 +7,9 @@ Per frame (:meth:`ShadowMaps.update`):
    reallocated (and every map redrawn) only when the list of map sizes changes;
 3. fit each map's volume to its light and, for directional lights, to the view;
 4. redraw a map only when its signature (volume, casters in reach, their matrices and
-   geometry versions) differs from what its atlas square holds;
+   geometry versions) differs from what its atlas square holds; a view with no caster in
+   its frustum (a point light's face looking at the sky) is only cleared, once, and stays
+   so while it is empty, however the light moves (Filament's empty-face skip);
 5. write the view records (:mod:`~luciole.gl.shadow_records`) to a uniform block and each
    light's first view and view count into its light record.
 
@@ -54,9 +56,11 @@ class ShadowMaps:
     redraws : int
         Maps drawn since creation (``stats["shadow_redraws"]`` counts the last frame's).
     stats : dict
-        Of the last frame: ``shadow_maps`` (views), ``shadow_redraws``,
-        ``shadow_atlas`` ((width, height) or None), ``shadow_memory_bytes``,
-        ``shadow_scale`` (how much the maps were shrunk to fit), ``shadow_ms``.
+        Of the last frame: ``shadow_maps`` (views), ``shadow_redraws`` (views drawn),
+        ``shadow_empty_views`` (views with no caster: not drawn), ``shadow_map_sizes``
+        (the side of each view's map in texels, in view order), ``shadow_atlas`` ((width,
+        height) or None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were
+        shrunk to fit), ``shadow_ms``.
     """
 
     def __init__(self, ctx: moderngl.Context, programs, geometries):
@@ -84,7 +88,7 @@ class ShadowMaps:
         self._fits = FitCache()
         self.active = False
         self.redraws = 0
-        self.stats: dict = _stats(0, 0, None, 0, 1, 0.0)
+        self.stats: dict = _stats(0, 0, None, 0, 1, 0.0, 0, ())
 
     def update(self, frame, scene_meshes: SceneMeshes | None) -> None:
         """Plan, place, fit and redraw the frame's maps; fill the light records' shadow
@@ -100,7 +104,7 @@ class ShadowMaps:
         self._fits.keep_only(names)
         self.active = bool(plans)
         if not plans:
-            self.stats = _stats(0, 0, self._size(), self._memory(), 1, 0.0)
+            self.stats = _stats(0, 0, self._size(), self._memory(), 1, 0.0, 0, ())
             return
         requested = tuple(size for plan in plans for size in plan.sizes)
         if requested != self._requested:
@@ -108,7 +112,7 @@ class ShadowMaps:
         allocation = self._allocation
         rects = allocation.rects
         width, height = allocation.width, allocation.height
-        records, redrawn, square = [], 0, 0
+        records, redrawn, empty, square = [], 0, 0, 0
         for plan in plans:
             sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
             fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits)
@@ -116,10 +120,13 @@ class ShadowMaps:
             settings = plan.light.shadow
             for planned in plan.views:
                 x, y, side = rects[square]
-                if self._signatures[square] != planned.signature:
+                nothing = not len(planned.casters)  # cleared once, whatever the volume
+                signature = _EMPTY_VIEW if nothing else planned.signature
+                if self._signatures[square] != signature:
                     self._draw_view(planned, scene_meshes, (x, y, side), plan.kind != 0)
-                    self._signatures[square] = planned.signature
-                    redrawn += 1
+                    self._signatures[square] = signature
+                    redrawn += not nothing
+                empty += nothing
                 records.append(
                     pack_shadow_view(
                         planned.view,
@@ -153,6 +160,8 @@ class ShadowMaps:
             self._memory(),
             allocation.scale,
             (time.perf_counter() - start) * 1000.0,
+            empty,
+            tuple(rect[2] for rect in rects),
         )
 
     def _size(self):
@@ -262,10 +271,16 @@ def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
     return {key: np.array(members) for key, members in groups.items()}
 
 
-def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float) -> dict:
+_EMPTY_VIEW = b"empty"  # the signature of a square holding a cleared, casterless view
+
+
+def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float, empty: int,
+           sizes: tuple) -> dict:  # fmt: skip
     return {
         "shadow_maps": maps,
         "shadow_redraws": redraws,
+        "shadow_empty_views": empty,
+        "shadow_map_sizes": sizes,
         "shadow_atlas": size,
         "shadow_memory_bytes": memory,
         "shadow_scale": scale,
