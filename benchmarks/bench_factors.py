@@ -23,7 +23,7 @@ from bench_render import alternate, spread
 
 import luciole as lc
 from luciole.gl.context import create_context
-from luciole.gl.frame_state import build_frame_state
+from luciole.render.frame_state import build_frame_state
 
 
 def main(argv=None) -> int:

@@ -19,8 +19,8 @@ import bench_scenes
 from peers import time_frames
 
 import luciole as lc
-from luciole.gl.clusters import ClusterSettings
 from luciole.gl.context import create_context
+from luciole.render.clusters import ClusterSettings
 
 WAYS = {
     "chosen": ClusterSettings(),

@@ -42,8 +42,8 @@ from peers import PeerUnavailableError, available_peers, open_peer, time_frames
 
 import luciole as lc
 from luciole.gl.context import create_context
-from luciole.gl.frame_state import build_frame_state
 from luciole.io.scene_file import load_scene
+from luciole.render.frame_state import build_frame_state
 
 ROOT = Path(__file__).resolve().parent.parent
 

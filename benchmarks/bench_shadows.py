@@ -47,8 +47,8 @@ from bench_render import alternate, spread
 
 import luciole as lc
 from luciole.gl.context import create_context
-from luciole.gl.shadow_fitting import ShadowView
 from luciole.io.scene_file import load_scene
+from luciole.render.shadow_fitting import ShadowView
 
 ROOT = Path(__file__).resolve().parent.parent
 KINDS = ("spot", "point", "directional")
@@ -134,8 +134,8 @@ class DepthPass:
 
 
 def _scene_meshes(frame):
-    from luciole.gl.shadow_planning import SceneMeshes
-    from luciole.gl.visibility import world_spheres
+    from luciole.render.shadow_planning import SceneMeshes
+    from luciole.render.visibility import world_spheres
 
     items = frame.draw_items
     models = np.stack([item.model for item in items])

@@ -35,7 +35,7 @@ from bench_render import alternate, spread
 
 import luciole as lc
 from luciole.gl.context import create_context
-from luciole.gl.frame_state import build_frame_state
+from luciole.render.frame_state import build_frame_state
 
 HERE = Path(__file__).resolve().parent
 WIDTH, HEIGHT = 1280, 720

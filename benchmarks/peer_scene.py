@@ -1,6 +1,6 @@
 """A luciole scene flattened into plain NumPy data that the peer renderers rebuild.
 
-:func:`describe_scene` turns what :func:`luciole.gl.frame_state.build_frame_state` gives
+:func:`describe_scene` turns what :func:`luciole.render.frame_state.build_frame_state` gives
 (draw items, light objects, the camera) into a :class:`PeerScene`: geometries listed once
 and referred to by index (so meshes that share one luciole ``Geometry`` share one peer
 geometry), world matrices, Phong colours, and lights in world space. It holds no luciole
@@ -241,7 +241,7 @@ def describe_frame(scene, camera, width: int, height: int) -> PeerScene:
     or not: culling is each renderer's own work), its lights and the camera."""
     import inspect
 
-    from luciole.gl.frame_state import build_frame_state
+    from luciole.render.frame_state import build_frame_state
 
     options = inspect.signature(build_frame_state).parameters
     keep_all = {"frustum_culling": False} if "frustum_culling" in options else {}

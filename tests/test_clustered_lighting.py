@@ -9,8 +9,8 @@ import pytest
 
 import luciole as lc
 from conftest import assert_images_close
-from luciole.gl.clusters import ClusterSettings
 from luciole.reference.debug_shading import shade_debug_targets
+from luciole.render.clusters import ClusterSettings
 
 FINE = ClusterSettings(tile_size=16, slices=16)  # small test images still get many tiles
 

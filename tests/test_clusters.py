@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.gl.clusters import ClusterSettings, bounding_spheres, plan_lights
-from luciole.gl.light_packing import field_slice, pack_lights
-from luciole.gl.view_volume import view_volume
 from luciole.reference.phong import spot_factor
+from luciole.render.clusters import ClusterSettings, bounding_spheres, plan_lights
+from luciole.render.light_packing import field_slice, pack_lights
+from luciole.render.view_volume import view_volume
 
 VIEWPORT = (320, 180)
 SETTINGS = ClusterSettings(tile_size=32, slices=12, max_list_fraction=1.0)

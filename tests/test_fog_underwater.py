@@ -7,9 +7,9 @@ import pytest
 
 import luciole as lc
 from luciole.errors import ValidationError
-from luciole.gl.passes import active_fog
 from luciole.gl.passes.present import read_texture
 from luciole.reference.fog import fog_image, underwater_color
+from luciole.render.pass_plan import active_fog
 
 
 @pytest.mark.parametrize(

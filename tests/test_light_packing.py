@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.gl.light_packing import (
+from luciole.reference import spot_factor
+from luciole.render.light_packing import (
     LIGHT_LAYOUT,
     LIGHT_TEXELS,
     LIGHTS_PER_ROW,
@@ -15,7 +16,6 @@ from luciole.gl.light_packing import (
     light_record_glsl,
     pack_lights,
 )
-from luciole.reference import spot_factor
 
 
 @pytest.mark.parametrize(

@@ -7,9 +7,9 @@ import pytest
 
 import luciole as lc
 from luciole.errors import AnimationError, ValidationError
-from luciole.gl.passes.hull_mesh import weld_for_outline
 from luciole.math.transforms import perspective
 from luciole.reference.outline import extrude_clip_position
+from luciole.render.hull_mesh import weld_for_outline
 
 
 def test_outline_defaults_and_repr():

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.gl.surface_outputs import BACKGROUND_DEPTH, OUTPUT_NAMES
+from luciole.render.surface_outputs import BACKGROUND_DEPTH, OUTPUT_NAMES
 
 W, H = 96, 64
 DEPTH_RTOL = 1e-4

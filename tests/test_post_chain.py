@@ -8,7 +8,7 @@ import pytest
 import luciole as lc
 from luciole.effects import STAGES
 from luciole.errors import ValidationError
-from luciole.gl.passes import chain_settings
+from luciole.render.pass_plan import chain_settings
 
 
 def _scene():

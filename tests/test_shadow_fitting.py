@@ -9,8 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from luciole.gl.shadow_atlas import allocate_atlas
-from luciole.gl.shadow_fitting import (
+from luciole.math.transforms import look_at_view, perspective
+from luciole.render.shadow_atlas import allocate_atlas
+from luciole.render.shadow_fitting import (
     CUBE_FACES,
     cascade_count,
     cascade_splits,
@@ -20,7 +21,6 @@ from luciole.gl.shadow_fitting import (
     shadowed_depth_range,
     spot_view,
 )
-from luciole.math.transforms import look_at_view, perspective
 
 
 def _overlap(a, b) -> bool:

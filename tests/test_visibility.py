@@ -7,9 +7,9 @@ import pytest
 
 import luciole as lc
 from luciole.geometry.geometry import Geometry, is_closed
-from luciole.gl import visibility
-from luciole.gl.batching import build_batches, instance_records
-from luciole.gl.frame_state import DrawItem, build_frame_state
+from luciole.render import visibility
+from luciole.render.batching import build_batches, instance_records
+from luciole.render.frame_state import DrawItem, build_frame_state
 
 
 def _camera():

@@ -272,7 +272,7 @@ def test_the_page_evaluates_tracks_and_packs_lights_as_luciole_does(browser, tmp
     """The page's own runtime against luciole.animation and light_packing, to float64
     rounding: every track at many times (past the ends, through the loops) and the light
     records the shaders read."""
-    from luciole.gl.frame_state import build_frame_state
+    from luciole.render.frame_state import build_frame_state
 
     scene, camera = _animated_scene()
     path = tmp_path / "tracks.html"

@@ -93,7 +93,7 @@ def test_every_chunk_the_desktop_uses_has_a_web_counterpart():
 
 
 def test_each_material_is_drawn_with_its_desktop_program():
-    from luciole.gl.material_programs import material_program
+    from luciole.render.programs import material_program
     from luciole.web.programs import material_program_key
 
     data = _page()

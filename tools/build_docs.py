@@ -180,6 +180,7 @@ def _example_summary(path: Path) -> str:
 def write_reference(folder: Path) -> None:
     """One mkdocstrings page per :data:`REFERENCE_PAGES` entry (and per other module)."""
     import importlib
+    import importlib.util
 
     import luciole
 
@@ -198,7 +199,9 @@ def write_reference(folder: Path) -> None:
             summary = (importlib.import_module(module).__doc__ or module).strip().splitlines()[0]
             title = summary.replace("``", "").split(": ")[0].split(" (")[0].rstrip(".")
             titles.setdefault(page, title)
-        pages[page].append(f"::: luciole.{name}")
+        # ``lc.render`` shares its name with the frame-plan package: name where it is defined
+        shadowed = importlib.util.find_spec(f"luciole.{name}") is not None
+        pages[page].append(f"::: {module}.{name}" if shadowed else f"::: luciole.{name}")
     for page, title in titles.items():
         body = pages.get(page, [])
         whole = [f"::: {m}\n    options:\n      show_root_heading: true\n      heading_level: 2\n"

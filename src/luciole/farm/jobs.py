@@ -95,7 +95,7 @@ class RenderJob:
             )
         object.__setattr__(self, "overrides", check_overrides(self.overrides))
         if self.outputs is not None:
-            from luciole.gl.surface_outputs import check_outputs
+            from luciole.render.surface_outputs import check_outputs
 
             object.__setattr__(self, "outputs", check_outputs(self.outputs))
         if self.device is not None and (

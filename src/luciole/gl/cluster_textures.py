@@ -12,8 +12,8 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from luciole.gl.cluster_grid import ClusterLists
 from luciole.gl.uniforms import set_uniform
+from luciole.render.cluster_grid import ClusterLists
 
 CLUSTER_CELLS_UNIT = 3  # texture units: 0 light records, 1 and 2 materials
 
@@ -30,7 +30,7 @@ def cluster_records(records: np.ndarray, lists: ClusterLists) -> tuple[np.ndarra
 
 
 class ClusterTextures:
-    """Uploads the cells of :class:`~luciole.gl.clusters.ClusterLists` and sets programs'
+    """Uploads the cells of :class:`~luciole.render.clusters.ClusterLists` and sets programs'
     lookup uniforms."""
 
     def __init__(self, ctx: moderngl.Context):

@@ -8,7 +8,7 @@ users:
   (:func:`luciole.reference.debug_shading.shade_debug_targets`) and must reproduce the GPU's lit
   pixels: this is how the shaders are checked against the NumPy reference;
 * the renderer's data outputs (``render(..., outputs=("depth", "normal", "id"))``, ``pick``)
-  are derived from them by :mod:`luciole.gl.surface_outputs`.
+  are derived from them by :mod:`luciole.render.surface_outputs`.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from luciole.gl.frame_state import FrameState
-from luciole.gl.stylized_programs import bind_diffuse_map
-from luciole.gl.surface_outputs import Pick, check_pixel, data_outputs, pick_result
+from luciole.gl.material_binders import bind_diffuse_map
 from luciole.gl.uniforms import matrix_bytes
+from luciole.render.frame_state import FrameState
+from luciole.render.surface_outputs import Pick, check_pixel, data_outputs, pick_result
 
 #: the float32 RGBA attachments of the data pass, in location order (debug_surface.frag)
 ATTACHMENTS = ("position", "normal", "uv")

@@ -11,8 +11,8 @@ import moderngl
 import numpy as np
 
 from luciole.geometry.geometry import Geometry
-from luciole.gl.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 from luciole.gl.owned_entries import OwnedEntries
+from luciole.render.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 
 #: the per-vertex ``(T, w)`` attribute of normal-mapped programs (Geometry.tangents)
 TANGENT_ATTRIBUTE = "a_tangent"
@@ -96,7 +96,7 @@ class GeometryCache(OwnedEntries):
         """The vertex array of ``geometry`` for ``program`` (uploading the geometry if needed).
 
         ``instances`` is ``(buffer, token)`` of per-instance records
-        (:data:`luciole.gl.batching.INSTANCE_FORMAT`), from
+        (:data:`luciole.render.batching.INSTANCE_FORMAT`), from
         :class:`luciole.gl.instances.InstanceBuffers`; the array is cached under the token.
         """
         entry = self._entries.get(geometry.id)

@@ -8,7 +8,7 @@ compiled_counts`), one per set of counts seen: on llvmpipe, which runs one maske
 every loop (an empty one too) and gathers records read at a loop index, unrolled loops with
 constant offsets make the unshadowed frame 1.2-1.35x faster.
 
-Each frame the store also plans the lights for the camera (:func:`~luciole.gl.clusters.
+Each frame the store also plans the lights for the camera (:func:`~luciole.render.clusters.
 plan_lights`): records are reordered so that each kind's global lights come first and lights
 that reach nothing visible are left out, and when the per-cluster lists pay off they are
 uploaded (:mod:`~luciole.gl.cluster_textures`) and ``u_clustered`` is set. ``clustering =
@@ -23,9 +23,14 @@ import moderngl
 import numpy as np
 
 from luciole.gl.cluster_textures import ClusterTextures, cluster_records
-from luciole.gl.clusters import ClusterSettings, LightPlan, plan_lights
-from luciole.gl.light_packing import LIGHT_RECORD_BYTES, LIGHTS_PER_ROW, PackedLights, field_slice
 from luciole.gl.uniforms import set_uniform
+from luciole.render.clusters import ClusterSettings, LightPlan, plan_lights
+from luciole.render.light_packing import (
+    LIGHT_RECORD_BYTES,
+    LIGHTS_PER_ROW,
+    PackedLights,
+    field_slice,
+)
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
 LIGHT_TEXTURE_UNIT = 0  # texture unit of the light records; materials use units >= 1

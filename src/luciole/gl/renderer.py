@@ -12,7 +12,6 @@ import numpy as np
 from luciole.cube_textures import CubeTexture
 from luciole.effects.chain import PostChain
 from luciole.errors import ContextError, RendererReleasedError, ValidationError
-from luciole.gl.batching import two_sided_passes
 from luciole.gl.context import (
     check_target,
     context_info,
@@ -23,25 +22,27 @@ from luciole.gl.context import (
 )
 from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
 from luciole.gl.debug_targets import SurfaceDataPass
-from luciole.gl.dynamics_batches import dynamics_batches
-from luciole.gl.frame_state import FrameState, build_frame_state
 from luciole.gl.gpu_cache import GeometryCache
-from luciole.gl.light_packing import LIGHT_TEXELS, light_kind
 from luciole.gl.light_store import LightStore
-from luciole.gl.material_programs import material_program
+from luciole.gl.material_binders import bind_material
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.lines import LinesPass
-from luciole.gl.passes.plan import chain_settings
 from luciole.gl.passes.points import PointsPass
 from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.passes.skybox import Skybox
-from luciole.gl.point_draws import plan_point_draws
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
-from luciole.gl.surface_outputs import Pick, check_outputs
 from luciole.gl.targets import SceneTarget, check_samples, check_size
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.batching import two_sided_passes
+from luciole.render.dynamics_batches import dynamics_batches
+from luciole.render.frame_state import FrameState, build_frame_state
+from luciole.render.light_packing import LIGHT_TEXELS, light_kind
+from luciole.render.pass_plan import chain_settings
+from luciole.render.point_draws import plan_point_draws
+from luciole.render.programs import material_program
+from luciole.render.surface_outputs import Pick, check_outputs
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
@@ -168,7 +169,7 @@ class Renderer:
 
         Each frame the view is cut into screen tiles times depth slices, and each fragment
         loops over the ranged lights listed for its cluster, when those lists are shorter
-        than all the lights (see ``luciole.gl.clusters``); ``False`` always loops over all.
+        than all the lights (see ``luciole.render.clusters``); ``False`` always loops over all.
         """
         return self.lights.clustering
 
@@ -320,7 +321,7 @@ class Renderer:
         (H, W) uint32 ``mesh.object_id`` (0 on the background), ``position`` (H, W, 3)
         float32 world space (``nan`` on the background). The data outputs are single-sampled
         (exact per pixel, with MSAA too) and ignore post effects; see
-        :mod:`luciole.gl.surface_outputs`. Without ``"color"`` no image is shaded.
+        :mod:`luciole.render.surface_outputs`. Without ``"color"`` no image is shaded.
         """
         if outputs is None:
             with self._current():
@@ -363,7 +364,7 @@ class Renderer:
         ``x`` is the column from the left and ``y`` the row from the top, as in the image
         ``render`` returns (``image[y, x]``); fractions pick the pixel they fall in. The
         surface is the one at the pixel's centre, as in the ``id`` output: a
-        :class:`~luciole.gl.surface_outputs.Pick` (``mesh``, ``position``, ``normal``,
+        :class:`~luciole.render.surface_outputs.Pick` (``mesh``, ``position``, ``normal``,
         ``depth``, ``object_id``), or None where only the background is.
         """
         with self._current():
@@ -506,11 +507,11 @@ class Renderer:
             material = batch.material
             if previous is None or previous[0] is not program or previous[1] is not material:
                 # may use shared texture units: bound again on every change
-                material_program(material).bind(program, material, self)
+                bind_material(program, material, self)
                 previous = (program, material)
 
         # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
-        # points (luciole.gl.point_draws): opaque points with the opaque surfaces, before the
+        # points (luciole.render.point_draws): opaque points with the opaque surfaces, before the
         # sky; translucent and additive ones after the transparent surfaces
         nodes = list(frame.scene._visible_nodes())
         spheres = dynamics_batches(nodes)

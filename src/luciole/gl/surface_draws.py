@@ -10,9 +10,9 @@ from collections.abc import Callable
 
 import moderngl
 
-from luciole.gl.batching import DrawBatch
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.instances import InstanceBuffers
+from luciole.render.batching import DrawBatch
 
 
 class SurfaceDraws:

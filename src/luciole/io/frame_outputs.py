@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ExportError
-from luciole.gl.surface_outputs import check_outputs
 from luciole.io.images import encode_png16, remove_stale_temporaries, write_bytes_atomic
+from luciole.render.surface_outputs import check_outputs
 
 #: the largest id a 16-bit id PNG holds
 MAX_PNG_ID = 65535

@@ -1,7 +1,7 @@
 """The GLSL programs of the web page: the desktop programs, composed from the same chunks
 and translated to GLSL ES 3.00 (:mod:`luciole.web.glsl_es`) when a page is exported.
 
-Material programs are whatever :mod:`luciole.gl.material_programs` registers for a
+Material programs are whatever :mod:`luciole.render.programs` chooses for a
 material (so a new material kind or chunk reaches the page with no change here), in the
 variant reading light records from a data texture; the passes are fixed.
 """
@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from functools import cache
 
-import luciole.gl.light_packing  # noqa: F401 - registers the generated light_record chunk
+import luciole.render.light_packing  # noqa: F401 - registers the generated light_record chunk
 from luciole.shaders.compose import PROGRAM_DIR, compose
 from luciole.web.glsl_es import to_glsl_es
 

@@ -18,12 +18,12 @@ import numpy as np
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
-from luciole.gl.batching import is_transparent
 from luciole.gl.cube_texture_cache import gl_face_data
-from luciole.gl.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
-from luciole.gl.passes.hull_mesh import weld_for_outline
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
 from luciole.reference.fog import FOG_MODE_CODES
+from luciole.render.batching import is_transparent
+from luciole.render.hull_mesh import weld_for_outline
+from luciole.render.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture

@@ -1,6 +1,6 @@
 """Material uniforms for the page, taken from the desktop renderer's own binders.
 
-Each material kind's GPU side is registered in :mod:`luciole.gl.material_programs` as a
+Each material kind's GPU side is registered in :mod:`luciole.gl.material_binders` as a
 function that sets uniforms on a program. Called here with a :class:`RecordingProgram` (and
 a renderer whose texture cache only records), the same function gives the page exactly the
 values the desktop renderer sets, with no second copy of that mapping; no GL context is
@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from luciole.gl.material_programs import material_program
+from luciole.gl.material_binders import bind_material
+from luciole.render.programs import material_program
 from luciole.textures import Texture
 
 #: Animatable material properties -> (uniform, how the binder derives it from the value).
@@ -136,6 +137,6 @@ def material_uniforms(material, register_texture, register_cube=None, environmen
     recorder = RecordingProgram()
     cubes: dict[int, int] = {}
     renderer = _RecordingRenderer(register_texture, register_cube, environment, cubes)
-    spec.bind(recorder, material, renderer)
+    bind_material(recorder, material, renderer)
     samplers = recorder.values.pop("$samplers", [])
     return spec, recorder.values, samplers, cubes

@@ -1,11 +1,10 @@
 """Render passes after the scene pass: outlines, fog, the underwater look, presenting.
 
 :class:`~luciole.gl.passes.chain.EffectChain` runs them in the order documented in
-:mod:`luciole.effects.chain`; :func:`~luciole.gl.passes.plan.plan_effects` decides,
+:mod:`luciole.effects.chain`; :func:`~luciole.render.pass_plan.plan_effects` decides,
 without GL, which stages a frame needs.
 """
 
 from luciole.gl.passes.chain import EffectChain
-from luciole.gl.passes.plan import EffectPlan, active_fog, chain_settings, plan_effects
 
-__all__ = ["EffectChain", "EffectPlan", "active_fog", "chain_settings", "plan_effects"]
+__all__ = ["EffectChain"]

@@ -20,16 +20,16 @@ from __future__ import annotations
 import moderngl
 
 from luciole.effects import PostChain
-from luciole.gl.frame_state import FrameState
 from luciole.gl.passes.fog_pass import FogPass
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.gl.passes.hull_outline import HullOutlines
-from luciole.gl.passes.plan import EffectPlan, plan_effects
 from luciole.gl.passes.post_targets import PostTargets
 from luciole.gl.passes.present import present
 from luciole.gl.passes.screen_outline import ScreenOutlines
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
+from luciole.render.frame_state import FrameState
+from luciole.render.pass_plan import EffectPlan, plan_effects
 
 
 class EffectChain:

@@ -6,9 +6,9 @@ import moderngl
 import numpy as np
 
 from luciole.effects import Fog, UnderwaterFog
-from luciole.gl.frame_state import FrameState
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.reference.fog import FOG_MODE_CODES
+from luciole.render.frame_state import FrameState
 
 FOG_UNDERWATER = 4
 COLOR_UNIT, DEPTH_UNIT = 0, 1

@@ -1,9 +1,9 @@
 """Inverted-hull outlines, drawn in the scene pass after the opaque geometry.
 
-Each outlined mesh is drawn again from its welded copy (:mod:`hull_mesh`), with front faces
-culled, every vertex pushed out by the outline width in pixels along its smoothed normal in
-clip space (``shaders/chunks/outline_extrude.glsl``), in the outline colour. Only the part of
-the hull's back that sticks out around the silhouette survives the depth test: a ring of
+Each outlined mesh is drawn again from its welded copy (:mod:`luciole.render.hull_mesh`), with
+front faces culled, every vertex pushed out by the outline width in pixels along its smoothed
+normal in clip space (``shaders/chunks/outline_extrude.glsl``), in the outline colour. Only the
+part of the hull's back that sticks out around the silhouette survives the depth test: a ring of
 constant width on screen, closed even around hard edges. It is drawn into the scene's draw
 framebuffer, so it is multisampled, depth-tested and fogged like any surface.
 """
@@ -15,11 +15,11 @@ import numpy as np
 
 from luciole.effects import Outline
 from luciole.geometry.geometry import Geometry
-from luciole.gl.frame_state import DrawItem
 from luciole.gl.gpu_cache import GeometryCache
-from luciole.gl.passes.hull_mesh import HullMesh, weld_for_outline
 from luciole.gl.programs import ProgramCache
 from luciole.gl.uniforms import matrix_bytes
+from luciole.render.frame_state import DrawItem
+from luciole.render.hull_mesh import HullMesh, weld_for_outline
 
 HULL_VERTEX = "outline_hull.vert"
 HULL_FRAGMENT = "outline_hull.frag"

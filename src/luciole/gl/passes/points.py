@@ -1,4 +1,4 @@
-"""Draws a frame's points (:mod:`luciole.gl.point_draws`) into the bound scene framebuffer."""
+"""Draws a frame's points (:mod:`luciole.render.point_draws`) into the bound scene framebuffer."""
 
 from __future__ import annotations
 
@@ -7,10 +7,10 @@ import weakref
 import moderngl
 import numpy as np
 
-from luciole.gl.point_draws import PointDraw
 from luciole.gl.programs import ProgramCache
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.point_draws import PointDraw
 
 SPRITE_UNIT = 13  # units no surface program uses
 DEPTH_UNIT = 14

@@ -28,12 +28,12 @@ import moderngl
 import numpy as np
 
 from luciole.effects import Outline, PostChain
-from luciole.gl.frame_state import FrameState
 from luciole.gl.passes.fullscreen import FullscreenTriangle
 from luciole.gl.passes.post_targets import SurfaceTargets, nearest
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.uniforms import matrix_bytes
+from luciole.render.frame_state import FrameState
 
 TABLE_COLUMNS = 256  # outline table texels per row (ids beyond wrap to further rows)
 SURFACE_VERTEX = "surface.vert"

@@ -2,15 +2,15 @@
 
 Per frame (:meth:`ShadowMaps.update`):
 
-1. plan the maps of the shadow-casting lights (:mod:`~luciole.gl.shadow_planning`);
-2. place them in the atlas (:mod:`~luciole.gl.shadow_atlas`); the atlas texture is
+1. plan the maps of the shadow-casting lights (:mod:`~luciole.render.shadow_planning`);
+2. place them in the atlas (:mod:`~luciole.render.shadow_atlas`); the atlas texture is
    reallocated (and every map redrawn) only when the list of map sizes changes;
 3. fit each map's volume to its light and, for directional lights, to the view;
 4. redraw a map only when its signature (volume, casters in reach, their matrices and
    geometry versions) differs from what its atlas square holds; a view with no caster in
    its frustum (a point light's face looking at the sky) is only cleared, once, and stays
    so while it is empty, however the light moves (Filament's empty-face skip);
-5. write the view records (:mod:`~luciole.gl.shadow_records`) to a uniform block and each
+5. write the view records (:mod:`~luciole.render.shadow_records`) to a uniform block and each
    light's first view and view count into its light record.
 
 The lit programs read the atlas through two samplers: a comparison sampler (bilinear 2x2
@@ -23,19 +23,19 @@ import moderngl
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.gl.batching import instance_records
 from luciole.gl.instances import InstanceBuffers
-from luciole.gl.light_packing import field_slice
-from luciole.gl.shadow_atlas import AtlasAllocation, allocate_atlas
-from luciole.gl.shadow_planning import (
+from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.batching import instance_records
+from luciole.render.light_packing import field_slice
+from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
+from luciole.render.shadow_planning import (
     FitCache,
     SceneMeshes,
     fit_views,
     light_size_value,
     shadow_requests,
 )
-from luciole.gl.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
-from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
 
 SHADOW_COMPARE_UNIT = 5  # texture units: 0 lights, 1-2 materials, 3-4 clusters
 SHADOW_DEPTH_UNIT = 6

@@ -1,5 +1,5 @@
 // The fragment's cluster: its screen tile (from gl_FragCoord) times its depth slice, and where
-// the cluster's ranged lights are (luciole.gl.clusters builds the lists every frame).
+// the cluster's ranged lights are (luciole.render.clusters builds the lists every frame).
 // u_clustered is false when the lists would not be shorter than looping over every light:
 // a uniform, so switching never recompiles. No grid size or list length is compiled in.
 // A cluster's lists are copies of its lights' records, stored after the records themselves

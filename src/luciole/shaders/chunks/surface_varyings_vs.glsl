@@ -1,6 +1,6 @@
 // Vertex stage of every surface program (lit, debug targets, screen outlines): world-space
 // position and normal, uv, and the draw item. Meshes are drawn instanced: the model and
-// normal matrices and the item index are per-instance attributes (luciole.gl.batching).
+// normal matrices and the item index are per-instance attributes (luciole.render.batching).
 in vec3 a_position;
 in vec3 a_normal;
 in vec2 a_uv;

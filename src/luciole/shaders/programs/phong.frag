@@ -1,7 +1,7 @@
 #version 330 core
 // The report's Phong model over every light of the scene, linear colour clamped to [0, 1].
 // Each optional part is compiled in only when the material uses it (the defines come from
-// gl/phong_programs.py), so a plain material runs exactly the plain shader:
+// render/programs.py), so a plain material runs exactly the plain shader:
 //   USE_DIFFUSE_MAP   the diffuse map's colour T multiplies Ka and Kd (not Ks); texels whose
 //                     alpha is below the cut-out threshold are discarded
 //   USE_NORMAL_MAP    a tangent-space normal map gives the shading normal

@@ -1,6 +1,6 @@
 """The spheres of a frame's dynamic systems as instanced draw batches (pure data, no GL).
 
-Each :class:`~luciole.dynamics.DynamicSystem` is one :class:`~luciole.gl.batching.DrawBatch`
+Each :class:`~luciole.dynamics.DynamicSystem` is one :class:`~luciole.render.batching.DrawBatch`
 of its sphere geometry and material: one instance per particle, with the model matrix
 ``W @ T(x_i) @ S(r_i)`` (``W`` the system's world matrix, ``x_i`` the particle's position at
 the system's time, ``r_i`` its radius) and the normal matrix ``inverse(W_3 r_i)^T``. The
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.dynamics import DynamicSystem
-from luciole.gl.batching import DrawBatch, instance_records, is_transparent
+from luciole.render.batching import DrawBatch, instance_records, is_transparent
 
 
 def dynamics_batches(nodes) -> list[DrawBatch]:

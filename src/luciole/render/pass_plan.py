@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import ValidationError
-from luciole.gl.frame_state import DrawItem, FrameState
+from luciole.render.frame_state import DrawItem, FrameState
 
 
 @dataclass

@@ -25,8 +25,8 @@ When the lists would not be clearly shorter than the all-lights loop (estimated 
 before they are built, from the rectangles each light covers), :func:`plan_lights` returns
 no lists and the frame loops over all uncut lights: no shader is recompiled either way.
 
-The grid and the lists are :mod:`luciole.gl.cluster_grid`'s, the view volume
-:mod:`luciole.gl.view_volume`'s; none of the three imports moderngl.
+The grid and the lists are :mod:`luciole.render.cluster_grid`'s, the view volume
+:mod:`luciole.render.view_volume`'s; none of the three imports moderngl.
 """
 
 from __future__ import annotations
@@ -35,9 +35,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from luciole.gl.cluster_grid import ClusterGrid, ClusterLists, Spheres
-from luciole.gl.light_packing import INFINITE_RANGE, PackedLights, field_slice
-from luciole.gl.view_volume import holds, misses, view_volume
+from luciole.render.cluster_grid import ClusterGrid, ClusterLists, Spheres
+from luciole.render.light_packing import INFINITE_RANGE, PackedLights, field_slice
+from luciole.render.view_volume import holds, misses, view_volume
 
 # The CPU's tests are made with spheres grown by this fraction of (radius + distances), so that
 # float32 rounding on the GPU (view depth, slice, interpolated position) cannot put a fragment

@@ -2,7 +2,7 @@
 
 View space here is ``(x, y, depth)`` with ``depth = -z`` along the viewing axis, so that both
 OpenGL perspective and orthographic projections are described by a scale and an offset per
-axis (:func:`view_volume`); the light clusters (:mod:`luciole.gl.clusters`) test spheres
+axis (:func:`view_volume`); the light clusters (:mod:`luciole.render.clusters`) test spheres
 against it.
 """
 

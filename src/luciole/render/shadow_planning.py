@@ -1,7 +1,7 @@
 """Which shadow maps a frame needs, what each covers and which casters it holds (no GL).
 
 :func:`plan_shadows` turns the frame's shadow-casting lights into :class:`PlannedView`
-records: the fitted volume (:mod:`~luciole.gl.shadow_fitting`), the casters whose bounding
+records: the fitted volume (:mod:`~luciole.render.shadow_fitting`), the casters whose bounding
 sphere meets it, and a ``signature`` of everything the map's content depends on (the
 volume, each caster's geometry version, world matrix and face state). The shadow pass
 redraws a map only when its signature changed, so a static scene seen by a moving camera
@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from luciole.gl import visibility
-from luciole.gl.light_packing import field_slice, light_kind
-from luciole.gl.shadow_fitting import (
+from luciole.render import visibility
+from luciole.render.light_packing import field_slice, light_kind
+from luciole.render.shadow_fitting import (
     CUBE_SPOT_ANGLE,
     ShadowView,
     cascade_count,

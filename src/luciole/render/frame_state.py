@@ -7,12 +7,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.gl import visibility
-from luciole.gl.batching import DrawBatch, build_batches, instance_records
-from luciole.gl.light_packing import PackedLights, pack_lights
-from luciole.gl.material_programs import material_program
-from luciole.gl.shadow_planning import SceneMeshes
 from luciole.lights import Light
+from luciole.render import visibility
+from luciole.render.batching import DrawBatch, build_batches, instance_records
+from luciole.render.light_packing import PackedLights, pack_lights
+from luciole.render.programs import material_program
+from luciole.render.shadow_planning import SceneMeshes
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from luciole.gl.view_volume import ViewVolume
+from luciole.render.view_volume import ViewVolume
 
 
 @dataclass
