@@ -58,6 +58,25 @@ def test_the_frame_plan_imports_no_gl(path):
     assert offending(path, ("moderngl", "luciole.gl", "luciole.web", "luciole.viewer")) == []
 
 
+@pytest.mark.parametrize("path", _package_modules("web"), ids=lambda p: p.name)
+def test_the_page_executes_the_plan_without_gl(path):
+    """``web/`` writes the frame plan into a page: it never reaches into the GL executor."""
+    assert offending(path, ("moderngl", "luciole.gl")) == []
+
+
+_DATA_FILES = ("lights.py", "materials.py", "materials_stylized.py", "textures.py",
+               "cube_textures.py", "shadow.py")  # fmt: skip
+SCENE_DATA = [*_package_modules("scene"), *_package_modules("effects"),
+              *_package_modules("geometry"), *_package_modules("animation"),
+              *(SRC / name for name in _DATA_FILES)]  # fmt: skip
+
+
+@pytest.mark.parametrize("path", SCENE_DATA, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_the_scene_data_imports_no_executor_and_no_plan(path):
+    """Scenes are plain data: the plan reads them, the executors draw them."""
+    assert offending(path, ("moderngl", "luciole.gl", "luciole.render", "luciole.web")) == []
+
+
 def test_the_package_has_no_import_circle():
     """Module-level imports between luciole's modules form no cycle (a function-level import,
     made when called, is not counted)."""
@@ -104,6 +123,6 @@ def test_lc_render_is_still_the_function():
     for path in _package_modules("render"):
         importlib.import_module("luciole.render." + path.stem if path.stem != "__init__"
                                 else "luciole.render")  # fmt: skip
-    from luciole.gl.renderer import render
+    from luciole.gl.shared_renderers import render
 
     assert luciole.render is render

@@ -23,7 +23,8 @@ from luciole.errors import (
     ValidationError,
 )
 from luciole.farm import RenderJob, render_batch  # importing imports no Dask
-from luciole.gl.renderer import Renderer, render  # importing creates no GL context
+from luciole.gl.renderer import Renderer  # importing creates no GL context
+from luciole.gl.shared_renderers import render
 from luciole.io.gltf import GltfScene, load_gltf
 from luciole.io.scene_file import LoadedScene, load_scene
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight

@@ -7,10 +7,11 @@ import ctypes
 import ctypes.util
 import functools
 import os
+import threading
 
 import moderngl
 
-from luciole.errors import ContextError, ValidationError
+from luciole.errors import ContextError, RendererReleasedError, ValidationError
 
 REQUIRED_VERSION = 330
 
@@ -183,3 +184,56 @@ def context_owner():
     finally:
         if previous is not None:
             make_egl_current(previous)
+
+
+class ContextCurrency:
+    """Makes one context current for the calls of its owner, one call at a time.
+
+    Every call that touches GL runs in :meth:`current`: one at a time (the lock, held by the
+    calling thread), with the context made current on the calling thread, so an owner gives
+    correct results from any thread. A context can be current on one thread only, so when
+    the outermost call ends, a context the owner created (``owns``) is released again and
+    whatever EGL context was current before on this thread is current again (another
+    thread's call could not make it current otherwise, and code using its own context finds
+    it as it left it). A borrowed context (a window's) stays current: its owner decides.
+    Several owners, contexts and windows can take turns on one thread.
+    """
+
+    def __init__(self, ctx: moderngl.Context, owns: bool, egl_state: tuple | None):
+        self.ctx = ctx
+        self.owns = owns
+        self.lock = threading.RLock()  # RLock: calls nest
+        self.released = False
+        self._egl_state = egl_state  # this context's own (display, draw, read, context)
+        self._nesting = 0
+        self._previous = None  # the EGL state current before the outermost call
+
+    @contextlib.contextmanager
+    def current(self, previous=False, released_message: str = "released"):
+        """Run the block with the context current; ``previous``: the EGL state to restore
+        after the outermost call (by default whatever is current now)."""
+        with self.lock:
+            if self.released:
+                raise RendererReleasedError(released_message)
+            outermost = self._nesting == 0
+            if outermost and self.owns:
+                self._previous = current_egl_state() if previous is False else previous
+            self.ctx.mglo.__enter__()
+            self._nesting += 1
+            try:
+                yield
+            except moderngl.Error as exc:  # none escapes raw
+                raise ContextError(f"OpenGL error: {exc}") from exc
+            finally:
+                self._nesting -= 1
+                if outermost and self.owns:
+                    self._put_back_previous()
+
+    def _put_back_previous(self) -> None:
+        """After the outermost call: release the owned context, restore the one that was
+        current before (unless it was this one)."""
+        previous, self._previous = self._previous, None
+        mine = self._egl_state[3] if self._egl_state else None
+        if previous is not None and previous[3] != mine and make_egl_current(previous):
+            return
+        self.ctx.mglo.__exit__()

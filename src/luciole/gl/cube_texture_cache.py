@@ -15,12 +15,12 @@ import weakref
 from dataclasses import dataclass
 
 import moderngl
-import numpy as np
 
 from luciole.cube_textures import CubeTexture
 from luciole.errors import ValidationError
 from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.texture_cache import _FILTERS, GL_SRGB8_ALPHA8
+from luciole.render.layouts import cube_faces_in_gl_order
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 
@@ -35,13 +35,6 @@ class GpuCubeTexture:
 
     def release(self) -> None:
         self.texture.release()
-
-
-def gl_face_data(cube: CubeTexture) -> bytes:
-    """The six faces in GL slot order (+X, -X, +Y, -Y, +Z, -Z) for the flipped lookup."""
-    px, nx, py, ny, pz, nz = cube.faces
-    slots = (nx, px, py[::-1, ::-1], ny[::-1, ::-1], pz, nz)
-    return b"".join(np.ascontiguousarray(face).tobytes() for face in slots)
 
 
 class CubeTextureCache(OwnedEntries):
@@ -79,7 +72,7 @@ class CubeTextureCache(OwnedEntries):
             )
         internal = GL_SRGB8_ALPHA8 if cube.colorspace == "srgb" else None
         texture = self.ctx.texture_cube(
-            (cube.size, cube.size), 4, gl_face_data(cube), internal_format=internal
+            (cube.size, cube.size), 4, cube_faces_in_gl_order(cube), internal_format=internal
         )
         self.uploads += 1
         return GpuCubeTexture(texture, content, weakref.ref(cube))

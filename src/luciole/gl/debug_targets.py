@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from luciole.gl.material_binders import bind_diffuse_map
+from luciole.gl.material_binders import apply_material_uniforms
 from luciole.gl.uniforms import matrix_bytes
 from luciole.render.frame_state import FrameState
+from luciole.render.material_uniforms import diffuse_map_uniforms
 from luciole.render.surface_outputs import Pick, check_pixel, data_outputs, pick_result
 
 #: the float32 RGBA attachments of the data pass, in location order (debug_surface.frag)
@@ -76,7 +77,8 @@ class SurfaceDataTarget:
                 prepared.add(program.glo)
                 program["u_view_projection"].write(view_projection)
             if program is not plain:
-                bind_diffuse_map(program, batch.material, renderer)
+                uniforms = diffuse_map_uniforms(batch.material)
+                apply_material_uniforms(program, uniforms, renderer.textures, None)
 
         self.fbo.use()
         ctx.viewport = (0, 0, width, height)

@@ -26,6 +26,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.uniforms import set_uniform
+from luciole.render.layouts import stored_texels, texel_transform
 from luciole.textures import Texture
 
 GL_SRGB8_ALPHA8 = 0x8C43
@@ -80,12 +81,12 @@ class TextureCache(OwnedEntries):
         ``texture_sampling.glsl`` when ``name`` ends in ``_map`` (``u_diffuse_map`` ->
         ``u_diffuse_mapping``), else ``<name>_mapping``.
         """
-        entry = self.use(texture, unit)
+        self.use(texture, unit)
         set_uniform(program, name, unit)
         mapping = (name[: -len("_map")] if name.endswith("_map") else name) + "_mapping"
         uv = np.concatenate([texture.uv_scale, texture.uv_offset])
         set_uniform(program, f"{mapping}.uv_transform", uv)
-        set_uniform(program, f"{mapping}.texel_transform", _texel_transform(texture, entry))
+        set_uniform(program, f"{mapping}.texel_transform", texel_transform(texture))
         set_uniform(program, f"{mapping}.mirror", int(texture.wrap == "mirrored_repeat"))
 
     # -- uploads ---------------------------------------------------------------------------
@@ -108,16 +109,7 @@ class TextureCache(OwnedEntries):
                 f"{texture._label()}: {width} x {height} texels is larger than this GPU's "
                 f"maximum texture size {self.max_size}"
             )
-        pixels = texture.image[::-1]  # row 0 at v = 0 (the bottom), as GL expects
-        if padded:
-            ring = texture.border_color
-            if texture.colorspace == "srgb":  # border_color is linear: stored encoded
-                ring = np.append(linear_to_srgb(ring[:3]), ring[3])
-            ring = np.round(ring * 255.0).astype(np.uint8)
-            framed = np.empty((height + 2, width + 2, 4), np.uint8)
-            framed[:] = ring
-            framed[1:-1, 1:-1] = pixels
-            pixels = framed
+        pixels = stored_texels(texture)  # row 0 at v = 0 (the bottom), as GL expects
         h, w = pixels.shape[:2]
         internal = GL_SRGB8_ALPHA8 if texture.colorspace == "srgb" else None
         gl_texture = self.ctx.texture(
@@ -137,17 +129,3 @@ class TextureCache(OwnedEntries):
         entry.texture.filter = _FILTERS[texture.filter]
         entry.texture.repeat_x = entry.texture.repeat_y = repeat
         entry.state = state
-
-
-def linear_to_srgb(value) -> np.ndarray:
-    """The sRGB encoding (inverse of the decoding the GL applies to sRGB textures)."""
-    c = np.clip(np.asarray(value, np.float64), 0.0, 1.0)
-    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
-
-
-def _texel_transform(texture: Texture, entry: GpuTexture) -> np.ndarray:
-    """Scale and offset from ``st`` to the stored image's coordinates (the border ring)."""
-    if not entry.padded:
-        return np.array([1.0, 1.0, 0.0, 0.0])
-    width, height = texture.size
-    return np.array([width / (width + 2), height / (height + 2), 1 / (width + 2), 1 / (height + 2)])

@@ -180,7 +180,7 @@ def show(
         from luciole.scene.framing import animation_samples, frame_scene
 
         camera = frame_scene(scene, width / height, times=animation_samples(scene))
-    from luciole.gl.renderer import render
+    from luciole.gl.shared_renderers import render
 
     image = render(scene, camera, width, height, time=still_time, samples=samples,
                    colorspace=colorspace)  # fmt: skip
@@ -250,7 +250,7 @@ def _animated(scene) -> bool:
 
 
 def _check_size(size) -> tuple[int, int]:
-    from luciole.gl.targets import check_size
+    from luciole.render.image_size import check_size
 
     try:
         width, height = size

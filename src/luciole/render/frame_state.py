@@ -49,6 +49,8 @@ class FrameState:
     culled_count: int = 0  # meshes outside the view frustum, not drawn
     #: every drawable mesh, culled or not (shadow casters), when a light casts shadows
     scene_meshes: SceneMeshes | None = None
+    #: ``scene.environment``: the cube reflected by materials that have none of their own
+    environment: object = None
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -106,6 +108,7 @@ def build_frame_state(
         batches=batches,
         culled_count=culled,
         scene_meshes=everything if shadowed else None,
+        environment=scene.environment,
     )
 
 

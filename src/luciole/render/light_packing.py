@@ -67,7 +67,7 @@ def layout_offsets(layout) -> tuple[int, dict[str, int], dict[str, int]]:
     return texels, offsets, {name: len(sw) for name, _, sw in layout}
 
 
-LIGHT_TEXELS, _OFFSETS, _SIZES = layout_offsets(LIGHT_LAYOUT)
+LIGHT_TEXELS, LIGHT_OFFSETS, _SIZES = layout_offsets(LIGHT_LAYOUT)
 LIGHT_RECORD_BYTES = LIGHT_TEXELS * 16
 LIGHTS_PER_ROW = 256  # data-texture layout: this many records per texture row
 HARD_EDGE = 1e-6  # width, in cosine, of a hard cut-off's transition
@@ -79,7 +79,7 @@ INFINITE_RANGE = 2.0**63
 
 def field_slice(name: str) -> slice:
     """The columns of field ``name`` in a record row (``records[:, field_slice("range")]``)."""
-    start = _OFFSETS[name]
+    start = LIGHT_OFFSETS[name]
     return slice(start, start + _SIZES[name])
 
 
@@ -133,7 +133,7 @@ def pack_lights(lights: list[Light]) -> PackedLights:
     records = np.zeros((len(lights), LIGHT_TEXELS * 4), np.float64)
     if not lights:
         return PackedLights(records.astype(np.float32), *counts, lights)
-    records[:, _OFFSETS["shadow_first"]] = -1.0
+    records[:, LIGHT_OFFSETS["shadow_first"]] = -1.0
     # Whole columns at once (this runs every frame for every light): world matrices batched
     # per parent, stored values without the getters' copies.
     first_point, first_spot = counts[0], counts[0] + counts[1]
@@ -159,19 +159,19 @@ def pack_lights(lights: list[Light]) -> PackedLights:
         rows = records[first_point:]
         rows[:, field_slice("position")] = worlds[first_point:, :3, 3]
         for name in ("constant", "linear", "quadratic"):
-            rows[:, _OFFSETS[name]] = stacked(lamps, name)
+            rows[:, LIGHT_OFFSETS[name]] = stacked(lamps, name)
         given = np.array([np.nan if light.range is None else light.range for light in lamps])
         colours = np.hstack([rows[:, field_slice(n)] for n in ("ambient", "diffuse", "specular")])
         automatic = automatic_ranges(
             colours.max(axis=1),
-            *(rows[:, _OFFSETS[n]] for n in ("constant", "linear", "quadratic")),
+            *(rows[:, LIGHT_OFFSETS[n]] for n in ("constant", "linear", "quadratic")),
         )
         ranges = np.where(np.isnan(given), automatic, given)
-        rows[:, _OFFSETS["range"]] = np.minimum(ranges, INFINITE_RANGE)
+        rows[:, LIGHT_OFFSETS["range"]] = np.minimum(ranges, INFINITE_RANGE)
     for row, light in enumerate(lights[first_spot:], start=first_spot):
         scale, bias = cone_coefficients(light.inner_angle, light.outer_angle)
-        records[row, _OFFSETS["cone_scale"]] = scale
-        records[row, _OFFSETS["cone_bias"]] = bias
+        records[row, LIGHT_OFFSETS["cone_scale"]] = scale
+        records[row, LIGHT_OFFSETS["cone_bias"]] = bias
     return PackedLights(records.astype(np.float32), *counts, lights)
 
 
@@ -185,8 +185,8 @@ def light_record_glsl() -> str:
     """
     types = {1: "float", 3: "vec3"}
     members = "\n".join(f"    {types[len(sw)]} {name};" for name, _, sw in LIGHT_LAYOUT)
-    reach = _OFFSETS["position"] // 4
-    if (_OFFSETS["range"] // 4, _OFFSETS["range"] % 4) != (reach, 3):
+    reach = LIGHT_OFFSETS["position"] // 4
+    if (LIGHT_OFFSETS["range"] // 4, LIGHT_OFFSETS["range"] % 4) != (reach, 3):
         raise ValueError("LIGHT_LAYOUT: the range must be the w of the position's texel")
     fetches = "\n".join(
         f"    vec4 t{k} = " + ("position_range;" if k == reach else f"light_texel(index, {k});")

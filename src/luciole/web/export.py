@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ExportError, LucioleWarning, ValidationError
-from luciole.gl.targets import check_size
+from luciole.render.image_size import check_size
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 from luciole.web.page import build_page

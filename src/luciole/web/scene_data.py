@@ -18,19 +18,19 @@ import numpy as np
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
-from luciole.gl.cube_texture_cache import gl_face_data
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
 from luciole.reference.fog import FOG_MODE_CODES
 from luciole.render.batching import is_transparent
 from luciole.render.hull_mesh import weld_for_outline
-from luciole.render.light_packing import _OFFSETS, INFINITE_RANGE, LIGHT_TEXELS, LIGHTS_PER_ROW
+from luciole.render.layouts import cube_faces_in_gl_order
+from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
 from luciole.web.points_data import POINT_KINDS, point_record
 from luciole.web.programs import PASS_PROGRAMS, material_program_key, web_program
 from luciole.web.textures import texture_record
-from luciole.web.uniforms import ANIMATED_UNIFORMS, material_uniforms
+from luciole.web.uniforms import ANIMATED_UNIFORMS, page_material_uniforms
 
 #: Node properties the page animates (the others of a node's tracks are reported).
 NODE_PROPERTIES = {
@@ -254,7 +254,7 @@ class SceneExporter:
             self.cubes.append(
                 {
                     "size": int(cube.size),
-                    "faces": blob(np.frombuffer(gl_face_data(cube), np.uint8)),
+                    "faces": blob(np.frombuffer(cube_faces_in_gl_order(cube), np.uint8)),
                     "srgb": cube.colorspace == "srgb",
                     "filter": cube.filter,
                 }
@@ -300,16 +300,18 @@ class SceneExporter:
 
         environment = getattr(self.scene, "environment", None)
         try:
-            spec, uniforms, samplers, cubes = material_uniforms(
+            spec, uniforms, samplers, cubes = page_material_uniforms(
                 material, register, self.cube, environment
             )
         except Exception as exc:  # noqa: BLE001 - reported, and drawn as its plain Phong
             self.warn(f"material {label}: drawn as a plain Phong material in the page ({exc})")
-            spec, uniforms, samplers, cubes = material_uniforms(_plain_phong(material), register)
+            spec, uniforms, samplers, cubes = page_material_uniforms(
+                _plain_phong(material), register
+            )
         name, defines = material_program_key(spec.vertex, spec.fragment, spec.defines)
         if name not in self.programs:
             self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
-        # Cube samplers: set to a unit by the binder; the page binds the cube found there.
+        # Cube samplers hold a unit; the page binds the cube found there.
         cube_samplers = {}
         for sampler in _CUBE_SAMPLER.findall(self.programs[name]["fragment"]):
             unit = uniforms.pop(sampler, None)
@@ -555,7 +557,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "tracks": tracks,
         "programs": exporter.programs,
         "attribute_locations": attribute_locations(exporter.programs),
-        "light_layout": {"texels": LIGHT_TEXELS, "offsets": dict(_OFFSETS)},
+        "light_layout": {"texels": LIGHT_TEXELS, "offsets": dict(LIGHT_OFFSETS)},
         "lights_per_row": LIGHTS_PER_ROW,
         "infinite_range": INFINITE_RANGE,
         "range_threshold": AUTOMATIC_RANGE_THRESHOLD,

@@ -1,9 +1,12 @@
-"""Presenting the chain's last image, and reading textures back (for tests and tools)."""
+"""Presenting the chain's last image, the sRGB encode, and reading textures back (for tests and
+tools)."""
 
 from __future__ import annotations
 
 import moderngl
 import numpy as np
+
+from luciole.gl.uniforms import set_uniform
 
 
 def present(ctx: moderngl.Context, source: moderngl.Framebuffer,
@@ -26,3 +29,12 @@ def read_texture(texture: moderngl.Texture, components: int | None = None) -> np
         return data.reshape(height, width).astype(np.float32)
     image = data.reshape(height, width, texture.components)[..., :components]
     return image[..., 0] if components == 1 else image
+
+
+def encode_srgb(fullscreen, target) -> None:
+    """Encode the target's linear float colour to sRGB into its 8-bit image
+    (``output_srgb.frag``); ``fullscreen`` is the effect chain's full-screen triangle."""
+    program = fullscreen.program("output_srgb.frag")
+    target.color.use(0)
+    set_uniform(program, "u_color", 0)
+    fullscreen.draw(program, target.encoded)

@@ -1,0 +1,165 @@
+"""The lit surface pass: every batch of a frame drawn with its material's program, the
+lights (and shadow maps) bound, opaque batches and points first, then lines and the skybox,
+then transparent batches blended back to front, then blended and additive points."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from luciole.cube_textures import CubeTexture
+from luciole.gl.material_binders import apply_material_uniforms
+from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.batching import two_sided_passes
+from luciole.render.dynamics_batches import dynamics_batches
+from luciole.render.frame_state import FrameState
+from luciole.render.light_packing import light_kind
+from luciole.render.material_uniforms import material_uniforms
+from luciole.render.point_draws import plan_point_draws
+from luciole.render.programs import ProgramSpec, material_program
+
+_SHADOWED_KIND_DEFINES = (
+    "SHADOWED_DIRECTIONAL_LIGHTS",
+    "SHADOWED_POINT_LIGHTS",
+    "SHADOWED_SPOT_LIGHTS",
+)
+
+
+class LitSurfacePass:
+    """Draws a frame's batches into the bound scene framebuffer with lighting.
+
+    ``programs``, ``surfaces``, ``lights``, ``shadows``, ``skybox``, ``textures`` and
+    ``cube_textures`` are the renderer's caches of one context.
+    """
+
+    def __init__(self, ctx, programs, surfaces, lights, shadows, skybox, textures, cubes,
+                 points, lines):  # fmt: skip
+        self.ctx = ctx
+        self.programs = programs
+        self.surfaces = surfaces
+        self.lights = lights
+        self.shadows = shadows
+        self.skybox = skybox
+        self.textures = textures
+        self.cube_textures = cubes
+        self.points = points
+        self.lines = lines
+        # (material spec, light storage in texture, shadow variant) -> program
+        self._lit_programs: dict = {}
+
+    def forget_programs(self) -> None:
+        """After the program cache recompiled: look every lit program up again."""
+        self._lit_programs.clear()
+
+    def draw(self, frame: FrameState, target, size: tuple[int, int], wireframe: bool) -> int:
+        """Draw ``frame`` into ``target`` (a scene target, its draw framebuffer bound);
+        returns the number of draw calls."""
+        ctx = self.ctx
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        ctx.wireframe = wireframe
+        view_projection = matrix_bytes(frame.view_projection)
+        camera_position = frame.camera_position.astype(np.float32)
+        shadow_variant = self.shadow_variant(frame)
+        depth_row = frame.view[2].astype(np.float32)
+        prepared: set[int] = set()  # programs whose per-frame uniforms are set
+        previous = None  # (program, material) of the last draw: its bindings still hold
+        receiving: dict[int, bool] = {}  # program -> the u_receive_shadow it holds
+
+        def program_for(batch) -> moderngl.Program:
+            return self.lit_program(material_program(batch.material), shadow_variant)
+
+        def before(program: moderngl.Program, batch) -> None:
+            nonlocal previous
+            if program.glo not in prepared:
+                prepared.add(program.glo)
+                self.lights.bind(program)
+                program["u_view_projection"].write(view_projection)
+                set_uniform(program, "u_camera_position", camera_position)
+                if shadow_variant:
+                    self.shadows.bind(program)
+                    set_uniform(program, "u_camera_depth_row", depth_row)
+            if shadow_variant and receiving.get(program.glo) is not batch.receive_shadow:
+                set_uniform(program, "u_receive_shadow", batch.receive_shadow)
+                receiving[program.glo] = batch.receive_shadow
+            material = batch.material
+            if previous is None or previous[0] is not program or previous[1] is not material:
+                # may use shared texture units: bound again on every change
+                uniforms = material_uniforms(material, frame.environment)
+                apply_material_uniforms(program, uniforms, self.textures, self.cube_textures)
+                previous = (program, material)
+
+        # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
+        # points (luciole.render.point_draws): opaque points with the opaque surfaces, before
+        # the sky; translucent and additive ones after the transparent surfaces
+        nodes = list(frame.scene._visible_nodes())
+        spheres = dynamics_batches(nodes)
+        opaque = [batch for batch in frame.batches + spheres if not batch.transparent]
+        draws = self.surfaces.draw(opaque, program_for, before)
+        points = plan_point_draws(nodes, frame.view)
+        draws += self.points.draw(points, "opaque", frame, target.draw)
+        draws += self.lines.draw(nodes, frame)
+        if isinstance(frame.background, CubeTexture):
+            self.skybox.draw(frame.background, frame.view_projection, size)
+            ctx.enable_only(moderngl.DEPTH_TEST)
+        transparent = [batch for batch in frame.batches + spheres if batch.transparent]
+        if transparent:
+            # "over", premultiplied, back to front (batching's order), testing depth against
+            # the opaque surfaces without writing it; a mesh drawn on both sides draws its
+            # back faces first (three.js's two passes), so its front ones blend over them.
+            ctx.enable(moderngl.BLEND)
+            ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
+            target.draw.depth_mask = False
+            draws += self.surfaces.draw(two_sided_passes(transparent), program_for, before)
+            target.draw.depth_mask = True
+            ctx.disable(moderngl.BLEND)
+        for phase in ("blended", "additive"):
+            draws += self.points.draw(points, phase, frame, target.draw)
+        ctx.wireframe = False
+        return draws
+
+    def shadow_variant(self, frame: FrameState) -> tuple:
+        """``()`` when the frame has no shadow map (the unshadowed programs), else the filter
+        (``"pcss"`` when some shadowed light asks for it, else ``"pcf"``) and the light kinds
+        with a shadowed light, in record order (0 directional, 1 point, 2 spot)."""
+        if not self.shadows.active:
+            return ()
+        lights = [light for light in frame.light_objects if light.cast_shadow]
+        filters = {light.shadow.filter for light in lights}
+        kinds = tuple(sorted({light_kind(light) for light in lights}))
+        return ("pcss" if "pcss" in filters else "pcf", *kinds)
+
+    def lit_program(self, spec: ProgramSpec, shadows: tuple = ()) -> moderngl.Program:
+        """The program of a material spec, in the variant reading the current light storage
+        and, with ``shadows`` (see :meth:`shadow_variant`), sampling shadow maps.
+
+        Both run-time-count variants (block and texture) are compiled together with the
+        first frame, so switching storage or growing past
+        :data:`~luciole.gl.light_store.COMPILED_COUNT_LIMIT` lights never compiles; up to
+        that many lights in the block, the frame's counts and casting records are compiled
+        in (:attr:`LightStore.compiled_counts`), one program per set seen; a shadowed
+        variant is compiled the first time a frame needs it.
+        """
+        counts = self.lights.compiled_counts
+        key = (spec, self.lights.in_texture, shadows, counts)
+        program = self._lit_programs.get(key)
+        if program is None:
+            defines = dict(spec.defines)
+            if shadows:
+                defines |= {"SHADOWS": 1, "SHADOW_VIEW_CAPACITY": self.shadows.capacity}
+                if shadows[0] == "pcss":
+                    defines["SHADOW_PCSS"] = 1
+                for kind in shadows[1:]:
+                    defines[_SHADOWED_KIND_DEFINES[kind]] = 1
+            variants = [(False, None), (True, None)]  # run-time counts: compiled together
+            if (spec, False, shadows, None) in self._lit_programs:
+                variants = []
+            if counts is not None:
+                variants.append((False, counts))
+            for in_texture, compiled in variants:
+                self._lit_programs[spec, in_texture, shadows, compiled] = self.programs.get(
+                    spec.vertex, spec.fragment,
+                    defines | self.lights.defines(in_texture, compiled),
+                )  # fmt: skip
+            program = self._lit_programs[key]
+        return program

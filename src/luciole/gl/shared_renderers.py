@@ -1,0 +1,56 @@
+"""``lc.render``: one call, one image, with a renderer per setting kept between calls."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+
+from luciole.errors import ContextError
+from luciole.gl.context import check_target, target_failure
+from luciole.gl.renderer import Renderer
+from luciole.render.image_size import check_size
+from luciole.scene.camera import Camera
+from luciole.scene.scene import Scene
+
+_shared: dict[tuple[int, str, int | None], Renderer] = {}
+_shared_lock = threading.Lock()  # guards _shared; each renderer has its own lock
+
+
+def render(
+    scene: Scene,
+    camera: Camera | None = None,
+    width: int = 640,
+    height: int = 480,
+    *,
+    time: float | None = None,
+    samples: int = 0,
+    colorspace: str = "linear",
+    outputs=None,
+    device: int | None = None,
+) -> np.ndarray | dict:
+    """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
+
+    ``samples`` and ``colorspace`` are as for :class:`Renderer`; ``outputs`` (e.g.
+    ``("color", "depth", "normal", "id")``) returns a dict of arrays, as
+    :meth:`Renderer.render` does; ``device`` picks the EGL device (see :class:`Renderer`).
+    A renderer per combination of samples, colorspace and device is kept and reused between
+    calls, so repeated calls do not recreate the context or recompile shaders. Safe from any
+    thread: calls from several threads share that renderer one at a time (resize and render
+    together), each getting its own image.
+    """
+    width, height = check_size(width, height)
+    with _shared_lock:
+        renderer = _shared.get((samples, colorspace, device))
+        if renderer is None or renderer.released:
+            renderer = Renderer(width, height, samples=samples, colorspace=colorspace,
+                                device=device)  # fmt: skip
+            _shared[samples, colorspace, device] = renderer
+    with renderer._lock:  # resize and draw as one step: no other thread's size in between
+        if (width, height) != renderer.size:
+            check_target(renderer.ctx, width, height, renderer.samples)
+            try:
+                renderer.resize(width, height)
+            except ContextError as exc:
+                raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
+        return renderer.render(scene, camera, time=time, outputs=outputs)

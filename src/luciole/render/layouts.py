@@ -1,0 +1,71 @@
+"""Layouts both executors share: texture units, how images are stored (rows, the border ring)
+and the cube face order. Declared once here; the GL side uploads with them, the page's
+runtime reads the same values (``web/runtime`` gets them from :func:`javascript_constants`).
+
+The light and shadow record layouts are declared next to their packing
+(:data:`luciole.render.light_packing.LIGHT_LAYOUT`, :mod:`luciole.render.shadow_records`).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from luciole.reference.color import linear_to_srgb
+from luciole.textures import Texture
+
+#: Texture units of the lit surface programs on the desktop (0 holds the light records, 3 the
+#: cluster cells, 5 and 6 the shadow atlas; the skybox samples its own unit).
+TEXTURE_UNITS = {
+    "lights": 0,
+    "diffuse_map": 1,
+    "toon_ramp": 2,
+    "cluster_cells": 3,
+    "shadow_compare": 5,
+    "shadow_depth": 6,
+    "normal_map": 8,
+    "specular_map": 9,
+    "emissive_map": 10,
+    "environment": 11,
+    "skybox": 12,
+}
+
+
+def texel_transform(texture: Texture) -> np.ndarray:
+    """Scale and offset from ``st`` to the stored image's coordinates: identity, or the
+    interior of the one-texel border ring of a ``clamp_to_border`` texture."""
+    if texture.wrap != "clamp_to_border":
+        return np.array([1.0, 1.0, 0.0, 0.0])
+    width, height = texture.size
+    return np.array([width / (width + 2), height / (height + 2), 1 / (width + 2), 1 / (height + 2)])
+
+
+def stored_texels(texture: Texture) -> np.ndarray:
+    """(h, w, 4) uint8 texels in upload order: rows flipped so ``v = 0`` is the image's bottom
+    row, framed by a one-texel ring of the border colour for ``clamp_to_border`` (encoded to
+    sRGB for an sRGB texture, since ``border_color`` is linear)."""
+    pixels = texture.image[::-1]
+    if texture.wrap == "clamp_to_border":
+        height, width = pixels.shape[:2]
+        ring = texture.border_color
+        if texture.colorspace == "srgb":
+            ring = np.append(linear_to_srgb(ring[:3]), ring[3])
+        framed = np.empty((height + 2, width + 2, 4), np.uint8)
+        framed[:] = np.round(ring * 255.0).astype(np.uint8)
+        framed[1:-1, 1:-1] = pixels
+        pixels = framed
+    return np.ascontiguousarray(pixels, np.uint8)
+
+
+def cube_faces_in_gl_order(cube) -> bytes:
+    """The six faces of a :class:`~luciole.CubeTexture` in GL slot order (+X, -X, +Y, -Y,
+    +Z, -Z) for the flipped lookup of ``environment.glsl`` (see docs/surfaces.md)."""
+    px, nx, py, ny, pz, nz = cube.faces
+    slots = (nx, px, py[::-1, ::-1], ny[::-1, ::-1], pz, nz)
+    return b"".join(np.ascontiguousarray(face).tobytes() for face in slots)
+
+
+def javascript_constants() -> str:
+    """The layouts as JavaScript constants for the page's runtime."""
+    return f"const TEXTURE_UNITS = {json.dumps(TEXTURE_UNITS)};\n"
