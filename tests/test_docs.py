@@ -66,7 +66,7 @@ def test_the_getting_started_code_runs(small_show):
 def test_every_public_name_has_a_reference_entry(tmp_path):
     build_docs.write_reference(tmp_path)
     pages = {p.stem: p.read_text() for p in tmp_path.glob("*.md")}
-    listed = set(re.findall(r"^::: luciole\.(\w+)$", "\n".join(pages.values()), re.M))
+    listed = set(re.findall(r"^::: luciole\.(?:\w+\.)*(\w+)$", "\n".join(pages.values()), re.M))
     modules = {n for n in lc.__all__ if isinstance(getattr(lc, n), type(lc))}
     assert set(lc.__all__) - modules <= listed
     assert "::: luciole.show" in pages["notebook"] and "::: luciole.load_scene" in pages["files"]
