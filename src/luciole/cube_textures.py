@@ -34,7 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.textures import COLORSPACES, FILTERS, _choice, _rgba8
+from luciole.textures import COLORSPACES, FILTERS, _rgba8
+from luciole.validated import as_choice
 
 FACE_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
 #: three.js's names of the faces, in the same order
@@ -114,7 +115,9 @@ class CubeTexture:
 
     @colorspace.setter
     def colorspace(self, value) -> None:
-        self._colorspace = _choice(value, f"{self._label()}.colorspace", COLORSPACES)
+        self._colorspace = as_choice(
+            value, f"{self._label()}.colorspace", COLORSPACES, ignore_case=True
+        )
 
     @property
     def filter(self) -> str:
@@ -123,7 +126,7 @@ class CubeTexture:
 
     @filter.setter
     def filter(self, value) -> None:
-        self._filter = _choice(value, f"{self._label()}.filter", FILTERS)
+        self._filter = as_choice(value, f"{self._label()}.filter", FILTERS, ignore_case=True)
 
     def _label(self) -> str:
         return f"CubeTexture {self.name!r}" if self.name else "CubeTexture"

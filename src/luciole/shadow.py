@@ -11,10 +11,9 @@ from __future__ import annotations
 from functools import partial
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import choice, non_negative
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_scalar
-from luciole.validated import validated_property
+from luciole.validated import as_choice, as_non_negative, validated_property
 
 SHADOW_FILTERS = ("pcf", "pcss")
 MIN_MAP_SIZE, MAX_MAP_SIZE = 64, 8192
@@ -145,16 +144,16 @@ class Shadow(Animatable):
     map_size = validated_property(
         "map_size", _map_size, "Side of the map in texels (a power of two in [64, 8192])."
     )
-    bias = validated_property("bias", non_negative, "Depth bias in texels (>= 0).")
+    bias = validated_property("bias", as_non_negative, "Depth bias in texels (>= 0).")
     normal_bias = validated_property(
-        "normal_bias", non_negative, "Normal offset in texels (>= 0), times sin(theta)."
+        "normal_bias", as_non_negative, "Normal offset in texels (>= 0), times sin(theta)."
     )
     softness = validated_property(
-        "softness", non_negative, "Filter radius in texels (>= 0; 0: hard edge)."
+        "softness", as_non_negative, "Filter radius in texels (>= 0; 0: hard edge)."
     )
     filter = validated_property(
         "filter",
-        partial(choice, options=SHADOW_FILTERS),
+        partial(as_choice, options=SHADOW_FILTERS),
         '``"pcf"`` (default) or ``"pcss"`` (contact-hardening).',
     )
     light_size = validated_property(

@@ -23,7 +23,7 @@ import numpy as np
 from luciole.animation.animatable import Animatable
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_vector, is_scalar
-from luciole.validated import validated_property
+from luciole.validated import as_choice, validated_property
 
 WRAP_MODES = ("repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border")
 FILTERS = ("nearest", "linear", "mipmap")
@@ -51,12 +51,6 @@ def _uv_pair(value, name: str) -> np.ndarray:
     if is_scalar(value):
         value = (value, value)
     return as_finite_vector(value, 2, name)
-
-
-def _choice(value, name: str, options: tuple[str, ...]) -> str:
-    if not isinstance(value, str) or value.lower() not in options:
-        raise ValidationError(f"{name}: expected one of {', '.join(options)}; got {value!r}")
-    return value.lower()
 
 
 class Texture(Animatable):
@@ -179,20 +173,20 @@ class Texture(Animatable):
 
     wrap = validated_property(
         "wrap",
-        partial(_choice, options=WRAP_MODES),
+        partial(as_choice, ignore_case=True, options=WRAP_MODES),
         'What coordinates outside [0, 1] read: ``"repeat"``, ``"mirrored_repeat"``, '
         '``"clamp_to_edge"`` or ``"clamp_to_border"``.',
         label=_label,
     )
     filter = validated_property(
         "filter",
-        partial(_choice, options=FILTERS),
+        partial(as_choice, ignore_case=True, options=FILTERS),
         '``"nearest"``, ``"linear"`` (bilinear) or ``"mipmap"`` (trilinear).',
         label=_label,
     )
     colorspace = validated_property(
         "colorspace",
-        partial(_choice, options=COLORSPACES),
+        partial(as_choice, ignore_case=True, options=COLORSPACES),
         '``"linear"`` or ``"srgb"`` (8-bit values decoded with the sRGB transfer function).',
         label=_label,
     )

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_colour, as_finite_scalar
+from luciole.math.vectors import as_colour, as_finite_scalar, as_finite_vector
 
 #: ``convert(value, where) -> stored value``; raises ValidationError naming ``where``
 Converter = Callable[[Any, str], Any]
@@ -204,3 +204,38 @@ def _describe_bounds(minimum, maximum, exclusive_minimum: bool, exclusive_maximu
 
 def _class_name(obj) -> str:
     return type(obj).__name__
+
+
+# -- converters with the (value, name, ...) signature, shared by the data classes ----------
+def as_rgb(value, name: str) -> np.ndarray:
+    """An RGB triple (or one grey value) of finite numbers >= 0, as float64."""
+    try:
+        array = np.broadcast_to(np.asarray(value, dtype=float), (3,))
+    except (TypeError, ValueError):
+        raise ValidationError(
+            f"{name}: expected an RGB triple or one number, got {value!r}"
+        ) from None
+    c = as_finite_vector(array, 3, name)
+    if np.any(c < 0):
+        raise ValidationError(f"{name}: expected non-negative RGB values, got {tuple(c.tolist())}")
+    return c
+
+
+def as_non_negative(value, name: str, upper: float | None = None) -> float:
+    """A finite number >= 0 (and <= ``upper`` when given)."""
+    v = as_finite_scalar(value, name)
+    if v < 0:
+        raise ValidationError(f"{name}: expected a value >= 0, got {v}")
+    if upper is not None and v > upper:
+        raise ValidationError(f"{name}: expected a value <= {upper}, got {v}")
+    return v
+
+
+def as_choice(value, name: str, options: tuple[str, ...], *, ignore_case: bool = False) -> str:
+    """One of ``options`` (strings; with ``ignore_case``, any case, returned lower-case)."""
+    if ignore_case and isinstance(value, str) and value.lower() in options:
+        return value.lower()
+    if not isinstance(value, str) or value not in options:
+        known = ", ".join(repr(o) for o in options)
+        raise ValidationError(f"{name}: expected one of {known}, got {value!r}")
+    return value

@@ -167,3 +167,13 @@ DeviceOption = Annotated[
                       "Default: device 0."),
 ]  # fmt: skip
 """``--device``, shared by the headless commands."""
+
+QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")]
+
+
+def size_option_type(what: str, default: str = "Default: the scene file's size."):
+    """The ``--size WxH`` option of a command, ``what`` saying what is sized."""
+    return Annotated[
+        str | None,
+        typer.Option(callback=size_option, metavar="WxH", help=f"{what}, e.g. 1280x720. {default}"),
+    ]

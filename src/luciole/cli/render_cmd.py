@@ -12,15 +12,18 @@ from luciole.cli.common import (
     ColorspaceOption,
     DeviceOption,
     OutputsOption,
+    QuietOption,
     SamplesOption,
     SceneArgument,
     check_not_input,
     finite_option,
     reports_errors,
-    size_option,
+    size_option_type,
     stdout,
 )
 from luciole.errors import ExportError
+
+ImageSizeOption = size_option_type("Image size")
 
 
 def _png_path(value: Path | None) -> Path | None:
@@ -39,11 +42,7 @@ def render(
             help="PNG to write; its folder is created if needed. Default: SCENE.png here.",
         ),
     ] = None,
-    size: Annotated[
-        str | None,
-        typer.Option(callback=size_option, metavar="WxH",
-                     help="Image size, e.g. 1280x720. Default: the scene file's size."),
-    ] = None,
+    size: ImageSizeOption = None,
     samples: SamplesOption = None,
     colorspace: ColorspaceOption = None,
     outputs: OutputsOption = None,
@@ -53,7 +52,7 @@ def render(
         typer.Option("--time", "-t", callback=finite_option, metavar="SECONDS",
                      help="Animation time in seconds. Default: no animation evaluated."),
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
+    quiet: QuietOption = False,
 ) -> None:  # fmt: skip
     """Render SCENE (a .toml scene file, .py scene script or .gltf/.glb) headless and write a PNG.
 

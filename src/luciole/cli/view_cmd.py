@@ -13,18 +13,16 @@ from luciole.cli.common import (
     SceneArgument,
     finite_option,
     reports_errors,
-    size_option,
+    size_option_type,
 )
+
+WindowSizeOption = size_option_type("Window size", "[default: the file's [render] size]")
 
 
 @reports_errors
 def view(
     scene_file: SceneArgument,
-    size: Annotated[
-        str | None,
-        typer.Option(callback=size_option, metavar="WxH",
-                     help="Window size, e.g. 1280x720. [default: the file's [render] size]"),
-    ] = None,
+    size: WindowSizeOption = None,
     samples: SamplesOption = None,
     colorspace: ColorspaceOption = None,
     time: Annotated[

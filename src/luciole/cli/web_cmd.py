@@ -10,14 +10,17 @@ import typer
 
 from luciole.cli.common import (
     ColorspaceOption,
+    QuietOption,
     SamplesOption,
+    SceneArgument,
     check_not_input,
     reports_errors,
-    scene_argument,
-    size_option,
+    size_option_type,
     stdout,
 )
 from luciole.errors import ExportError
+
+CanvasSizeOption = size_option_type("Canvas size in CSS pixels")
 
 
 def _html_path(value: Path | None) -> Path | None:
@@ -28,24 +31,17 @@ def _html_path(value: Path | None) -> Path | None:
 
 @reports_errors
 def web(
-    scene_file: Annotated[
-        Path, typer.Argument(metavar="SCENE", show_default=False, callback=scene_argument,
-                             help="Scene file (.toml), Python scene script (.py) or example:NAME.")
-    ],
+    scene_file: SceneArgument,
     output: Annotated[
         Path | None,
         typer.Option("--output", "-o", callback=_html_path, metavar="FILE.html",
                      help="Page to write; its folder is created if needed. "
                           "Default: SCENE.html here."),
     ] = None,
-    size: Annotated[
-        str | None,
-        typer.Option(callback=size_option, metavar="WxH",
-                     help="Canvas size in CSS pixels. Default: the scene file's size."),
-    ] = None,
+    size: CanvasSizeOption = None,
     samples: SamplesOption = None,
     colorspace: ColorspaceOption = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print nothing on success.")] = False,
+    quiet: QuietOption = False,
 ) -> None:  # fmt: skip
     """Write SCENE as one self-contained HTML page (WebGL2, luciole's own shaders): orbit
     with the mouse, play/pause and a time slider; PAGE.html?time=T&still=1 shows one frame."""

@@ -27,8 +27,7 @@ scene and its file) or else on ``renderer.effects`` (the renderer's default).
 from __future__ import annotations
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import non_negative
-from luciole.validated import flag_property, scalar_property, validated_property
+from luciole.validated import as_non_negative, flag_property, scalar_property, validated_property
 
 STAGES = ("scene", "hull_outlines", "screen_outlines", "fog", "custom", "output")
 
@@ -84,7 +83,7 @@ class PostChain(Animatable):
     fog = flag_property("fog", "Whether the fog stage (4) may run.")
     depth_threshold = validated_property(
         "depth_threshold",
-        non_negative,
+        as_non_negative,
         "Relative inverse-depth ridge that makes an inner edge (>= 0).",
     )
     crease_angle = scalar_property(

@@ -13,9 +13,15 @@ from functools import partial
 import numpy as np
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import choice, colour, non_negative
 from luciole.errors import ValidationError
-from luciole.validated import flag_property, member_property, validated_property
+from luciole.validated import (
+    as_choice,
+    as_non_negative,
+    as_rgb,
+    flag_property,
+    member_property,
+    validated_property,
+)
 
 FOG_MODES = ("linear", "exp", "exp2")
 _RANGE = ("near", "far")
@@ -88,14 +94,14 @@ class Fog(Animatable):
         )
 
     mode = validated_property(
-        "mode", partial(choice, options=FOG_MODES), '``"linear"``, ``"exp"`` or ``"exp2"``.'
+        "mode", partial(as_choice, options=FOG_MODES), '``"linear"``, ``"exp"`` or ``"exp2"``.'
     )
-    color = validated_property("color", colour, "Fog colour (linear RGB).", copy=True)
+    color = validated_property("color", as_rgb, "Fog colour (linear RGB).", copy=True)
 
     def set_range(self, near: float, far: float) -> None:
         """Set the linear fog's start and end distances together (``0 <= near < far``)."""
-        near = non_negative(near, "Fog.near")
-        far = non_negative(far, "Fog.far")
+        near = as_non_negative(near, "Fog.near")
+        far = as_non_negative(far, "Fog.far")
         if far <= near:
             raise ValidationError(f"Fog.far: must exceed Fog.near ({near}), got {far}")
         self._near, self._far = near, far
@@ -107,7 +113,7 @@ class Fog(Animatable):
         "far", "set_range", _RANGE, "Distance where linear fog is complete (scene units)."
     )
     density = validated_property(
-        "density", non_negative, "Exponential fog density per scene unit, >= 0."
+        "density", as_non_negative, "Exponential fog density per scene unit, >= 0."
     )
     fog_background = flag_property(
         "fog_background", "Whether the background takes the fog colour (as if infinitely far)."

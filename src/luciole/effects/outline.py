@@ -11,8 +11,7 @@ from __future__ import annotations
 from functools import partial
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import choice, colour, non_negative
-from luciole.validated import flag_property, validated_property
+from luciole.validated import as_choice, as_non_negative, as_rgb, flag_property, validated_property
 
 OUTLINE_METHODS = ("hull", "screen")
 
@@ -79,14 +78,14 @@ class Outline(Animatable):
             f"method={self._method!r})"
         )
 
-    color = validated_property("color", colour, "Line colour (linear RGB).", copy=True)
+    color = validated_property("color", as_rgb, "Line colour (linear RGB).", copy=True)
     width = validated_property(
         "width",
-        partial(non_negative, upper=MAX_OUTLINE_WIDTH),
+        partial(as_non_negative, upper=MAX_OUTLINE_WIDTH),
         "Line width in pixels, in [0, 32].",
     )
     method = validated_property(
-        "method", partial(choice, options=OUTLINE_METHODS), '``"hull"`` or ``"screen"``.'
+        "method", partial(as_choice, options=OUTLINE_METHODS), '``"hull"`` or ``"screen"``.'
     )
     enabled = flag_property("enabled", "Whether the outline is drawn.")
 

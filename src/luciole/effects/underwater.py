@@ -12,11 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.animation.animatable import Animatable
-from luciole.effects._checks import colour, non_negative
 from luciole.effects.fog import Fog
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_scalar, as_finite_vector
-from luciole.validated import validated_property
+from luciole.validated import as_non_negative, as_rgb, validated_property
 
 
 def _fog(value, name: str) -> Fog | None:
@@ -90,14 +89,16 @@ class UnderwaterFog(Animatable):
     )
     absorption = validated_property(
         "absorption",
-        colour,
+        as_rgb,
         "Per-channel absorption coefficients per metre (RGB, >= 0).",
         copy=True,
     )
     scatter_color = validated_property(
-        "scatter_color", colour, "Colour the view fades into (linear RGB).", copy=True
+        "scatter_color", as_rgb, "Colour the view fades into (linear RGB).", copy=True
     )
-    density = validated_property("density", non_negative, "Scattering coefficient per metre, >= 0.")
+    density = validated_property(
+        "density", as_non_negative, "Scattering coefficient per metre, >= 0."
+    )
     above = validated_property("above", _fog, "Fog used above the water, or None.")
 
     def is_underwater(self, camera_position) -> bool:

@@ -14,8 +14,9 @@ import numpy as np
 
 from luciole.gl.uniforms import set_uniform
 from luciole.render.cluster_grid import ClusterLists
+from luciole.render.layouts import TEXTURE_UNITS
 
-CLUSTER_CELLS_UNIT = 3  # texture units: 0 light records, 1 and 2 materials
+CLUSTER_CELLS_UNIT = TEXTURE_UNITS["cluster_cells"]
 
 
 def cluster_records(records: np.ndarray, lists: ClusterLists) -> tuple[np.ndarray, np.ndarray]:

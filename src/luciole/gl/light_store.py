@@ -25,6 +25,7 @@ import numpy as np
 from luciole.gl.cluster_textures import ClusterTextures, cluster_records
 from luciole.gl.uniforms import set_uniform
 from luciole.render.clusters import ClusterSettings, LightPlan, plan_lights
+from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import (
     LIGHT_RECORD_BYTES,
     LIGHTS_PER_ROW,
@@ -33,7 +34,7 @@ from luciole.render.light_packing import (
 )
 
 LIGHT_BLOCK_BINDING = 0  # uniform-block binding point of the light records
-LIGHT_TEXTURE_UNIT = 0  # texture unit of the light records; materials use units >= 1
+LIGHT_TEXTURE_UNIT = TEXTURE_UNITS["lights"]  # materials use units >= 1
 _COUNT_UNIFORMS = (
     "u_directional_count",
     "u_point_count",

@@ -19,7 +19,6 @@ from luciole.gl.context import (
     target_failure,
 )
 from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
-from luciole.gl.debug_targets import SurfaceDataPass
 from luciole.gl.frame_stats import frame_stats
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_store import LightStore
@@ -29,6 +28,7 @@ from luciole.gl.passes.points import PointsPass
 from luciole.gl.passes.present import encode_srgb
 from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.passes.skybox import Skybox
+from luciole.gl.passes.surface_data import SurfaceDataPass
 from luciole.gl.passes.surface_pass import LitSurfacePass
 from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws

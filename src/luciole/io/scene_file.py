@@ -172,11 +172,11 @@ class LoadedScene:
             For a value of the file that fails only at render time (samples beyond the
             driver's, a texture larger than the GPU's): it names the file and the key.
         """
-        import luciole
+        from luciole.gl.shared_renderers import render
 
         from_file = {"samples": samples is None, "size": width is None and height is None}
         try:
-            return luciole.render(self.scene, self.camera, width or self.width,
+            return render(self.scene, self.camera, width or self.width,
                                   height or self.height, time=time,
                                   samples=self.samples if samples is None else samples,
                                   colorspace=colorspace or self.colorspace,

@@ -9,7 +9,8 @@ from luciole.reference.phong import shade_surface, to_unorm8
 
 
 def shade_debug_targets(targets, colorspace: str = "linear") -> np.ndarray:
-    """The expected lit image (H, W, 3) uint8 of some :class:`~.debug_targets.DebugTargets`.
+    """The expected lit image (H, W, 3) uint8 of some
+    :class:`~luciole.gl.debug_targets.DebugTargets`.
 
     Each pixel covered by draw item ``i`` is shaded with that item's Phong material and all
     the frame's lights; background pixels get the scene background. ``colorspace="srgb"``

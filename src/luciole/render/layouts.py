@@ -1,14 +1,12 @@
 """Layouts both executors share: texture units, how images are stored (rows, the border ring)
-and the cube face order. Declared once here; the GL side uploads with them, the page's
-runtime reads the same values (``web/runtime`` gets them from :func:`javascript_constants`).
+and the cube face order. Declared once here: the GL side binds and uploads with them, the
+page uploads the same texels and faces (its runtime assigns texture units of its own).
 
 The light and shadow record layouts are declared next to their packing
 (:data:`luciole.render.light_packing.LIGHT_LAYOUT`, :mod:`luciole.render.shadow_records`).
 """
 
 from __future__ import annotations
-
-import json
 
 import numpy as np
 
@@ -64,8 +62,3 @@ def cube_faces_in_gl_order(cube) -> bytes:
     px, nx, py, ny, pz, nz = cube.faces
     slots = (nx, px, py[::-1, ::-1], ny[::-1, ::-1], pz, nz)
     return b"".join(np.ascontiguousarray(face).tobytes() for face in slots)
-
-
-def javascript_constants() -> str:
-    """The layouts as JavaScript constants for the page's runtime."""
-    return f"const TEXTURE_UNITS = {json.dumps(TEXTURE_UNITS)};\n"

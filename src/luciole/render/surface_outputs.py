@@ -83,9 +83,10 @@ def view_depth(position: np.ndarray, view: np.ndarray) -> np.ndarray:
 
 
 def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame) -> dict:
-    """The data outputs among ``names`` from the data targets (see :mod:`.debug_targets`):
-    ``position`` and ``normal`` (H, W, 4) float32, the draw item in ``position``'s ``w``
-    (-1 where no surface is; the targets are cleared to (0, 0, 0, -1))."""
+    """The data outputs among ``names`` from the data targets
+    (:mod:`luciole.gl.passes.surface_data`): ``position`` and ``normal`` (H, W, 4) float32,
+    the draw item in ``position``'s ``w`` (-1 where no surface is; the targets are cleared to
+    (0, 0, 0, -1))."""
     item = position[..., 3].astype(np.int32)  # exact: whole numbers written as floats
     covered = item >= 0
     result = {}

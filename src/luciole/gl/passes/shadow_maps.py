@@ -26,6 +26,7 @@ from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render.batching import instance_records
+from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
 from luciole.render.shadow_planning import (
@@ -37,8 +38,8 @@ from luciole.render.shadow_planning import (
 )
 from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
 
-SHADOW_COMPARE_UNIT = 5  # texture units: 0 lights, 1-2 materials, 3-4 clusters
-SHADOW_DEPTH_UNIT = 6
+SHADOW_COMPARE_UNIT = TEXTURE_UNITS["shadow_compare"]
+SHADOW_DEPTH_UNIT = TEXTURE_UNITS["shadow_depth"]
 SHADOW_BLOCK_BINDING = 1  # uniform-block binding (0: the light records)
 MAX_ATLAS_SIDE = 8192
 _BLOCK_CAP_BYTES = 65536

@@ -8,8 +8,9 @@ import numpy as np
 from luciole.gl.cube_texture_cache import CubeTextureCache
 from luciole.gl.programs import ProgramCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render.layouts import TEXTURE_UNITS
 
-SKYBOX_UNIT = 12  # a unit no surface program uses
+SKYBOX_UNIT = TEXTURE_UNITS["skybox"]  # a unit no surface program uses
 
 
 class Skybox:
