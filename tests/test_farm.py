@@ -4,6 +4,7 @@ SIGKILL mid-run loses no frame, failures name the frame, the worker and the path
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
@@ -52,12 +53,18 @@ interpolation = "cubic"
 @pytest.fixture(scope="module")
 def client():
     """Two worker processes (spawned, one thread each), shared by this module's tests."""
-    with (
-        distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                 dashboard_address=":0", silence_logs=50) as cluster,
-        distributed.Client(cluster) as client,
-    ):  # fmt: skip
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", silence_logs=50)  # fmt: skip
+    client = distributed.Client(cluster)
+    try:
         yield client
+    finally:
+        client.close()
+        # Dask gives each worker process 5 s to exit (Nanny.close); on a loaded 2-core machine
+        # one can take longer after the tests passed. It is a daemon process of this one and
+        # ends with it.
+        with contextlib.suppress(TimeoutError):
+            cluster.close()
 
 
 def _video(*args):
