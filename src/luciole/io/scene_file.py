@@ -379,6 +379,10 @@ def _validate_model(raw: dict, name: str):
 def _parse_toml(text: str, name: str) -> dict:
     try:
         return tomllib.loads(text)
+    except RecursionError as exc:  # tomli's limits: 1000 key parts, 400 nested levels
+        raise SceneFileError(
+            f"{name}: invalid TOML: it nests too deep ({exc}); a scene file needs a few levels"
+        ) from None
     except tomllib.TOMLDecodeError as exc:
         reason = str(exc)
         where = re.search(r"\s*\(at line (\d+), column (\d+)\)$", reason)

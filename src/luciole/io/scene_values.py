@@ -23,18 +23,23 @@ _KINDS = ((bool, "boolean"), (int, "integer"), (float, "float"), (str, "string")
           (list, "array"), (dict, "table"))  # fmt: skip
 
 
-def toml_repr(value: Any, limit: int = 60) -> str:
-    """``value`` written as in TOML (``"text"``, ``true``, ``nan``, ``[1, 2]``, ``{a = 1}``)."""
-    if isinstance(value, bool):
+def toml_repr(value: Any, limit: int = 60, _depth: int = 0) -> str:
+    """``value`` written as in TOML (``"text"``, ``true``, ``nan``, ``[1, 2]``, ``{a = 1}``);
+    arrays and tables nested deeper than ``limit`` characters could show are ``[...]``,
+    ``{...}`` (a file may nest 400 levels: no recursion that deep)."""
+    if isinstance(value, (list, tuple, dict)) and _depth > limit // 2:
+        text = "[...]" if isinstance(value, (list, tuple)) else "{...}"
+    elif isinstance(value, bool):
         text = "true" if value else "false"
     elif isinstance(value, str):
         text = '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
     elif isinstance(value, float) and not math.isfinite(value):
         text = "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
     elif isinstance(value, (list, tuple)):
-        text = "[" + ", ".join(toml_repr(v, limit) for v in value) + "]"
+        text = "[" + ", ".join(toml_repr(v, limit, _depth + 1) for v in value) + "]"
     elif isinstance(value, dict):
-        text = "{" + ", ".join(f"{k} = {toml_repr(v, limit)}" for k, v in value.items()) + "}"
+        items = (f"{k} = {toml_repr(v, limit, _depth + 1)}" for k, v in value.items())
+        text = "{" + ", ".join(items) + "}"
     else:
         text = str(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
