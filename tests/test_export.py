@@ -157,9 +157,31 @@ def test_read_async_reads_what_read_reads(renderer):
     assert np.array_equal(first.result(), reference)
     assert not np.array_equal(reference, now)
     renderer.read_async()
-    renderer.read_async()
-    with pytest.raises(RuntimeError, match="reused"):
-        first.result()
+    renderer.read_async()  # both buffers reused: the results taken stay as they were
+    assert np.array_equal(first.result(), reference) and np.array_equal(second.result(), now)
+
+
+def test_read_async_results_in_any_order_and_any_number_pending(renderer):
+    scene, camera = sweep_scene()
+    times = (0.2, 0.7, 1.1, 1.45)
+    pending = []
+    for t in times:  # four reads pending on two buffers
+        renderer.draw(scene, camera, time=t)
+        pending.append(renderer.read_async())
+    expected = [lc.render(scene, camera, W, H, time=t) for t in times]
+    assert len({e.tobytes() for e in expected}) == 4
+    for k in (2, 0, 3, 1):  # out of order
+        assert np.array_equal(pending[k].result(), expected[k]), k
+
+
+def test_read_async_after_a_resize_is_a_clear_error():
+    scene, camera = sweep_scene()
+    with lc.Renderer(W, H) as own:
+        own.draw(scene, camera, time=0.5)
+        handle = own.read_async()
+        own.resize(W + 2, H)
+        with pytest.raises(lc.errors.RendererReleasedError, match="take each result before"):
+            handle.result()
 
 
 # -- MP4 and GIF -------------------------------------------------------------------------------

@@ -355,8 +355,10 @@ class Renderer:
         """Start reading the image :meth:`read` would return; ``.result()`` gives it later.
 
         The pixels go to a pixel-pack buffer (two alternate), so the next frame can be drawn
-        before this one is mapped: call ``result()`` on each handle, in order, before the next
-        but one ``read_async``. Must read the same final image as :meth:`read`.
+        before this one is mapped. Take the results in any order, with any number pending (a
+        third pending read first moves the oldest one's pixels out of its buffer); before a
+        resize or ``release()``, which raise :class:`~luciole.errors.RendererReleasedError`
+        in a later ``result()``. Must read the same final image as :meth:`read`.
         """
         with self._current():
             handle = self._target.read_rgb_async()

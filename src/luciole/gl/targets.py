@@ -7,7 +7,7 @@ import contextlib
 import moderngl
 import numpy as np
 
-from luciole.errors import ValidationError
+from luciole.errors import RendererReleasedError, ValidationError
 
 
 class SceneTarget:
@@ -43,6 +43,7 @@ class SceneTarget:
             self.draw = self.resolved
         self._pack_buffers: list = []  # two pixel-pack buffers for read_rgb_async
         self._pack_tickets = [0, 0]
+        self._pack_owners: list[PendingRead | None] = [None, None]  # untaken reads per buffer
 
     @property
     def final(self) -> moderngl.Framebuffer:
@@ -63,21 +64,29 @@ class SceneTarget:
         """Start copying the resolved colour into a pixel-pack buffer; returns a handle.
 
         Two buffers alternate (double buffering): draw the next frame, then call
-        ``result()`` on this handle while the copy of that frame proceeds. A third call
-        reuses this handle's buffer, so take each result before starting two more reads.
+        ``result()`` on this handle while the copy of that frame proceeds. Results may be
+        taken in any order and any number of reads may be pending: a read whose buffer is
+        needed again before its result was taken is fetched into memory first (then that
+        read waited for its copy, as :meth:`read_rgb` does).
         """
         width, height = self.size
         if not self._pack_buffers:
             self._pack_buffers = [self.ctx.buffer(reserve=width * height * 3) for _ in range(2)]
         slot = self._pack_tickets.index(min(self._pack_tickets))
+        owner = self._pack_owners[slot]
+        if owner is not None:
+            owner._keep()  # its result not taken yet: moved out of the buffer reused here
         self._pack_tickets[slot] = max(self._pack_tickets) + 1
         self.final.read_into(self._pack_buffers[slot], components=3, alignment=1)
-        return PendingRead(self, slot, self._pack_tickets[slot])
+        handle = PendingRead(self, slot, self._pack_tickets[slot])
+        self._pack_owners[slot] = handle
+        return handle
 
     def release(self) -> None:
         for buffer in self._pack_buffers:
             buffer.release()
         self._pack_buffers = []
+        self._pack_owners = [None, None]
         if self.draw is not self.resolved:
             self.draw.release()
             self._ms_color.release()
@@ -95,17 +104,37 @@ class PendingRead:
 
     def __init__(self, target: SceneTarget, slot: int, ticket: int):
         self._target, self._slot, self._ticket = target, slot, ticket
+        self._data: bytes | None = None  # the pixels, once out of the buffer
         self.current = contextlib.nullcontext  # set by the Renderer: makes its context current
 
     def result(self) -> np.ndarray:
-        """The image as (H, W, 3) uint8, row 0 at the top; waits for the copy to finish."""
+        """The image as (H, W, 3) uint8, row 0 at the top; waits for the copy to finish.
+
+        Any number of times, in any order of the handles.
+
+        Raises
+        ------
+        RendererReleasedError
+            If the renderer was resized or released before the result was taken.
+        """
+        if self._data is None:
+            with self.current():
+                self._keep()
+        width, height = self._target.size
+        return np.frombuffer(self._data, np.uint8).reshape(height, width, 3)[::-1].copy()
+
+    def _keep(self) -> None:
+        """Move the pixels out of the pack buffer (the context is current)."""
         target = self._target
-        if target._pack_tickets[self._slot] != self._ticket or not target._pack_buffers:
-            raise RuntimeError("this read's buffer was reused: take results in order")
-        width, height = target.size
-        with self.current():
-            data = target._pack_buffers[self._slot].read()
-        return np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1].copy()
+        if self._data is not None:
+            return
+        if target._pack_owners[self._slot] is not self:
+            raise RendererReleasedError(
+                "read_async(): the renderer was resized or released before this read's "
+                "result() was taken; take each result before resizing or releasing"
+            )
+        self._data = target._pack_buffers[self._slot].read()
+        target._pack_owners[self._slot] = None
 
 
 def check_samples(ctx: moderngl.Context, samples) -> int:
