@@ -38,7 +38,7 @@ def main(argv=None) -> int:
     scenes = {
         f"64 lights, range {r} m": bench_scenes.ranged_lights(64, r) for r in (20, 50, 70, 90)
     }
-    scenes["1024 lights, automatic range"] = bench_scenes.ranged_lights(1024)
+    scenes["1024 lights, 1/510 range"] = bench_scenes.ranged_lights(1024)
     scenes["light sweep, 64 lights"] = bench_scenes.light_sweep(64)
     print(f"{'scene':<32}" + "".join(f"{way:>12}" for way in WAYS) + f"{'estimate':>16}")
     for name, (scene, camera) in scenes.items():

@@ -17,7 +17,8 @@ renderers so machine noise hits them alike; median ms/frame):
    ``bench_unshadowed.py`` times them against a per-object hand-written pass, in processes
    of their own).
 7. Ranged point lights over a 160 m floor with 500 objects, 1280x720: 8, 1024 and 4096
-   lights with their automatic range, and 1024 with ``range=math.inf``; these rows are
+   lights with one light's automatic range (the 1/510 cut, given explicitly), and 1024
+   with ``range=math.inf``; these rows are
    timed against the 8-light row (luciole / luciole).
 
 The baseline (``baseline_phong.py``) is the best simple code: one Phong pass with lights in
@@ -221,7 +222,7 @@ def ranged_rows(ctx, budget_s, rounds, selected, peer_names) -> None:
             line += f"{theirs:>10.1f}{ms / theirs:>7.2f}" if theirs else f"{'-':>10}{'-':>7}"
         print(line)
     inf, finite = medians["1024 range=inf"], medians["1024 ranged"]
-    print(f"# 1024 lights: range=inf / automatic range = {inf / finite:.1f}x")
+    print(f"# 1024 lights: range=inf / 1/510 range = {inf / finite:.1f}x")
     for handle in handles:
         handle.release()
     for renderer in made:

@@ -94,7 +94,9 @@ def many_meshes(count: int = 1000, seed: int = 2):
 def ranged_lights(count: int, light_range: float | None = None, seed: int = 3):
     """``count`` small point lights over a 160 m floor with 400 crates and 100 pillars.
 
-    Colour 0.6 with attenuation 1 + 4 d^2: the automatic range (1/510 cut) is about 8.7 m;
+    Colour 0.6 with attenuation 1 + 4 d^2: each light gets the range one such light alone
+    would have automatically (the 1/510 cut), about 8.7 m, given explicitly: left automatic,
+    1024 lights would share the half step and reach about 280 m (all of the floor).
     ``light_range`` overrides it (``math.inf``: never skipped).
     """
     rng = np.random.default_rng(seed)
@@ -111,9 +113,9 @@ def ranged_lights(count: int, light_range: float | None = None, seed: int = 3):
     for _ in range(count):
         x, z = rng.uniform(-78, 78, 2)
         colour = rng.uniform(0.2, 0.6, 3)
-        extra = {} if light_range is None else {"range": light_range}
-        scene.add(lc.PointLight(position=(x, rng.uniform(0.3, 2.0), z), diffuse=colour,
-                                specular=colour, quadratic=4.0, **extra))  # fmt: skip
+        light = scene.add(lc.PointLight(position=(x, rng.uniform(0.3, 2.0), z), diffuse=colour,
+                                        specular=colour, quadratic=4.0))  # fmt: skip
+        light.range = lc.lights.automatic_range(light) if light_range is None else light_range
     camera = lc.PerspectiveCamera(fov=60.0, position=(0, 18, 40), target=(0, 0, 0), far=400)
     return scene, camera
 

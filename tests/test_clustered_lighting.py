@@ -54,10 +54,11 @@ def _ranged_lights(count, seed=4, spots=True, spread=11.0):
                     range=float(rng.uniform(2.0, 5.0)),
                 )
             )
-        else:  # the automatic range: about 2.5 to 4.5 scene units
-            lights.append(
-                lc.PointLight(position=position, diffuse=colour, specular=colour, quadratic=8.0)
-            )
+        else:  # one light's automatic range (about 2.5 to 4.5 scene units), given explicitly:
+            # among many automatic ranges each one grows (their cuts share half a step)
+            light = lc.PointLight(position=position, diffuse=colour, specular=colour, quadratic=8.0)
+            light.range = lc.lights.automatic_range(light)
+            lights.append(light)
     return lights
 
 
@@ -161,8 +162,8 @@ def test_many_ranged_lights_match_the_reference_with_clusters(make_renderer, cou
 def test_clustering_is_decided_per_frame_without_compiling(make_renderer):
     """Lights that reach everything loop over all; small ranges use the lists; same programs."""
     camera = lc.PerspectiveCamera(**PERSPECTIVE)
-    wide = [  # automatic range 49: each reaches all that is seen, not the whole view volume
-        lc.PointLight(position=(x, 2, 0), diffuse=0.05, specular=0.05, linear=0.5)
+    wide = [  # range 49: each reaches all that is seen, not the whole view volume
+        lc.PointLight(position=(x, 2, 0), diffuse=0.05, specular=0.05, linear=0.5, range=49.0)
         for x in range(-4, 5)
     ]
     scene = _floor_scene(wide)

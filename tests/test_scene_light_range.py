@@ -37,7 +37,8 @@ def test_range_forms():
     )
     assert isinstance(spot, lc.SpotLight) and isinstance(point, lc.PointLight)
     assert (point.range, spot.range, auto.range, omitted.range) == (2.5, 4.0, None, None)
-    assert omitted.effective_range == pytest.approx(1018.0)
+    # Two lights with an automatic range (auto, omitted) share the half step: 1/1020 each.
+    assert omitted.effective_range == pytest.approx((2 * 510 - 1) / 0.5)
     assert never.range == math.inf
 
 

@@ -24,9 +24,12 @@ Positions and directions are in the light node's local space and follow its pare
 be evaluated at every pixel. A point or spot light's ``range`` is the distance from which it
 adds nothing (``d >= range``; the formula is unchanged for ``d < range``): ``None`` (the
 default) means :func:`automatic_range`, where the light's strongest colour times its
-attenuation stays below half of one 8-bit step (:data:`AUTOMATIC_RANGE_THRESHOLD`, 1/510),
-and ``math.inf`` means never cut. The renderer uses the ranges to shade each pixel with only
-the lights that reach it (clustered shading).
+attenuation stays below half of one 8-bit step (:data:`AUTOMATIC_RANGE_THRESHOLD`, 1/510)
+divided by the number ``n`` of the scene's lights with an automatic range, so that all the
+automatic cuts together change no pixel by more than half a step (``range=None`` is exact to
+the 8-bit output whatever the number of lights), and ``math.inf`` means never cut. The
+renderer uses the ranges to shade each pixel with only the lights that reach it (clustered
+shading).
 """
 
 from __future__ import annotations
@@ -49,16 +52,24 @@ from luciole.validated import (
 _ATTENUATION = ("constant", "linear", "quadratic")
 _CONE = ("inner_angle", "outer_angle")
 
-#: The automatic range ends where the light's strongest colour times its attenuation falls to
-#: half of one 8-bit step, so cutting the light there changes no pixel by more than that.
+#: What all the automatic ranges of a scene may cut together, at any point: half of one 8-bit
+#: step. Each of ``n`` lights with an automatic range ends where its strongest colour times
+#: its attenuation falls to ``AUTOMATIC_RANGE_THRESHOLD / n``.
 AUTOMATIC_RANGE_THRESHOLD = 1.0 / 510.0
 
 
-def automatic_range(light: PointLight) -> float:
-    """The distance from which ``light`` adds less than :data:`AUTOMATIC_RANGE_THRESHOLD`.
+def automatic_count(lights) -> int:
+    """How many of ``lights`` are point or spot lights with an automatic range (``None``)."""
+    return sum(1 for light in lights if isinstance(light, PointLight) and light._range is None)
 
-    With ``m`` the largest component of ``ambient``, ``diffuse`` and ``specular`` and
-    ``T = 1/510``, it is the smallest ``d >= 0`` with ``m / (c + l*d + q*d^2) <= T``::
+
+def automatic_range(light: PointLight, count: int = 1) -> float:
+    """The distance from which ``light`` adds less than ``T = AUTOMATIC_RANGE_THRESHOLD / count``.
+
+    ``count`` is the number of lights with an automatic range in the scene (at least 1), so
+    the ``count`` cuts add up to at most half of one 8-bit step at any point. With ``m`` the
+    largest component of ``ambient``, ``diffuse`` and ``specular``, the range is the smallest
+    ``d >= 0`` with ``m / (c + l*d + q*d^2) <= T``::
 
         K = m / T
         range = 0                                       if c >= K (dim everywhere, m = 0 too)
@@ -66,21 +77,24 @@ def automatic_range(light: PointLight) -> float:
               = 2*(K - c) / (l + sqrt(l^2 + 4*q*(K - c)))   otherwise (the positive root)
 
     So a range of 0 means the light adds nothing anywhere, and ``linear = 0.5`` with a white
-    light gives about 1018 scene units. The bound holds per light: ``n`` lights cut this way
-    change a pixel by at most ``n / 510``. The ``range`` property (not ``None``) overrides it;
-    :attr:`PointLight.effective_range` gives whichever applies.
+    light alone gives about 1018 scene units (20,000 such lights: about 2e7). The ``range``
+    property (not ``None``) overrides it; :attr:`PointLight.effective_range` gives whichever
+    applies.
     """
     strongest = max(light._ambient.max(), light._diffuse.max(), light._specular.max())
-    return float(automatic_ranges(strongest, light._constant, light._linear, light._quadratic))
+    return float(
+        automatic_ranges(strongest, light._constant, light._linear, light._quadratic, count)
+    )
 
 
-def automatic_ranges(strongest, constant, linear, quadratic) -> np.ndarray:
+def automatic_ranges(strongest, constant, linear, quadratic, count: int = 1) -> np.ndarray:
     """:func:`automatic_range` of many lights at once from their largest colour component and
-    attenuation coefficients (arrays that broadcast; the result is float64)."""
+    attenuation coefficients (arrays that broadcast; the result is float64), ``count`` lights
+    with an automatic range in the scene."""
     strongest, c, l, q = np.broadcast_arrays(
         *(np.asarray(v, np.float64) for v in (strongest, constant, linear, quadratic))
     )
-    excess = strongest / AUTOMATIC_RANGE_THRESHOLD - c
+    excess = strongest / (AUTOMATIC_RANGE_THRESHOLD / max(int(count), 1)) - c
     with np.errstate(divide="ignore", invalid="ignore"):
         root = 2.0 * excess / (l + np.sqrt(l * l + 4.0 * q * np.maximum(excess, 0.0)))
     return np.where(excess <= 0.0, 0.0, np.where((l == 0.0) & (q == 0.0), np.inf, root))
@@ -286,8 +300,22 @@ class PointLight(Light):
 
     @property
     def effective_range(self) -> float:
-        """``range``, or :func:`automatic_range` when it is ``None`` (scene units, may be inf)."""
-        return automatic_range(self) if self._range is None else self._range
+        """``range``, or :func:`automatic_range` when it is ``None`` (scene units, may be inf),
+        counting the lights with an automatic range in this light's scene (the root of its
+        tree when that is a :class:`~luciole.Scene`, else this light alone)."""
+        if self._range is not None:
+            return self._range
+        from luciole.scene.scene import Scene
+
+        root = self
+        while root.parent is not None:
+            root = root.parent
+        count = automatic_count(root.lights()) if isinstance(root, Scene) else 1
+        return automatic_range(self, count)
+
+    def effective_range_among(self, count: int) -> float:
+        """``range``, or :func:`automatic_range` among ``count`` automatic-range lights."""
+        return automatic_range(self, count) if self._range is None else self._range
 
 
 class SpotLight(PointLight):

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.lights import DirectionalLight, Light, PointLight, SpotLight, automatic_count
 
 
 def _dot(a, b):
@@ -29,10 +29,17 @@ def range_factor(distance, light_range):
     return (np.asarray(distance, np.float64) < light_range).astype(np.float64)
 
 
-def point_falloff(light: PointLight, distance):
-    """The attenuation of a point or spot light, 0 from its effective range on."""
+def point_falloff(light: PointLight, distance, automatic_count: int | None = None):
+    """The attenuation of a point or spot light, 0 from its effective range on (the automatic
+    one among ``automatic_count`` lights; None: counted in the light's scene)."""
     falloff = attenuation(distance, light.constant, light.linear, light.quadratic)
-    return falloff * range_factor(distance, light.effective_range)
+    return falloff * range_factor(distance, _effective_range(light, automatic_count))
+
+
+def _effective_range(light: PointLight, automatic_count: int | None) -> float:
+    if automatic_count is None:
+        return light.effective_range
+    return light.effective_range_among(automatic_count)
 
 
 def spot_factor(cos_theta, cos_inner, cos_outer):
@@ -98,18 +105,21 @@ def _point_terms(light: PointLight, position):
     return offset / distance[..., None], distance
 
 
-def shade_point_light(light: PointLight, material, position, normal, to_camera, visibility=1.0):
-    """One point light; ``visibility`` as for :func:`shade_directional_light`."""
+def shade_point_light(light: PointLight, material, position, normal, to_camera, visibility=1.0,
+                      automatic_count: int | None = None):  # fmt: skip
+    """One point light; ``visibility`` as for :func:`shade_directional_light`,
+    ``automatic_count`` as for :func:`point_falloff`."""
     to_light, distance = _point_terms(light, position)
-    falloff = point_falloff(light, distance)
+    falloff = point_falloff(light, distance, automatic_count)
     lit = np.broadcast_to(np.asarray(visibility, np.float64), np.shape(position)[:-1])
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, lit)
 
 
-def shade_spot_light(light: SpotLight, material, position, normal, to_camera, visibility=1.0):
+def shade_spot_light(light: SpotLight, material, position, normal, to_camera, visibility=1.0,
+                     automatic_count: int | None = None):  # fmt: skip
     """One spot light; ``visibility`` multiplies the cone factor (diffuse and specular)."""
     to_light, distance = _point_terms(light, position)
-    falloff = point_falloff(light, distance)
+    falloff = point_falloff(light, distance, automatic_count)
     cos_theta = _dot(to_light, -light.world_direction)
     spot = spot_factor(
         cos_theta, np.cos(np.radians(light.inner_angle)), np.cos(np.radians(light.outer_angle))
@@ -118,9 +128,10 @@ def shade_spot_light(light: SpotLight, material, position, normal, to_camera, vi
     return falloff[..., None] * _contribution(light, material, normal, to_light, to_camera, spot)
 
 
-def _reaches_any(light: PointLight, position) -> bool:
+def _reaches_any(light: PointLight, position, automatic_count: int) -> bool:
     distance = np.linalg.norm(light.world_position - position.reshape(-1, 3), axis=-1)
-    return bool(distance.size) and float(distance.min()) < light.effective_range
+    reach = light.effective_range_among(automatic_count)
+    return bool(distance.size) and float(distance.min()) < reach
 
 
 def shade_surface(
@@ -131,7 +142,8 @@ def shade_surface(
     ``position`` and ``normal`` are world-space (..., 3) arrays; normals are renormalized.
     ``visibility``, if given, has one entry per light: the fraction of that light reaching
     each point (0 in its shadow, 1 lit; a scalar or an array over the points), which scales
-    the light's diffuse and specular terms and leaves its ambient term alone.
+    the light's diffuse and specular terms and leaves its ambient term alone. Automatic
+    ranges count the automatic-range lights of ``lights`` (the scene's, as the renderer).
     """
     position = np.asarray(position, np.float64)
     normal = _unit(np.asarray(normal, np.float64))
@@ -141,13 +153,14 @@ def shade_surface(
     if len(visibility) != len(lights):
         raise ValueError(f"visibility: {len(visibility)} entries for {len(lights)} lights")
     color = np.zeros(position.shape, np.float64)
+    count = automatic_count(lights)
     for light, lit in zip(lights, visibility, strict=True):
-        if isinstance(light, PointLight) and not _reaches_any(light, position):
+        if isinstance(light, PointLight) and not _reaches_any(light, position, count):
             continue  # adds exactly nothing: skipping it only saves time
         if isinstance(light, SpotLight):
-            color += shade_spot_light(light, material, position, normal, to_camera, lit)
+            color += shade_spot_light(light, material, position, normal, to_camera, lit, count)
         elif isinstance(light, PointLight):
-            color += shade_point_light(light, material, position, normal, to_camera, lit)
+            color += shade_point_light(light, material, position, normal, to_camera, lit, count)
         elif isinstance(light, DirectionalLight):
             color += shade_directional_light(light, material, position, normal, to_camera, lit)
         else:

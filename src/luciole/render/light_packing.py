@@ -165,6 +165,7 @@ def pack_lights(lights: list[Light]) -> PackedLights:
         automatic = automatic_ranges(
             colours.max(axis=1),
             *(rows[:, LIGHT_OFFSETS[n]] for n in ("constant", "linear", "quadratic")),
+            count=int(np.isnan(given).sum()),  # their cuts share half an 8-bit step
         )
         ranges = np.where(np.isnan(given), automatic, given)
         rows[:, LIGHT_OFFSETS["range"]] = np.minimum(ranges, INFINITE_RANGE)

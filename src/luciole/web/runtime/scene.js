@@ -145,6 +145,8 @@ class LScene {
     const records = new Float32Array(Math.max(1, sorted.length) * size);
     const counts = [0, 0, 0];
     const infinite = this.data.infinite_range;
+    // The automatic ranges share half an 8-bit step (lights.automatic_ranges' count).
+    const automatic = sorted.filter(({ light }) => light.kind !== 0 && light.range === null).length;
     sorted.forEach(({ light, world }, row) => {
       counts[light.kind] += 1;
       const r = new Array(size).fill(0);
@@ -169,7 +171,7 @@ class LScene {
         r[at.constant] = light.constant;
         r[at.linear] = light.linear;
         r[at.quadratic] = light.quadratic;
-        const range = light.range === null ? this.automaticRange(light) : light.range;
+        const range = light.range === null ? this.automaticRange(light, automatic) : light.range;
         r[at.range] = Math.min(range, infinite);
       }
       if (light.kind === 2) {
@@ -183,10 +185,10 @@ class LScene {
     return { records, count: sorted.length, counts, texels };
   }
 
-  automaticRange(light) {
+  automaticRange(light, count) {
     const strongest = Math.max(...light.ambient, ...light.diffuse, ...light.specular);
     const c = light.constant, l = light.linear, q = light.quadratic;
-    const excess = strongest / this.data.range_threshold - c;
+    const excess = strongest / (this.data.range_threshold / Math.max(count, 1)) - c;
     if (excess <= 0.0) return 0.0;
     if (l === 0.0 && q === 0.0) return Infinity;
     return (2.0 * excess) / (l + Math.sqrt(l * l + 4.0 * q * Math.max(excess, 0.0)));
