@@ -45,7 +45,9 @@ def build_scene() -> tuple[lc.Scene, lc.PerspectiveCamera]:
     normal_map = lc.textures.normal_map_from_heights(heights, filter="mipmap", uv_scale=TILES)
     groove = (heights < 0.011).astype(np.float64)  # the grooves and the bevels' feet
     gloss = np.round((1.0 - 0.85 * groove) * 255).astype(np.uint8)
-    specular_map = lc.Texture(np.dstack([gloss] * 3), filter="mipmap", uv_scale=TILES)
+    specular_map = lc.Texture(
+        np.dstack([gloss] * 3), filter="mipmap", uv_scale=TILES, colorspace="linear"
+    )  # a gloss mask: data, in either output
     stone = lc.PhongMaterial((0.12, 0.11, 0.1), (0.55, 0.5, 0.45), 0.6, 40.0,
                              normal_map=normal_map, specular_map=specular_map)  # fmt: skip
     scene.add(lc.Mesh(lc.geometry.plane(8.0, 8.0), stone))

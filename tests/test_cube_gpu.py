@@ -82,19 +82,21 @@ def test_oblique_views_across_the_seams_read_the_reference_texels(make_renderer,
     np.testing.assert_array_equal(image[clear], expected[clear])
 
 
-def test_skybox_decodes_srgb_and_stays_behind_meshes(make_renderer):
+def test_skybox_shows_as_painted_and_stays_behind_meshes(make_renderer):
     faces = [np.full((4, 4, 3), 128, np.uint8) for _ in range(6)]
-    scene = lc.Scene(background=lc.CubeTexture(faces))  # sRGB by default
+    scene = lc.Scene(background=lc.CubeTexture(faces))  # "auto" by default: as painted
     scene.add(lc.Mesh(lc.geometry.plane(0.5, 0.5), lc.PhongMaterial(0, 0, 0, emissive=1),
                       rotation=lc.math.quat_from_axis_angle((1, 0, 0), 90)))  # fmt: skip
     camera = lc.PerspectiveCamera(fov=60.0, position=(0, 0, 3), target=(0, 0, 0))
     renderer = make_renderer(32, 32, samples=4)
     image = renderer.render(scene, camera)
-    linear = to_unorm8(((128 / 255 + 0.055) / 1.055) ** 2.4)
-    assert image[0, 0].tolist() == [int(linear)] * 3  # 55: decoded to linear
+    assert image[0, 0].tolist() == [128] * 3  # the default linear output: as stored
     assert image[16, 16].tolist() == [255, 255, 255]  # the emissive plane in front
     srgb = make_renderer(32, 32, colorspace="srgb").render(scene, camera)
-    assert abs(int(srgb[0, 0, 0]) - 128) <= 1  # encoded back for the screen
+    assert abs(int(srgb[0, 0, 0]) - 128) <= 1  # decoded, then encoded back for the screen
+    scene.background.colorspace = "srgb"  # explicit: decoded whatever the output
+    linear = to_unorm8(((128 / 255 + 0.055) / 1.055) ** 2.4)
+    assert renderer.render(scene, camera)[0, 0].tolist() == [int(linear)] * 3  # 55
 
 
 @pytest.mark.parametrize("orthographic", [False, True])

@@ -19,7 +19,7 @@ def _faces(size=4):
 def test_faces_sizes_and_defaults():
     cube = lc.CubeTexture(_faces())
     assert cube.size == 4 and len(cube.faces) == 6 and cube.faces[0].shape == (4, 4, 4)
-    assert cube.colorspace == "srgb" and cube.filter == "linear"
+    assert cube.colorspace == "auto" and cube.filter == "linear"  # as for lc.Texture
     assert cube.faces[3][0, 0, 0] == 120 and cube.faces[3][0, 0, 3] == 255
     by_name = lc.CubeTexture(dict(zip(("px", "nx", "py", "ny", "pz", "nz"), _faces(),
                                       strict=True)))  # fmt: skip

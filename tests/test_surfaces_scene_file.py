@@ -35,7 +35,7 @@ def test_cube_background_and_environment_from_files(tmp_path):
     )
     scene = load_scene(tmp_path / "s.toml").scene
     assert isinstance(scene.background, lc.CubeTexture) and scene.environment is scene.background
-    assert scene.background.filter == "mipmap" and scene.background.colorspace == "srgb"
+    assert scene.background.filter == "mipmap" and scene.background.colorspace == "auto"
     assert scene.background.faces[3][0, 0, 0] == 90
     assert scene.meshes()[0].material.reflectivity == 0.5
 
@@ -65,7 +65,8 @@ def test_phong_maps_shading_and_opacity(tmp_path):
         "opacity = 0.5\n" + NODES
     )
     m = load_scene(tmp_path / "s.toml").scene.meshes()[0].material
-    assert m.normal_map.colorspace == "linear" and m.normal_scale == 0.5
+    assert m.normal_map.colorspace == "auto" and m.normal_scale == 0.5
+    assert m.normal_map.effective_colorspace("srgb", data=True) == "linear"  # normals: data
     assert m.specular_map is not None and m.emissive_map is not None
     np.testing.assert_allclose(m.emissive, (0.2, 0.1, 0.0))
     assert m.shading == "blinn" and m.opacity == 0.5 and m.reflectivity == 0.0

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.textures import COLORSPACES, FILTERS, _rgba8
+from luciole.textures import COLORSPACES, FILTERS, _rgba8, effective_colorspace
 from luciole.validated import as_choice
 
 FACE_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")
@@ -54,10 +54,12 @@ class CubeTexture:
         array (row 0 at the top) or a Pillow image, oriented as in the module's table. The
         :class:`luciole.Texture` rules apply: image modes are converted to RGBA or refused
         with a message naming the file; all faces must be square and of one size.
-    colorspace : {"srgb", "linear"}, default "srgb"
-        How the 8-bit values are read. Unlike :class:`luciole.Texture` (linear by
-        default, the report's look), a cube texture is almost always a photograph or a
-        painted sky, so it is decoded from sRGB by default.
+    colorspace : {"auto", "srgb", "linear"}, default "auto"
+        How the 8-bit values are read, by the rule of :class:`luciole.Texture`:
+        ``"auto"`` shows the faces as painted in the output the renderer writes (as stored
+        for the default linear output, decoded and encoded again for sRGB output), so the
+        same image shows the same colour as a texture and as a skybox; ``"srgb"`` always
+        decodes them, ``"linear"`` never.
     filter : {"nearest", "linear", "mipmap"}, default "linear"
         As for :class:`luciole.Texture`; ``"mipmap"`` keeps reflections on small curved
         objects from sparkling. Filtering is seamless across the cube's edges.
@@ -72,7 +74,7 @@ class CubeTexture:
         colour space or filter.
     """
 
-    def __init__(self, faces, *, colorspace: str = "srgb", filter: str = "linear",
+    def __init__(self, faces, *, colorspace: str = "auto", filter: str = "linear",
                  name: str | None = None):  # fmt: skip
         self.id = next(_ids)
         self.version = 0
@@ -110,7 +112,7 @@ class CubeTexture:
 
     @property
     def colorspace(self) -> str:
-        """``"srgb"`` (default) or ``"linear"``: how the stored values are read."""
+        """``"auto"`` (default), ``"srgb"`` or ``"linear"``: how the stored values are read."""
         return self._colorspace
 
     @colorspace.setter
@@ -118,6 +120,10 @@ class CubeTexture:
         self._colorspace = as_choice(
             value, f"{self._label()}.colorspace", COLORSPACES, ignore_case=True
         )
+
+    def effective_colorspace(self, output: str = "linear") -> str:
+        """``"linear"`` or ``"srgb"``: how a renderer writing ``output`` reads the faces."""
+        return effective_colorspace(self._colorspace, output)
 
     @property
     def filter(self) -> str:
@@ -140,7 +146,7 @@ class CubeTexture:
 
     # -- from a panorama ---------------------------------------------------------------------
     @classmethod
-    def from_equirect(cls, image, size: int | None = None, *, colorspace: str = "srgb",
+    def from_equirect(cls, image, size: int | None = None, *, colorspace: str = "auto",
                       filter: str = "linear", name: str | None = None) -> CubeTexture:  # fmt: skip
         """A cube texture from one equirectangular (latitude-longitude) panorama.
 

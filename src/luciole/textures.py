@@ -27,9 +27,23 @@ from luciole.validated import as_choice, validated_property
 
 WRAP_MODES = ("repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border")
 FILTERS = ("nearest", "linear", "mipmap")
-COLORSPACES = ("linear", "srgb")
+COLORSPACES = ("auto", "linear", "srgb")
 
 _ids = itertools.count(1)
+
+
+def effective_colorspace(colorspace: str, output: str = "linear", data: bool = False) -> str:
+    """How an image's stored 8-bit values are read: ``"linear"`` (as they are) or ``"srgb"``.
+
+    The one rule of :class:`Texture` and :class:`~luciole.CubeTexture`: ``"auto"`` (their
+    default) shows the image as it was painted in the output the renderer writes, so its
+    values come out as stored: read as they are for the default linear output, decoded from
+    sRGB for ``output="srgb"`` (which encodes them again). ``data`` (a normal map) is always
+    read as stored. ``"linear"`` and ``"srgb"`` are explicit choices and stay as given.
+    """
+    if colorspace != "auto":
+        return colorspace
+    return "srgb" if output == "srgb" and not data else "linear"
 
 
 def _rgba_float(color, name: str) -> np.ndarray:
@@ -68,12 +82,15 @@ class Texture(Animatable):
         ``"nearest"``: the texel under the sample point. ``"linear"``: bilinear between the
         four nearest texel centres. ``"mipmap"``: trilinear (bilinear in the two nearest
         mipmap levels, blended); mipmaps are built on upload; magnified like ``"linear"``.
-    colorspace : {"linear", "srgb"}, default "linear"
-        How the stored 8-bit values are interpreted. ``"srgb"`` decodes them to linear RGB
-        with the sRGB transfer function (IEC 61966-2-1) before filtering and lighting:
-        ``c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4``; alpha stays linear.
-        Use it for photographs and painted images; keep ``"linear"`` for data and for the
-        report's look (its shaders used the stored values directly).
+    colorspace : {"auto", "linear", "srgb"}, default "auto"
+        How the stored 8-bit values are interpreted. ``"auto"``: the image shows as it was
+        painted in the output the renderer writes: values as stored for the default linear
+        output (the report's look: its shaders used the stored values directly), decoded
+        from sRGB and encoded again for ``Renderer(colorspace="srgb")``
+        (:func:`effective_colorspace`; a normal map is always read as stored). ``"srgb"``
+        always decodes them to linear RGB with the sRGB transfer function (IEC 61966-2-1)
+        before filtering and lighting: ``c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) **
+        2.4``; alpha stays linear. ``"linear"`` always reads them as stored (data).
     border_color : 4 floats in [0, 1], default (0, 0, 0, 0)
         Linear RGBA read outside [0, 1] with ``wrap="clamp_to_border"``.
     uv_scale, uv_offset : 2 floats, default (1, 1) and (0, 0)
@@ -95,7 +112,7 @@ class Texture(Animatable):
         source,
         wrap: str = "repeat",
         filter: str = "linear",
-        colorspace: str = "linear",
+        colorspace: str = "auto",
         *,
         border_color=(0.0, 0.0, 0.0, 0.0),
         uv_scale=(1.0, 1.0),
@@ -113,6 +130,11 @@ class Texture(Animatable):
         self.border_color = border_color
         self.uv_scale = uv_scale
         self.uv_offset = uv_offset
+
+    def effective_colorspace(self, output: str = "linear", data: bool = False) -> str:
+        """``"linear"`` or ``"srgb"``: how a renderer writing ``output`` reads the stored
+        values (:func:`effective_colorspace`)."""
+        return effective_colorspace(self._colorspace, output, data)
 
     def __repr__(self) -> str:
         what = f"{str(self.path)!r}" if self.path is not None else f"{self.width}x{self.height}"
@@ -187,7 +209,8 @@ class Texture(Animatable):
     colorspace = validated_property(
         "colorspace",
         partial(as_choice, ignore_case=True, options=COLORSPACES),
-        '``"linear"`` or ``"srgb"`` (8-bit values decoded with the sRGB transfer function).',
+        '``"auto"`` (as painted, in the output written: :func:`effective_colorspace`), '
+        '``"linear"`` (as stored) or ``"srgb"`` (decoded with the sRGB transfer function).',
         label=_label,
     )
     border_color = validated_property(

@@ -40,15 +40,16 @@ class GpuCubeTexture:
 class CubeTextureCache(OwnedEntries):
     """Every cube texture drawn with one context, by :attr:`luciole.CubeTexture.id`."""
 
-    def __init__(self, ctx: moderngl.Context):
+    def __init__(self, ctx: moderngl.Context, output_colorspace: str = "linear"):
         self.ctx = ctx
+        self.output_colorspace = output_colorspace  # the renderer's: resolves "auto"
         self._entries: dict[int, GpuCubeTexture] = {}
         self.uploads = 0
         self.max_size = int(ctx.info.get("GL_MAX_CUBE_MAP_TEXTURE_SIZE", 2048))
 
     def use(self, cube: CubeTexture, unit: int) -> GpuCubeTexture:
         """Upload ``cube`` if needed, set its filter and bind it to texture ``unit``."""
-        content = (cube.version, cube.colorspace)
+        content = (cube.version, cube.effective_colorspace(self.output_colorspace))
         entry = self._entries.get(cube.id)
         if entry is None or entry.content != content or entry.owner() is not cube:
             if entry is not None:
@@ -70,7 +71,7 @@ class CubeTextureCache(OwnedEntries):
                 f"{cube._label()}: faces of {cube.size} texels are larger than this GPU's "
                 f"maximum cube map size {self.max_size}"
             )
-        internal = GL_SRGB8_ALPHA8 if cube.colorspace == "srgb" else None
+        internal = GL_SRGB8_ALPHA8 if content[1] == "srgb" else None
         texture = self.ctx.texture_cube(
             (cube.size, cube.size), 4, cube_faces_in_gl_order(cube), internal_format=internal
         )

@@ -19,6 +19,6 @@ def apply_material_uniforms(program: moderngl.Program, uniforms: MaterialUniform
     if uniforms.textures and textures is None:
         raise RuntimeError("this renderer has no texture cache (renderer.textures is None)")
     for binding in uniforms.textures:
-        textures.bind(program, binding.uniform, binding.texture, binding.unit)
+        textures.bind(program, binding.uniform, binding.texture, binding.unit, binding.data)
     for binding in uniforms.cubes:
         cube_textures.use(binding.cube, binding.unit)

@@ -124,8 +124,8 @@ class Renderer:
         self.frustum_culling = True  # skip meshes outside the view (never changes the image)
         self.instancing = True  # one draw per (geometry, material) (never changes the image)
         self.sort_objects = True  # opaque front to back, grouped by program and material
-        self.textures = TextureCache(self.ctx)
-        self.cube_textures = CubeTextureCache(self.ctx)
+        self.textures = TextureCache(self.ctx, colorspace)  # "auto" images read per output
+        self.cube_textures = CubeTextureCache(self.ctx, colorspace)
         self.ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)  # filter across cube edges
         self.skybox = Skybox(self.ctx, self.programs, self.cube_textures)
         self.points = PointsPass(self.ctx, self.programs, self.textures)

@@ -1,10 +1,11 @@
 """GPU copies of :class:`luciole.Texture` images, uploaded lazily, and their sampling state.
 
-Images are uploaded as RGBA8 (``GL_SRGB8_ALPHA8`` for ``colorspace="srgb"``, so the GL decodes
-sRGB to linear before filtering), rows flipped so ``v = 0`` is the image's bottom row. A
-texture is uploaded again only when its :attr:`~luciole.Texture.version`, colour space or
-border changes; wrap and filter are texture parameters set on bind (no sampler objects, so
-nothing is left bound for later passes).
+Images are uploaded as RGBA8 (``GL_SRGB8_ALPHA8`` when they read as sRGB, so the GL decodes
+sRGB to linear before filtering: ``colorspace="srgb"``, or ``"auto"`` with sRGB output, see
+:func:`luciole.textures.effective_colorspace`), rows flipped so ``v = 0`` is the image's
+bottom row. A texture is uploaded again only when its :attr:`~luciole.Texture.version`,
+colour space or border changes; wrap and filter are texture parameters set on bind (no
+sampler objects, so nothing is left bound for later passes).
 
 Wrap modes: ``repeat`` and ``clamp_to_edge`` are GL wrap parameters. ``mirrored_repeat`` is
 folded in GLSL (``texture_sampling.glsl``) over a clamp-to-edge texture, because moderngl's
@@ -56,8 +57,9 @@ class GpuTexture:
 class TextureCache(OwnedEntries):
     """Every texture drawn with one context, by :attr:`luciole.Texture.id`."""
 
-    def __init__(self, ctx: moderngl.Context):
+    def __init__(self, ctx: moderngl.Context, output_colorspace: str = "linear"):
         self.ctx = ctx
+        self.output_colorspace = output_colorspace  # the renderer's: resolves "auto"
         self._entries: dict[int, GpuTexture] = {}
         self.uploads = 0  # how many images were sent to the GPU (for tests and stats)
         self.max_size = int(ctx.info.get("GL_MAX_TEXTURE_SIZE", 4096))
@@ -65,23 +67,25 @@ class TextureCache(OwnedEntries):
     def __len__(self) -> int:
         return len(self._entries)
 
-    def use(self, texture: Texture, unit: int) -> GpuTexture:
-        """Upload ``texture`` if needed, set its wrap and filter, bind it to ``unit`` (>= 1)."""
+    def use(self, texture: Texture, unit: int, data: bool = False) -> GpuTexture:
+        """Upload ``texture`` if needed, set its wrap and filter, bind it to ``unit`` (>= 1);
+        ``data`` (a normal map): an ``"auto"`` colour space reads the values as stored."""
         if unit < 1:
             raise ValueError("texture unit 0 holds the light records; use units >= 1")
-        entry = self._entry(texture)
+        entry = self._entry(texture, data)
         self._apply_state(entry, texture)
         entry.texture.use(unit)
         return entry
 
-    def bind(self, program: moderngl.Program, name: str, texture: Texture, unit: int) -> None:
+    def bind(self, program: moderngl.Program, name: str, texture: Texture, unit: int,
+             data: bool = False) -> None:  # fmt: skip
         """Bind ``texture`` to ``unit`` and set ``name`` (a ``sampler2D``) and its mapping.
 
         The mapping is the ``TextureMapping`` uniform ``<name>_mapping`` of
         ``texture_sampling.glsl`` when ``name`` ends in ``_map`` (``u_diffuse_map`` ->
         ``u_diffuse_mapping``), else ``<name>_mapping``.
         """
-        self.use(texture, unit)
+        self.use(texture, unit, data)
         set_uniform(program, name, unit)
         mapping = (name[: -len("_map")] if name.endswith("_map") else name) + "_mapping"
         uv = np.concatenate([texture.uv_scale, texture.uv_offset])
@@ -90,10 +94,11 @@ class TextureCache(OwnedEntries):
         set_uniform(program, f"{mapping}.mirror", int(texture.wrap == "mirrored_repeat"))
 
     # -- uploads ---------------------------------------------------------------------------
-    def _entry(self, texture: Texture) -> GpuTexture:
+    def _entry(self, texture: Texture, data: bool = False) -> GpuTexture:
         padded = texture.wrap == "clamp_to_border"
         border = tuple(texture.border_color.tolist()) if padded else None
-        content = (texture.version, texture.colorspace, border)
+        content = (texture.version, texture.effective_colorspace(self.output_colorspace, data),
+                   border)  # fmt: skip
         entry = self._entries.get(texture.id)
         if entry is None or entry.content != content or entry.owner() is not texture:
             if entry is not None:
@@ -109,9 +114,9 @@ class TextureCache(OwnedEntries):
                 f"{texture._label()}: {width} x {height} texels is larger than this GPU's "
                 f"maximum texture size {self.max_size}"
             )
-        pixels = stored_texels(texture)  # row 0 at v = 0 (the bottom), as GL expects
+        pixels = stored_texels(texture, content[1])  # row 0 at v = 0 (the bottom), as GL expects
         h, w = pixels.shape[:2]
-        internal = GL_SRGB8_ALPHA8 if texture.colorspace == "srgb" else None
+        internal = GL_SRGB8_ALPHA8 if content[1] == "srgb" else None
         gl_texture = self.ctx.texture(
             (w, h), 4, np.ascontiguousarray(pixels).tobytes(), internal_format=internal
         )

@@ -83,7 +83,7 @@ class TextureSpec(schema.Spec):
     colors: Colours | None = None
     wrap: Literal["repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border"] | None = None
     filter: Literal["nearest", "linear", "mipmap"] | None = None
-    colorspace: Literal["linear", "srgb"] | None = None
+    colorspace: Literal["auto", "linear", "srgb"] | None = None
     border_color: Rgba | None = None
     uv_scale: Vec2 | None = None
     uv_offset: Vec2 | None = None

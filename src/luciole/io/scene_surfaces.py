@@ -10,7 +10,7 @@
     environment = { faces = ["px.png", "nx.png", "py.png", "ny.png", "pz.png", "nz.png"] }
     reflectivity = 0.8
     shading = "blinn"               # or "phong" (the default)
-    normal_map = { file = "bumps.png" }      # textures as for `texture`, linear by default
+    normal_map = { file = "bumps.png" }      # textures as for `texture` (normals read as stored)
     normal_scale = 0.5
     specular_map = "spec.png"
     emissive = [0.2, 0.1, 0.0]
@@ -20,8 +20,8 @@
 Cube tables: six ``faces`` (+X, -X, +Y, -Y, +Z, -Z), or the keys ``px``, ``nx``, ``py``,
 ``ny``, ``pz``, ``nz``, or one 2:1 ``equirect`` panorama (``size``: the face edge), or a
 procedural ``sky`` table (the keys of :func:`luciole.cube_textures.sky`); with
-``colorspace`` (default ``"srgb"``) and ``filter``. Paths are relative to the scene file;
-equal tables in one file share one CubeTexture.
+``colorspace`` (default ``"auto"``, as for :class:`luciole.CubeTexture`) and ``filter``.
+Paths are relative to the scene file; equal tables in one file share one CubeTexture.
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ class CubeTextureSpec(schema.Spec):
     equirect: Text | None = None
     sky: SkySpec | None = None
     size: integer(1) | None = None
-    colorspace: Literal["srgb", "linear"] | None = None
+    colorspace: Literal["auto", "srgb", "linear"] | None = None
     filter: Literal["nearest", "linear", "mipmap"] | None = None
 
     @model_validator(mode="after")

@@ -11,7 +11,8 @@ the file has none. Pillow modes are handled as follows:
   range or colour model has no single meaning as an 8-bit colour texture.
 
 Animated images (GIF, APNG, WebP) give their first frame. Colour profiles are not applied:
-pixel values are taken as they are stored (sRGB files should use ``colorspace="srgb"``).
+pixel values are taken as they are stored; by default (``colorspace="auto"``) an image shows
+as it was painted in the output the renderer writes (:func:`luciole.textures.effective_colorspace`).
 """
 
 from __future__ import annotations

@@ -38,10 +38,11 @@ def cartoon_texture_color(texel, steps):
 
 
 # -- texture sampling -----------------------------------------------------------------------
-def texture_texels(texture) -> np.ndarray:
-    """The texture's texels as linear float RGBA, row 0 at ``v = 0`` (the bottom)."""
+def texture_texels(texture, output: str = "linear", data: bool = False) -> np.ndarray:
+    """The texture's texels as linear float RGBA, row 0 at ``v = 0`` (the bottom), read as a
+    renderer writing ``output`` reads them (``data``: a normal map)."""
     texels = np.asarray(texture.image, np.float64)[::-1] / 255.0
-    if texture.colorspace == "srgb":
+    if texture.effective_colorspace(output, data) == "srgb":
         texels = np.concatenate([srgb_to_linear(texels[..., :3]), texels[..., 3:]], axis=-1)
     return texels
 

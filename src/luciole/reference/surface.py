@@ -45,12 +45,14 @@ def encode_normal(normal) -> np.ndarray:
     return np.round((n + 1.0) / 2.0 * 255.0).astype(np.uint8)
 
 
-def cube_faces_linear(cube) -> list[np.ndarray]:
-    """The faces of a CubeTexture as linear float RGB (decoded from sRGB when it is)."""
+def cube_faces_linear(cube, output: str = "linear") -> list[np.ndarray]:
+    """The faces of a CubeTexture as linear float RGB, read as a renderer writing ``output``
+    reads them (decoded from sRGB when they read as sRGB)."""
     from luciole.reference.color import srgb_to_linear
 
     faces = [np.asarray(f, np.float64)[..., :3] / 255.0 for f in cube.faces]
-    return [srgb_to_linear(f) for f in faces] if cube.colorspace == "srgb" else faces
+    decode = cube.effective_colorspace(output) == "srgb"
+    return [srgb_to_linear(f) for f in faces] if decode else faces
 
 
 def shade_phong_material(lights, material, position, normal, camera_position, uv,

@@ -39,15 +39,17 @@ def texel_transform(texture: Texture) -> np.ndarray:
     return np.array([width / (width + 2), height / (height + 2), 1 / (width + 2), 1 / (height + 2)])
 
 
-def stored_texels(texture: Texture) -> np.ndarray:
+def stored_texels(texture: Texture, colorspace: str | None = None) -> np.ndarray:
     """(h, w, 4) uint8 texels in upload order: rows flipped so ``v = 0`` is the image's bottom
     row, framed by a one-texel ring of the border colour for ``clamp_to_border`` (encoded to
-    sRGB for an sRGB texture, since ``border_color`` is linear)."""
+    sRGB for a texture read as sRGB, since ``border_color`` is linear). ``colorspace``: how
+    the texels are read (:meth:`~luciole.Texture.effective_colorspace`; default: for the
+    linear output)."""
     pixels = texture.image[::-1]
     if texture.wrap == "clamp_to_border":
         height, width = pixels.shape[:2]
         ring = texture.border_color
-        if texture.colorspace == "srgb":
+        if (colorspace or texture.effective_colorspace()) == "srgb":
             ring = np.append(linear_to_srgb(ring[:3]), ring[3])
         framed = np.empty((height + 2, width + 2, 4), np.uint8)
         framed[:] = np.round(ring * 255.0).astype(np.uint8)

@@ -28,6 +28,7 @@ class TextureBinding:
     uniform: str
     texture: Texture
     unit: int
+    data: bool = False  # a normal map: an "auto" colour space reads the values as stored
 
     @property
     def mapping(self) -> str:
@@ -52,8 +53,9 @@ class MaterialUniforms:
     textures: list[TextureBinding] = field(default_factory=list)
     cubes: list[CubeBinding] = field(default_factory=list)
 
-    def bind_texture(self, uniform: str, texture: Texture, unit_name: str) -> None:
-        self.textures.append(TextureBinding(uniform, texture, TEXTURE_UNITS[unit_name]))
+    def bind_texture(self, uniform: str, texture: Texture, unit_name: str,
+                     data: bool = False) -> None:  # fmt: skip
+        self.textures.append(TextureBinding(uniform, texture, TEXTURE_UNITS[unit_name], data))
 
 
 Describer = Callable[[Material, object], MaterialUniforms]
@@ -137,7 +139,7 @@ def phong_uniforms(material: PhongMaterial, environment=None) -> MaterialUniform
     if material._texture is not None:
         _diffuse_map(out, material)
     if material._normal_map is not None:
-        out.bind_texture("u_normal_map", material._normal_map, "normal_map")
+        out.bind_texture("u_normal_map", material._normal_map, "normal_map", data=True)
         out.values["u_normal_scale"] = float(material._normal_scale)
     if material._specular_map is not None:
         out.bind_texture("u_specular_map", material._specular_map, "specular_map")

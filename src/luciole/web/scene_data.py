@@ -89,8 +89,9 @@ def _floats(value) -> list[float]:
 class SceneExporter:
     """Collects the page's data for one scene and camera (see :func:`export_scene`)."""
 
-    def __init__(self, scene, camera: Camera):
+    def __init__(self, scene, camera: Camera, colorspace: str = "linear"):
         self.scene, self.camera = scene, camera
+        self.colorspace = colorspace  # the page's output: how "auto" images are read
         self.nodes: list[dict] = []
         self.node_index: dict[int, int] = {}
         self.geometries: list[dict] = []
@@ -255,7 +256,7 @@ class SceneExporter:
                 {
                     "size": int(cube.size),
                     "faces": blob(np.frombuffer(cube_faces_in_gl_order(cube), np.uint8)),
-                    "srgb": cube.colorspace == "srgb",
+                    "srgb": cube.effective_colorspace(self.colorspace) == "srgb",
                     "filter": cube.filter,
                 }
             )
@@ -280,11 +281,11 @@ class SceneExporter:
             self.geometry_needs.append(set())
         return self.hulls[key]
 
-    def texture(self, texture: Texture) -> int:
-        key = id(texture)
+    def texture(self, texture: Texture, data: bool = False) -> int:
+        key = (id(texture), data)
         if key not in self.texture_index:
             self.texture_index[key] = len(self.textures)
-            self.textures.append(texture_record(texture, blob))
+            self.textures.append(texture_record(texture, blob, self.colorspace, data))
         return self.texture_index[key]
 
     def material(self, material) -> int:
@@ -294,9 +295,9 @@ class SceneExporter:
         label = getattr(material, "name", None) or type(material).__name__
         bound: set[int] = set()
 
-        def register(texture: Texture) -> int:
+        def register(texture: Texture, data: bool = False) -> int:
             bound.add(id(texture))
-            return self.texture(texture)
+            return self.texture(texture, data)
 
         environment = getattr(self.scene, "environment", None)
         try:
@@ -510,7 +511,7 @@ def track_record(track, kind: str, index: int) -> dict:
 def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
                  colorspace: str = "linear") -> dict:  # fmt: skip
     """The page's data for ``scene`` seen by ``camera`` (see the module docstring)."""
-    exporter = SceneExporter(scene, camera)
+    exporter = SceneExporter(scene, camera, colorspace)
     exporter.add_node(scene, -1)
     if id(camera) not in exporter.node_index:  # a camera outside the scene: its own chain
         chain = []

@@ -7,14 +7,16 @@ from luciole.render.layouts import stored_texels
 from luciole.textures import Texture
 
 
-def texture_record(texture: Texture, blob) -> dict:
-    """What the page needs to upload and sample ``texture``; ``blob(array) -> str``."""
-    pixels = stored_texels(texture)
+def texture_record(texture: Texture, blob, output: str = "linear", data: bool = False) -> dict:
+    """What the page needs to upload and sample ``texture``; ``blob(array) -> str``; read as
+    for a page writing ``output`` (``data``: a normal map)."""
+    colorspace = texture.effective_colorspace(output, data)
+    pixels = stored_texels(texture, colorspace)
     return {
         "width": int(pixels.shape[1]),
         "height": int(pixels.shape[0]),
         "pixels": blob(pixels),
-        "srgb": texture.colorspace == "srgb",
+        "srgb": colorspace == "srgb",
         "filter": texture.filter,
         "repeat": texture.wrap == "repeat",
     }

@@ -42,7 +42,7 @@ def page_material_uniforms(material, register_texture, register_cube=None, envir
     samplers = []
     for binding in uniforms.textures:
         texture = binding.texture
-        values[binding.uniform] = register_texture(texture)
+        values[binding.uniform] = register_texture(texture, binding.data)
         samplers.append(binding.uniform)
         mapping = binding.mapping
         uv = np.concatenate([texture.uv_scale, texture.uv_offset])
