@@ -13,6 +13,7 @@ import luciole as lc
 from luciole.errors import SceneFileError
 from luciole.io.scene_file import loads_scene
 from luciole.reference.phong import shade_surface, to_unorm8
+from luciole.render.batching import INSTANCE_FLOATS
 
 
 def _busy_scene():
@@ -98,7 +99,7 @@ def test_instance_records_are_rewritten_only_where_a_transform_changed(make_rend
     assert renderer.stats["instances_bytes_written"] == written
     meshes[3].translation = (-1.5, 0.5, 0)  # same depth: the draw order is unchanged
     renderer.render(scene, camera)
-    assert renderer.stats["instances_bytes_written"] - written == 26 * 4  # one record
+    assert renderer.stats["instances_bytes_written"] - written == INSTANCE_FLOATS * 4
 
 
 def _edge_scene(offset: float):

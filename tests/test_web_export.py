@@ -120,3 +120,22 @@ def test_cli_writes_the_page(tmp_path):
     assert _data(out.read_text())["samples"] == 4  # the file's [render] samples
     bad = run_cli(runner, "web", EXAMPLES / "practical6.toml", "-o", tmp_path / "p.png")
     assert bad.exit_code == 2 and ".html" in bad.output
+
+
+def test_an_instanced_mesh_reaches_the_page_as_one_record_per_instance(tmp_path):
+    scene, camera = _scene()
+    positions = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0.5, 0]])
+    colors = np.array([[1.0, 0, 0], [0, 1, 0], [1, 0, 0]])
+    scene.add(lc.InstancedMesh(lc.geometry.box(), lc.PhongMaterial(diffuse=0.5), name="crowd",
+                               positions=positions, colors=colors, count=3))  # fmt: skip
+    data = export_scene(scene, camera, (64, 36))
+    parent = next(i for i, n in enumerate(data["nodes"]) if n["name"] == "crowd")
+    assert "mesh" not in data["nodes"][parent]
+    instances = [n for n in data["nodes"] if n["parent"] == parent]
+    assert [n["translation"] for n in instances] == positions.tolist()
+    materials = [data["materials"][n["mesh"]["material"]] for n in instances]
+    assert materials[0] == materials[2] != materials[1]
+    many = lc.InstancedMesh(lc.geometry.box(), positions=np.zeros((6000, 3)), name="swarm")
+    scene.add(many)
+    with pytest.warns(WebExportWarning, match="swarm: 6000 instances"):
+        lc.export_html(scene, camera, tmp_path / "swarm.html")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.animation.animatable import Animatable
+from luciole.changes import CHANGES
 from luciole.cube_textures import as_cube_texture
 from luciole.errors import ValidationError
 from luciole.presets import MATERIAL_TABLE
@@ -62,6 +63,12 @@ class Material(Animatable):
     name: str | None = None
     _side: str | None = None
     _opacity: float = 1.0
+
+    def __setattr__(self, name: str, value) -> None:
+        # Any value may change how frames batch (opacity, side, the program's features):
+        # frame planners keep their tables only while no material changed.
+        object.__setattr__(self, name, value)
+        CHANGES.changed_structure()
 
     side = validated_property(
         "side",

@@ -6,6 +6,7 @@ import itertools
 
 import numpy as np
 
+from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.math.vectors import FLOAT32_MAX
 
@@ -232,6 +233,7 @@ class Geometry:
     @closed.setter
     def closed(self, value: bool | None) -> None:
         self._closed = None if value is None else bool(value)
+        CHANGES.changed_structure()  # which faces frames cull
 
     @property
     def bounding_sphere(self) -> tuple[np.ndarray, float]:

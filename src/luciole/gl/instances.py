@@ -17,6 +17,7 @@ class _Entry:
     token: int  # never reused, unlike GL names: vertex arrays are cached under it
     records: np.ndarray  # what the buffer holds now
     last_frame: int
+    source: np.ndarray | None = None  # the read-only array last written, if it was one
 
 
 class InstanceBuffers:
@@ -24,7 +25,8 @@ class InstanceBuffers:
 
     :meth:`buffer` compares the new records with the ones the buffer already holds and
     writes only the rows from the first to the last that differ (nothing for a static
-    scene); a batch that grew past its buffer gets a new one, twice as large as needed.
+    scene; a read-only array the buffer was last given is not even compared); a batch that
+    grew past its buffer gets a new one, twice as large as needed.
     Buffers of batches not drawn for ``keep_frames`` frames are freed by :meth:`end_frame`,
     which calls ``on_release(token)`` so vertex arrays using them can be dropped.
     """
@@ -40,6 +42,9 @@ class InstanceBuffers:
     def buffer(self, key: tuple, records: np.ndarray) -> tuple[moderngl.Buffer, int]:
         """The buffer holding ``records`` for batch ``key``, and its token."""
         entry = self._entries.get(key)
+        if entry is not None and records is entry.source:  # a kept plan: nothing changed
+            entry.last_frame = self._frame
+            return entry.buffer, entry.token
         if entry is None or entry.buffer.size < records.nbytes:
             if entry is not None:
                 self._release(entry)
@@ -54,12 +59,14 @@ class InstanceBuffers:
             if len(changed):
                 self._write(entry, records, int(changed[0]), int(changed[-1]) + 1)
         entry.last_frame = self._frame
+        # A read-only array cannot change: the next frame holding it skips the comparison.
+        entry.source = None if records.flags.writeable else records
         return entry.buffer, entry.token
 
     def _write(self, entry: _Entry, records: np.ndarray, start: int, stop: int) -> None:
         rows = records[start:stop]
         entry.buffer.write(rows.tobytes(), offset=start * records.strides[0])
-        entry.records = records.copy()
+        entry.records = records if not records.flags.writeable else records.copy()
         self.bytes_written += rows.nbytes
 
     def end_frame(self) -> None:

@@ -37,6 +37,7 @@ SUFFIXES = {
     "normal": "_normal.npy",
     "id": "_id.png",
     "position": "_position.npy",
+    "instance": "_instance.npy",
 }
 
 

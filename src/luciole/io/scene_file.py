@@ -96,6 +96,7 @@ EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
     "luciole.io.scene_gltf",  # [[node]] type = "gltf": a glTF file's scene as a node
     "luciole.io.scene_particles",  # points, emitter, lines, dynamics nodes
+    "luciole.io.scene_instances",  # [[node]] type = "instances": an InstancedMesh
     "luciole.io.scene_animation",  # [[animation]] keyframe tracks (after [fog], [effects])
 )
 

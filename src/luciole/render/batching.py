@@ -2,7 +2,12 @@
 
 Meshes that share a geometry, a material, the same face state (culled face, mirrored or not)
 and ``receive_shadow`` become one :class:`DrawBatch`, drawn with one instanced call whatever
-their transforms and parents. Opaque batches are ordered like three.js orders opaque items:
+their transforms and parents. Plain Phong materials (no map, emission, environment or
+blending: :func:`shares_rows`) that differ only in their values share a batch too: each
+instance record carries its material's row (``Ka``, ``Kd``, ``Ks``, ``s``) and the batch is
+drawn by the program variant that reads them per instance (``MATERIAL_PER_INSTANCE``), so
+20,000 meshes of 20,000 colours are one draw, as Unity's SRP batcher and Bevy's material slabs
+draw them. Opaque batches are ordered like three.js orders opaque items:
 grouped by program, then by material, and front to back (by view depth) within each group;
 the groups themselves come nearest first, so the whole frame runs as close to front to back
 as the grouping allows and the depth test rejects hidden fragments before they are shaded.
@@ -17,11 +22,20 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-#: floats per instance: model matrix (16, column-major), normal matrix (9), draw-item index
-INSTANCE_FLOATS = 26
+from luciole.materials import PhongMaterial
+
+#: floats per instance: model matrix (16, column-major), normal matrix (9), draw-item index,
+#: then the material row: ambient (3), diffuse (3), specular (3) and shininess
+INSTANCE_FLOATS = 36
+#: where the material row starts in an instance record
+MATERIAL_ROW = 26
 #: moderngl format and attribute names of one instance record (see surface_varyings_vs.glsl)
-INSTANCE_FORMAT = "16f 9f 1f/i"
-INSTANCE_ATTRIBUTES = ("i_model", "i_normal_matrix", "i_item")
+INSTANCE_FORMAT = "16f 9f 1f 3f 3f 4f/i"
+INSTANCE_ATTRIBUTES = (
+    "i_model", "i_normal_matrix", "i_item", "i_ambient", "i_diffuse", "i_specular_shininess"
+)  # fmt: skip
+#: program defines that rows can stand for (everything else stays one material per batch)
+_ROW_DEFINES = frozenset({(), (("BLINN_PHONG", 1),)})
 
 
 @dataclass
@@ -40,26 +54,49 @@ class DrawBatch:
     instances: np.ndarray
     transparent: bool = False
     receive_shadow: bool = True
+    #: the instances' material rows differ: draw with the per-instance material variant
+    material_rows: bool = False
 
     @property
     def count(self) -> int:
-        return len(self.items)
+        return len(self.instances)
 
     @property
     def key(self) -> tuple:
         """Identifies the batch across frames (its instance buffer is kept under it)."""
         extra = (int(self.items[0]),) if self.transparent else ()
         shade = () if self.receive_shadow else ("no shadow",)
-        return (id(self.geometry), id(self.material), self.cull, self.mirrored, *shade, *extra)
+        rows = ("rows",) if self.material_rows else ()
+        material = id(self.geometry), id(self.material)
+        return (*material, self.cull, self.mirrored, *shade, *rows, *extra)
 
 
-def instance_records(models: np.ndarray, normal_matrices: np.ndarray) -> np.ndarray:
-    """(N, INSTANCE_FLOATS) float32 records of N model and normal matrices, item = row."""
+def material_row(material) -> np.ndarray:
+    """The 10 floats of a Phong material's row: ``Ka``, ``Kd``, ``Ks``, ``max(s, 1e-4)``
+    (what ``bind_phong_coefficients`` sets as uniforms); zeros for other materials."""
+    if not isinstance(material, PhongMaterial):
+        return np.zeros(10)
+    return np.concatenate([material._ambient, material._diffuse, material._specular,
+                           [max(material._shininess, 1e-4)]])  # fmt: skip
+
+
+def shares_rows(material, program) -> bool:
+    """Whether ``material`` may share a batch with other materials of its ``program``: a
+    Phong material whose program reads nothing but its four coefficients."""
+    return (isinstance(material, PhongMaterial) and material._opacity >= 1.0
+            and getattr(program, "defines", None) in _ROW_DEFINES)  # fmt: skip
+
+
+def instance_records(models: np.ndarray, normal_matrices: np.ndarray,
+                     material_rows: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
+    """(N, INSTANCE_FLOATS) float32 records of N model and normal matrices, item = row, and
+    the (N, 10) material rows (zeros when not given)."""
     n = len(models)
     records = np.empty((n, INSTANCE_FLOATS), np.float32)
     records[:, :16] = np.asarray(models).transpose(0, 2, 1).reshape(n, 16)
     records[:, 16:25] = np.asarray(normal_matrices).transpose(0, 2, 1).reshape(n, 9)
     records[:, 25] = np.arange(n)
+    records[:, MATERIAL_ROW:] = 0.0 if material_rows is None else material_rows
     return records
 
 
@@ -80,6 +117,78 @@ def is_transparent(material) -> bool:
     return float(getattr(material, "opacity", 1.0)) < 1.0
 
 
+#: GL face to cull per cull code of :class:`ItemCodes`
+CULL_FACES = (None, "back", "front")
+
+
+@dataclass
+class ItemCodes:
+    """What batching reads of each draw item, as arrays (one entry per item).
+
+    ``geometry``, ``material`` and ``program`` index the items' distinct geometries,
+    materials and programs; ``group`` is what an item batches under (its material, or the
+    rows of its program when :func:`shares_rows`); ``cull`` indexes :data:`CULL_FACES`;
+    ``own`` marks items drawn as a batch of their own (an InstancedMesh).
+    """
+
+    depth: np.ndarray
+    geometry: np.ndarray
+    material: np.ndarray
+    group: np.ndarray
+    program: np.ndarray
+    cull: np.ndarray
+    mirrored: np.ndarray
+    no_shadow: np.ndarray
+    transparent: np.ndarray
+    own: np.ndarray
+
+
+class MaterialCodes:
+    """Numbers for the materials, programs and groups of a frame (see :class:`ItemCodes`)."""
+
+    def __init__(self, program_of: Callable[[object], Hashable]):
+        self.program_of = program_of
+        self.materials: dict[int, tuple] = {}  # id -> (material, program, group, transparent)
+        self.programs: dict[Hashable, int] = {}
+        self.groups: dict[Hashable, int] = {}
+
+    def code(self, material) -> tuple[int, int, int, bool]:
+        """``(material, program, group, transparent)`` codes of ``material``."""
+        entry = self.materials.get(id(material))
+        if entry is None:
+            program = self.program_of(material)
+            program_code = self.programs.setdefault(program, len(self.programs))
+            shared = shares_rows(material, program)
+            group = ("rows", program) if shared else id(material)
+            group_code = self.groups.setdefault(group, len(self.groups))
+            entry = (len(self.materials), program_code, group_code, is_transparent(material))
+            self.materials[id(material)] = entry
+        return entry
+
+
+def item_codes(items: list, program_of: Callable[[object], Hashable]) -> ItemCodes:
+    """The :class:`ItemCodes` of draw items (one pass over them)."""
+    codes = MaterialCodes(program_of)
+    geometries: dict[int, int] = {}
+    per_item = [codes.code(item.mesh.material) for item in items]
+    face = {face: code for code, face in enumerate(CULL_FACES)}
+    return ItemCodes(
+        depth=np.array([item.depth for item in items], np.float64),
+        geometry=np.array(
+            [geometries.setdefault(id(item.mesh.geometry), len(geometries)) for item in items],
+            np.int64,
+        ),  # fmt: skip
+        material=np.array([c[0] for c in per_item], np.int64),
+        program=np.array([c[1] for c in per_item], np.int64),
+        group=np.array([c[2] for c in per_item], np.int64),
+        cull=np.array([face[item.cull] for item in items], np.int64),
+        mirrored=np.array([bool(item.mirrored) for item in items], bool),
+        no_shadow=np.array([not item.mesh._receive_shadow for item in items], bool),
+        transparent=np.array([c[3] for c in per_item], bool),
+        own=np.array([getattr(item, "instances", None) is not None for item in items], bool),
+    )
+
+
 def build_batches(
     items: list,
     records: np.ndarray,
@@ -87,6 +196,7 @@ def build_batches(
     *,
     instancing: bool = True,
     sort: bool = True,
+    codes: ItemCodes | None = None,
 ) -> list[DrawBatch]:
     """The frame's draws, in order.
 
@@ -104,58 +214,81 @@ def build_batches(
     sort : bool
         ``False`` keeps the scene's order (batches by their first item, instances in scene
         order; transparent ones still last), like three.js's ``sortObjects = false``.
+    codes : ItemCodes, optional
+        The items' codes when the caller has them (:func:`item_codes` otherwise): the
+        grouping and ordering below are NumPy passes over them, no loop over the items.
     """
     if not items:
         return []
-    depths = np.array([item.depth for item in items], np.float64)
-    groups: dict[tuple, list[int]] = {}
-    transparent: list[int] = []
-    blended: dict[int, bool] = {}  # is_transparent once per material
-    for index, item in enumerate(items):
-        material = item.mesh.material
-        see_through = blended.get(id(material))
-        if see_through is None:
-            see_through = blended[id(material)] = is_transparent(material)
-        if see_through:
-            transparent.append(index)
-            continue
-        key = (id(item.mesh.geometry), id(material), item.cull, item.mirrored)
-        if not item.mesh._receive_shadow:  # the stored flag: no getter per mesh and frame
-            key += (False,)
-        groups.setdefault(key if instancing else (*key, index), []).append(index)
-
-    # Rank programs and materials by their nearest item: nearest group first at each level.
-    nearest_program: dict[Hashable, float] = {}
-    nearest_material: dict[int, float] = {}
-    opaque = []
-    for members in groups.values():
-        members = np.array(members)
-        if sort:
-            members = members[np.argsort(depths[members], kind="stable")]
-        first = items[members[0]]
-        program = program_of(first.mesh.material)
-        near = depths[members[0]]
-        nearest_program[program] = min(nearest_program.get(program, np.inf), near)
-        material_id = id(first.mesh.material)
-        nearest_material[material_id] = min(nearest_material.get(material_id, np.inf), near)
-        opaque.append((program, material_id, near, members))
+    c = item_codes(items, program_of) if codes is None else codes
+    opaque = np.flatnonzero(~c.transparent)
+    batches = _opaque_batches(items, records, c, opaque, instancing, sort) if len(opaque) else []
+    transparent = np.flatnonzero(c.transparent)
     if sort:
-        opaque.sort(key=lambda g: (nearest_program[g[0]], nearest_material[g[1]], g[2]))
-    batches = [_batch(items, records, members) for *_, members in opaque]
-    far_first = sorted(transparent, key=lambda i: -depths[i]) if sort else transparent
-    batches += [_batch(items, records, np.array([i]), transparent=True) for i in far_first]
+        transparent = transparent[np.argsort(-c.depth[transparent], kind="stable")]
+    batches += [_batch(items, records, np.array([i]), transparent=True)
+                for i in transparent.tolist()]  # fmt: skip
     return batches
 
 
-def _batch(items, records, members: np.ndarray, *, transparent: bool = False) -> DrawBatch:
+def _opaque_batches(items, records, c: ItemCodes, opaque: np.ndarray, instancing: bool,
+                    sort: bool) -> list[DrawBatch]:  # fmt: skip
+    """Grouped (geometry, group, face state), ranked by program, material and nearness."""
+    n = len(items)
+    index = np.arange(n)
+    # One key per group: geometry, group, face state; an item of its own gets a unique one.
+    key = (((c.geometry * (int(c.group.max()) + 1) + c.group) * 3 + c.cull) * 2
+           + c.mirrored) * 2 + c.no_shadow  # fmt: skip
+    alone = c.own if instancing else np.ones(n, bool)
+    key = np.where(alone, -1 - index, key)[opaque]
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    # Groups numbered in the order of their first item (the scene's order).
+    rank = np.empty(len(first), np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+    group_of = rank[inverse.reshape(-1)]
+    depth = c.depth[opaque]
+    order = np.lexsort((index[opaque], depth, group_of) if sort else (index[opaque], group_of))
+    members_sorted = opaque[order]
+    starts = np.flatnonzero(np.r_[True, np.diff(group_of[order]) != 0])
+    heads = members_sorted[starts]  # each group's first member (its nearest when sorting)
+    if sort:
+        near = c.depth[heads]
+        programs, materials = c.program[heads], c.material[heads]
+        nearest_program = np.full(int(programs.max()) + 1, np.inf)
+        np.minimum.at(nearest_program, programs, near)
+        nearest_material = np.full(int(materials.max()) + 1, np.inf)
+        np.minimum.at(nearest_material, materials, near)
+        sequence = np.lexsort((near, nearest_material[materials], nearest_program[programs]))
+    else:
+        sequence = np.arange(len(starts))
+    groups = np.split(members_sorted, starts[1:])
+    material = c.material
+    batches = []
+    for g in sequence.tolist():
+        members = groups[g]
+        mixed = bool(np.any(material[members] != material[members[0]]))
+        batches.append(_batch(items, records, members, rows=mixed))
+    return batches
+
+
+def _batch(items, records, members: np.ndarray, *, transparent: bool = False,
+           rows: bool = False) -> DrawBatch:  # fmt: skip
     first = items[members[0]]
+    if getattr(first, "instances", None) is not None:
+        instances = first.instances  # its item column holds its index among the items
+        mixed = first.mesh.colors is not None
+    else:
+        instances = np.ascontiguousarray(records[members])
+        instances.flags.writeable = False  # kept with the frame's plan, never changed
+        mixed = rows  # the members' materials differ: drawn from their rows
     return DrawBatch(
         geometry=first.mesh.geometry,
         material=first.mesh.material,
         cull=first.cull,
         mirrored=first.mirrored,
         items=members,
-        instances=np.ascontiguousarray(records[members]),
+        instances=instances,
         transparent=transparent,
         receive_shadow=first.mesh._receive_shadow,
+        material_rows=mixed,
     )

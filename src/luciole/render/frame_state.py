@@ -7,18 +7,25 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.lights import Light
 from luciole.render import visibility
-from luciole.render.batching import DrawBatch, build_batches, instance_records
+from luciole.render.batching import (
+    CULL_FACES,
+    DrawBatch,
+    ItemCodes,
+    build_batches,
+    instance_records,
+)
+from luciole.render.instanced_items import instance_mirroring, instanced_records
 from luciole.render.light_packing import PackedLights, pack_lights
 from luciole.render.programs import material_program
+from luciole.render.scene_table import SceneTable, scene_table
 from luciole.render.shadow_planning import SceneMeshes
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene
 
 
-@dataclass
+@dataclass(slots=True)
 class DrawItem:
     """One visible mesh: its world matrix (geometry transform included), normal matrix, the
     view depth of its bounding sphere's centre, the GL face to cull (``"back"``, ``"front"``
@@ -30,6 +37,8 @@ class DrawItem:
     depth: float = 0.0
     cull: str | None = None
     mirrored: bool = False
+    #: an InstancedMesh's instance records (its ``model`` is then the node's world matrix)
+    instances: np.ndarray | None = None
 
 
 @dataclass
@@ -51,6 +60,8 @@ class FrameState:
     scene_meshes: SceneMeshes | None = None
     #: ``scene.environment``: the cube reflected by materials that have none of their own
     environment: object = None
+    #: indices into ``draw_items`` of the meshes with an outline
+    outlined: list[int] | None = None
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -83,18 +94,26 @@ def build_frame_state(
         raise ValidationError("render: no camera given and the scene has no scene.camera")
     if not isinstance(camera, Camera):
         raise ValidationError(f"render: expected a Camera, got {type(camera).__name__}")
-    meshes, models, lights = _walk(scene)
+    table = scene_table(scene)
+    lights = table.lights
     view = camera.view_matrix
     projection = camera.projection_matrix(aspect)
     eye = camera.world_position
-    items, records, culled, everything = _visible_items(
-        meshes, models, view, projection @ view, eye, frustum_culling
-    )
+    # What depends on the rows and the camera only is kept while neither changed.
+    key = (table.version, view.tobytes(), projection.tobytes(), eye.tobytes(),
+           frustum_culling, instancing, sort_objects)  # fmt: skip
+    if table.frame_cache is not None and table.frame_cache[0] == key:
+        items, batches, culled, everything, outlined = table.frame_cache[1]
+    else:
+        items, records, culled, everything, outlined, codes = _visible_items(
+            table, view, projection @ view, eye, frustum_culling
+        )
+        if table.uses_tangents:
+            _check_texture_coordinates(items)
+        batches = build_batches(items, records, material_program, instancing=instancing,
+                                sort=sort_objects, codes=codes)  # fmt: skip
+        table.frame_cache = (key, (items, batches, culled, everything, outlined))
     shadowed = any(light.cast_shadow for light in lights)
-    _check_texture_coordinates(items)
-    batches = build_batches(
-        items, records, material_program, instancing=instancing, sort=sort_objects
-    )
     return FrameState(
         scene=scene,
         camera=camera,
@@ -109,6 +128,7 @@ def build_frame_state(
         culled_count=culled,
         scene_meshes=everything if shadowed else None,
         environment=scene.environment,
+        outlined=outlined,
     )
 
 
@@ -133,78 +153,47 @@ def _check_texture_coordinates(items: list[DrawItem]) -> None:
             )
 
 
-def _walk(scene: Scene) -> tuple[list[Mesh], list[np.ndarray], list[Light]]:
-    """The visible meshes with triangles and their model matrices, and the lights of
-    :meth:`Scene.lights`, in scene order.
-
-    One pass, parents before children, each world matrix computed once; identity transforms
-    (the scene root, most geometry transforms) cost no multiplication.
-    """
-    meshes, models, lights = [], [], []
-    stack: list = [(scene, None)]
-    while stack:
-        node, parent_world = stack.pop()
-        if not node.visible:
-            continue
-        local = node.transform.composed_or_none()
-        if local is None:
-            world = parent_world
-        else:
-            world = local if parent_world is None else parent_world @ local
-        if isinstance(node, Mesh) and len(node.geometry.indices):
-            shape = node.geometry_transform.composed_or_none()
-            model = world if shape is None else (shape if world is None else world @ shape)
-            meshes.append(node)
-            models.append(_IDENTITY if model is None else model)
-        elif isinstance(node, Light) and node.enabled:
-            lights.append(node)
-        children = node.children
-        if children:
-            stack.extend((child, world) for child in reversed(children))
-    return meshes, models, lights
-
-
-_IDENTITY = np.eye(4)
-
-
-def _visible_items(meshes: list[Mesh], models: list, view: np.ndarray,
-                   view_projection: np.ndarray, eye: np.ndarray,
-                   frustum_culling: bool):  # fmt: skip
+def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndarray,
+                   eye: np.ndarray, frustum_culling: bool):  # fmt: skip
     """The draw items of the meshes the camera may see, their instance records, how many
     meshes were culled, and every mesh with its matrix and bounding sphere."""
+    meshes = table.meshes
     if not meshes:
         empty = SceneMeshes([], np.empty((0, 4, 4)), np.empty((0, 3)), np.empty(0))
-        return [], instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3))), 0, empty
-    models = np.stack(models)
-    # Normal matrices (inverse transposes) in one batched inversion, not one call per mesh.
-    normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
-    geometries = [mesh.geometry for mesh in meshes]
-    spheres = {id(g): g.bounding_sphere for g in geometries}  # once per shared geometry
-    centres, radii = visibility.world_spheres(
-        models,
-        np.array([spheres[id(g)][0] for g in geometries]),
-        np.array([spheres[id(g)][1] for g in geometries]),
-    )
+        no_records = instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3)))
+        return [], no_records, 0, empty, [], None
+    models, normals, centres, radii = table.models, table.normals, table.centres, table.radii
     keep = np.ones(len(meshes), bool)
     if frustum_culling:
         keep = visibility.in_frustum(visibility.frustum_planes(view_projection), centres, radii)
         # Hull outlines reach a few pixels past the mesh: outlined meshes are never culled.
-        keep |= np.array([getattr(mesh, "outline", None) is not None for mesh in meshes])
-    outside = visibility.camera_outside(
-        eye, visibility.near_reach(view_projection, eye), centres, radii
-    ).tolist()
-    depths = (-(centres @ view[2, :3] + view[2, 3])).tolist()
-    mirrored = (np.linalg.det(models[:, :3, :3]) < 0.0).tolist()
+        keep[table.outlined] = True
     kept = np.flatnonzero(keep)
-    items = []
-    for index in kept.tolist():
-        mesh = meshes[index]
-        side = getattr(mesh.material, "side", None)
-        # Closedness is only needed (and detected on first use) for the automatic side.
-        closed = side is None and outside[index] and geometries[index].closed
-        cull = visibility.cull_faces(side, closed, outside[index])
-        items.append(DrawItem(mesh, models[index], normals[index], depths[index], cull,
-                              mirrored[index]))  # fmt: skip
-    records = instance_records(models[kept], normals[kept])
-    everything = SceneMeshes(meshes, models, centres, radii)
-    return items, records, int(len(meshes) - len(kept)), everything
+    outside = visibility.camera_outside(
+        eye, visibility.near_reach(view_projection, eye), centres[kept], radii[kept]
+    )
+    depths = -(centres[kept] @ view[2, :3] + view[2, 3])
+    cull = table.cull_codes(kept, outside)
+    mirrored = table.mirrored[kept]
+    # Copies: the table's rows change in place when nodes move, a frame's items must not.
+    kept_models, kept_normals = models[kept], normals[kept]
+    items = [DrawItem(meshes[index], model, normal, depth, CULL_FACES[face], flip)
+             for index, model, normal, depth, face, flip in zip(
+                 kept.tolist(), kept_models, kept_normals, depths.tolist(), cull.tolist(),
+                 mirrored.tolist(), strict=True)]  # fmt: skip
+    for position in np.flatnonzero(table.own[kept]).tolist():  # InstancedMesh items
+        item = items[position]
+        item.instances = instanced_records(item.mesh, item.model, position)
+        flips = instance_mirroring(item.instances)
+        # Instances mirrored and not in one draw: neither winding is front for all.
+        item.mirrored = mirrored[position] = bool(flips)
+        if flips is None:
+            item.cull, cull[position] = None, 0
+    codes = ItemCodes(depths, table.geometry_code[kept], table.material_code[kept],
+                      table.group_code[kept], table.program_code[kept], cull, mirrored,
+                      table.no_shadow[kept], table.transparent[kept], table.own[kept])  # fmt: skip
+    records = instance_records(kept_models, kept_normals, table.material_rows[kept])
+    everything = SceneMeshes(meshes, models.copy(), centres.copy(), radii.copy())
+    # Outlined meshes are always kept: their item is their row's place among the kept rows.
+    outlined = np.searchsorted(kept, table.outlined).tolist()
+    return items, records, int(len(meshes) - len(kept)), everything, outlined, codes

@@ -81,7 +81,9 @@ def plan_effects(frame: FrameState, chain: PostChain) -> EffectPlan:
     """
     plan = EffectPlan()
     if chain.outlines:
-        for index, item in enumerate(frame.draw_items):
+        indices = range(len(frame.draw_items)) if frame.outlined is None else frame.outlined
+        for index in indices:  # the frame lists its outlined items: no loop over all meshes
+            item = frame.draw_items[index]
             outline = getattr(item.mesh, "outline", None)
             if outline is None:
                 continue

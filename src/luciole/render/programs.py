@@ -77,6 +77,14 @@ def phong_variant(features: tuple[str, ...]) -> ProgramSpec:
     return ProgramSpec("surface.vert", "phong.frag", defines=tuple((f, 1) for f in features))
 
 
+@functools.cache
+def per_instance_variant(spec: ProgramSpec) -> ProgramSpec:
+    """``spec`` reading ``Ka``, ``Kd``, ``Ks`` and ``s`` per instance (a batch of several
+    materials, see :func:`luciole.render.batching.shares_rows`) instead of from
+    ``u_material``."""
+    return ProgramSpec(spec.vertex, spec.fragment, (*spec.defines, ("MATERIAL_PER_INSTANCE", 1)))
+
+
 def select_phong_program(material: PhongMaterial) -> ProgramSpec:
     return phong_variant(phong_features(material))
 

@@ -167,8 +167,11 @@ def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray) -> Plann
     indices = np.flatnonzero(inside)
     parts = [view.key()]
     if len(indices):
-        geometries = [scene.meshes[i].geometry for i in indices.tolist()]
-        parts.append(np.array([(g.id, g.version) for g in geometries], np.int64).tobytes())
+        meshes = [scene.meshes[i] for i in indices.tolist()]
+        # An InstancedMesh's instances are part of what its map shows.
+        content = [(m.geometry.id, m.geometry.version, getattr(m, "instance_version", 0))
+                   for m in meshes]  # fmt: skip
+        parts.append(np.array(content, np.int64).tobytes())
         parts.append(scene.models[indices].astype(np.float32).tobytes())
     return PlannedView(view, indices, b"".join(parts))
 

@@ -15,6 +15,9 @@ name         array                        value (background)
                                           (``0, 0, 0``)
 ``id``       (H, W) uint32                ``mesh.object_id`` of the nearest surface (``0``)
 ``position`` (H, W, 3) float32            world-space position of the surface (``nan``)
+``instance`` (H, W) int32                 index of the :class:`~luciole.InstancedMesh`
+                                          instance covering the pixel (``-1``, and on
+                                          other meshes)
 ============ ============================ ==================================================
 
 The data outputs are one extra single-sampled draw of the frame's surfaces (the same batches,
@@ -34,7 +37,7 @@ import numpy as np
 from luciole.errors import ValidationError
 
 #: every output name ``outputs=`` accepts
-OUTPUT_NAMES = ("color", "depth", "normal", "id", "position")
+OUTPUT_NAMES = ("color", "depth", "normal", "id", "position", "instance")
 #: depth of a pixel no surface covers
 BACKGROUND_DEPTH = np.float32(np.inf)
 
@@ -100,7 +103,16 @@ def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame) -> dict
             result[name] = object_id_table(frame)[item + 1]
         elif name == "position":
             result[name] = np.where(covered[..., None], position[..., :3], np.float32(np.nan))
+        elif name == "instance":
+            result[name] = np.where(instanced_items(frame)[item + 1],
+                                    np.rint(normal[..., 3]).astype(np.int32) - 1, -1)  # fmt: skip
     return result
+
+
+def instanced_items(frame) -> np.ndarray:
+    """bool lookup from draw-item index + 1: the item is an InstancedMesh (entry 0: no)."""
+    flags = [False] + [getattr(item, "instances", None) is not None for item in frame.draw_items]
+    return np.array(flags, bool)
 
 
 @dataclass(frozen=True)
@@ -121,6 +133,9 @@ class Pick:
         ``mesh.object_id`` when the frame was drawn, as in the ``id`` output.
     pixel : (int, int)
         ``(x, y)``: column from the left, row from the top.
+    instance : int or None
+        The instance under the pixel when ``mesh`` is an :class:`~luciole.InstancedMesh`,
+        as in the ``instance`` output; None for other meshes.
     """
 
     mesh: object
@@ -129,6 +144,7 @@ class Pick:
     depth: float
     object_id: int
     pixel: tuple[int, int]
+    instance: int | None = None
 
 
 def check_pixel(x, y, size: tuple[int, int]) -> tuple[int, int]:
@@ -157,5 +173,8 @@ def pick_result(frame, pixel, position: np.ndarray, normal: np.ndarray) -> Pick 
     draw_item = frame.draw_items[item]
     point = position[:3].astype(np.float64)
     depth = float(view_depth(point[None], frame.view)[0])
+    instance = None
+    if getattr(draw_item, "instances", None) is not None:
+        instance = int(np.rint(normal[3])) - 1
     return Pick(draw_item.mesh, point, normal[:3].astype(np.float64), depth,
-                int(object_id_table(frame)[item + 1]), pixel)  # fmt: skip
+                int(object_id_table(frame)[item + 1]), pixel, instance)  # fmt: skip

@@ -7,8 +7,18 @@ from collections.abc import Iterator
 import numpy as np
 
 from luciole.animation.animatable import Animatable
+from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.scene.transform import Transform
+
+#: caches frame planners keep on nodes, never pickled or copied
+DERIVED_ATTRIBUTES = ("_scene_table", "_records_cache")
+#: attributes whose assignment changes what a frame draws or how it batches (see
+#: :mod:`luciole.changes`); a transform change is logged by the transform itself
+STRUCTURE_ATTRIBUTES = frozenset(
+    {"visible", "transform", "geometry_transform", "_parent", "_geometry", "_material",
+     "outline", "_cast_shadow", "_receive_shadow", "enabled", "_object_id"}
+)  # fmt: skip
 
 
 class Node(Animatable):
@@ -48,6 +58,29 @@ class Node(Animatable):
         label = f" {self.name!r}" if self.name else ""
         return f"<{type(self).__name__}{label}>"
 
+    def __getstate__(self) -> dict:
+        # What frame planners keep on a node (a scene's table, an InstancedMesh's records) is
+        # derived and tied to this process's change log: pickles and copies start without it.
+        state = self.__dict__.copy()
+        for key in DERIVED_ATTRIBUTES:
+            state.pop(key, None)
+        return state
+
+    def __setattr__(self, name: str, value) -> None:
+        if name in STRUCTURE_ATTRIBUTES:
+            if name == "transform" or name == "geometry_transform":
+                if not isinstance(value, Transform):
+                    raise ValidationError(
+                        f"{type(self).__name__}.{name}: expected a Transform, "
+                        f"got {type(value).__name__}"
+                    )
+                # A transform logs its node as moved; a geometry transform's change is
+                # counted as structure (rare: planners then compose moved meshes in bulk).
+                value._owner = self if name == "transform" else None
+                value._structural = name == "geometry_transform"
+            CHANGES.changed_structure()
+        object.__setattr__(self, name, value)
+
     # -- hierarchy ---------------------------------------------------------------------------
     @property
     def parent(self) -> Node | None:
@@ -73,6 +106,7 @@ class Node(Animatable):
                 node._parent.remove(node)
             node._parent = self
             self._children.append(node)
+            CHANGES.changed_structure()
         return nodes[0]
 
     def remove(self, node: Node) -> None:
@@ -82,6 +116,7 @@ class Node(Animatable):
         except ValueError:
             raise ValidationError(f"remove: {node!r} is not a child of {self!r}") from None
         node._parent = None
+        CHANGES.changed_structure()
 
     def traverse(self) -> Iterator[Node]:
         """This node and all its descendants, depth first, parents before children."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.math.quaternion import quat_normalize
 from luciole.math.transforms import compose_trs, decompose_trs
@@ -13,11 +14,20 @@ _IDENTITY = np.eye(4)
 
 
 class Transform:
-    """A ``T @ R @ S`` transform; ``rotation`` is a unit quaternion ``(x, y, z, w)``."""
+    """A ``T @ R @ S`` transform; ``rotation`` is a unit quaternion ``(x, y, z, w)``.
 
-    __slots__ = ("_translation", "_rotation", "_scale", "_matrix", "_identity")
+    A change is logged in :data:`luciole.changes.CHANGES` under the node that owns the
+    transform (``_owner``, set by :class:`~luciole.scene.node.Node`), so frame planners
+    recompute that node's subtree only; a geometry transform's change (``_structural``)
+    counts as a change of structure.
+    """
+
+    __slots__ = ("_translation", "_rotation", "_scale", "_matrix", "_identity", "_owner",
+                 "_structural")  # fmt: skip
 
     def __init__(self, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), scale=1.0):
+        self._owner = None
+        self._structural = False
         self.translation = translation
         self.rotation = rotation
         self.scale = scale
@@ -30,6 +40,10 @@ class Transform:
     def translation(self, value) -> None:
         self._translation = as_finite_vector(value, 3, "translation")
         self._matrix = None
+        if self._owner is not None:
+            CHANGES.moved(self._owner)
+        elif self._structural:
+            CHANGES.changed_structure()
 
     @property
     def rotation(self) -> np.ndarray:
@@ -39,6 +53,10 @@ class Transform:
     def rotation(self, value) -> None:
         self._rotation = quat_normalize(as_finite_vector(value, 4, "rotation (x, y, z, w)"))
         self._matrix = None
+        if self._owner is not None:
+            CHANGES.moved(self._owner)
+        elif self._structural:
+            CHANGES.changed_structure()
 
     @property
     def scale(self) -> np.ndarray:
@@ -53,6 +71,10 @@ class Transform:
             raise ValidationError(f"scale: expected non-zero factors, got {tuple(s.tolist())}")
         self._scale = s
         self._matrix = None
+        if self._owner is not None:
+            CHANGES.moved(self._owner)
+        elif self._structural:
+            CHANGES.changed_structure()
 
     @property
     def matrix(self) -> np.ndarray:
@@ -76,6 +98,10 @@ class Transform:
     def matrix(self, value) -> None:
         self._translation, self._rotation, self._scale = decompose_trs(value)
         self._matrix = None
+        if self._owner is not None:
+            CHANGES.moved(self._owner)
+        elif self._structural:
+            CHANGES.changed_structure()
 
     @property
     def is_identity(self) -> bool:

@@ -18,13 +18,16 @@ import numpy as np
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
+from luciole.errors import ValidationError
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
+from luciole.math.transforms import decompose_trs
 from luciole.reference.fog import FOG_MODE_CODES
 from luciole.render.batching import is_transparent
 from luciole.render.hull_mesh import weld_for_outline
 from luciole.render.layouts import cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
 from luciole.web.points_data import POINT_KINDS, point_record
@@ -41,6 +44,8 @@ LIGHT_PROPERTIES = {
     "ambient", "diffuse", "specular", "constant", "linear", "quadratic", "range",
     "direction", "inner_angle", "outer_angle",
 }  # fmt: skip
+#: the most instances of one InstancedMesh the page draws (one record each)
+PAGE_INSTANCE_LIMIT = 5000
 CAMERA_PROPERTIES = {"fov", "height", "near", "far", "aspect"}
 FOG_PROPERTIES = {"color", "near", "far", "density", "level", "absorption", "scatter_color"}
 OUTLINE_PROPERTIES = {"color", "width"}
@@ -145,7 +150,9 @@ class SceneExporter:
         self.nodes.append(record)
         if node is self.scene:
             record["background"] = self.background(node)
-        if isinstance(node, Mesh):
+        if isinstance(node, InstancedMesh):
+            self.add_instances(node, index)
+        elif isinstance(node, Mesh):
             record["mesh"] = self.mesh_record(node)
         elif isinstance(node, Light):
             record["light"] = self.light_record(node)
@@ -156,6 +163,44 @@ class SceneExporter:
         self.check_unsupported(node, record["name"])
         for child in node.children:
             self.add_node(child, index)
+
+    def add_instances(self, mesh: InstancedMesh, parent: int) -> None:
+        """An InstancedMesh as the page draws it: one child record per drawn instance (its
+        matrix as translation, rotation, scale; its colour as a material of its own), up to
+        :data:`PAGE_INSTANCE_LIMIT` instances."""
+        label = mesh.name or "InstancedMesh"
+        if mesh.count > PAGE_INSTANCE_LIMIT:
+            self.warn(f"{label}: {mesh.count} instances, more than the page draws "
+                      f"({PAGE_INSTANCE_LIMIT}); not drawn in the page")  # fmt: skip
+            return
+        shape = mesh.geometry_transform
+        materials: dict[bytes, dict] = {}
+        for i in range(mesh.count):
+            try:
+                t, r, s = decompose_trs(mesh.matrices[i])
+            except ValidationError:
+                self.warn(f"{label}: an instance matrix with shear is not drawn in the page")
+                continue
+            material = mesh.material
+            if mesh.colors is not None:
+                c = mesh.colors[i]
+                key = c.tobytes()
+                if key not in materials:
+                    tinted = material.copy(ambient=material.ambient * c,
+                                           diffuse=material.diffuse * c)  # fmt: skip
+                    materials[key] = self.mesh_record(_Placed(mesh, tinted))
+                record_mesh = materials[key]
+            else:
+                if b"" not in materials:
+                    materials[b""] = self.mesh_record(mesh)
+                record_mesh = materials[b""]
+            self.nodes.append({
+                "name": f"{label}[{i}]", "parent": parent, "translation": _floats(t),
+                "rotation": _floats(r), "scale": _floats(s), "visible": True,
+                "geometry_translation": _floats(shape.translation),
+                "geometry_rotation": _floats(shape.rotation),
+                "geometry_scale": _floats(shape.scale), "mesh": record_mesh,
+            })  # fmt: skip
 
     def mesh_record(self, mesh: Mesh) -> dict:
         geometry = mesh.geometry
@@ -437,6 +482,14 @@ class SceneExporter:
 
 
 _CUBE_SAMPLER = re.compile(r"^\s*uniform\s+samplerCube\s+(\w+)\s*;", re.M)
+
+
+class _Placed:
+    """A mesh's geometry and outline with another material (an instance's colour)."""
+
+    def __init__(self, mesh, material):
+        self.geometry, self.material = mesh.geometry, material
+        self.outline = getattr(mesh, "outline", None)
 
 
 def _plain_phong(material):

@@ -59,14 +59,23 @@ class HullOutlines:
         ctx.depth_func = "<"
         ctx.front_face = "ccw"
         for item, outline in items:
-            # A mirroring transform turns the winding over: cull the other side then.
-            mirrored = np.linalg.det(item.model[:3, :3]) < 0.0
-            ctx.cull_face = "back" if mirrored else "front"
-            program["u_model"].write(matrix_bytes(item.model))
-            program["u_normal_matrix"].write(matrix_bytes(item.normal_matrix))
             program["u_width"].value = float(outline.width)
             program["u_outline_color"].value = tuple(float(c) for c in outline.color)
-            self._hulls.vertex_array(item.mesh.geometry, program).render(moderngl.TRIANGLES)
+            vao = self._hulls.vertex_array(item.mesh.geometry, program)
+            if item.instances is None:
+                matrices = [(matrix_bytes(item.model), matrix_bytes(item.normal_matrix),
+                             np.linalg.det(item.model[:3, :3]))]  # fmt: skip
+            else:  # an InstancedMesh: a hull per instance, from its records (column-major)
+                records = item.instances
+                dets = np.linalg.det(records[:, :16].reshape(-1, 4, 4)[:, :3, :3].astype(float))
+                matrices = [(r[:16].tobytes(), r[16:25].tobytes(), d)
+                            for r, d in zip(records, dets.tolist(), strict=True)]  # fmt: skip
+            for model, normal_matrix, det in matrices:
+                # A mirroring transform turns the winding over: cull the other side then.
+                ctx.cull_face = "back" if det < 0.0 else "front"
+                program["u_model"].write(model)
+                program["u_normal_matrix"].write(normal_matrix)
+                vao.render(moderngl.TRIANGLES)
         ctx.cull_face = "back"
         ctx.enable_only(moderngl.DEPTH_TEST)
 

@@ -26,6 +26,7 @@ from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render.batching import instance_records
+from luciole.render.instanced_items import instance_mirroring, instanced_records
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
@@ -37,6 +38,7 @@ from luciole.render.shadow_planning import (
     shadow_requests,
 )
 from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
+from luciole.scene.instanced_mesh import InstancedMesh
 
 SHADOW_COMPARE_UNIT = TEXTURE_UNITS["shadow_compare"]
 SHADOW_DEPTH_UNIT = TEXTURE_UNITS["shadow_depth"]
@@ -208,15 +210,24 @@ class ShadowMaps:
         set_uniform(program, "u_depth_scale", float(view.depth_scale))
         for key, members in _caster_groups(casters, scene).items():
             geometry, cull, mirrored = key
-            models = scene.models[members]
-            records = instance_records(models, np.broadcast_to(np.eye(3), (len(members), 3, 3)))
+            if isinstance(geometry, InstancedMesh):  # one node, its instances as records
+                mesh, index = geometry, int(members[0])
+                records = instanced_records(mesh, scene.models[index])
+                geometry, members = mesh.geometry, records
+                flips = instance_mirroring(records)
+                cull = cull if flips is not None else None
+                mirrored = bool(flips)
+                key = (mesh, cull, mirrored)
+            else:
+                models = scene.models[members]
+                records = instance_records(models, np.broadcast_to(np.eye(3), (len(members), 3, 3)))
             if cull is None:
                 ctx.disable(moderngl.CULL_FACE)
             else:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
-            instances = self._instances.buffer((*slot, id(geometry), cull, mirrored), records)
+            instances = self._instances.buffer((*slot, id(key[0]), cull, mirrored), records)
             vao = self._geometries.vertex_array(geometry, program, instances)
             vao.render(moderngl.TRIANGLES, instances=len(members))
         ctx.disable(moderngl.CULL_FACE)
@@ -268,7 +279,9 @@ def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
         geometry = mesh.geometry
         side = getattr(mesh.material, "side", None)
         cull = "back" if side in (None, "front") and geometry.closed else None
-        groups.setdefault((geometry, cull, flip), []).append(index)
+        # An InstancedMesh is a group of its own, keyed by the node (drawn from its records).
+        groups.setdefault((mesh if isinstance(mesh, InstancedMesh) else geometry, cull, flip),
+                          []).append(index)  # fmt: skip
     return {key: np.array(members) for key, members in groups.items()}
 
 

@@ -16,7 +16,7 @@ from luciole.render.frame_state import FrameState
 from luciole.render.light_packing import light_kind
 from luciole.render.material_uniforms import material_uniforms
 from luciole.render.point_draws import plan_point_draws
-from luciole.render.programs import ProgramSpec, material_program
+from luciole.render.programs import ProgramSpec, material_program, per_instance_variant
 
 _SHADOWED_KIND_DEFINES = (
     "SHADOWED_DIRECTIONAL_LIGHTS",
@@ -67,7 +67,10 @@ class LitSurfacePass:
         receiving: dict[int, bool] = {}  # program -> the u_receive_shadow it holds
 
         def program_for(batch) -> moderngl.Program:
-            return self.lit_program(material_program(batch.material), shadow_variant)
+            spec = material_program(batch.material)
+            if batch.material_rows:
+                spec = per_instance_variant(spec)
+            return self.lit_program(spec, shadow_variant)
 
         def before(program: moderngl.Program, batch) -> None:
             nonlocal previous

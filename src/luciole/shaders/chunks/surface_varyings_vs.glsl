@@ -9,12 +9,24 @@ in mat4 i_model;          // per instance: object -> world
 in mat3 i_normal_matrix;  // per instance: inverse transpose of i_model's upper 3x3
 in float i_item;          // per instance: index of the draw item in the frame
 
+#ifdef MATERIAL_PER_INSTANCE
+// Per instance: the Phong coefficients of the instance's material (batches across materials
+// and InstancedMesh colours; luciole.render.batching.material_row), passed on unchanged.
+in vec3 i_ambient;
+in vec3 i_diffuse;
+in vec4 i_specular_shininess;
+flat out vec3 v_ambient;
+flat out vec3 v_diffuse;
+flat out vec4 v_specular_shininess;
+#endif
+
 uniform mat4 u_view_projection;  // world -> clip
 
 out vec3 v_world_position;
 out vec3 v_world_normal;
 out vec2 v_uv;
 flat out float v_item;
+flat out float v_instance;  // gl_InstanceID: the instance of an InstancedMesh ("instance" output)
 
 #ifdef USE_NORMAL_MAP
 in vec4 a_tangent;  // T = dP/du and the handedness w: B = w * cross(N, T) (Geometry.tangents)

@@ -16,6 +16,6 @@ void main() {
     diffuse_map_texel(v_uv);  // discards the texels the lit programs cut out
 #endif
     f_position = vec4(v_world_position, v_item);
-    f_normal = vec4(surfel_normal_world(), 1.0);
+    f_normal = vec4(surfel_normal_world(), v_instance + 1.0);  // w: 0 off surfaces
     f_uv = vec4(v_uv, 0.0, 1.0);
 }

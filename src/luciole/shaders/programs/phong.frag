@@ -10,6 +10,7 @@
 //   USE_EMISSIVE      emissive light (times USE_EMISSIVE_MAP's colour) added after lighting
 //   USE_ENVIRONMENT   mix(lit, env(reflect(-V, N)), reflectivity), before the clamp
 //   BLENDED           opacity below 1: premultiplied output for "over" blending
+//   MATERIAL_PER_INSTANCE  Ka, Kd, Ks and s come per instance (one draw, many materials)
 #include "surface_varyings_fs"
 #include "phong_material"
 #include "light_record"
@@ -59,7 +60,7 @@ void main() {
     vec3 surfel_normal = surfel_normal_world();
 #endif
     vec3 surfel_to_camera = normalize(u_camera_position - surfel_position);
-    PhongMaterial material = u_material;
+    PhongMaterial material = surfel_material();
 #ifdef USE_SPECULAR_MAP
     material.specular *= specular_map_texel(v_uv);
 #endif

@@ -7,6 +7,12 @@ void main() {
     v_world_normal = i_normal_matrix * a_normal;
     v_uv = a_uv;
     v_item = i_item;
+    v_instance = float(gl_InstanceID);
+#ifdef MATERIAL_PER_INSTANCE
+    v_ambient = i_ambient;
+    v_diffuse = i_diffuse;
+    v_specular_shininess = i_specular_shininess;
+#endif
 #ifdef USE_NORMAL_MAP
     // T and B are directions along the surface: they move with the model matrix (not its
     // inverse transpose), so a mirroring matrix turns B over as it should.
