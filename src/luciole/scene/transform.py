@@ -11,6 +11,7 @@ from luciole.math.transforms import compose_trs, decompose_trs
 from luciole.math.vectors import as_finite_vector, is_scalar
 
 _IDENTITY = np.eye(4)
+_IDENTITY.flags.writeable = False  # shared by identity transforms, as composed() leaves it
 
 
 class Transform:
@@ -28,6 +29,14 @@ class Transform:
     def __init__(self, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), scale=1.0):
         self._owner = None
         self._structural = False
+        if (type(translation) is tuple and translation == (0.0, 0.0, 0.0)
+                and type(rotation) is tuple and rotation == (0.0, 0.0, 0.0, 1.0)
+                and type(scale) in (int, float) and scale == 1.0):  # fmt: skip
+            # The identity (every node's geometry transform, most nodes): what the setters
+            # and composed() would store, without validating and composing it again.
+            self._translation, self._rotation = np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0])
+            self._scale, self._matrix, self._identity = np.ones(3), _IDENTITY, True
+            return
         self.translation = translation
         self.rotation = rotation
         self.scale = scale
