@@ -184,7 +184,7 @@ def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndar
     for position in np.flatnonzero(table.own[kept]).tolist():  # InstancedMesh items
         item = items[position]
         item.instances = instanced_records(item.mesh, item.model, position)
-        flips = instance_mirroring(item.instances)
+        flips = instance_mirroring(item.mesh)
         # Instances mirrored and not in one draw: neither winding is front for all.
         item.mirrored = mirrored[position] = bool(flips)
         if flips is None:

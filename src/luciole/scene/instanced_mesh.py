@@ -81,6 +81,8 @@ class InstancedMesh(Mesh):
         self._colors = None
         self._count = None
         self.instance_version = 0
+        #: grows when the matrices' 3x3 parts (rotation and scale) may have changed
+        self.linear_version = 0
         trs = positions is not None or rotations is not None or scales is not None
         if matrices is not None:
             if trs:
@@ -135,8 +137,16 @@ class InstancedMesh(Mesh):
     def positions(self, value) -> None:
         if self._positions is None:
             self._set_trs(value, None, None)
-        else:
-            self._set_trs(value, self._rotations, self._scales)
+            return
+        p = _array(value, (3,), f"{self._label()}.positions")
+        if len(p) != len(self._positions):  # a new count: rotations and scales must follow
+            self._set_trs(p, self._rotations, self._scales)
+            return
+        # Only the translations move: the rotation-scale part (and the normal matrices
+        # derived from it) stays as it is.
+        self._positions = p
+        self._matrices[:, :3, 3] = p
+        self._changed(linear=False)
 
     @property
     def rotations(self) -> np.ndarray:
@@ -238,14 +248,16 @@ class InstancedMesh(Mesh):
         centre = shape[:3, :3] @ centre + shape[:3, 3]
         radius = radius * float(np.linalg.norm(shape[:3, :3], 2))
         m = self._matrices[:n]
-        centres = np.einsum("nij,j->ni", m[:, :3, :3], centre) + m[:, :3, 3]
-        squares = m[:, :3, :3] ** 2
-        # The largest singular value: the largest column norm of T R S; for any other matrix
-        # the Frobenius norm bounds it.
+        if centre.any():
+            centres = np.einsum("nij,j->ni", m[:, :3, :3], centre) + m[:, :3, 3]
+        else:  # a geometry centred on its origin: the instances' translations
+            centres = m[:, :3, 3]
+        # The largest singular value: max |s| for T R S (the rotation keeps lengths); for
+        # any other matrix the Frobenius norm bounds it.
         if self._positions is not None:
-            stretch = np.sqrt(np.max(np.sum(squares, axis=1), axis=1))
+            stretch = np.abs(self._scales[:n]).max(axis=1)
         else:
-            stretch = np.sqrt(np.sum(squares, axis=(1, 2)))
+            stretch = np.sqrt(np.sum(m[:, :3, :3] ** 2, axis=(1, 2)))
         radii = radius * stretch
         low, high = centres.min(axis=0), centres.max(axis=0)
         middle = (low + high) / 2
@@ -297,8 +309,10 @@ class InstancedMesh(Mesh):
                 f"{n}: assign colors of {n} rows first (or colors = None)"
             )
 
-    def _changed(self) -> None:
+    def _changed(self, linear: bool = True) -> None:
         self.instance_version += 1
+        if linear:
+            self.linear_version += 1
         CHANGES.moved(self)  # the planner recomputes this node's row and instances
 
 

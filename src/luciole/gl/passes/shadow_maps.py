@@ -214,7 +214,7 @@ class ShadowMaps:
                 mesh, index = geometry, int(members[0])
                 records = instanced_records(mesh, scene.models[index])
                 geometry, members = mesh.geometry, records
-                flips = instance_mirroring(records)
+                flips = instance_mirroring(mesh)
                 cull = cull if flips is not None else None
                 mirrored = bool(flips)
                 key = (mesh, cull, mirrored)
