@@ -35,8 +35,8 @@ from luciole.notebook import SceneView, show
 from luciole.scene import (
     Camera,
     EmitterLights,
-    Lines,
     InstancedMesh,
+    Lines,
     Mesh,
     Node,
     OrthographicCamera,

@@ -3,8 +3,8 @@
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.emitter import ParticleEmitter
 from luciole.scene.emitter_lights import EmitterLights
-from luciole.scene.lines import Lines
 from luciole.scene.instanced_mesh import InstancedMesh
+from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
 from luciole.scene.points import Points

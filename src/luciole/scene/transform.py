@@ -38,8 +38,14 @@ class Transform:
             self._scale, self._matrix, self._identity = np.ones(3), _IDENTITY, True
             return
         self.translation = translation
-        self.rotation = rotation
-        self.scale = scale
+        if type(rotation) is tuple and rotation == (0.0, 0.0, 0.0, 1.0):
+            self._rotation = np.array([0.0, 0.0, 0.0, 1.0])  # what the setter would store
+        else:
+            self.rotation = rotation
+        if type(scale) in (int, float) and scale == 1.0:
+            self._scale = np.ones(3)
+        else:
+            self.scale = scale
 
     @property
     def translation(self) -> np.ndarray:
