@@ -66,6 +66,12 @@ class Node(Animatable):
             state.pop(key, None)
         return state
 
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        transform = state.get("transform")
+        if transform is not None:
+            transform._owner = self  # transforms pickle without their owner
+
     def __setattr__(self, name: str, value) -> None:
         if name in STRUCTURE_ATTRIBUTES:
             if name == "transform" or name == "geometry_transform":

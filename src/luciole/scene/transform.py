@@ -47,6 +47,17 @@ class Transform:
         else:
             self.scale = scale
 
+    def __getstate__(self) -> dict:
+        # Without the owner: a transform pickles alone (the farm names what cannot be
+        # pickled by pickling a node's fields); Node.__setstate__ links it again.
+        return {name: getattr(self, name) for name in self.__slots__ if name != "_owner"
+                and hasattr(self, name)}  # fmt: skip
+
+    def __setstate__(self, state: dict) -> None:
+        self._owner = None
+        for name, value in state.items():
+            setattr(self, name, value)
+
     @property
     def translation(self) -> np.ndarray:
         return self._translation.copy()
