@@ -29,6 +29,7 @@ from luciole.io.gltf import GltfScene, load_gltf
 from luciole.io.scene_file import LoadedScene, load_scene
 from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
+from luciole.materials_standard import StandardMaterial
 from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 from luciole.math.transforms import rotation, scaling, translation
 from luciole.notebook import SceneView, show
@@ -95,6 +96,7 @@ __all__ = [
     "Shadow",
     "SpotLight",
     "Sprite",
+    "StandardMaterial",
     "Texture",
     "ToonMaterial",
     "Track",

@@ -234,8 +234,15 @@ def shade_material_surface(
     ``environment``: the scene's cube (for Phong materials that reflect and have none).
     """
     from luciole.materials import PhongMaterial
+    from luciole.materials_standard import StandardMaterial
     from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
 
+    if isinstance(material, StandardMaterial):
+        from luciole.reference.standard import shade_standard_material
+
+        color, _, kept = shade_standard_material(lights, material, position, normal,
+                                                 camera_position, uv, visibility)  # fmt: skip
+        return color, kept
     texture = getattr(material, "texture", None)
     texel = None if texture is None else sample_texture(texture, uv)
     kept = np.ones(np.shape(position)[:-1], bool)
