@@ -84,3 +84,18 @@ def test_metals_reflect_their_colour_and_no_diffuse_light():
     alpha = ref.roughness_alpha(0.5)
     expected = np.pi * np.array([1.0, 0.7, 0.2]) * ref.distribution_ggx(1.0, alpha) * 0.25
     np.testing.assert_allclose(color[0], expected)  # no ambient: c_diff = 0
+
+
+def test_each_animated_property_sets_the_uniform_the_table_names():
+    from luciole.render.material_uniforms import ANIMATED_UNIFORMS, material_uniforms
+    from luciole.render.programs import material_program, standard_variant
+
+    flat = lc.Texture(np.full((2, 2, 3), 128, np.uint8), colorspace="linear")
+    material = lc.StandardMaterial((0.5, 0.4, 0.3), 0.5, 0.5, alpha_cutoff=0.5,
+                                   emissive=0.2, opacity=0.8, normal_map=flat)  # fmt: skip
+    for prop, (uniform, _) in ANIMATED_UNIFORMS["standard"].items():
+        current = np.asarray(getattr(material, prop), float)
+        setattr(material, prop, current * 0.5 + 0.01)
+        np.testing.assert_allclose(material_uniforms(material).values[uniform],
+                                   np.asarray(getattr(material, prop)))  # fmt: skip
+    assert material_program(lc.StandardMaterial()) is standard_variant(())

@@ -25,6 +25,9 @@ TEXTURE_UNITS = {
     "normal_map": 8,
     "specular_map": 9,
     "emissive_map": 10,
+    "metallic_roughness_map": 13,  # StandardMaterial
+    "occlusion_map": 14,
+    "brdf_lut": 15,  # the split-sum table of image-based light
     "environment": 11,
     "skybox": 12,
 }

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from luciole.materials import Material, PhongMaterial
+from luciole.materials_standard import StandardMaterial
 from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.textures import Texture
@@ -80,7 +81,7 @@ def material_uniforms(material: Material, environment=None) -> MaterialUniforms:
 #: Animatable material properties -> (uniform, how the uniform derives from the value):
 #: ``"max_1e-4"``: ``max(value, 1e-4)``; ``"environment"``: as is where the material reflects
 #: a cube, else 0; ``""``: as is. Keyed by the uniform family ("phong" for Phong and the
-#: cartoon texture, "toon"); tests check it against the functions below.
+#: cartoon texture, "standard", "toon"); tests check it against the functions below.
 ANIMATED_UNIFORMS = {
     "phong": {
         "ambient": ("u_material.ambient", ""),
@@ -92,6 +93,16 @@ ANIMATED_UNIFORMS = {
         "emissive": ("u_emissive", ""),
         "normal_scale": ("u_normal_scale", ""),
         "reflectivity": ("u_reflectivity", "environment"),
+        "opacity": ("u_opacity", ""),
+    },
+    "standard": {
+        "base_color": ("u_material.base_color", ""),
+        "metallic": ("u_material.metallic", ""),
+        "roughness": ("u_material.roughness", ""),
+        "occlusion_strength": ("u_material.occlusion_strength", ""),
+        "normal_scale": ("u_normal_scale", ""),
+        "emissive": ("u_emissive", ""),
+        "alpha_cutoff": ("u_standard_alpha_cutoff", ""),
         "opacity": ("u_opacity", ""),
     },
     "toon": {
@@ -194,6 +205,34 @@ def toon_uniforms(material: ToonMaterial, environment=None) -> MaterialUniforms:
     return out
 
 
+def standard_uniforms(material: StandardMaterial, environment=None) -> MaterialUniforms:
+    """Every uniform and texture of ``standard.frag`` the material's variant reads."""
+    out = MaterialUniforms()
+    values = out.values
+    values["u_material.base_color"] = material._base_color
+    values["u_material.metallic"] = float(material._metallic)
+    values["u_material.roughness"] = float(material._roughness)
+    values["u_material.occlusion_strength"] = float(material._occlusion_strength)
+    if material._base_color_map is not None:
+        out.bind_texture("u_diffuse_map", material._base_color_map, "diffuse_map")
+        values["u_alpha_cutoff"] = -1.0  # the cut-out is standard.frag's own
+    if material._metallic_roughness_map is not None:
+        out.bind_texture("u_metallic_roughness_map", material._metallic_roughness_map,
+                         "metallic_roughness_map")  # fmt: skip
+    if material._normal_map is not None:
+        out.bind_texture("u_normal_map", material._normal_map, "normal_map")
+        values["u_normal_scale"] = float(material._normal_scale)
+    if material._occlusion_map is not None:
+        out.bind_texture("u_occlusion_map", material._occlusion_map, "occlusion_map")
+    values["u_emissive"] = material._emissive
+    if material._emissive_map is not None:
+        out.bind_texture("u_emissive_map", material._emissive_map, "emissive_map")
+    if material._alpha_cutoff is not None:
+        values["u_standard_alpha_cutoff"] = float(material._alpha_cutoff)
+    values["u_opacity"] = float(material._opacity)
+    return out
+
+
 def _padded(values) -> np.ndarray:
     out = np.zeros(MAX_TOON_BANDS)
     out[: len(values)] = values
@@ -203,3 +242,4 @@ def _padded(values) -> np.ndarray:
 register_material_uniforms(PhongMaterial, phong_uniforms)
 register_material_uniforms(CartoonTextureMaterial, cartoon_uniforms)
 register_material_uniforms(ToonMaterial, toon_uniforms)
+register_material_uniforms(StandardMaterial, standard_uniforms)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from luciole.materials import Material, PhongMaterial
+from luciole.materials_standard import StandardMaterial
 from luciole.materials_stylized import MAX_TOON_BANDS, CartoonTextureMaterial, ToonMaterial
 
 
@@ -101,9 +102,42 @@ def _with_blending(program: ProgramSpec) -> ProgramSpec:
     return ProgramSpec(program.vertex, program.fragment, (*program.defines, ("BLENDED", 1)))
 
 
+def standard_features(material: StandardMaterial) -> tuple[str, ...]:
+    """The ``standard.frag`` defines a material needs (empty for a plain material)."""
+    features = []
+    if material._base_color_map is not None:
+        features.append("USE_DIFFUSE_MAP")
+    if material._metallic_roughness_map is not None:
+        features.append("USE_METALLIC_ROUGHNESS_MAP")
+    if material._normal_map is not None:
+        features.append("USE_NORMAL_MAP")
+    if material._occlusion_map is not None:
+        features.append("USE_OCCLUSION_MAP")
+    if np.any(material._emissive > 0.0):
+        features.append("USE_EMISSIVE")
+        if material._emissive_map is not None:
+            features.append("USE_EMISSIVE_MAP")
+    if material._alpha_cutoff is not None:
+        features.append("USE_ALPHA_CUTOFF")
+    if material._opacity < 1.0:
+        features.append("BLENDED")
+    return tuple(features)
+
+
+@functools.cache
+def standard_variant(features: tuple[str, ...]) -> ProgramSpec:
+    """The StandardMaterial program of a set of features (one object per set)."""
+    return ProgramSpec("surface.vert", "standard.frag", defines=tuple((f, 1) for f in features))
+
+
+def select_standard_program(material: StandardMaterial) -> ProgramSpec:
+    return standard_variant(standard_features(material))
+
+
 CARTOON_TEXTURE = ProgramSpec("surface.vert", "cartoon_texture.frag")
 TOON = ProgramSpec("surface.vert", "toon.frag", defines=(("MAX_TOON_BANDS", MAX_TOON_BANDS),))
 
 register_program(PhongMaterial, select_phong_program)
+register_program(StandardMaterial, select_standard_program)
 register_program(CartoonTextureMaterial, lambda m: blended(CARTOON_TEXTURE, m))
 register_program(ToonMaterial, lambda m: blended(TOON, m))
