@@ -25,7 +25,7 @@ from luciole.gl.light_store import LightStore
 from luciole.gl.passes.chain import EffectChain
 from luciole.gl.passes.lines import LinesPass
 from luciole.gl.passes.points import PointsPass
-from luciole.gl.passes.present import encode_srgb
+from luciole.gl.passes.present import encode_srgb, tone_map
 from luciole.gl.passes.shadow_maps import ShadowMaps
 from luciole.gl.passes.skybox import Skybox
 from luciole.gl.passes.surface_data import SurfaceDataPass
@@ -43,6 +43,7 @@ from luciole.scene.scene import Scene
 from luciole.shaders.compose import CHUNK_DIR, PROGRAM_DIR
 
 COLORSPACES = ("linear", "srgb")
+TONE_MAPPINGS = (None, "aces", "agx", "neutral")
 
 
 class Renderer:
@@ -68,6 +69,16 @@ class Renderer:
         ``luciole info`` and :func:`luciole.gl.devices.list_devices`; default (None) is
         device 0. An index past the last device is a :class:`~luciole.ValidationError`
         listing the devices there are.
+    tone_mapping : {None, "aces", "agx", "neutral"}, default None
+        How linear light above 1 becomes an image (:attr:`tone_mapping`). ``None``: the
+        clamp to [0, 1] (the report's, byte-identical to a renderer without the option).
+        ``"aces"``: ACES fitted (Hill's fit, with three.js's 1/0.6 brightening);
+        ``"agx"``: AgX (Blender 4's default view, as Filament and three.js);
+        ``"neutral"``: Khronos PBR Neutral (base colours up to 0.76 shown as they are).
+        With tone mapping, or a camera whose ``exposure`` is not 0, shading and effects run
+        on an unclamped float image, then ``operator(max(c, 0) * 2^exposure)`` is applied
+        before the sRGB encode (``colorspace="srgb"``) or kept linear. NumPy reference:
+        :mod:`luciole.reference.tone_mapping`.
 
     Notes
     -----
@@ -92,12 +103,14 @@ class Renderer:
         backend: str | None = None,
         clustering: bool = True,
         device: int | None = None,
+        tone_mapping: str | None = None,
     ):
         width, height = check_size(width, height)
         if colorspace not in COLORSPACES:
             raise ValidationError(
                 f"colorspace: expected one of {', '.join(COLORSPACES)}, got {colorspace!r}"
             )
+        self.tone_mapping = tone_mapping
         if ctx is not None and device is not None:
             raise ValidationError("device: give a device or a context (ctx), not both")
         previous = current_egl_state()  # creating a context makes it current: put it back
@@ -150,6 +163,21 @@ class Renderer:
         self.last_frame: FrameState | None = None
 
     @property
+    def tone_mapping(self) -> str | None:
+        """``None`` (the clamp), ``"aces"``, ``"agx"`` or ``"neutral"``; settable."""
+        return self._tone_mapping
+
+    @tone_mapping.setter
+    def tone_mapping(self, value) -> None:
+        if isinstance(value, str):
+            value = value.lower()
+        if value not in TONE_MAPPINGS:
+            raise ValidationError(
+                f"tone_mapping: expected None, 'aces', 'agx' or 'neutral', got {value!r}"
+            )
+        self._tone_mapping = value
+
+    @property
     def clustering(self) -> bool:
         """Clustered shading of ranged lights (default on; never changes the image).
 
@@ -186,13 +214,24 @@ class Renderer:
         width, height = check_size(width, height)
         if (width, height) != self._target.size:
             with self._current():
-                target = self._new_target(width, height)  # before releasing the old one
+                target = self._new_target(width, height, self._target.hdr)  # before releasing
                 self._target.release()
                 self._target = target
                 self.surface_data.release()
 
-    def _new_target(self, width: int, height: int) -> SceneTarget:
-        return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb")
+    def _new_target(self, width: int, height: int, hdr: bool = False) -> SceneTarget:
+        return SceneTarget(self.ctx, width, height, self.samples, self.colorspace == "srgb",
+                           hdr)  # fmt: skip
+
+    def _frame_is_hdr(self, camera) -> bool:
+        """Whether this frame is shaded unclamped and tone mapped (see ``tone_mapping``)."""
+        return self._tone_mapping is not None or float(getattr(camera, "exposure", 0.0)) != 0.0
+
+    def _use_hdr_target(self, hdr: bool) -> None:
+        if self._target.hdr != hdr:
+            target = self._new_target(*self._target.size, hdr)
+            self._target.release()
+            self._target = target
 
     def release(self) -> None:
         """Free every GPU resource (and the context if this renderer created it).
@@ -377,8 +416,11 @@ class Renderer:
             from luciole.animation import evaluate_frame
 
             evaluate_frame(scene, camera, time)
-        width, height = self._target.size
         frame = self.frame_state(scene, camera)
+        hdr = self._frame_is_hdr(frame.camera)
+        self._use_hdr_target(hdr)
+        self.effect_chain.fog.hdr = hdr
+        width, height = self._target.size
         self.shadows.update(frame, frame.scene_meshes)  # fills the lights' shadow fields
         self.lights.upload(frame, (width, height))
         target = self._target
@@ -392,13 +434,17 @@ class Renderer:
         # 5. custom post passes; read() and render_to() take the target's colour.
         settings = chain_settings(scene, self.effects)
         plan = self.effect_chain.plan(frame, settings)
-        draw_calls = self.lit_pass.draw(frame, target, (width, height), self.wireframe)
+        draw_calls = self.lit_pass.draw(frame, target, (width, height), self.wireframe, hdr)
         self.effect_chain.draw_in_scene_pass(frame, plan, (width, height))
         target.resolve()
         self.effect_chain.post_process(frame, plan, target, settings)
         for post_pass in self.post_passes:
             post_pass.apply(self, frame)
-        if target.encoded is not None:
+        if hdr:
+            exposure = float(getattr(frame.camera, "exposure", 0.0))
+            tone_map(self.effect_chain.fullscreen, target, self._tone_mapping, exposure,
+                     self.colorspace == "srgb")  # fmt: skip
+        elif target.encoded is not None:
             encode_srgb(self.effect_chain.fullscreen, target)
         self.last_frame = frame
         self.stats = frame_stats(frame, start, self.surfaces, self.lights, self.shadows)

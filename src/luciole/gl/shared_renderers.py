@@ -13,7 +13,7 @@ from luciole.render.image_size import check_size
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
 
-_shared: dict[tuple[int, str, int | None], Renderer] = {}
+_shared: dict[tuple[int, str, int | None, str | None], Renderer] = {}
 _shared_lock = threading.Lock()  # guards _shared; each renderer has its own lock
 
 
@@ -28,24 +28,27 @@ def render(
     colorspace: str = "linear",
     outputs=None,
     device: int | None = None,
+    tone_mapping: str | None = None,
 ) -> np.ndarray | dict:
     """Render ``scene`` once, headless, to an (H, W, 3) uint8 array (row 0 at the top).
 
     ``samples`` and ``colorspace`` are as for :class:`Renderer`; ``outputs`` (e.g.
     ``("color", "depth", "normal", "id")``) returns a dict of arrays, as
-    :meth:`Renderer.render` does; ``device`` picks the EGL device (see :class:`Renderer`).
-    A renderer per combination of samples, colorspace and device is kept and reused between
-    calls, so repeated calls do not recreate the context or recompile shaders. Safe from any
+    :meth:`Renderer.render` does; ``device`` picks the EGL device and ``tone_mapping`` the
+    operator (see :class:`Renderer`). A renderer per combination of samples, colorspace,
+    device and tone mapping is kept and reused between calls, so repeated calls do not
+    recreate the context or recompile shaders. Safe from any
     thread: calls from several threads share that renderer one at a time (resize and render
     together), each getting its own image.
     """
     width, height = check_size(width, height)
     with _shared_lock:
-        renderer = _shared.get((samples, colorspace, device))
+        key = (samples, colorspace, device, tone_mapping)
+        renderer = _shared.get(key)
         if renderer is None or renderer.released:
             renderer = Renderer(width, height, samples=samples, colorspace=colorspace,
-                                device=device)  # fmt: skip
-            _shared[samples, colorspace, device] = renderer
+                                device=device, tone_mapping=tone_mapping)  # fmt: skip
+            _shared[key] = renderer
     with renderer._lock:  # resize and draw as one step: no other thread's size in between
         if (width, height) != renderer.size:
             check_target(renderer.ctx, width, height, renderer.samples)

@@ -16,14 +16,18 @@ class SceneTarget:
     With ``samples > 1`` drawing goes to multisampled renderbuffers that :meth:`resolve`
     blits into the textures. The colour is RGBA8 linear; with ``srgb_output`` it is RGBA16F
     (so effects work on linear values without 8-bit banding) and the renderer encodes the
-    final image into ``encoded`` (RGBA8 sRGB). :attr:`final` is what is read back.
+    final image into ``encoded`` (RGBA8 sRGB). With ``hdr`` the colour is RGBA16F too, holds
+    values above 1, and the renderer writes the exposed, tone-mapped (and possibly encoded)
+    image into ``encoded``. :attr:`final` is what is read back.
     """
 
     def __init__(self, ctx: moderngl.Context, width: int, height: int, samples: int = 0,
-                 srgb_output: bool = False):  # fmt: skip
+                 srgb_output: bool = False, hdr: bool = False):  # fmt: skip
         self.ctx = ctx
         self.size = (width, height)
         self.samples = samples
+        self.hdr = hdr  # unclamped RGBA16F, exposed and tone mapped into ``encoded``
+        srgb_output = srgb_output or hdr
         dtype = "f2" if srgb_output else "f1"
         self.color = ctx.texture((width, height), 4, dtype=dtype)
         self.depth = ctx.depth_texture((width, height))

@@ -347,7 +347,9 @@ def _spot(spec: schema.SpotNodeSpec, ctx: BuildContext, loc: tuple) -> Node:
 
 def _camera(spec, projection: str, node_kwargs: dict, ctx: BuildContext, loc: tuple) -> Camera:
     cls = PerspectiveCamera if projection == "perspective" else OrthographicCamera
-    kwargs = node_kwargs | given_keys(spec, "position", "target", "up", "near", "far", "aspect")
+    kwargs = node_kwargs | given_keys(
+        spec, "position", "target", "up", "near", "far", "aspect", "exposure"
+    )
     kwargs |= given_keys(spec, "fov" if cls is PerspectiveCamera else "height")
     if spec.target is None and {"rotation", "matrix"} & spec.model_fields_set:
         kwargs["target"] = None  # the node's rotation orients the camera

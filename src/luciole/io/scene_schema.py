@@ -362,6 +362,7 @@ class CameraFields(Spec):
     near: Number | None = None
     far: Number | None = None
     aspect: Number | None = None
+    exposure: Number | None = None
 
     def _check_projection(self, projection: str) -> None:
         key, other = ("height", "fov") if projection == "perspective" else ("fov", "height")

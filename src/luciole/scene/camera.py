@@ -43,6 +43,10 @@ class Camera(Node):
         Distances of the clip planes along the viewing axis (scene units).
     aspect : float > 0 or None, default None
         Width / height of the view; ``None`` takes the render size's.
+    exposure : float, default 0
+        Exposure in stops: the linear image is multiplied by ``2^exposure`` before the
+        renderer's tone mapping (see :class:`~luciole.Renderer`) and the sRGB encode; 0
+        leaves the image as it is. Animatable.
     **kw
         :class:`~luciole.scene.node.Node` keywords (``name``, ``rotation``, ...).
     """
@@ -55,12 +59,14 @@ class Camera(Node):
         near: float = 0.1,
         far: float = 100.0,
         aspect: float | None = None,
+        exposure: float = 0.0,
         **kw,
     ):
         kw.setdefault("translation", position)
         super().__init__(**kw)
         self.set_clip(near, far)
         self.aspect = None if aspect is None else _positive(aspect, "aspect")
+        self.exposure = exposure
         if target is not None:
             self.look_at(target, up)
 
@@ -72,6 +78,13 @@ class Camera(Node):
             raise ValidationError(f"{type(self).__name__}: far ({far}) must exceed near ({near})")
         self._near, self._far = near, far
 
+    exposure = scalar_property(
+        "exposure",
+        "Exposure in stops (the image is scaled by ``2^exposure`` before tone mapping), "
+        "finite, default 0.",
+        minimum=-64,
+        maximum=64,
+    )
     near = member_property(
         "near", "set_clip", _CLIP, "Distance of the near clip plane (scene units, > 0)."
     )

@@ -23,10 +23,11 @@ class FogPass:
 
     def __init__(self, fullscreen: FullscreenTriangle):
         self.fullscreen = fullscreen
+        self.hdr = False  # set by the renderer: an unclamped frame keeps values above 1
 
     def apply(self, frame: FrameState, fog: Fog | UnderwaterFog, color: moderngl.Texture,
               depth: moderngl.Texture, destination: moderngl.Framebuffer) -> None:  # fmt: skip
-        program = self.fullscreen.program("fog.frag")
+        program = self.fullscreen.program("fog.frag", {"HDR_OUTPUT": 1} if self.hdr else None)
         if isinstance(depth, moderngl.Texture) and depth.depth:
             depth.compare_func = ""  # sample the depth values, not a shadow comparison
         color.use(COLOR_UNIT)

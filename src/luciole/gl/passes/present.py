@@ -38,3 +38,17 @@ def encode_srgb(fullscreen, target) -> None:
     target.color.use(0)
     set_uniform(program, "u_color", 0)
     fullscreen.draw(program, target.encoded)
+
+
+def tone_map(fullscreen, target, tone_mapping: str | None, exposure: float, srgb: bool) -> None:
+    """Expose and tone map the target's unclamped float colour into its 8-bit image, encoded
+    to sRGB when ``srgb`` (``output_tone_mapped.frag``; reference:
+    :func:`luciole.reference.tone_mapping.tone_map`)."""
+    defines = {"SRGB_OUTPUT": 1} if srgb else {}
+    if tone_mapping is not None:
+        defines[f"TONE_MAPPING_{tone_mapping.upper()}"] = 1
+    program = fullscreen.program("output_tone_mapped.frag", defines)
+    target.color.use(0)
+    set_uniform(program, "u_color", 0)
+    set_uniform(program, "u_exposure_scale", float(2.0**exposure))
+    fullscreen.draw(program, target.encoded)

@@ -44,16 +44,20 @@ class LitSurfacePass:
         self.cube_textures = cubes
         self.points = points
         self.lines = lines
-        # (material spec, light storage in texture, shadow variant) -> program
+        # (material spec, light storage in texture, shadow variant, counts, hdr) -> program
         self._lit_programs: dict = {}
+        self.hdr = False  # the frame being drawn writes unclamped colour (see draw)
 
     def forget_programs(self) -> None:
         """After the program cache recompiled: look every lit program up again."""
         self._lit_programs.clear()
 
-    def draw(self, frame: FrameState, target, size: tuple[int, int], wireframe: bool) -> int:
+    def draw(self, frame: FrameState, target, size: tuple[int, int], wireframe: bool,
+             hdr: bool = False) -> int:  # fmt: skip
         """Draw ``frame`` into ``target`` (a scene target, its draw framebuffer bound);
-        returns the number of draw calls."""
+        returns the number of draw calls. ``hdr``: the programs writing unclamped colour
+        (tone mapped afterwards)."""
+        self.hdr = hdr  # the variants lit_program picks this frame
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
@@ -141,13 +145,17 @@ class LitSurfacePass:
         :data:`~luciole.gl.light_store.COMPILED_COUNT_LIMIT` lights never compiles; up to
         that many lights in the block, the frame's counts and casting records are compiled
         in (:attr:`LightStore.compiled_counts`), one program per set seen; a shadowed
-        variant is compiled the first time a frame needs it.
+        variant is compiled the first time a frame needs it. In a frame drawn with ``hdr``
+        (:meth:`draw`) the variants write unclamped colour (``HDR_OUTPUT``), for tone mapping.
         """
+        hdr = self.hdr
         counts = self.lights.compiled_counts
-        key = (spec, self.lights.in_texture, shadows, counts)
+        key = (spec, self.lights.in_texture, shadows, counts, hdr)
         program = self._lit_programs.get(key)
         if program is None:
             defines = dict(spec.defines)
+            if hdr:
+                defines["HDR_OUTPUT"] = 1
             if shadows:
                 defines |= {"SHADOWS": 1, "SHADOW_VIEW_CAPACITY": self.shadows.capacity}
                 if shadows[0] == "pcss":
@@ -155,12 +163,12 @@ class LitSurfacePass:
                 for kind in shadows[1:]:
                     defines[_SHADOWED_KIND_DEFINES[kind]] = 1
             variants = [(False, None), (True, None)]  # run-time counts: compiled together
-            if (spec, False, shadows, None) in self._lit_programs:
+            if (spec, False, shadows, None, hdr) in self._lit_programs:
                 variants = []
             if counts is not None:
                 variants.append((False, counts))
             for in_texture, compiled in variants:
-                self._lit_programs[spec, in_texture, shadows, compiled] = self.programs.get(
+                self._lit_programs[spec, in_texture, shadows, compiled, hdr] = self.programs.get(
                     spec.vertex, spec.fragment,
                     defines | self.lights.defines(in_texture, compiled),
                 )  # fmt: skip

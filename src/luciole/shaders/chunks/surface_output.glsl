@@ -5,6 +5,16 @@
 uniform float u_opacity;
 #endif
 
+// The lit colour as the target stores it: clamped to [0, 1], or with HDR_OUTPUT (a frame
+// tone mapped afterwards) kept non-negative and within half-float range.
+vec3 clamp_lit(vec3 color) {
+#ifdef HDR_OUTPUT
+    return clamp(color, 0.0, 65504.0);
+#else
+    return clamp(color, 0.0, 1.0);
+#endif
+}
+
 vec4 surface_output(vec3 clamped_color, float alpha) {
 #ifdef BLENDED
     float a = alpha * u_opacity;

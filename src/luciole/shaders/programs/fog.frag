@@ -42,5 +42,9 @@ void main() {
         float kept = fog_factor(z, u_mode, u_fog_near, u_fog_far, u_density);
         color = mix(u_fog_color, source.rgb, kept);
     }
+#ifdef HDR_OUTPUT
+    f_color = vec4(max(color, 0.0), source.a);  // tone mapped afterwards
+#else
     f_color = vec4(clamp(color, 0.0, 1.0), source.a);
+#endif
 }

@@ -86,5 +86,5 @@ void main() {
 #ifdef USE_ENVIRONMENT
     color = mix_environment(color, environment);
 #endif
-    f_color = surface_output(clamp(color, 0.0, 1.0), alpha);
+    f_color = surface_output(clamp_lit(color), alpha);
 }

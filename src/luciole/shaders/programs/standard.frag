@@ -81,5 +81,5 @@ void main() {
 #ifdef USE_EMISSIVE
     color += emitted;
 #endif
-    f_color = surface_output(clamp(color, 0.0, 1.0), alpha);
+    f_color = surface_output(clamp_lit(color), alpha);
 }

@@ -1,0 +1,113 @@
+"""Exposure and tone mapping: the NumPy operators, the GPU output pass against them, and
+the default (no tone mapping, exposure 0) left exactly as before."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import luciole as lc
+from luciole.reference.color import linear_to_srgb
+from luciole.reference.tone_mapping import (
+    TONE_MAPPINGS,
+    aces_tone_mapping,
+    agx_tone_mapping,
+    neutral_tone_mapping,
+    tone_map,
+)
+from stylized_support import facing_plane, front_camera
+
+
+def test_the_operators_map_light_into_the_unit_range_and_keep_order():
+    grey = np.linspace(0.0, 50.0, 400)[:, None] * np.ones(3)
+    for operator in (aces_tone_mapping, agx_tone_mapping, neutral_tone_mapping):
+        mapped = operator(grey)
+        assert mapped.min() >= 0.0 and mapped.max() <= 1.0
+        assert np.all(np.diff(mapped[:, 0]) >= -1e-9), operator.__name__
+        assert mapped[-1, 0] > 0.95  # bright light goes to (nearly) white
+
+
+def test_neutral_keeps_base_colours_below_its_compression_start():
+    colour = np.array([0.7, 0.3, 0.1])
+    np.testing.assert_allclose(neutral_tone_mapping(colour), colour - 0.04)
+    dark = np.array([0.05, 0.02, 0.01])
+    x = 0.01
+    np.testing.assert_allclose(neutral_tone_mapping(dark), dark - (x - 6.25 * x * x))
+
+
+def test_aces_is_the_fitted_curve():
+    # ACES fitted of mid grey, with three.js's 1/0.6: a known value of its curve
+    assert aces_tone_mapping(np.full(3, 0.18))[0] == pytest.approx(0.2131, abs=2e-4)
+
+
+def test_none_is_the_clamp_and_exposure_is_in_stops():
+    c = np.array([0.2, 0.6, 1.5])
+    np.testing.assert_allclose(tone_map(c, None), [0.2, 0.6, 1.0])
+    np.testing.assert_allclose(tone_map(c, None, -1.0), [0.1, 0.3, 0.75])
+    np.testing.assert_allclose(tone_map(c, "neutral", 1.0), neutral_tone_mapping(2 * c))
+
+
+def _emissive_scene(scale=8.0, size=16):
+    """A plane whose emitted light is ``scale`` times a random linear texel, one per pixel."""
+    texels = np.random.default_rng(7).integers(0, 256, (size, size, 3), dtype=np.uint8)
+    texture = lc.Texture(texels, filter="nearest")
+    black = (0.0, 0.0, 0.0)
+    material = lc.PhongMaterial(black, black, black, emissive=scale, emissive_map=texture)
+    scene = lc.Scene(background=black)
+    scene.add(facing_plane(material))
+    return scene, scale * texels.astype(np.float64) / 255.0
+
+
+@pytest.mark.parametrize("tone_mapping", [*TONE_MAPPINGS, None])
+@pytest.mark.parametrize("exposure", [0.0, -1.5])
+def test_the_gpu_tone_maps_like_the_reference(make_renderer, tone_mapping, exposure):
+    scene, light = _emissive_scene()
+    camera = front_camera()
+    camera.exposure = exposure
+    for colorspace in ("linear", "srgb"):
+        renderer = make_renderer(16, 16, tone_mapping=tone_mapping, colorspace=colorspace)
+        image = renderer.render(scene, camera)
+        expected = tone_map(light, tone_mapping, exposure)
+        if colorspace == "srgb":
+            expected = linear_to_srgb(expected)
+        expected = np.round(expected * 255.0)
+        difference = np.abs(image.astype(float) - expected)
+        # the emitted light passes an RGBA16F image (3 significant digits) first
+        assert difference.max() <= 2, (colorspace, difference.max())
+        assert difference.mean() < 0.3
+
+
+def test_without_tone_mapping_and_exposure_nothing_changes(make_renderer):
+    scene, _ = _emissive_scene(scale=0.8)
+    scene.add(lc.PointLight(position=(0.5, 0.5, 2.0), diffuse=0.7))
+    camera = front_camera()
+    plain = make_renderer(16, 16).render(scene, camera)
+    renderer = make_renderer(16, 16, tone_mapping=None)
+    assert np.array_equal(renderer.render(scene, camera), plain)
+    assert not renderer.target.hdr
+    camera.exposure = 1.0  # an exposure alone: unclamped shading, then 2x and the clamp
+    brighter = renderer.render(scene, camera)
+    assert renderer.target.hdr
+    assert brighter.astype(int).sum() > plain.astype(int).sum()
+    camera.exposure = 0.0
+    assert np.array_equal(renderer.render(scene, camera), plain)  # back to the 8-bit target
+
+
+def test_tone_mapping_is_validated():
+    with pytest.raises(lc.ValidationError, match="tone_mapping: expected None, 'aces'"):
+        lc.Renderer(8, 8, tone_mapping="filmic")
+    with pytest.raises(lc.ValidationError, match="exposure"):
+        lc.PerspectiveCamera(exposure=float("nan"))
+
+
+def test_exposure_is_read_from_scene_files_and_animates(tmp_path):
+    path = tmp_path / "exposed.toml"
+    path.write_text(
+        '[camera]\nnode = "eye"\n[[node]]\ntype = "camera"\nname = "eye"\nexposure = -1.5\n'
+        '[[animation]]\nnode = "eye"\nproperty = "exposure"\ntimes = [0, 1]\n'
+        "values = [-1.5, 0.5]\n"
+    )
+    loaded = lc.load_scene(path)
+    assert loaded.camera.exposure == -1.5
+    lc.evaluate_scene(loaded.scene, 0.5)
+    assert loaded.camera.exposure == pytest.approx(-0.5)
