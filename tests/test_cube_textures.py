@@ -68,7 +68,8 @@ def test_image_modes_follow_texture_rules(tmp_path):
         ([np.zeros((4, 4, 3), np.uint8)] * 5, "expected six faces .* got 5"),
         ("sky.png", "expected six faces"),
         ({"px": 1}, "missing nx, py, ny, pz, nz"),
-        ([np.zeros((4, 4, 3), np.float32)] * 6, r"face \+X: expected a uint8 image array"),
+        ([np.full((4, 4, 3), -1.0, np.float32)] * 6, r"face \+X: expected finite radiance"),
+        ([np.zeros((4, 4, 3), np.int16)] * 6, r"face \+X: expected a uint8 image array"),
     ],
 )
 def test_bad_face_lists(faces, message):

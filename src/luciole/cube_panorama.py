@@ -33,7 +33,7 @@ def face_directions(face: int, size: int) -> np.ndarray:
 
 
 def equirect_to_faces(panorama: np.ndarray, size: int) -> list[np.ndarray]:
-    """Six (size, size, 4) uint8 faces sampled from an (H, 2H, 4) uint8 panorama.
+    """Six (size, size, 4) faces sampled from an (H, 2H, 4) uint8 or float32 panorama.
 
     Longitude from -Z toward +X across the columns (centre column: -Z), latitude from +90
     degrees (row 0) to -90; bilinear between the stored values, wrapping in longitude.
@@ -55,7 +55,10 @@ def equirect_to_faces(panorama: np.ndarray, size: int) -> list[np.ndarray]:
         top = source[ya, xa] * (1 - fx) + source[ya, xb] * fx
         bottom = source[yb, xa] * (1 - fx) + source[yb, xb] * fx
         value = top * (1 - fy) + bottom * fy
-        faces.append(np.clip(np.round(value), 0, 255).astype(np.uint8))
+        if panorama.dtype == np.float32:  # linear radiance: kept as it is
+            faces.append(value.astype(np.float32))
+        else:
+            faces.append(np.clip(np.round(value), 0, 255).astype(np.uint8))
     return faces
 
 

@@ -72,6 +72,13 @@ class CubeTexture:
     ValidationError
         Not six faces, a face that is not square, faces of different sizes, a wrong
         colour space or filter.
+
+    Notes
+    -----
+    Six float arrays (linear radiance: finite, >= 0, any magnitude) make an HDR cube
+    (:attr:`is_hdr`, stored as float32 on the GPU, ``colorspace`` not applying), for
+    image-based light; so do :meth:`from_equirect` of a ``.hdr`` file or a float array and
+    :func:`room`.
     """
 
     def __init__(self, faces, *, colorspace: str = "auto", filter: str = "linear",
@@ -94,6 +101,12 @@ class CubeTexture:
             images.append(image)
             paths.append(path)
         _check_sizes(images, paths, self._label())
+        kinds = {image.dtype == np.float32 for image in images}
+        if len(kinds) > 1:
+            raise ValidationError(
+                f"{self._label()}: some faces are 8-bit and some float; give all six as uint8 "
+                "images or all six as float arrays"
+            )
         for image in images:
             image.setflags(write=False)
         self._faces = tuple(images)
@@ -102,8 +115,16 @@ class CubeTexture:
 
     @property
     def faces(self) -> tuple[np.ndarray, ...]:
-        """The six (S, S, 4) uint8 faces, +X, -X, +Y, -Y, +Z, -Z, row 0 at the top."""
+        """The six (S, S, 4) faces, +X, -X, +Y, -Y, +Z, -Z, row 0 at the top: uint8, or
+        float32 linear radiance for an HDR cube (:attr:`is_hdr`)."""
         return self._faces
+
+    @property
+    def is_hdr(self) -> bool:
+        """Whether the faces are float32 linear radiance (values above 1 allowed): given
+        as float arrays (finite, >= 0), six of them, or read from a Radiance ``.hdr``
+        panorama. ``colorspace`` applies to 8-bit faces only."""
+        return self._faces[0].dtype == np.float32
 
     @property
     def size(self) -> int:
@@ -152,8 +173,9 @@ class CubeTexture:
 
         Parameters
         ----------
-        image : image path, (H, 2H, 3|4) uint8 array or Pillow image
-            A 2:1 panorama, row 0 at the top: column ``x`` of ``W`` is the longitude
+        image : image path, (H, 2H, 3|4) uint8 or float array, or Pillow image
+            A 2:1 panorama, row 0 at the top (a Radiance ``.hdr`` file or a float array
+            gives an HDR cube, :attr:`is_hdr`): column ``x`` of ``W`` is the longitude
             ``phi = 2 pi ((x + 0.5) / W - 0.5)`` measured from -Z toward +X (the centre
             column is what the default camera, looking along -Z, sees; the right half is
             to its right), row ``y`` of ``H`` the latitude ``pi (0.5 - (y + 0.5) / H)``
@@ -172,7 +194,7 @@ class CubeTexture:
         """
         from luciole.cube_panorama import equirect_to_faces
 
-        pixels = _panorama(image, "CubeTexture.from_equirect")
+        pixels = _panorama(image, "CubeTexture.from_equirect", allow_hdr_file=True)
         height, width = pixels.shape[:2]
         if width != 2 * height:
             raise ValidationError(
@@ -247,6 +269,62 @@ def sky(
     return CubeTexture(encoded, colorspace="srgb", filter=filter, name="sky")
 
 
+#: The room's light panels: (wall axis, wall sign, centre (u, v), half sizes (u, v),
+#: radiance), in the wall's coordinates (the two other axes, in x, y, z order).
+_ROOM_PANELS = (
+    (1, 1.0, (0.0, 0.0), (0.45, 0.45), 2.5),  # ceiling
+    (0, 1.0, (0.3, -0.1), (0.15, 0.5), 4.0),  # +X wall, a tall strip (y, z)
+    (0, -1.0, (0.2, 0.2), (0.3, 0.35), 3.0),  # -X wall
+    (2, -1.0, (0.0, 0.3), (0.6, 0.25), 4.0),  # -Z wall, wide (x, y)
+    (2, 1.0, (-0.5, 0.1), (0.2, 0.2), 2.0),  # +Z wall, small
+)
+
+
+def room(size: int = 64, *, filter: str = "linear") -> CubeTexture:
+    """A neutral studio, generated in code: an HDR cube (like three.js's RoomEnvironment).
+
+    Seen from the centre of a room (the cube [-1, 1]^3): grey walls of radiance 0.5, a
+    darker floor (0.25) and a lighter ceiling (0.6), lit by five rectangular light panels
+    of radiance 2 to 4 (a large one on the ceiling, strips and squares on the walls). The
+    irradiance over pi (what a white diffuse surface reflects) is about 1.2 facing up, 0.65
+    to 1.05 facing the walls and 0.37 facing down. Meant as
+    :attr:`luciole.Scene.environment` for :class:`luciole.StandardMaterial`, with tone
+    mapping.
+
+    Parameters
+    ----------
+    size : int, default 64
+        Face edge in texels.
+    filter : {"nearest", "linear", "mipmap"}, default "linear"
+
+    Returns
+    -------
+    CubeTexture
+        Float32 linear faces (:attr:`CubeTexture.is_hdr`), named ``"room"``.
+    """
+    from luciole.cube_panorama import face_directions
+
+    if not isinstance(size, (int, np.integer)) or isinstance(size, bool) or size < 1:
+        raise ValidationError(f"room: size: expected a positive integer, got {size!r}")
+    faces = []
+    for face in range(6):
+        d = face_directions(face, int(size))
+        axis = face // 2
+        point = d / np.abs(d[..., axis : axis + 1])  # on the wall at +-1 along `axis`
+        radiance = np.full(d.shape[:2], 0.5)
+        if axis == 1:
+            radiance[:] = 0.6 if face == 2 else 0.25
+        others = [k for k in range(3) if k != axis]
+        u, v = point[..., others[0]], point[..., others[1]]
+        for wall_axis, sign, centre, half, value in _ROOM_PANELS:
+            if wall_axis == axis and (sign > 0) == (face % 2 == 0):
+                inside = (np.abs(u - centre[0]) < half[0]) & (np.abs(v - centre[1]) < half[1])
+                radiance[inside] = value
+        rgb = np.repeat(radiance[..., None], 3, axis=-1).astype(np.float32)
+        faces.append(rgb)
+    return CubeTexture(faces, filter=filter, name="room")
+
+
 def _encode_srgb(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
 
@@ -283,11 +361,17 @@ def _six(faces, label: str) -> list:
     return faces
 
 
-def _face_image(source, label: str) -> tuple[np.ndarray, Path | None]:
+def _face_image(source, label: str, allow_hdr_file: bool = False) -> tuple[np.ndarray, Path | None]:
     if isinstance(source, (str, Path)) or hasattr(source, "__fspath__"):
+        if allow_hdr_file and str(source).lower().endswith((".hdr", ".pic")):
+            from luciole.io.radiance_hdr import read_hdr
+
+            return _rgba_float(read_hdr(source), label), Path(source)
         from luciole.io.textures import load_image
 
         return load_image(source), Path(source)
+    if isinstance(source, np.ndarray) and np.issubdtype(source.dtype, np.floating):
+        return _rgba_float(source, label), None
     if hasattr(source, "mode") and hasattr(source, "getbands"):
         from luciole.io.textures import image_to_rgba
 
@@ -295,8 +379,21 @@ def _face_image(source, label: str) -> tuple[np.ndarray, Path | None]:
     return _rgba8(source, label), None
 
 
-def _panorama(source, label: str) -> np.ndarray:
-    return _face_image(source, label)[0]
+def _panorama(source, label: str, allow_hdr_file: bool = False) -> np.ndarray:
+    return _face_image(source, label, allow_hdr_file)[0]
+
+
+def _rgba_float(array: np.ndarray, label: str) -> np.ndarray:
+    """An (H, W, 3|4) float array as float32 RGBA (alpha 1 when absent), checked."""
+    if array.ndim != 3 or array.shape[2] not in (3, 4) or min(array.shape[:2]) < 1:
+        raise ValidationError(
+            f"{label}: expected an (H, W, 3) or (H, W, 4) float array, got shape {array.shape}"
+        )
+    if not np.all(np.isfinite(array)) or np.any(array < 0):
+        raise ValidationError(f"{label}: expected finite radiance values >= 0")
+    rgba = np.ones(array.shape[:2] + (4,), np.float32)
+    rgba[..., : array.shape[2]] = array
+    return rgba
 
 
 def _check_sizes(images, paths, label: str) -> None:

@@ -66,6 +66,8 @@ class CubeTextureCache(OwnedEntries):
         return entry
 
     def _upload(self, cube: CubeTexture, content: tuple) -> GpuCubeTexture:
+        if cube.is_hdr:
+            return self._upload_hdr(cube, content)
         if cube.size > self.max_size:
             raise ValidationError(
                 f"{cube._label()}: faces of {cube.size} texels are larger than this GPU's "
@@ -75,5 +77,17 @@ class CubeTextureCache(OwnedEntries):
         texture = self.ctx.texture_cube(
             (cube.size, cube.size), 4, cube_faces_in_gl_order(cube), internal_format=internal
         )
+        self.uploads += 1
+        return GpuCubeTexture(texture, content, weakref.ref(cube))
+
+    def _upload_hdr(self, cube: CubeTexture, content: tuple) -> GpuCubeTexture:
+        """Float32 faces (linear radiance, :attr:`CubeTexture.is_hdr`) as an RGBA32F cube."""
+        if cube.size > self.max_size:
+            raise ValidationError(
+                f"{cube._label()}: faces of {cube.size} texels are larger than this GPU's "
+                f"maximum cube map size {self.max_size}"
+            )
+        texture = self.ctx.texture_cube((cube.size, cube.size), 4, cube_faces_in_gl_order(cube),
+                                        dtype="f4")  # fmt: skip
         self.uploads += 1
         return GpuCubeTexture(texture, content, weakref.ref(cube))

@@ -19,6 +19,7 @@ from luciole.gl.context import (
     target_failure,
 )
 from luciole.gl.cube_texture_cache import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeTextureCache
+from luciole.gl.environment_maps import EnvironmentMaps
 from luciole.gl.frame_stats import frame_stats
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_store import LightStore
@@ -37,6 +38,7 @@ from luciole.gl.texture_cache import TextureCache
 from luciole.render.frame_state import FrameState, build_frame_state
 from luciole.render.image_size import check_size
 from luciole.render.pass_plan import chain_settings
+from luciole.render.programs import frame_environments
 from luciole.render.surface_outputs import Pick, check_outputs
 from luciole.scene.camera import Camera
 from luciole.scene.scene import Scene
@@ -143,6 +145,7 @@ class Renderer:
         self.skybox = Skybox(self.ctx, self.programs, self.cube_textures)
         self.points = PointsPass(self.ctx, self.programs, self.textures)
         self.lines = LinesPass(self.ctx, self.programs)
+        self.environment_maps = EnvironmentMaps(self.ctx, self.programs, self.cube_textures)
         self.post_passes: list = []  # post-processing passes, applied in order
         self.effects = PostChain()  # effect settings used when scene.effects is None
         self.effect_chain = EffectChain(self.ctx, self.programs, self.surfaces)
@@ -153,8 +156,8 @@ class Renderer:
         self.clustering = clustering
         self.lit_pass = LitSurfacePass(self.ctx, self.programs, self.surfaces, self.lights,
                                        self.shadows, self.skybox, self.textures,
-                                       self.cube_textures, self.points,
-                                       self.lines)  # fmt: skip
+                                       self.cube_textures, self.points, self.lines,
+                                       self.environment_maps)  # fmt: skip
         try:
             self._target = self._new_target(width, height)
         except moderngl.Error as exc:  # e.g. 12000 x 12000 with 4 samples on llvmpipe
@@ -247,6 +250,7 @@ class Renderer:
                 self.surface_data.release()
                 self.surfaces.release()
                 self.textures.release()
+                self.environment_maps.release()
                 self.cube_textures.release()
                 self.skybox.release()
                 self.points.release()
@@ -421,6 +425,8 @@ class Renderer:
         self._use_hdr_target(hdr)
         self.effect_chain.fog.hdr = hdr
         width, height = self._target.size
+        for cube in frame_environments(frame.batches, frame.environment):
+            self.environment_maps.get(cube)  # before the scene pass: prefiltering draws elsewhere
         self.shadows.update(frame, frame.scene_meshes)  # fills the lights' shadow fields
         self.lights.upload(frame, (width, height))
         target = self._target

@@ -147,12 +147,15 @@ def shade_standard_surface(lights, material, position, normal, camera_position, 
 
 
 def shade_standard_material(lights, material, position, normal, camera_position, uv=None,
-                            visibility=None, clamp=True):  # fmt: skip
+                            visibility=None, clamp=True, *, environment=None,
+                            environment_intensity=1.0):  # fmt: skip
     """Colour (linear), alpha and kept mask of a StandardMaterial's points, maps included.
 
     ``normal`` is the shading normal (perturbed already where there is a normal map, see
     :func:`luciole.reference.surface.perturbed_normal`); maps are sampled at ``uv`` as the
-    GPU does (:func:`luciole.reference.stylized.sample_texture`).
+    GPU does (:func:`luciole.reference.stylized.sample_texture`). ``environment``: the
+    scene's cube, used when the material has none, for the image-based light
+    (:func:`luciole.reference.environment.environment_light`, slow: keep cubes small).
     """
     from luciole.reference.stylized import sample_texture
 
@@ -182,6 +185,31 @@ def shade_standard_material(lights, material, position, normal, camera_position,
     per_point = SimpleNamespace(base_color=base, metallic=metallic, roughness=roughness,
                                 emissive=emissive)  # fmt: skip
     color = shade_standard_surface(lights, per_point, position, normal, camera_position,
-                                   clamp=clamp, visibility=visibility,
+                                   clamp=False, visibility=visibility,
                                    occlusion=occlusion)  # fmt: skip
-    return color, alpha, kept
+    cube = material.environment if material.environment is not None else environment
+    if cube is not None:
+        color = color + _environment_term(cube, base, metallic, roughness, position, normal,
+                                          camera_position, occlusion,
+                                          environment_intensity)  # fmt: skip
+    return (np.clip(color, 0.0, 1.0) if clamp else color), alpha, kept
+
+
+def _environment_term(cube, base, metallic, roughness, position, normal, camera_position,
+                      occlusion, intensity):  # fmt: skip
+    from luciole.reference.environment import environment_light, irradiance_sh
+    from luciole.reference.surface import cube_faces_linear
+
+    faces = cube_faces_linear(cube)
+    sh = irradiance_sh(faces)
+    normal = _unit(normal)
+    to_camera = _unit(np.asarray(camera_position, np.float64) - position)
+    light = np.zeros(np.shape(position), np.float64)
+    for value in np.unique(roughness):  # the prefiltered radiance is per roughness
+        at = roughness == value
+        light[at] = environment_light(
+            faces, diffuse_color(base[at], metallic[at]), specular_color(base[at], metallic[at]),
+            float(np.clip(value, 0.0, 1.0)), normal[at], to_camera[at], intensity,
+            occlusion[at], sh=sh,
+        )  # fmt: skip
+    return light

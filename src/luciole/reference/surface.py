@@ -50,6 +50,8 @@ def cube_faces_linear(cube, output: str = "linear") -> list[np.ndarray]:
     reads them (decoded from sRGB when they read as sRGB)."""
     from luciole.reference.color import srgb_to_linear
 
+    if cube.faces[0].dtype == np.float32:  # an HDR cube: linear radiance already
+        return [np.asarray(f, np.float64)[..., :3] for f in cube.faces]
     faces = [np.asarray(f, np.float64)[..., :3] / 255.0 for f in cube.faces]
     decode = cube.effective_colorspace(output) == "srgb"
     return [srgb_to_linear(f) for f in faces] if decode else faces

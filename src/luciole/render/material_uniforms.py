@@ -53,6 +53,9 @@ class MaterialUniforms:
     values: dict = field(default_factory=dict)
     textures: list[TextureBinding] = field(default_factory=list)
     cubes: list[CubeBinding] = field(default_factory=list)
+    #: the CubeTexture whose image-based light the program reads (``image_based_light.glsl``:
+    #: its prefiltered cube, SH irradiance and the BRDF table), or None
+    environment_light: object = None
 
     def bind_texture(self, uniform: str, texture: Texture, unit_name: str,
                      data: bool = False) -> None:  # fmt: skip
@@ -230,6 +233,7 @@ def standard_uniforms(material: StandardMaterial, environment=None) -> MaterialU
     if material._alpha_cutoff is not None:
         values["u_standard_alpha_cutoff"] = float(material._alpha_cutoff)
     values["u_opacity"] = float(material._opacity)
+    out.environment_light = material._environment or environment
     return out
 
 

@@ -121,6 +121,8 @@ def standard_features(material: StandardMaterial) -> tuple[str, ...]:
         features.append("USE_ALPHA_CUTOFF")
     if material._opacity < 1.0:
         features.append("BLENDED")
+    if material._environment is not None:
+        features.append("USE_ENVIRONMENT")
     return tuple(features)
 
 
@@ -132,6 +134,29 @@ def standard_variant(features: tuple[str, ...]) -> ProgramSpec:
 
 def select_standard_program(material: StandardMaterial) -> ProgramSpec:
     return standard_variant(standard_features(material))
+
+
+def with_scene_environment(spec: ProgramSpec, environment) -> ProgramSpec:
+    """``spec`` in a frame whose ``scene.environment`` is ``environment``: a StandardMaterial's
+    program lit by it (the USE_ENVIRONMENT variant); every other program unchanged."""
+    if environment is None or spec.fragment != "standard.frag":
+        return spec
+    if ("USE_ENVIRONMENT", 1) in spec.defines:
+        return spec
+    return standard_variant((*(name for name, _ in spec.defines), "USE_ENVIRONMENT"))
+
+
+def frame_environments(batches, environment) -> list:
+    """The cubes the StandardMaterials of ``batches`` take image-based light from (their own,
+    else ``environment``, the scene's), each once."""
+    cubes = {}
+    for batch in batches:
+        material = batch.material
+        if isinstance(material, StandardMaterial):
+            cube = material._environment or environment
+            if cube is not None:
+                cubes[cube.id] = cube
+    return list(cubes.values())
 
 
 CARTOON_TEXTURE = ProgramSpec("surface.vert", "cartoon_texture.frag")

@@ -28,17 +28,23 @@ class Scene(Node):
         Scene-wide loop length in seconds (the report loops every 4 s); None = no loop.
     environment : CubeTexture or None
         The reflected environment of every :class:`~luciole.PhongMaterial` whose own
-        ``environment`` is None (weighted by the material's ``reflectivity``).
+        ``environment`` is None (weighted by the material's ``reflectivity``), and the
+        image-based light of every :class:`~luciole.StandardMaterial` whose own is None.
+    environment_intensity : float >= 0, default 1
+        Scales the image-based light of StandardMaterials (not the Phong reflections, not
+        the skybox). Animatable.
     """
 
     #: properties that exist but cannot be animated, with the reason (luciole.animation)
     animation_excluded = {"duration": "the scene's loop length cannot itself be animated"}
 
     def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None,
-                 environment: CubeTexture | None = None):  # fmt: skip
+                 environment: CubeTexture | None = None,
+                 environment_intensity: float = 1.0):  # fmt: skip
         super().__init__(name=name)
         self.background = background
         self.environment = environment
+        self.environment_intensity = environment_intensity
         self.duration = duration
         self.fog = None
         self.camera: Camera | None = None
@@ -59,6 +65,11 @@ class Scene(Node):
         as_cube_texture,
         "Default reflected environment (:class:`luciole.CubeTexture`) of the Phong materials "
         "that leave theirs None; ``None`` (default): none.",
+    )
+    environment_intensity = scalar_property(
+        "environment_intensity",
+        "Scale of the StandardMaterials' image-based light (>= 0, default 1).",
+        minimum=0,
     )
     duration = scalar_property(
         "duration",

@@ -10,6 +10,7 @@ import numpy as np
 from luciole.cube_textures import CubeTexture
 from luciole.gl.material_binders import apply_material_uniforms
 from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render import programs as program_choice
 from luciole.render.batching import two_sided_passes
 from luciole.render.dynamics_batches import dynamics_batches
 from luciole.render.frame_state import FrameState
@@ -33,7 +34,7 @@ class LitSurfacePass:
     """
 
     def __init__(self, ctx, programs, surfaces, lights, shadows, skybox, textures, cubes,
-                 points, lines):  # fmt: skip
+                 points, lines, environment_maps=None):  # fmt: skip
         self.ctx = ctx
         self.programs = programs
         self.surfaces = surfaces
@@ -44,9 +45,11 @@ class LitSurfacePass:
         self.cube_textures = cubes
         self.points = points
         self.lines = lines
+        self.environment_maps = environment_maps  # image-based light (StandardMaterial)
         # (material spec, light storage in texture, shadow variant, counts, hdr) -> program
         self._lit_programs: dict = {}
         self.hdr = False  # the frame being drawn writes unclamped colour (see draw)
+        self.environment = None  # the frame's scene.environment (see draw)
 
     def forget_programs(self) -> None:
         """After the program cache recompiled: look every lit program up again."""
@@ -58,6 +61,8 @@ class LitSurfacePass:
         returns the number of draw calls. ``hdr``: the programs writing unclamped colour
         (tone mapped afterwards)."""
         self.hdr = hdr  # the variants lit_program picks this frame
+        self.environment = frame.environment  # lights StandardMaterials (lit_program)
+        intensity = float(getattr(frame.scene, "environment_intensity", 1.0))
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
@@ -83,6 +88,7 @@ class LitSurfacePass:
                 self.lights.bind(program)
                 program["u_view_projection"].write(view_projection)
                 set_uniform(program, "u_camera_position", camera_position)
+                set_uniform(program, "u_environment_intensity", intensity)
                 if shadow_variant:
                     self.shadows.bind(program)
                     set_uniform(program, "u_camera_depth_row", depth_row)
@@ -93,7 +99,8 @@ class LitSurfacePass:
             if previous is None or previous[0] is not program or previous[1] is not material:
                 # may use shared texture units: bound again on every change
                 uniforms = material_uniforms(material, frame.environment)
-                apply_material_uniforms(program, uniforms, self.textures, self.cube_textures)
+                apply_material_uniforms(program, uniforms, self.textures, self.cube_textures,
+                                        self.environment_maps)  # fmt: skip
                 previous = (program, material)
 
         # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
@@ -146,9 +153,12 @@ class LitSurfacePass:
         that many lights in the block, the frame's counts and casting records are compiled
         in (:attr:`LightStore.compiled_counts`), one program per set seen; a shadowed
         variant is compiled the first time a frame needs it. In a frame drawn with ``hdr``
-        (:meth:`draw`) the variants write unclamped colour (``HDR_OUTPUT``), for tone mapping.
+        (:meth:`draw`) the variants write unclamped colour (``HDR_OUTPUT``), for tone mapping;
+        in a frame with ``scene.environment`` a StandardMaterial's program is the variant lit
+        by it (:func:`~luciole.render.programs.with_scene_environment`).
         """
         hdr = self.hdr
+        spec = program_choice.with_scene_environment(spec, self.environment)
         counts = self.lights.compiled_counts
         key = (spec, self.lights.in_texture, shadows, counts, hdr)
         program = self._lit_programs.get(key)

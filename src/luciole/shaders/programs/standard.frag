@@ -8,6 +8,7 @@
 //   USE_OCCLUSION_MAP           red: ambient occlusion
 //   USE_EMISSIVE (_MAP)         emissive light added after lighting
 //   USE_ALPHA_CUTOFF            alpha below the cut-out threshold is discarded
+//   USE_ENVIRONMENT             image-based light from the material's or the scene's cube
 //   BLENDED                     opacity below 1: premultiplied output for "over" blending
 #define LIGHT_MATERIAL StandardSurface
 #include "surface_varyings_fs"
@@ -33,6 +34,9 @@
 #endif
 #ifdef USE_EMISSIVE
 #include "emission"
+#endif
+#ifdef USE_ENVIRONMENT
+#include "image_based_light"
 #endif
 #include "surface_output"
 
@@ -78,6 +82,10 @@ void main() {
     StandardSurface surface = standard_surface(base_color, metal_rough.x, metal_rough.y);
     LightSums sums = gather_lights(surface, surfel_position, surfel_normal, surfel_to_camera);
     vec3 color = standard_color(surface, sums, occlusion);
+#ifdef USE_ENVIRONMENT
+    color += image_based_light(surface, clamp(metal_rough.y, 0.0, 1.0), surfel_normal,
+                               surfel_to_camera, occlusion);
+#endif
 #ifdef USE_EMISSIVE
     color += emitted;
 #endif
