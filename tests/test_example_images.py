@@ -38,6 +38,7 @@ CASES = {
     "spring_net.py": 2.0,
     "bouncing_balls.py": 1.5,
     "fireflies.py": 6.0,
+    "pbr_spheres.py": 1.0,  # StandardMaterial, room environment, exposure -0.5
 }
 
 

@@ -92,7 +92,9 @@ def test_cli_renders_every_python_example_as_the_api_does(tmp_path, path):
     result = run_cli(CliRunner(), "render", path, "-o", out, "--size", "64x36", "--time", 0.5)
     assert result.exit_code == 0, flat(result.output)
     scene, camera = built(path)
-    expected = lc.render(scene, camera, 64, 36, time=0.5)
+    settings = lc.load_scene(path)  # the script's colorspace and tone mapping, if it sets them
+    expected = lc.render(scene, camera, 64, 36, time=0.5, colorspace=settings.colorspace,
+                         tone_mapping=settings.tone_mapping)  # fmt: skip
     assert np.array_equal(np.asarray(Image.open(out).convert("RGB")), expected)
 
 

@@ -111,3 +111,18 @@ def test_exposure_is_read_from_scene_files_and_animates(tmp_path):
     assert loaded.camera.exposure == -1.5
     lc.evaluate_scene(loaded.scene, 0.5)
     assert loaded.camera.exposure == pytest.approx(-0.5)
+
+
+def test_render_sections_and_scripts_choose_the_tone_mapping(tmp_path):
+    path = tmp_path / "toned.toml"
+    path.write_text('[render]\nsize = "8x8"\ntone_mapping = "agx"\n')
+    loaded = lc.load_scene(path)
+    assert loaded.tone_mapping == "agx"
+    bright = loaded.render()  # the grey default background, tone mapped by AgX
+    assert not np.array_equal(bright, loaded.render(tone_mapping=None))
+    path.write_text('[render]\ntone_mapping = "filmic"\n')
+    with pytest.raises(lc.SceneFileError, match="tone_mapping"):
+        lc.load_scene(path)
+    script = tmp_path / "toned.py"
+    script.write_text("import luciole as lc\nscene = lc.Scene()\ntone_mapping = 'neutral'\n")
+    assert lc.load_scene(script).tone_mapping == "neutral"

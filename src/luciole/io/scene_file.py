@@ -127,6 +127,8 @@ class LoadedScene:
         The file read (None for :func:`loads_scene` without a path).
     colorspace : {"linear", "srgb"}
         The output encoding of ``[render]``.
+    tone_mapping : {None, "aces", "agx", "neutral"}
+        The tone mapping of ``[render]`` (see :class:`luciole.Renderer`); None: the clamp.
     origins : dict
         Maps the ``[render]`` keys the file set (``"samples"``, ``"size"``) and the objects
         it built (by ``id``: textures...) to their key paths, so errors found only when
@@ -141,6 +143,7 @@ class LoadedScene:
     path: Path | None = None
     colorspace: str = "linear"
     origins: dict = field(default_factory=dict)
+    tone_mapping: str | None = None
 
     def __post_init__(self):
         # Ids by scene order, not by how many meshes this process made before: a scene file
@@ -161,11 +164,13 @@ class LoadedScene:
         return animation_duration(self.scene) or None
 
     def render(self, width=None, height=None, *, time=None, samples=None,
-               colorspace=None, outputs=None, device=None) -> np.ndarray:  # fmt: skip
+               colorspace=None, outputs=None, device=None,
+               tone_mapping=False) -> np.ndarray:  # fmt: skip
         """Render with :func:`luciole.render`; arguments left None come from the file.
 
         ``outputs`` returns a dict of arrays, as for :meth:`luciole.Renderer.render`;
-        ``device`` picks the EGL device (see :class:`luciole.Renderer`).
+        ``device`` picks the EGL device (see :class:`luciole.Renderer`); ``tone_mapping``
+        (default: the file's) may be None, ``"aces"``, ``"agx"`` or ``"neutral"``.
 
         Raises
         ------
@@ -181,7 +186,9 @@ class LoadedScene:
                                   height or self.height, time=time,
                                   samples=self.samples if samples is None else samples,
                                   colorspace=colorspace or self.colorspace,
-                                  outputs=outputs, device=device)  # fmt: skip
+                                  outputs=outputs, device=device,
+                                  tone_mapping=self.tone_mapping if tone_mapping is False
+                                  else tone_mapping)  # fmt: skip
         except LucioleError as exc:
             raise self.attribute(exc, from_file=from_file, time=time) from exc
 
@@ -321,7 +328,7 @@ def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene
         origins["size"] = ("render", "size" if render.size is not None else "width")
     return LoadedScene(scene, scene.camera, width, height, render.samples or 0,
                        Path(path) if path is not None else None, render.colorspace,
-                       origins)  # fmt: skip
+                       origins, render.tone_mapping)  # fmt: skip
 
 
 _NODE_ENTRY = TypeAdapter(schema.NodeEntry)

@@ -405,14 +405,16 @@ class SceneSpec(Spec):
 
 
 class RenderSpec(Spec):
-    """``[render]``: image size (``width``/``height`` or ``size = "WxH"``), MSAA samples and
-    the output colorspace (``"linear"``, the default, or ``"srgb"``)."""
+    """``[render]``: image size (``width``/``height`` or ``size = "WxH"``), MSAA samples,
+    the output colorspace (``"linear"``, the default, or ``"srgb"``) and the tone mapping
+    (``"aces"``, ``"agx"``, ``"neutral"``; none by default)."""
 
     width: integer(1) | None = None
     height: integer(1) | None = None
     size: Annotated[tuple[int, int], PlainValidator(parse_size)] | None = None
     samples: integer(0) | None = None
     colorspace: Literal["linear", "srgb"] = "linear"
+    tone_mapping: Literal["aces", "agx", "neutral"] | None = None
 
     @model_validator(mode="after")
     def _one_size_form(self):

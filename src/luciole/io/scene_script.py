@@ -76,7 +76,12 @@ def load_script(path: str | os.PathLike):
         raise SceneFileError(f"{name}: size: expected (width, height), got {size!r}") from exc
     samples = namespace.get("samples", 0)
     colorspace = namespace.get("colorspace", "linear")
-    return LoadedScene(scene, camera, width, height, samples, path, colorspace)
+    tone_mapping = namespace.get("tone_mapping")
+    if tone_mapping not in (None, "aces", "agx", "neutral"):
+        raise SceneFileError(f"{name}: tone_mapping: expected None, 'aces', 'agx' or "
+                             f"'neutral', got {tone_mapping!r}")  # fmt: skip
+    return LoadedScene(scene, camera, width, height, samples, path, colorspace,
+                       tone_mapping=tone_mapping)  # fmt: skip
 
 
 def _run(path: Path, call):
