@@ -127,3 +127,20 @@ def test_shadows_darken_the_direct_light_only(make_renderer):
     np.testing.assert_allclose(shadowed, round(0.2 * 0.8 * 255), atol=1)
     light.cast_shadow = False
     assert renderer.render(scene, camera)[24, 43, 0] > shadowed[0] + 60
+
+
+def test_data_outputs_and_outlines_treat_it_as_any_surface(make_renderer):
+    camera = lc.PerspectiveCamera(**CAMERA)
+    renderer = make_renderer(32, 32)
+    standard_scene = _scene(lc.StandardMaterial((0.3, 0.6, 0.9), 0.2, 0.5))
+    phong_scene = _scene(lc.PhongMaterial())
+    names = ("depth", "normal")
+    standard = renderer.render(standard_scene, camera, outputs=names)
+    phong = renderer.render(phong_scene, camera, outputs=names)
+    for name in names:
+        np.testing.assert_array_equal(standard[name], phong[name])
+    plain = renderer.render(standard_scene, camera)
+    standard_scene.children[0].outline = lc.Outline(width=2.0, color=(1.0, 0.0, 1.0))
+    outlined = renderer.render(standard_scene, camera)
+    magenta = (outlined[..., 0] > 200) & (outlined[..., 1] < 40) & (outlined[..., 2] > 200)
+    assert magenta.sum() > 20 and not ((plain[..., 0] > 200) & (plain[..., 1] < 40)).any()

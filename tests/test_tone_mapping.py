@@ -126,3 +126,26 @@ def test_render_sections_and_scripts_choose_the_tone_mapping(tmp_path):
     script = tmp_path / "toned.py"
     script.write_text("import luciole as lc\nscene = lc.Scene()\ntone_mapping = 'neutral'\n")
     assert lc.load_scene(script).tone_mapping == "neutral"
+
+
+def test_fog_runs_on_the_unclamped_image_before_tone_mapping(make_renderer):
+    from luciole.gl.passes.present import read_texture
+    from luciole.reference.fog import fog_image
+
+    scene = lc.Scene(background=(0.1, 0.2, 0.6))
+    floor = lc.StandardMaterial((0.9, 0.8, 0.7), 0.0, 0.8)
+    scene.add(lc.Mesh(lc.geometry.plane(60, 60), floor, translation=(0, -1, 0)))
+    scene.add(lc.Mesh(lc.geometry.sphere(1.0), lc.StandardMaterial((1, 0.6, 0.2), 1.0, 0.3)))
+    scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.5), ambient=0.5, diffuse=4.0))
+    camera = lc.PerspectiveCamera(position=(0, 1, 6), target=(0, 0, -5), near=0.5, far=60.0)
+    renderer = make_renderer(64, 48, tone_mapping="neutral")
+    renderer.render(scene, camera)
+    hdr = read_texture(renderer.target.color)[..., :3].astype(np.float64)  # GL order
+    assert hdr.max() > 2.0  # light above 1 reaches the fog pass
+    scene.fog = lc.Fog("exp", color=(0.6, 0.6, 0.7), density=0.12)
+    image = renderer.render(scene, camera)
+    depth = read_texture(renderer.target.depth)
+    fogged = fog_image(hdr, depth, scene.fog, camera.near, camera.far,
+                       renderer.last_frame.projection)  # fmt: skip
+    expected = np.round(tone_map(fogged, "neutral") * 255.0)[::-1]
+    assert np.abs(image.astype(float) - expected).max() <= 2  # half floats in between
