@@ -124,6 +124,10 @@ TOLERANCE_FOR = {
     # (test_the_page_evaluates_the_emitters_closed_form_as_luciole_does)
     "particles_fountain.py": {"tolerance": 8, "fraction": 0.98, "mean": 1.5},
 }
+NOT_IN_THE_PAGE["pbr_spheres.py"] = (
+    "the page does not draw StandardMaterial, image-based light or tone mapping yet "
+    "(issue 21, item 4)"
+)
 EXAMPLE_FRAMES = [
     pytest.param(
         path.name,
