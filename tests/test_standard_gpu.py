@@ -66,9 +66,9 @@ def test_a_white_rough_dielectric_looks_like_white_phong_diffuse(make_renderer):
 
 def test_maps_opacity_and_cutoff_match_the_reference(make_renderer):
     base = lc.Texture(random_image(8, 8, 4, seed=1), filter="nearest", colorspace="srgb")
-    packed = lc.Texture(random_image(8, 8, 3, seed=2), filter="nearest")
-    occlusion = lc.Texture(random_image(8, 8, 3, seed=3), filter="nearest")
-    emissive = lc.Texture(random_image(8, 8, 3, seed=4), filter="nearest")
+    packed = lc.Texture(random_image(8, 8, 3, seed=2), filter="nearest", colorspace="linear")
+    occlusion = lc.Texture(random_image(8, 8, 3, seed=3), filter="nearest", colorspace="linear")
+    emissive = lc.Texture(random_image(8, 8, 3, seed=4), filter="nearest", colorspace="linear")
     material = lc.StandardMaterial((0.9, 0.8, 0.7), 0.8, 0.7, base_color_map=base,
                                    metallic_roughness_map=packed, occlusion_map=occlusion,
                                    occlusion_strength=0.7, emissive=(0.2, 0.1, 0.0),

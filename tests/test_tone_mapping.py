@@ -50,7 +50,7 @@ def test_none_is_the_clamp_and_exposure_is_in_stops():
 def _emissive_scene(scale=8.0, size=16):
     """A plane whose emitted light is ``scale`` times a random linear texel, one per pixel."""
     texels = np.random.default_rng(7).integers(0, 256, (size, size, 3), dtype=np.uint8)
-    texture = lc.Texture(texels, filter="nearest")
+    texture = lc.Texture(texels, filter="nearest", colorspace="linear")
     black = (0.0, 0.0, 0.0)
     material = lc.PhongMaterial(black, black, black, emissive=scale, emissive_map=texture)
     scene = lc.Scene(background=black)
