@@ -17,7 +17,9 @@ counts compiled in, back faces of closed meshes culled, front to back. Each rend
 a process of its own (its own context; this script with ``--worker``), the processes take
 turns in blocks of frames (``bench_render.alternate``); ``--in-process`` runs both on one
 context instead. Median ms per frame; ratio = luciole / hand-written (target <= 1.05);
-diff = the largest 8-bit channel difference between the two images.
+diff = the largest 8-bit channel difference between the two images. ``--cpu`` times each
+frame by its process's CPU time (every thread: llvmpipe rasterizes in the calling process)
+instead of the wall clock, which a loaded machine disturbs far less.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import argparse
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import bench_scenes
@@ -64,8 +67,9 @@ def make_renderer(name: str, scene_name: str, ctx=None):
 class Worker:
     """One renderer in a process of its own: ``time_frames(n)`` and ``image()``."""
 
-    def __init__(self, name: str, scene_name: str):
+    def __init__(self, name: str, scene_name: str, cpu: bool = False):
         command = [sys.executable, __file__, "--worker", name, scene_name]
+        command += ["--cpu"] if cpu else []
         self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                         text=True)  # fmt: skip
         self._ask("ping")
@@ -89,9 +93,20 @@ class Worker:
         self.process.wait(timeout=60)
 
 
-def serve(name: str, scene_name: str) -> None:
+def cpu_frames(render, frames: int) -> list[float]:
+    """CPU milliseconds of this process (all its threads) for each of ``frames`` frames."""
+    times = []
+    for _ in range(frames):
+        start = time.process_time()
+        render()
+        times.append((time.process_time() - start) * 1000.0)
+    return times
+
+
+def serve(name: str, scene_name: str, cpu: bool = False) -> None:
     from peers import time_frames
 
+    timer = cpu_frames if cpu else time_frames
     render = make_renderer(name, scene_name)
     for request in sys.stdin:
         request = request.strip()
@@ -103,7 +118,7 @@ def serve(name: str, scene_name: str) -> None:
             np.save(path, render())
             answer = str(path)
         else:
-            answer = time_frames(render, int(request))
+            answer = timer(render, int(request))
         print(json.dumps(answer), flush=True)
 
 
@@ -112,22 +127,27 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="fewer frames (a smoke run)")
     parser.add_argument("--only", help="only the rows whose name contains this")
     parser.add_argument("--in-process", action="store_true", help="one process, one context")
+    parser.add_argument("--cpu", action="store_true", help="process CPU time, not wall time")
     parser.add_argument("--worker", nargs=2, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.worker:
-        serve(*args.worker)
+        serve(*args.worker, cpu=args.cpu)
         return 0
+    if args.cpu and args.in_process:
+        parser.error("--cpu times each renderer's own process: not with --in-process")
     budget_s, rounds = (0.4, 3) if args.quick else (1.0, 7)
     ctx = create_context() if args.in_process else None
     info = lc.Renderer(8, 8, ctx=ctx or create_context()).info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | "
-          f"{'one process' if ctx else 'a process per renderer'}")  # fmt: skip
+          f"{'one process' if ctx else 'a process per renderer'} | "
+          f"{'CPU' if args.cpu else 'wall'} time")  # fmt: skip
     print(f"{'case':<30}{'size':>10}{'luciole':>10}{'hand':>10}{'ratio':>7}{'±':>6}{'diff':>6}")
     for scene_name in SCENES:
         if args.only and args.only not in scene_name:
             continue
         if ctx is None:
-            renderers = {name: Worker(name, scene_name) for name in ("luciole", "hand-written")}
+            renderers = {name: Worker(name, scene_name, args.cpu)
+                         for name in ("luciole", "hand-written")}  # fmt: skip
         else:
             renderers = {name: make_renderer(name, scene_name, ctx)
                          for name in ("luciole", "hand-written")}  # fmt: skip
