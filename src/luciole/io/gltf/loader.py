@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from luciole.animation import evaluate_scene
 from luciole.errors import ValidationError
 from luciole.io.gltf import animations as gltf_animations
 from luciole.io.gltf.cameras import build_camera, framing_camera, headlight
@@ -19,6 +20,7 @@ from luciole.io.gltf.meshes import read_mesh
 from luciole.lights import Light
 from luciole.materials import PhongMaterial
 from luciole.scene import Camera, Mesh, Node, Scene
+from luciole.scene.framing import animation_samples, fit_camera, scene_corners
 
 #: three.js's glTF viewer background, #191919, as linear RGB
 BACKGROUND = (0.0097, 0.0097, 0.0097)
@@ -271,8 +273,7 @@ class _Builder:
         if which is None and self.cameras:
             which = 0
         if which is None or which == "default":
-            center, size = _bounds(root)
-            return framing_camera(center, size), None
+            return _default_camera(root), None
         if isinstance(which, str):
             named = [c for c in self.cameras if which in (c.name, self._camera_names.get(id(c)))]
             if not named:
@@ -312,22 +313,36 @@ def _place(doc: Document, obj: Node, spec, where: str) -> None:
         raise doc.error(f"{where}.{key}", str(exc)) from None
 
 
-def _bounds(root: Scene) -> tuple[np.ndarray, float]:
-    """Centre and diagonal of the axis-aligned box around every mesh, as placed now."""
-    corners, boxes = [], {}
-    for mesh in root.meshes():
-        geometry = mesh.geometry
-        if id(geometry) not in boxes:  # meshes share geometries: each box once
-            low, high = geometry.bounds
-            boxes[id(geometry)] = np.array([[x, y, z, 1.0] for x in (low[0], high[0])
-                                            for y in (low[1], high[1])
-                                            for z in (low[2], high[2])])  # fmt: skip
-        corners.append((boxes[id(geometry)] @ mesh.geometry_world_matrix.T)[:, :3])
-    if not corners:
-        return np.zeros(3), 2.0
-    points = np.concatenate(corners)
+def _default_camera(root: Scene) -> Camera:
+    """three.js's viewer camera for the box around every mesh over the whole animation
+    (:func:`luciole.scene.framing.scene_corners` at the times
+    :func:`~luciole.scene.framing.animation_samples` spreads over it, as ``lc.show``
+    frames). For an animated file, where that placement leaves part of the animated extent
+    outside the default image, the camera backs off along the same direction until all of
+    it is in view (:func:`~luciole.scene.framing.fit_camera`); a still file keeps three.js's
+    placement exactly (which may crop a corner). The scene is left at time 0."""
+    times = animation_samples(root)
+    points = scene_corners(root, times)
+    if times is not None:
+        evaluate_scene(root, 0.0)
+    if not len(points):
+        return framing_camera(np.zeros(3), 2.0)
     low, high = points.min(axis=0), points.max(axis=0)
-    return (low + high) / 2.0, float(np.linalg.norm(high - low))
+    center, size = (low + high) / 2.0, float(np.linalg.norm(high - low))
+    camera = framing_camera(center, size)
+    if times is None:
+        return camera
+    aspect = DEFAULT_WIDTH / DEFAULT_HEIGHT
+    clip = (
+        np.column_stack([points, np.ones(len(points))])
+        @ (camera.projection_matrix(aspect) @ camera.view_matrix).T
+    )
+    inside = np.all(clip[:, 3] > 0) and np.all(np.abs(clip[:, :3]) <= clip[:, 3:])
+    if not inside:
+        direction = camera.world_position - center
+        fit_camera(camera, points, aspect, direction=direction)
+        camera.set_clip(min(camera.near, size / 100.0), max(camera.far, size * 100.0))
+    return camera
 
 
 __all__ = ["GltfScene", "PhongMaterial", "load_gltf"]
