@@ -75,7 +75,14 @@ class GltfBuilder:
         tangents=None,
         material=None,
         name=None,
+        colors=None,
+        joints=None,
+        weights=None,
+        targets=None,
+        weights_default=None,
     ) -> int:
+        """A mesh of one primitive; ``joints`` are written as unsigned shorts, ``targets``
+        is a list of ``{"POSITION": deltas, "NORMAL": deltas}`` (either may be left out)."""
         attributes = g.Attributes(POSITION=self.accessor(positions))
         if normals is not None:
             attributes.NORMAL = self.accessor(normals)
@@ -83,10 +90,22 @@ class GltfBuilder:
             attributes.TEXCOORD_0 = self.accessor(uvs)
         if tangents is not None:
             attributes.TANGENT = self.accessor(tangents)
+        if colors is not None:
+            attributes.COLOR_0 = self.accessor(colors)
+        if joints is not None:
+            attributes.JOINTS_0 = self.accessor(joints, USHORT)
+        if weights is not None:
+            attributes.WEIGHTS_0 = self.accessor(weights)
         primitive = g.Primitive(attributes=attributes, material=material)
         if indices is not None:
             primitive.indices = self.accessor(np.asarray(indices).reshape(-1), USHORT)
-        self.gltf.meshes.append(g.Mesh(primitives=[primitive], name=name))
+        if targets:
+            primitive.targets = [
+                {key: self.accessor(np.asarray(value, np.float32)) for key, value in t.items()}
+                for t in targets
+            ]
+        self.gltf.meshes.append(g.Mesh(primitives=[primitive], name=name,
+                                       weights=weights_default))  # fmt: skip
         return len(self.gltf.meshes) - 1
 
     def node(self, root=True, **fields) -> int:
@@ -95,6 +114,16 @@ class GltfBuilder:
         if root:
             self.gltf.scenes[0].nodes.append(index)
         return index
+
+    def skin(self, joints, inverse_bind_matrices=None, name=None) -> int:
+        """A skin of the ``joints`` node indices; matrices (J, 4, 4) row-major here, stored
+        column by column as glTF asks."""
+        skin = g.Skin(joints=list(joints), name=name)
+        if inverse_bind_matrices is not None:
+            columns = np.asarray(inverse_bind_matrices, np.float32).transpose(0, 2, 1)
+            skin.inverseBindMatrices = self.accessor(columns.reshape(-1, 16))
+        self.gltf.skins.append(skin)
+        return len(self.gltf.skins) - 1
 
     def image(self, pixels) -> int:
         """A PNG image stored in the buffer."""

@@ -356,11 +356,11 @@ def test_unsupported_parts_warn_and_load(tmp_path):
     builder = GltfBuilder()
     positions, normals, indices = cube()
     mesh = builder.mesh(positions, indices, normals)
-    builder.gltf.meshes[mesh].primitives[0].attributes.COLOR_0 = builder.accessor(
-        np.ones((len(positions), 4), np.float32)
-    )
-    builder.node(mesh=mesh, skin=None)
-    with pytest.warns(GltfWarning, match=r"w\.glb: meshes\[0\]\.primitives\[0\]: vertex colours"):
+    builder.node(mesh=mesh)
+    joint = builder.node(name="joint")
+    builder.skin([joint])
+    builder.node(name="no mesh", skin=0)
+    with pytest.warns(GltfWarning, match=r"w\.glb: nodes\[2\]\.skin: a skin on a node without"):
         model = lc.load_gltf(builder.save_glb(tmp_path / "w.glb"))
     assert model.nodes[0].geometry.vertex_count == 24
 

@@ -198,7 +198,25 @@ def _cube_scene():
     return scene, lc.PerspectiveCamera(position=(0.5, 1, 4), target=(0, 0, 0))
 
 
-@pytest.mark.parametrize("build", [_surfaces_scene, _cube_scene], ids=["maps", "cubes"])
+def _vertex_colors_scene():
+    """Vertex colours (Geometry.colors) on a Phong sphere and a toon box, and a plain sphere
+    sharing the Phong material (it keeps the material's own program)."""
+    scene = lc.Scene(background=(0.1, 0.1, 0.12))
+    sphere = lc.geometry.sphere(0.9)
+    sphere.colors = 0.5 + 0.5 * sphere.normals  # a colour per direction, alpha 1
+    plain = lc.PhongMaterial(diffuse=(0.9, 0.9, 0.9), specular=0.4, shininess=30.0)
+    scene.add(lc.Mesh(sphere, plain, translation=(-1.1, 0, 0)))
+    scene.add(lc.Mesh(lc.geometry.sphere(0.5), plain, translation=(0, 1.2, -1)))
+    box = lc.geometry.box(1, 1, 1)
+    box.colors = np.clip(box.positions + 0.5, 0.0, 1.0)
+    scene.add(lc.Mesh(box, lc.ToonMaterial(color=(1, 1, 1)), translation=(1.1, 0, 0)))
+    scene.add(lc.PointLight(position=(-1, 2, 2), linear=0.2))
+    scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.4), diffuse=0.4))
+    return scene, lc.PerspectiveCamera(position=(0, 1, 4.5), target=(0, 0, 0))
+
+
+@pytest.mark.parametrize("build", [_surfaces_scene, _cube_scene, _vertex_colors_scene],
+                         ids=["maps", "cubes", "vertex_colors"])  # fmt: skip
 def test_surfaces_match_luciole_render(browser, tmp_path, build):
     """Issue 10's surfaces, which the page knows nothing about by name: the desktop's
     programs and binders, and cube maps as the desktop stores them."""

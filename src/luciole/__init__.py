@@ -45,6 +45,7 @@ from luciole.scene import (
     PerspectiveCamera,
     Points,
     Scene,
+    Skin,
     Sprite,
     Transform,
 )
@@ -90,6 +91,7 @@ __all__ = [
     "Renderer",
     "ResourceError",
     "Scene",
+    "Skin",
     "SceneView",
     "SceneFileError",
     "ShaderError",

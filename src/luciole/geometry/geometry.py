@@ -78,6 +78,20 @@ class Geometry:
         ``(T, B = w * cross(N, T), N)`` that tangent-space normal maps are read in: given
         (glTF's ``TANGENT``), or computed on first use from positions, normals and uvs
         (:func:`luciole.geometry.tangents.vertex_tangents`, MikkTSpace on the usual meshes).
+    colors : (N, 4) float32 or None
+        Linear RGBA vertex colours (glTF's ``COLOR_0``, a PLY or OBJ file's vertex colours,
+        or given as (N, 3) RGB with alpha 1), interpolated over each triangle. Every material
+        multiplies its base colour by them: Phong's ``Ka`` and ``Kd`` (not ``Ks``), toon's
+        colour and ambient, the cartoon texture's colour, ``C = C_material * c_vertex``, and
+        the fragment's alpha by ``a_vertex`` (it matters where the material blends or cuts
+        out). None (default): no colour attribute at all, the material's colour alone.
+    joints, weights : (N, 4) uint16 and float32, or None
+        The skin joints each vertex follows and their weights (glTF's ``JOINTS_0`` /
+        ``WEIGHTS_0``), used by a :class:`~luciole.scene.Mesh` with a
+        :class:`~luciole.scene.skin.Skin`; given together.
+    morph_positions, morph_normals : (K, N, 3) float32, or None
+        Morph targets: per-target position and normal deltas, blended by the mesh's
+        ``morph_weights`` (``morph_normals`` may be None: the normals stay).
 
     ``version`` grows whenever the arrays are replaced, so the renderer uploads a geometry
     again only after it changed. The arrays are read-only (:class:`FrozenArray`): assign a
@@ -91,20 +105,28 @@ class Geometry:
     """
 
     def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None,
-                 closed: bool | None = None, tangents=None):  # fmt: skip
+                 closed: bool | None = None, tangents=None, colors=None, joints=None,
+                 weights=None, morph_positions=None, morph_normals=None):  # fmt: skip
         self.name = name
         self.id = next(_ids)
         self.version = 0
-        self.set_arrays(positions, normals, uvs, indices, closed=closed, tangents=tangents)
+        self.set_arrays(positions, normals, uvs, indices, closed=closed, tangents=tangents,
+                        colors=colors, joints=joints, weights=weights,
+                        morph_positions=morph_positions, morph_normals=morph_normals)  # fmt: skip
 
     def set_arrays(self, positions, normals=None, uvs=None, indices=None, *,
-                   closed: bool | None = None, tangents=None) -> None:  # fmt: skip
+                   closed: bool | None = None, tangents=None, colors=None, joints=None,
+                   weights=None, morph_positions=None,
+                   morph_normals=None) -> None:  # fmt: skip
         """Replace the arrays (validated); missing normals are computed, missing uvs are 0.
 
         ``closed`` as for the constructor (``None``: detected again from the new arrays).
         ``tangents``: (N, 4) ``(Tx, Ty, Tz, w)`` as a file stores them (glTF ``TANGENT``;
         ``w`` is taken as its sign, 0 as +1) or (N, 3) with ``w = 1``; ``None`` (default)
-        computes them from the uvs on first use.
+        computes them from the uvs on first use. ``colors``: (N, 3) or (N, 4) linear vertex
+        colours, finite and >= 0 (see the class docstring); ``None`` (default): none.
+        ``joints`` and ``weights`` (skinning, given together) and ``morph_positions`` /
+        ``morph_normals`` (morph targets): see the class docstring.
         """
         positions = _array(positions, np.float32, 3, "positions")
         n = len(positions)
@@ -125,6 +147,8 @@ class Geometry:
         if tangents is not None:
             tangents = _frozen(_tangent_array(tangents, n), "tangents")
         self._given_tangents = tangents
+        self._colors = None if colors is None else _frozen(_color_array(colors, n), "colors")
+        self._set_deformation(n, joints, weights, morph_positions, morph_normals)
         self._computed_normals = normals_given is None
         self._positions, self._normals = (
             _frozen(positions, "positions"),
@@ -198,6 +222,80 @@ class Geometry:
         return self._given_tangents is not None
 
     @property
+    def colors(self) -> FrozenArray | None:
+        """(N, 4) float32 linear RGBA vertex colours, or None (see the class docstring).
+
+        Assign (N, 3) or (N, 4) values to set them (validated, uploaded again), None to
+        remove them.
+        """
+        return self._colors
+
+    @colors.setter
+    def colors(self, value) -> None:
+        self._replace(colors=value)
+
+    @property
+    def has_colors(self) -> bool:
+        """Whether the geometry has vertex colours (the renderer then reads ``a_color``)."""
+        return self._colors is not None
+
+    def _set_deformation(self, n, joints, weights, morph_positions, morph_normals) -> None:
+        from luciole.geometry import deformation as d
+
+        if (joints is None) != (weights is None):
+            raise ValidationError("joints and weights: give both (a skinned geometry) or neither")
+        self._joints = None if joints is None else _frozen(d.joint_array(joints, n), "joints")
+        self._weights = None if weights is None else _frozen(d.weight_array(weights, n), "weights")
+        if morph_positions is None and morph_normals is not None:
+            raise ValidationError("morph_normals: given without morph_positions")
+        self._morph_positions = (
+            None
+            if morph_positions is None
+            else _frozen(d.morph_array(morph_positions, n, "morph_positions"), "morph_positions")
+        )
+        self._morph_normals = None
+        if morph_normals is not None:
+            normals = d.morph_array(morph_normals, n, "morph_normals")
+            if len(normals) != len(self._morph_positions):
+                raise ValidationError(
+                    f"morph_normals: {len(normals)} targets, morph_positions has "
+                    f"{len(self._morph_positions)}"
+                )
+            self._morph_normals = _frozen(normals, "morph_normals")
+
+    @property
+    def joints(self) -> FrozenArray | None:
+        """(N, 4) uint16 skin joint indices per vertex, or None (see the class docstring)."""
+        return self._joints
+
+    @property
+    def weights(self) -> FrozenArray | None:
+        """(N, 4) float32 skin weights per vertex, or None (see the class docstring)."""
+        return self._weights
+
+    def set_skin_weights(self, joints, weights) -> None:
+        """Replace (or with ``None, None`` remove) the skin joints and weights together."""
+        self._replace(joints=joints, weights=weights)
+
+    @property
+    def morph_positions(self) -> FrozenArray | None:
+        """(K, N, 3) float32 morph-target position deltas, or None."""
+        return self._morph_positions
+
+    @property
+    def morph_normals(self) -> FrozenArray | None:
+        """(K, N, 3) float32 morph-target normal deltas, or None."""
+        return self._morph_normals
+
+    @property
+    def morph_target_count(self) -> int:
+        return 0 if self._morph_positions is None else len(self._morph_positions)
+
+    def set_morph_targets(self, positions, normals=None) -> None:
+        """Replace (or with ``None`` remove) the morph targets' deltas."""
+        self._replace(morph_positions=positions, morph_normals=normals)
+
+    @property
     def indices(self) -> FrozenArray:
         """(M, 3) uint32 counter-clockwise triangles (read-only; assign a new array)."""
         return self._indices
@@ -221,6 +319,11 @@ class Geometry:
             new.get("indices", self._indices),
             closed=None if geometry_changed else self._closed,
             tangents=new.get("tangents", self._given_tangents if same_count else None),
+            colors=new.get("colors", self._colors if same_count else None),
+            **{
+                key: new.get(key, getattr(self, "_" + key) if same_count else None)
+                for key in ("joints", "weights", "morph_positions", "morph_normals")
+            },
         )
 
     @property
@@ -308,6 +411,22 @@ def _tangent_array(value, rows: int) -> np.ndarray:
         raise ValidationError(f"tangents: row {bad} is a zero vector; expected a direction")
     w = array[:, 3] if array.shape[1] == 4 else np.ones(rows)
     return np.column_stack([xyz / length[:, None], np.where(w < 0, -1.0, 1.0)]).astype(np.float32)
+
+
+def _color_array(value, rows: int) -> np.ndarray:
+    """(rows, 4) float32 RGBA: RGB given alpha 1; negative values refused."""
+    array = np.asarray(value, dtype=np.float64) if not isinstance(value, np.ndarray) else value
+    columns = array.shape[-1] if array.ndim == 2 and array.shape[-1] in (3, 4) else 4
+    array = _array(array, np.float32, columns, "colors", rows=rows)
+    if array.size and float(array.min()) < 0.0:
+        bad = int(np.flatnonzero((array < 0).any(axis=1))[0])
+        raise ValidationError(
+            f"colors: row {bad} is {tuple(array[bad].tolist())}; expected values >= 0 "
+            "(linear RGB or RGBA)"
+        )
+    if columns == 3:
+        array = np.column_stack([array, np.ones(rows, np.float32)])
+    return np.ascontiguousarray(array, np.float32)
 
 
 def vertex_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ class _Shape:
     normals: np.ndarray  # (N, 3) float64, unit
     uvs: np.ndarray | None  # (N, 2) or None when the file has none
     indices: np.ndarray  # (M, 3) int64, counter-clockwise
+    colors: np.ndarray | None = None  # (N, 4) RGBA in [0, 1], or None when the file has none
 
 
 def load(path: str | os.PathLike) -> Geometry:
@@ -53,6 +54,10 @@ def load(path: str | os.PathLike) -> Geometry:
         winding so front faces stay counter-clockwise). Normals come from the file when it has
         them, otherwise they are smooth (area-weighted over vertices at the same position).
         Texture coordinates come from the file (``v = 0`` at the bottom), else they are 0.
+        Vertex colours (a PLY file's, an OBJ file's ``v x y z r g b``, glTF's ``COLOR_0``,
+        as trimesh reads them: 8 bits a channel) become :attr:`Geometry.colors`, the 8-bit
+        values divided by 255 and used as stored (like a texture's default ``"linear"``
+        colorspace); shapes without colours are white where others have them.
         The geometry is named after the file's stem.
 
     Raises
@@ -73,6 +78,8 @@ def load(path: str | os.PathLike) -> Geometry:
         offset += len(shape.positions)
     has_uvs = any(shape.uvs is not None for shape in shapes)
     uvs = [_uvs_or_zeros(shape) for shape in shapes] if has_uvs else None
+    has_colors = any(shape.colors is not None for shape in shapes)
+    colors = [_colors_or_white(shape) for shape in shapes] if has_colors else None
     return _geometry(
         path,
         np.concatenate([shape.positions for shape in shapes]),
@@ -80,6 +87,7 @@ def load(path: str | os.PathLike) -> Geometry:
         None if uvs is None else np.concatenate(uvs),
         np.concatenate(indices),
         path.stem,
+        None if colors is None else np.concatenate(colors),
     )
 
 
@@ -106,7 +114,13 @@ def load_all(path: str | os.PathLike) -> dict[str, Geometry]:
     path, shapes = _read(path)
     return {
         shape.name: _geometry(
-            path, shape.positions, shape.normals, shape.uvs, shape.indices, shape.name
+            path,
+            shape.positions,
+            shape.normals,
+            shape.uvs,
+            shape.indices,
+            shape.name,
+            shape.colors,
         )
         for shape in shapes
     }
@@ -238,9 +252,23 @@ def _shapes(scene, trimesh):
                 normals = normals @ np.linalg.inv(linear)  # inverse transpose, row vectors
             if np.linalg.det(linear) < 0:
                 indices = indices[:, [0, 2, 1]]
-        yield _Shape(
-            str(node), positions, _complete_normals(positions, indices, normals), uvs, indices
-        )
+        normals = _complete_normals(positions, indices, normals)
+        yield _Shape(str(node), positions, normals, uvs, indices, _vertex_colors(mesh))
+
+
+def _vertex_colors(mesh) -> np.ndarray | None:
+    """The file's per-vertex colours as (N, 4) floats in [0, 1], or None.
+
+    Only colour visuals of kind ``"vertex"`` hold colours the file gave; asking another
+    visual for ``vertex_colors`` makes trimesh invent a uniform grey.
+    """
+    visual = mesh.visual
+    if getattr(visual, "kind", None) != "vertex":
+        return None
+    colors = np.asarray(visual.vertex_colors)
+    if colors.shape != (len(mesh.vertices), 4):
+        return None
+    return colors.astype(np.float64) / 255.0
 
 
 def _file_normals(mesh) -> np.ndarray | None:
@@ -270,8 +298,12 @@ def _uvs_or_zeros(shape: _Shape) -> np.ndarray:
     return shape.uvs if shape.uvs is not None else np.zeros((len(shape.positions), 2))
 
 
-def _geometry(path: Path, positions, normals, uvs, indices, name: str) -> Geometry:
+def _colors_or_white(shape: _Shape) -> np.ndarray:
+    return shape.colors if shape.colors is not None else np.ones((len(shape.positions), 4))
+
+
+def _geometry(path: Path, positions, normals, uvs, indices, name: str, colors=None) -> Geometry:
     try:
-        return Geometry(positions, normals, uvs, indices, name=name)
+        return Geometry(positions, normals, uvs, indices, name=name, colors=colors)
     except ValidationError as exc:
         raise ResourceError(f"{path}: invalid mesh data ({exc})") from exc

@@ -16,6 +16,10 @@ from luciole.render.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 
 #: the per-vertex ``(T, w)`` attribute of normal-mapped programs (Geometry.tangents)
 TANGENT_ATTRIBUTE = "a_tangent"
+#: the per-vertex RGBA of programs drawing vertex colours (Geometry.colors)
+COLOR_ATTRIBUTE = "a_color"
+#: the skin joints and weights of skinned programs (Geometry.joints, Geometry.weights)
+JOINTS_ATTRIBUTE, WEIGHTS_ATTRIBUTE = "a_joints", "a_weights"
 
 
 class VertexData(Protocol):
@@ -37,6 +41,8 @@ class GpuGeometry:
     owner: weakref.ref
     vaos: dict[tuple[int, int], moderngl.VertexArray] = field(default_factory=dict)
     tangents: moderngl.Buffer | None = None  # uploaded when a normal-mapped program needs it
+    colors: moderngl.Buffer | None = None  # uploaded when a vertex-colour program needs it
+    skin: moderngl.Buffer | None = None  # joints (as floats) and weights, 8 floats a vertex
 
     def forget_programs(self) -> None:
         for vao in self.vaos.values():
@@ -47,8 +53,9 @@ class GpuGeometry:
         self.forget_programs()
         self.vbo.release()
         self.ibo.release()
-        if self.tangents is not None:
-            self.tangents.release()
+        for extra in (self.tangents, self.colors, self.skin):
+            if extra is not None:
+                extra.release()
 
 
 class GeometryCache(OwnedEntries):
@@ -116,6 +123,19 @@ class GeometryCache(OwnedEntries):
                     entry.tangents = self.ctx.buffer(tangents.tobytes())
                     self.uploads += 1
                 content.append((entry.tangents, "4f", TANGENT_ATTRIBUTE))
+            if COLOR_ATTRIBUTE in program and geometry.colors is not None:
+                # Likewise the colours: only programs compiled for them read a_color.
+                if entry.colors is None:
+                    colors = np.ascontiguousarray(geometry.colors, np.float32)
+                    entry.colors = self.ctx.buffer(colors.tobytes())
+                    self.uploads += 1
+                content.append((entry.colors, "4f", COLOR_ATTRIBUTE))
+            if JOINTS_ATTRIBUTE in program and geometry.joints is not None:
+                if entry.skin is None:
+                    skin = np.hstack([geometry.joints, geometry.weights]).astype(np.float32)
+                    entry.skin = self.ctx.buffer(skin.tobytes())
+                    self.uploads += 1
+                content.append((entry.skin, "4f 4f", JOINTS_ATTRIBUTE, WEIGHTS_ATTRIBUTE))
             if instances is not None:
                 content.append((instances[0], INSTANCE_FORMAT, *INSTANCE_ATTRIBUTES))
             vao = entry.vaos[key] = self.ctx.vertex_array(

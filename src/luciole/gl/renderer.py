@@ -152,7 +152,8 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
-        self.shadows = ShadowMaps(self.ctx, self.programs, self.geometries)
+        self.shadows = ShadowMaps(self.ctx, self.programs, self.geometries,
+                                  self.surfaces.deformation)  # fmt: skip
         self.clustering = clustering
         self.lit_pass = LitSurfacePass(self.ctx, self.programs, self.surfaces, self.lights,
                                        self.shadows, self.skybox, self.textures,

@@ -2,6 +2,9 @@
 
 Every pass that draws the scene's surfaces (the lit pass, debug targets, the screen-outline
 buffers) goes through :class:`SurfaceDraws`, so they rasterize exactly the same fragments.
+A batch of a skinned or morphed mesh (``batch.deformed``) gets its joint matrices and morph
+weights bound here, for whichever program draws it (compiled with the mesh's
+:func:`~luciole.render.surface_variants.deformation_defines`).
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from collections.abc import Callable
 
 import moderngl
 
+from luciole.gl.deformation import DeformationTextures
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.instances import InstanceBuffers
 from luciole.render.batching import DrawBatch
@@ -22,6 +26,7 @@ class SurfaceDraws:
         self.ctx = ctx
         self.geometries = geometries
         self.instances = InstanceBuffers(ctx, on_release=geometries.forget_instances)
+        self.deformation = DeformationTextures(ctx)
 
     def draw(
         self,
@@ -41,6 +46,8 @@ class SurfaceDraws:
             program = program_for(batch)
             if before is not None:
                 before(program, batch)
+            if batch.deformed is not None:
+                self.deformation.bind(program, batch.deformed)
             if batch.cull != culling:
                 if batch.cull is None:
                     ctx.disable(moderngl.CULL_FACE)
@@ -63,7 +70,9 @@ class SurfaceDraws:
         """Free what the last frames no longer use."""
         self.instances.end_frame()
         self.geometries.collect_garbage()
+        self.deformation.collect_garbage()
 
     def release(self) -> None:
         self.instances.release()
         self.geometries.release()
+        self.deformation.release()

@@ -223,7 +223,15 @@ def shade_toon_surface(
 
 # -- any material ---------------------------------------------------------------------------
 def shade_material_surface(
-    material, lights, position, normal, camera_position, uv, visibility=None, environment=None
+    material,
+    lights,
+    position,
+    normal,
+    camera_position,
+    uv,
+    visibility=None,
+    environment=None,
+    vertex_color=None,
 ):
     """Colour (clamped, linear) and kept mask of points of any luciole surface material.
 
@@ -232,6 +240,8 @@ def shade_material_surface(
     light, the fraction of it reaching each point (see
     :func:`~luciole.reference.phong.shade_surface`); ``None`` lights every point fully.
     ``environment``: the scene's cube (for Phong materials that reflect and have none).
+    ``vertex_color`` (..., 4): the points' interpolated vertex colours (RGBA), multiplying
+    the base colour of every kind (:mod:`luciole.reference.vertex_colors`).
     """
     from luciole.materials import PhongMaterial
     from luciole.materials_standard import StandardMaterial
@@ -249,6 +259,9 @@ def shade_material_surface(
     if texel is not None:
         kept = kept_by_cutoff(texel, material.alpha_cutoff)
     args = (lights, material, position, normal, camera_position)
+    if vertex_color is not None and isinstance(material, (CartoonTextureMaterial, ToonMaterial)):
+        base = np.ones(np.shape(position)[:-1] + (4,)) if texel is None else texel
+        texel = base * np.asarray(vertex_color, np.float64)  # the base colour times c
     if isinstance(material, CartoonTextureMaterial):
         color = shade_cartoon_texture(*args, texel, visibility)
     elif isinstance(material, ToonMaterial):
@@ -256,7 +269,7 @@ def shade_material_surface(
     elif isinstance(material, PhongMaterial):
         from luciole.reference.surface import shade_phong_material
 
-        color, _, kept = shade_phong_material(*args, uv, environment, visibility)
+        color, _, kept = shade_phong_material(*args, uv, environment, visibility, vertex_color)
     else:
         raise TypeError(f"no reference for {type(material).__name__}")
     return color, kept

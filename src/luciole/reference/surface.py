@@ -58,12 +58,14 @@ def cube_faces_linear(cube, output: str = "linear") -> list[np.ndarray]:
 
 
 def shade_phong_material(lights, material, position, normal, camera_position, uv,
-                         environment=None, visibility=None):  # fmt: skip
+                         environment=None, visibility=None, vertex_color=None):  # fmt: skip
     """Colour (clamped, linear), alpha and kept mask of a PhongMaterial's points.
 
     ``normal`` is the shading normal (already perturbed by the normal map, see
     :func:`perturbed_normal`); ``environment`` the scene's cube, used when the material's
-    own is None; the environment is sampled with nearest filtering.
+    own is None; the environment is sampled with nearest filtering. ``vertex_color``
+    (..., 4): the points' interpolated vertex colours, which multiply ``Ka``, ``Kd`` and the
+    alpha after the diffuse map (:mod:`luciole.reference.vertex_colors`).
     """
     shape = np.shape(position)[:-1]
     ambient = np.asarray(material.ambient, np.float64)
@@ -77,6 +79,10 @@ def shade_phong_material(lights, material, position, normal, camera_position, uv
         alpha = alpha * texel[..., 3]
         if material.alpha_cutoff is not None:
             kept = texel[..., 3] >= material.alpha_cutoff
+    if vertex_color is not None:
+        vertex_color = np.asarray(vertex_color, np.float64)
+        ambient, diffuse = ambient * vertex_color[..., :3], diffuse * vertex_color[..., :3]
+        alpha = alpha * vertex_color[..., 3]
     if material.specular_map is not None:
         specular = specular * sample_texture(material.specular_map, uv)[..., :3]
     per_point = SimpleNamespace(ambient=ambient, diffuse=diffuse, specular=specular,

@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from luciole.materials import PhongMaterial
+from luciole.render.surface_variants import is_deformed
 
 #: floats per instance: model matrix (16, column-major), normal matrix (9), draw-item index,
 #: then the material row: ambient (3), diffuse (3), specular (3) and shininess
@@ -56,6 +57,7 @@ class DrawBatch:
     receive_shadow: bool = True
     #: the instances' material rows differ: draw with the per-instance material variant
     material_rows: bool = False
+    deformed: object = None  # the mesh, when it is skinned or morphed (a batch of its own)
 
     @property
     def count(self) -> int:
@@ -64,7 +66,7 @@ class DrawBatch:
     @property
     def key(self) -> tuple:
         """Identifies the batch across frames (its instance buffer is kept under it)."""
-        extra = (int(self.items[0]),) if self.transparent else ()
+        extra = (int(self.items[0]),) if self.transparent or self.deformed is not None else ()
         shade = () if self.receive_shadow else ("no shadow",)
         rows = ("rows",) if self.material_rows else ()
         material = id(self.geometry), id(self.material)
@@ -128,7 +130,9 @@ class ItemCodes:
     ``geometry``, ``material`` and ``program`` index the items' distinct geometries,
     materials and programs; ``group`` is what an item batches under (its material, or the
     rows of its program when :func:`shares_rows`); ``cull`` indexes :data:`CULL_FACES`;
-    ``own`` marks items drawn as a batch of their own (an InstancedMesh).
+    ``own`` marks items drawn as a batch of their own (an InstancedMesh); ``deformed``
+    (optional) those whose mesh is skinned or morphed, also a batch of their own (their
+    joint matrices and weights are uniforms of the draw).
     """
 
     depth: np.ndarray
@@ -141,6 +145,7 @@ class ItemCodes:
     no_shadow: np.ndarray
     transparent: np.ndarray
     own: np.ndarray
+    deformed: np.ndarray | None = None
 
 
 class MaterialCodes:
@@ -186,6 +191,7 @@ def item_codes(items: list, program_of: Callable[[object], Hashable]) -> ItemCod
         no_shadow=np.array([not item.mesh._receive_shadow for item in items], bool),
         transparent=np.array([c[3] for c in per_item], bool),
         own=np.array([getattr(item, "instances", None) is not None for item in items], bool),
+        deformed=np.array([is_deformed(item.mesh) for item in items], bool),
     )
 
 
@@ -240,6 +246,8 @@ def _opaque_batches(items, records, c: ItemCodes, opaque: np.ndarray, instancing
     key = (((c.geometry * (int(c.group.max()) + 1) + c.group) * 3 + c.cull) * 2
            + c.mirrored) * 2 + c.no_shadow  # fmt: skip
     alone = c.own if instancing else np.ones(n, bool)
+    if c.deformed is not None:
+        alone = alone | c.deformed
     key = np.where(alone, -1 - index, key)[opaque]
     _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
     # Groups numbered in the order of their first item (the scene's order).
@@ -291,4 +299,5 @@ def _batch(items, records, members: np.ndarray, *, transparent: bool = False,
         transparent=transparent,
         receive_shadow=first.mesh._receive_shadow,
         material_rows=mixed,
+        deformed=first.mesh if is_deformed(first.mesh) else None,
     )

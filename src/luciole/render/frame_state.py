@@ -20,6 +20,7 @@ from luciole.render.light_packing import PackedLights, pack_lights
 from luciole.render.programs import material_program
 from luciole.render.scene_table import SceneTable, scene_table
 from luciole.render.shadow_planning import SceneMeshes
+from luciole.render.surface_variants import deformed_bounding_sphere
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene
@@ -163,6 +164,13 @@ def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndar
         no_records = instance_records(np.empty((0, 4, 4)), np.empty((0, 3, 3)))
         return [], no_records, 0, empty, [], None
     models, normals, centres, radii = table.models, table.normals, table.centres, table.radii
+    if len(table.deformed_rows):  # where skins and morph targets can move the vertices now
+        centres, radii = centres.copy(), radii.copy()
+        for row in table.deformed_rows.tolist():
+            centre, radius = deformed_bounding_sphere(meshes[row])
+            moved = visibility.world_spheres(models[row : row + 1], centre[None],
+                                             np.array([radius]))  # fmt: skip
+            centres[row], radii[row] = moved[0][0], moved[1][0]
     keep = np.ones(len(meshes), bool)
     if frustum_culling:
         keep = visibility.in_frustum(visibility.frustum_planes(view_projection), centres, radii)
@@ -191,7 +199,8 @@ def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndar
             item.cull, cull[position] = None, 0
     codes = ItemCodes(depths, table.geometry_code[kept], table.material_code[kept],
                       table.group_code[kept], table.program_code[kept], cull, mirrored,
-                      table.no_shadow[kept], table.transparent[kept], table.own[kept])  # fmt: skip
+                      table.no_shadow[kept], table.transparent[kept], table.own[kept],
+                      table.deformed[kept])  # fmt: skip
     records = instance_records(kept_models, kept_normals, table.material_rows[kept])
     everything = SceneMeshes(meshes, models.copy(), centres.copy(), radii.copy())
     # Outlined meshes are always kept: their item is their row's place among the kept rows.

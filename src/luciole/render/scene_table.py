@@ -24,6 +24,7 @@ from luciole.lights import Light
 from luciole.render import visibility
 from luciole.render.batching import MaterialCodes, material_row
 from luciole.render.programs import material_program
+from luciole.render.surface_variants import is_deformed
 from luciole.scene.instanced_mesh import InstancedMesh, compose_trs_arrays
 from luciole.scene.mesh import Mesh
 
@@ -115,6 +116,9 @@ class SceneTable:
         self.transparent = np.fromiter((c[3] for c in per_row), bool, count)
         self.no_shadow = np.fromiter((not m._receive_shadow for m in meshes), bool, count)
         self.own = np.fromiter((isinstance(m, InstancedMesh) for m in meshes), bool, count)
+        #: skinned or morphed meshes: batches of their own, spheres from their joints
+        self.deformed = np.fromiter((is_deformed(m) for m in meshes), bool, count)
+        self.deformed_rows = np.flatnonzero(self.deformed)
         sides = {None: 0, "front": 1, "back": 2, "both": 3}
         self.side_code = np.fromiter((sides[getattr(m.material, "side", None)] for m in meshes),
                                      np.int64, count)  # fmt: skip

@@ -27,6 +27,7 @@ from luciole.render.shadow_fitting import (
     shadowed_depth_range,
     spot_view,
 )
+from luciole.render.surface_variants import deformation_signature, is_deformed
 
 
 @dataclass
@@ -173,6 +174,8 @@ def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray) -> Plann
                    for m in meshes]  # fmt: skip
         parts.append(np.array(content, np.int64).tobytes())
         parts.append(scene.models[indices].astype(np.float32).tobytes())
+        parts += [deformation_signature(scene.meshes[i]) for i in indices.tolist()
+                  if is_deformed(scene.meshes[i])]  # fmt: skip
     return PlannedView(view, indices, b"".join(parts))
 
 

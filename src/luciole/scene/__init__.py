@@ -9,6 +9,7 @@ from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
 from luciole.scene.points import Points
 from luciole.scene.scene import Scene
+from luciole.scene.skin import Skin
 from luciole.scene.sprite import Sprite
 from luciole.scene.transform import Transform
 
@@ -24,6 +25,7 @@ __all__ = [
     "PerspectiveCamera",
     "Points",
     "Scene",
+    "Skin",
     "Sprite",
     "Transform",
 ]

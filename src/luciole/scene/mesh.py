@@ -18,6 +18,9 @@ class Mesh(Node):
     ``object_id`` is the number it writes into the ``id`` output (see :attr:`object_id`).
     ``cast_shadow`` and ``receive_shadow`` (both True by default) say whether the mesh
     occludes shadow-casting lights and whether such lights' shadows fall on it.
+    ``skin`` (None by default) is the :class:`~luciole.scene.skin.Skin` whose joints deform
+    a geometry with :attr:`~luciole.geometry.Geometry.joints`; ``morph_weights`` blend the
+    geometry's morph targets (animatable).
     """
 
     animation_excluded = {"object_id": "an object id is a label, not a quantity"}
@@ -37,6 +40,8 @@ class Mesh(Node):
         self.outline = None
         self.cast_shadow = True
         self.receive_shadow = True
+        self._skin = None
+        self._morph_weights = None
         self._object_id = next_object_id()
         self._object_id_set = False
         if object_id is not None:
@@ -77,6 +82,56 @@ class Mesh(Node):
         self._geometry = value
 
     @property
+    def skin(self):
+        """The :class:`~luciole.scene.skin.Skin` deforming the geometry, or None.
+
+        The geometry must have :attr:`~luciole.geometry.Geometry.joints` (checked when set
+        and when drawn) whose indices are below the skin's joint count.
+        """
+        return self._skin
+
+    @skin.setter
+    def skin(self, value) -> None:
+        from luciole.scene.skin import Skin
+
+        if value is not None and not isinstance(value, Skin):
+            raise ValidationError(f"{self._label()}.skin: expected a Skin or None, got "
+                                  f"{type(value).__name__}")  # fmt: skip
+        if value is not None:
+            check_skinned(self._geometry, value, self._label())
+        self._skin = value
+
+    @property
+    def morph_weights(self):
+        """Weights (K,) of the geometry's K morph targets (zeros by default; animatable).
+
+        ``p = p0 + sum_t m_t dP_t`` (and likewise the normals), before skinning.
+        """
+        import numpy as np
+
+        count = self._geometry.morph_target_count
+        weights = self._morph_weights
+        if weights is None or len(weights) != count:
+            return np.zeros(count)
+        return weights.copy()
+
+    @morph_weights.setter
+    def morph_weights(self, value) -> None:
+        import numpy as np
+
+        count = self._geometry.morph_target_count
+        try:
+            weights = np.asarray(value, np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            raise ValidationError(f"{self._label()}.morph_weights: expected numbers") from None
+        if len(weights) != count or not np.all(np.isfinite(weights)):
+            raise ValidationError(
+                f"{self._label()}.morph_weights: expected {count} finite weights (one per "
+                f"morph target of the geometry), got {weights.tolist()}"
+            )
+        self._morph_weights = weights
+
+    @property
     def material(self) -> Material:
         return self._material
 
@@ -85,3 +140,16 @@ class Mesh(Node):
         if not isinstance(value, Material):
             raise ValidationError(f"Mesh.material: expected a Material, got {type(value).__name__}")
         self._material = value
+
+
+def check_skinned(geometry: Geometry, skin, label: str) -> None:
+    """A skinned mesh's geometry has joints, each below the skin's joint count."""
+    if geometry.joints is None:
+        raise ValidationError(
+            f"{label}.skin: the geometry has no joints and weights (Geometry.joints / weights)"
+        )
+    if geometry.joints.size and int(geometry.joints.max()) >= skin.joint_count:
+        raise ValidationError(
+            f"{label}.skin: the geometry uses joint {int(geometry.joints.max())}, the skin has "
+            f"{skin.joint_count} joints"
+        )

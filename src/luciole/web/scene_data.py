@@ -26,6 +26,7 @@ from luciole.render.batching import is_transparent
 from luciole.render.hull_mesh import weld_for_outline
 from luciole.render.layouts import cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
+from luciole.render.surface_variants import VERTEX_COLORS_DEFINE, with_defines
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
@@ -56,6 +57,7 @@ VERTEX_ARRAYS = {
     "a_normal": "normals",
     "a_uv": "uvs",
     "a_tangent": "tangents",
+    "a_color": "colors",
 }
 #: Attribute locations in every program; instance attributes take 3-10 (i_model: 4 slots,
 #: i_normal_matrix: 3, i_item), other vertex attributes the next free ones.
@@ -109,6 +111,7 @@ class SceneExporter:
         self.hulls: dict[int, int] = {}
         self.materials: list[dict] = []
         self.material_index: dict[int, int] = {}
+        self.material_specs: list[tuple] = []  # (vertex, fragment, defines) by material
         self.textures: list[dict] = []
         self.texture_index: dict[int, int] = {}
         self.cubes: list[dict] = []
@@ -206,7 +209,21 @@ class SceneExporter:
         geometry = mesh.geometry
         material = self.material(mesh.material)
         program = self.programs[self.materials[material]["program"]]
-        record = {"geometry": self.geometry(geometry, program["attributes"]), "material": material}
+        record = {"material": material}
+        if getattr(geometry, "colors", None) is not None:
+            # the material's program compiled to read the vertex colours (as the desktop's)
+            vertex, fragment, defines = self.material_specs[material]
+            name, merged = material_program_key(
+                vertex, fragment, with_defines(defines, (VERTEX_COLORS_DEFINE,))
+            )
+            if name not in self.programs:
+                self.programs[name] = web_program(vertex, fragment, merged)
+            program, record["program"] = self.programs[name], name
+        record["geometry"] = self.geometry(geometry, program["attributes"])
+        if mesh.skin is not None or geometry.morph_target_count:
+            label = mesh.name or "a mesh"
+            self.warn(f"{label}: its skin and morph targets are not drawn in the page yet "
+                      "(it shows the geometry as stored)")  # fmt: skip
         outline = getattr(mesh, "outline", None)
         if isinstance(outline, Outline):
             record["outline"] = self.outline(outline)
@@ -370,6 +387,7 @@ class SceneExporter:
             if image or cube:
                 self.warn(f"material {label}.{attribute.lstrip('_')}: not drawn in the page yet")
         self.material_index[key] = len(self.materials)
+        self.material_specs.append((spec.vertex, spec.fragment, tuple(spec.defines)))
         self.materials.append(
             {
                 "name": label,

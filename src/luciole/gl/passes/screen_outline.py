@@ -34,6 +34,7 @@ from luciole.gl.programs import ProgramCache
 from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.uniforms import matrix_bytes
 from luciole.render.frame_state import FrameState
+from luciole.render.surface_variants import deformation_defines
 
 TABLE_COLUMNS = 256  # outline table texels per row (ids beyond wrap to further rows)
 SURFACE_VERTEX = "surface.vert"
@@ -112,16 +113,25 @@ class ScreenOutlines:
 
     def _draw_surfaces(self, frame: FrameState) -> None:
         ctx = self.ctx
-        program = self.programs.get(SURFACE_VERTEX, SURFACE_FRAGMENT)
         framebuffer = self.targets.surfaces
         framebuffer.use()
         ctx.viewport = (0, 0, *framebuffer.size)
         framebuffer.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        program["u_view_projection"].write(matrix_bytes(frame.view_projection))
-        program["u_view"].write(matrix_bytes(frame.view))
-        self.surfaces.draw(frame.batches, lambda batch: program)
+        prepared: dict[tuple, moderngl.Program] = {}
+
+        def program_for(batch) -> moderngl.Program:
+            defines = () if batch.deformed is None else deformation_defines(batch.deformed)
+            program = prepared.get(defines)
+            if program is None:
+                program = self.programs.get(SURFACE_VERTEX, SURFACE_FRAGMENT, dict(defines))
+                program["u_view_projection"].write(matrix_bytes(frame.view_projection))
+                program["u_view"].write(matrix_bytes(frame.view))
+                prepared[defines] = program
+            return program
+
+        self.surfaces.draw(frame.batches, program_for)
 
     def _upload_table(self, count: int, outlines: dict[int, Outline]) -> None:
         table = outline_table(count, outlines)

@@ -38,6 +38,7 @@ from luciole.render.shadow_planning import (
     shadow_requests,
 )
 from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
+from luciole.render.surface_variants import deformation_defines, is_deformed
 from luciole.scene.instanced_mesh import InstancedMesh
 
 SHADOW_COMPARE_UNIT = TEXTURE_UNITS["shadow_compare"]
@@ -66,9 +67,10 @@ class ShadowMaps:
         shrunk to fit), ``shadow_ms``.
     """
 
-    def __init__(self, ctx: moderngl.Context, programs, geometries):
+    def __init__(self, ctx: moderngl.Context, programs, geometries, deformation=None):
         self.ctx = ctx
         self._programs = programs
+        self._deformation = deformation  # joint matrices and morph deltas (SurfaceDraws)
         self._geometries = geometries
         self._instances = InstanceBuffers(ctx, on_release=geometries.forget_instances)
         limit = int(ctx.info.get("GL_MAX_UNIFORM_BLOCK_SIZE", 16384))
@@ -204,12 +206,25 @@ class ShadowMaps:
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         defines = {"DISTANCE_DEPTH": 1} if distance_depth else {}
-        program = self._programs.get("shadow_depth.vert", "shadow_depth.frag", defines)
-        program["u_light_view_projection"].write(matrix_bytes(view.view_projection))
-        set_uniform(program, "u_light_position", view.position.astype(np.float32))
-        set_uniform(program, "u_depth_scale", float(view.depth_scale))
+        programs: dict[tuple, moderngl.Program] = {}
+
+        def program_for(deformed) -> moderngl.Program:
+            extra = () if deformed is None else deformation_defines(deformed)
+            program = programs.get(extra)
+            if program is None:
+                program = self._programs.get("shadow_depth.vert", "shadow_depth.frag",
+                                             defines | dict(extra))  # fmt: skip
+                program["u_light_view_projection"].write(matrix_bytes(view.view_projection))
+                set_uniform(program, "u_light_position", view.position.astype(np.float32))
+                set_uniform(program, "u_depth_scale", float(view.depth_scale))
+                programs[extra] = program
+            return program
+
         for key, members in _caster_groups(casters, scene).items():
-            geometry, cull, mirrored = key
+            geometry, cull, mirrored, deformed = key
+            program = program_for(deformed)
+            if deformed is not None:
+                self._deformation.bind(program, deformed)
             if isinstance(geometry, InstancedMesh):  # one node, its instances as records
                 mesh, index = geometry, int(members[0])
                 records = instanced_records(mesh, scene.models[index])
@@ -227,7 +242,8 @@ class ShadowMaps:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
-            instances = self._instances.buffer((*slot, id(key[0]), cull, mirrored), records)
+            instances = self._instances.buffer((*slot, id(key[0]), cull, mirrored, id(deformed)),
+                                               records)  # fmt: skip
             vao = self._geometries.vertex_array(geometry, program, instances)
             vao.render(moderngl.TRIANGLES, instances=len(members))
         ctx.disable(moderngl.CULL_FACE)
@@ -279,9 +295,11 @@ def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
         geometry = mesh.geometry
         side = getattr(mesh.material, "side", None)
         cull = "back" if side in (None, "front") and geometry.closed else None
-        # An InstancedMesh is a group of its own, keyed by the node (drawn from its records).
-        groups.setdefault((mesh if isinstance(mesh, InstancedMesh) else geometry, cull, flip),
-                          []).append(index)  # fmt: skip
+        # An InstancedMesh is a group of its own, keyed by the node (drawn from its records);
+        # a skinned or morphed mesh too, drawn alone with its joints.
+        deformed = mesh if is_deformed(mesh) else None
+        owner = mesh if isinstance(mesh, InstancedMesh) else geometry
+        groups.setdefault((owner, cull, flip, deformed), []).append(index)
     return {key: np.array(members) for key, members in groups.items()}
 
 

@@ -22,6 +22,7 @@ from luciole.gl.uniforms import matrix_bytes
 from luciole.render.frame_state import FrameState
 from luciole.render.material_uniforms import diffuse_map_uniforms
 from luciole.render.surface_outputs import Pick, check_pixel, data_outputs, pick_result
+from luciole.render.surface_variants import deformation_defines
 
 #: the float32 RGBA attachments of the data pass, in location order (debug_surface.frag)
 ATTACHMENTS = ("position", "normal", "uv")
@@ -53,16 +54,17 @@ class SurfaceDataTarget:
         prepared: set[int] = set()
 
         def program_for(batch) -> moderngl.Program:
-            if not cuts_out(batch.material):
+            deformed = () if batch.deformed is None else deformation_defines(batch.deformed)
+            if not cuts_out(batch.material) and not deformed:
                 return plain
-            return renderer.programs.get("surface.vert", "debug_surface.frag",
-                                         {"ALPHA_CUTOUT": 1})  # fmt: skip
+            defines = dict(deformed) | ({"ALPHA_CUTOUT": 1} if cuts_out(batch.material) else {})
+            return renderer.programs.get("surface.vert", "debug_surface.frag", defines)
 
         def before(program: moderngl.Program, batch) -> None:
             if program.glo not in prepared:
                 prepared.add(program.glo)
                 program["u_view_projection"].write(view_projection)
-            if program is not plain:
+            if program is not plain and cuts_out(batch.material):
                 uniforms = diffuse_map_uniforms(batch.material)
                 apply_material_uniforms(program, uniforms, renderer.textures, None)
 

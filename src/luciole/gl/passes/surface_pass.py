@@ -18,6 +18,7 @@ from luciole.render.light_packing import light_kind
 from luciole.render.material_uniforms import material_uniforms
 from luciole.render.point_draws import plan_point_draws
 from luciole.render.programs import ProgramSpec, material_program, per_instance_variant
+from luciole.render.surface_variants import surface_program
 
 _SHADOWED_KIND_DEFINES = (
     "SHADOWED_DIRECTIONAL_LIGHTS",
@@ -79,6 +80,8 @@ class LitSurfacePass:
             spec = material_program(batch.material)
             if batch.material_rows:
                 spec = per_instance_variant(spec)
+            # the batch's geometry (and its skin or morph targets) may add defines
+            spec = surface_program(spec, batch.geometry, batch.deformed)
             return self.lit_program(spec, shadow_variant)
 
         def before(program: moderngl.Program, batch) -> None:

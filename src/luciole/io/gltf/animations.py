@@ -9,7 +9,8 @@ three.js, an animation is a clip that lasts until its last key and loops as a wh
 values (what glTF shows before and after a channel's keys) and loops with ``"repeat"``, so
 clips of different lengths loop each at their own period.
 
-Morph-target ``weights`` channels are skipped with a warning.
+A ``weights`` channel (morph targets) becomes a ``morph_weights`` track of each mesh of
+the node that has morph targets, its keys reshaped to one weight per target.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from luciole.io.gltf.accessors import read_accessor
 from luciole.io.gltf.document import Document
 
 _INTERPOLATIONS = {"LINEAR": "linear", "STEP": "step", "CUBICSPLINE": "cubicspline"}
-_PATH_TYPES = {"translation": "VEC3", "rotation": "VEC4", "scale": "VEC3"}
+_PATH_TYPES = {"translation": "VEC3", "rotation": "VEC4", "scale": "VEC3", "weights": "SCALAR"}
 #: luciole's transforms refuse a zero scale (Blender animates scale to 0 to hide objects):
 #: smaller factors become this, keeping their sign.
 MIN_SCALE = 1e-6
@@ -57,8 +58,10 @@ def select_animations(doc: Document, which) -> list[int]:
     raise doc.error("animations", f"no animation named {which!r} (the file has: {known})")
 
 
-def build_animation(doc: Document, index: int, objects: dict, taken: set, loop: bool):
-    """Tracks for ``animations[index]`` on ``objects`` (node index -> luciole node).
+def build_animation(doc: Document, index: int, objects: dict, taken: set, loop: bool,
+                    morphed: dict | None = None):  # fmt: skip
+    """Tracks for ``animations[index]`` on ``objects`` (node index -> luciole node);
+    ``morphed`` maps node indices to their meshes with morph targets (``weights`` channels).
 
     ``taken`` holds the (node, path) pairs animated already: a second channel on one of them
     (in this animation or an earlier one) is skipped with a warning, the first one wins.
@@ -72,9 +75,6 @@ def build_animation(doc: Document, index: int, objects: dict, taken: set, loop: 
         target = channel.target
         if target is None or target.path is None:
             raise doc.error(where, "a channel needs a target with a path")
-        if target.path == "weights":
-            doc.warn(where, "morph-target weights are not animated")
-            continue
         if target.path not in _PATH_TYPES:
             raise doc.error(f"{where}.target.path", f"unknown path {target.path!r}")
         if target.node is None:
@@ -85,8 +85,13 @@ def build_animation(doc: Document, index: int, objects: dict, taken: set, loop: 
         if (target.node, target.path) in taken:
             doc.warn(where, f"nodes[{target.node}].{target.path} is animated already; skipped")
             continue
+        if target.path == "weights" and not (morphed or {}).get(target.node):
+            doc.warn(where, f"nodes[{target.node}] has no morph targets; weights skipped")
+            continue
         sampler = _sampler(doc, spec, channel.sampler, f"{where}.sampler")
-        keys = _keys(doc, sampler, _PATH_TYPES[target.path], f"{here}.samplers[{channel.sampler}]")
+        width = 1 if target.path != "weights" else _target_count(doc, morphed[target.node], where)
+        keys = _keys(doc, sampler, _PATH_TYPES[target.path],
+                     f"{here}.samplers[{channel.sampler}]", width)  # fmt: skip
         taken.add((target.node, target.path))
         channels.append((where, target, keys))
     duration = max((float(keys[0][-1]) for _, _, keys in channels), default=0.0)
@@ -97,22 +102,26 @@ def build_animation(doc: Document, index: int, objects: dict, taken: set, loop: 
         if loop and duration > 0:
             times, values, tangents = _pad(times, values, tangents, duration)
         node = objects[target.node]
-        try:
-            track = Track(
-                node,
-                target.path,
-                times,
-                values,
-                mode,
-                "repeat" if loop else "hold",
-                name=f"{name}: {node.name or f'nodes[{target.node}]'}.{target.path}",
-                tangents=tangents,
-            )
-        except AnimationError as exc:
-            raise doc.error(where, str(exc)) from None
-        node.add_track(track)
-        animation.tracks.append(track)
+        label = f"{name}: {node.name or f'nodes[{target.node}]'}.{target.path}"
+        owners = [node] if target.path != "weights" else morphed[target.node]
+        prop = target.path if target.path != "weights" else "morph_weights"
+        for owner in owners:
+            try:
+                track = Track(owner, prop, times, values, mode, "repeat" if loop else "hold",
+                              name=label, tangents=tangents)  # fmt: skip
+            except AnimationError as exc:
+                raise doc.error(where, str(exc)) from None
+            owner.add_track(track)
+            animation.tracks.append(track)
     return animation
+
+
+def _target_count(doc, meshes, where) -> int:
+    """The number of morph targets of a node's primitives (the same for all, glTF says)."""
+    count = meshes[0].geometry.morph_target_count
+    if any(m.geometry.morph_target_count != count for m in meshes):
+        raise doc.error(where, "the node's primitives have different numbers of morph targets")
+    return count
 
 
 def _sampler(doc, spec, index, where):
@@ -124,8 +133,9 @@ def _sampler(doc, spec, index, where):
     return samplers[index]
 
 
-def _keys(doc, sampler, value_type, where):
-    """Key times, values, tangents (CUBICSPLINE) and luciole's interpolation name."""
+def _keys(doc, sampler, value_type, where, width=1):
+    """Key times, values, tangents (CUBICSPLINE) and luciole's interpolation name;
+    ``width`` elements of the output make one value (a weight per morph target)."""
     mode = _INTERPOLATIONS.get(sampler.interpolation or "LINEAR")
     if mode is None:
         raise doc.error(
@@ -137,16 +147,20 @@ def _keys(doc, sampler, value_type, where):
     output = read_accessor(doc, sampler.output, f"{where}.output", types=(value_type,))
     output = output.astype(np.float64)
     per_key = 3 if mode == "cubicspline" else 1
-    if len(output) != per_key * len(times):
+    if len(output) != per_key * len(times) * width:
         expected = (
             f"3 x {len(times)} (in-tangent, value, out-tangent)" if per_key == 3 else len(times)
         )
+        if width > 1:
+            expected = f"{expected} x {width} (a weight per morph target)"
         raise doc.error(
             f"{where}.output",
             f"{len(output)} values for {len(times)} key times; expected {expected}",
         )
     if len(times) == 0:
         raise doc.error(f"{where}.input", "an animation sampler needs at least one key")
+    if width > 1 or value_type == "SCALAR":
+        output = output.reshape(-1, width * output.shape[1])
     if per_key == 1:
         return times, output, None, mode
     triples = output.reshape(len(times), 3, -1)

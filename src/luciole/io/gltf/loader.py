@@ -17,6 +17,7 @@ from luciole.io.gltf.document import Document
 from luciole.io.gltf.lights import build_light, node_light
 from luciole.io.gltf.materials import MaterialReader
 from luciole.io.gltf.meshes import read_mesh
+from luciole.io.gltf.skins import attach_skin, build_skin, default_morph_weights
 from luciole.lights import Light
 from luciole.materials import PhongMaterial
 from luciole.scene import Camera, Mesh, Node, Scene
@@ -124,9 +125,10 @@ def load_gltf(
     root = Scene(background=BACKGROUND, name=None)
     for index in roots:
         root.add(builder.node(index, f"scenes[{builder.scene_index}].nodes"))
+    builder.attach_skins()
     taken: set = set()
     applied = [
-        gltf_animations.build_animation(doc, i, builder.objects, taken, loop)
+        gltf_animations.build_animation(doc, i, builder.objects, taken, loop, builder.morphed)
         for i in gltf_animations.select_animations(doc, animation)
     ]
     chosen, aspect = builder.choose_camera(camera, root)
@@ -167,6 +169,8 @@ class _Builder:
         self._camera_names: dict[int, str | None] = {}
         self._meshes: dict[int, list] = {}
         self._flat_materials: dict[int, PhongMaterial] = {}
+        self._skinned: list[tuple[int, int, list]] = []  # (node, skin, its meshes)
+        self.morphed: dict[int, list] = {}  # node -> its meshes with morph targets
         self.scene_index = None
 
     def roots(self, which) -> list[int]:
@@ -229,8 +233,16 @@ class _Builder:
                 mesh = Mesh(primitive.geometry, material, name=primitive.geometry.name)
                 mesh.visible = mapped.visible
                 parts.append(mesh)
-        if spec.skin is not None:
-            doc.warn(where, "skins are not supported; the mesh is drawn in its bind pose")
+            meshes = list(parts)
+            mesh_spec = doc.item("meshes", spec.mesh, f"{where}.mesh")
+            default_morph_weights(doc, spec, mesh_spec, meshes, where)
+            morphed = [m for m in meshes if m.geometry.morph_target_count]
+            if morphed:
+                self.morphed[i] = morphed
+            if spec.skin is not None:
+                self._skinned.append((i, spec.skin, meshes))
+        elif spec.skin is not None:
+            doc.warn(f"{where}.skin", "a skin on a node without a mesh is ignored")
         if spec.camera is not None:
             camera, aspect = build_camera(doc, spec.camera, f"{where}.camera")
             self._aspects[id(camera)] = aspect
@@ -250,6 +262,15 @@ class _Builder:
                 obj.add(*parts)
         _place(doc, obj, spec, where)
         return obj
+
+    def attach_skins(self) -> None:
+        """Skins once every node exists (joints are nodes anywhere in the scene)."""
+        skins: dict[int, object] = {}
+        for node, index, meshes in self._skinned:
+            where = f"nodes[{node}].skin"
+            if index not in skins:
+                skins[index] = build_skin(self.doc, index, self.objects, where)
+            attach_skin(self.doc, skins[index], meshes, where)
 
     def _without_normal_map(self, material, mesh: int):
         """A copy of ``material`` without its normal map, for primitives without uvs."""

@@ -61,6 +61,9 @@ def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitiv
     normals = _optional(doc, attributes, "NORMAL", ("VEC3",), count, at)
     uvs = _optional(doc, attributes, "TEXCOORD_0", ("VEC2",), count, at)
     tangents = _optional(doc, attributes, "TANGENT", ("VEC4",), count, at)
+    colors = _colors(doc, attributes, count, at)
+    joints, weights = _skin_attributes(doc, attributes, count, at)
+    morph_positions, morph_normals = _targets(doc, primitive, count, where)
     if uvs is not None:
         uvs = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1]])  # glTF's v runs down the image
     if normals is None:  # the specification asks for flat normals
@@ -68,11 +71,20 @@ def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitiv
         positions, triangles = positions[corners], np.arange(len(corners)).reshape(-1, 3)
         uvs = None if uvs is None else uvs[corners]
         tangents = None if tangents is None else tangents[corners]
+        colors = None if colors is None else colors[corners]
+        joints = None if joints is None else joints[corners]
+        weights = None if weights is None else weights[corners]
+        if morph_positions is not None:
+            morph_positions = morph_positions[:, corners]
+            morph_normals = None  # flat normals: the targets' normal deltas do not apply
         normals = np.repeat(_face_normals(positions, triangles), 3, axis=0)
     else:
         normals = _unit_normals(positions, triangles, normals)
     try:
-        geometry = Geometry(positions, normals, uvs, triangles, name=name, tangents=tangents)
+        geometry = Geometry(positions, normals, uvs, triangles, name=name, tangents=tangents,
+                            colors=colors, joints=joints, weights=weights,
+                            morph_positions=morph_positions,
+                            morph_normals=morph_normals)  # fmt: skip
     except ValidationError as exc:
         raise doc.error(where, f"invalid mesh data ({exc})") from None
     return Primitive(geometry, primitive.material)
@@ -86,6 +98,65 @@ def _optional(doc, attributes, name, types, count, at) -> np.ndarray | None:
     if len(values) != count:
         raise doc.error(f"{at}.{name}", f"{len(values)} values for {count} vertices")
     return values
+
+
+def _colors(doc, attributes, count, at) -> np.ndarray | None:
+    """``COLOR_0`` as linear RGBA (float, or normalized unsigned bytes or shorts)."""
+    index = getattr(attributes, "COLOR_0", None)
+    if index is None:
+        return None
+    here = f"{at}.COLOR_0"
+    accessor = doc.item("accessors", index, here)
+    if accessor.componentType != 5126 and not accessor.normalized:
+        raise doc.error(
+            here, "vertex colours must be floats or normalized unsigned bytes or shorts"
+        )
+    values = _optional(doc, attributes, "COLOR_0", ("VEC3", "VEC4"), count, at)
+    if values.size and float(values.min()) < 0.0:
+        raise doc.error(here, f"colour components must be >= 0, found {float(values.min())!r}")
+    return values
+
+
+def _skin_attributes(doc, attributes, count, at):
+    """``JOINTS_0`` (unsigned bytes or shorts) and ``WEIGHTS_0`` (floats or normalized
+    unsigned integers), or ``(None, None)``."""
+    joints_index = getattr(attributes, "JOINTS_0", None)
+    weights_index = getattr(attributes, "WEIGHTS_0", None)
+    if joints_index is None and weights_index is None:
+        return None, None
+    if joints_index is None or weights_index is None:
+        missing = "JOINTS_0" if joints_index is None else "WEIGHTS_0"
+        raise doc.error(at, f"JOINTS_0 and WEIGHTS_0 come together; {missing} is missing")
+    joints = _optional(doc, attributes, "JOINTS_0", ("VEC4",), count, at)
+    if joints.dtype.kind == "f":
+        raise doc.error(f"{at}.JOINTS_0", "joint indices must be unsigned bytes or shorts")
+    weights = _optional(doc, attributes, "WEIGHTS_0", ("VEC4",), count, at)
+    if weights.size and float(weights.min()) < 0.0:
+        raise doc.error(f"{at}.WEIGHTS_0", "weights must be >= 0")
+    return joints, weights
+
+
+def _targets(doc, primitive, count, where):
+    """Morph targets: (K, N, 3) position deltas and normal deltas (None when absent)."""
+    targets = primitive.targets or []
+    if not targets:
+        return None, None
+    positions, normals = [], []
+    for number, target in enumerate(targets):
+        here = f"{where}.targets[{number}]"
+        if not hasattr(target, "keys"):
+            raise doc.error(here, "a morph target is an object of attribute accessors")
+        for name, rows in (("POSITION", positions), ("NORMAL", normals)):
+            index = getattr(target, name)
+            if index is None:
+                rows.append(np.zeros((count, 3)))
+                continue
+            values = read_accessor(doc, index, f"{here}.{name}", types=("VEC3",))
+            if len(values) != count:
+                raise doc.error(f"{here}.{name}", f"{len(values)} values for {count} vertices")
+            rows.append(values)
+    has_normals = any(t.NORMAL is not None for t in targets)
+    return np.stack(positions), (np.stack(normals) if has_normals else None)
 
 
 def _triangles(doc, primitive, mode, count, where) -> np.ndarray:
@@ -134,9 +205,7 @@ def _unit_normals(positions, triangles, normals) -> np.ndarray:
 def _warn_unsupported(doc, primitive, attributes, where) -> None:
     names = set(attributes.keys()) if attributes is not None else set()
     present = {n for n in names if getattr(attributes, n) is not None}
-    if any(n.startswith("COLOR_") for n in present):
-        doc.warn(where, "vertex colours (COLOR_0) are ignored")
-    if any(n.startswith(("JOINTS_", "WEIGHTS_")) for n in present):
-        doc.warn(where, "skinning (JOINTS_0/WEIGHTS_0) is not supported; drawn in its bind pose")
-    if primitive.targets:
-        doc.warn(where, "morph targets are not supported; drawn without them")
+    if any(n.startswith("COLOR_") and n != "COLOR_0" for n in present):
+        doc.warn(where, "vertex colour sets past COLOR_0 are ignored")
+    if any(n.startswith(("JOINTS_", "WEIGHTS_")) and n[-2:] != "_0" for n in present):
+        doc.warn(where, "joint sets past JOINTS_0/WEIGHTS_0 are ignored (4 joints per vertex)")

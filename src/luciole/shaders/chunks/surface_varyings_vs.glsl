@@ -28,6 +28,12 @@ out vec2 v_uv;
 flat out float v_item;
 flat out float v_instance;  // gl_InstanceID: the instance of an InstancedMesh ("instance" output)
 
+#ifdef USE_VERTEX_COLORS
+in vec4 a_color;  // linear RGBA vertex colour (Geometry.colors)
+
+out vec4 v_color;
+#endif
+
 #ifdef USE_NORMAL_MAP
 in vec4 a_tangent;  // T = dP/du and the handedness w: B = w * cross(N, T) (Geometry.tangents)
 

@@ -11,6 +11,7 @@
 //   USE_ENVIRONMENT   mix(lit, env(reflect(-V, N)), reflectivity), before the clamp
 //   BLENDED           opacity below 1: premultiplied output for "over" blending
 //   MATERIAL_PER_INSTANCE  Ka, Kd, Ks and s come per instance (one draw, many materials)
+//   USE_VERTEX_COLORS the geometry's vertex colour multiplies Ka, Kd and the alpha
 #include "surface_varyings_fs"
 #include "phong_material"
 #include "light_record"
@@ -76,6 +77,11 @@ void main() {
     material.ambient *= texel.rgb;
     material.diffuse *= texel.rgb;
     alpha = texel.a;
+#endif
+#ifdef USE_VERTEX_COLORS
+    material.ambient *= v_color.rgb;
+    material.diffuse *= v_color.rgb;
+    alpha *= v_color.a;
 #endif
 
     LightSums sums = gather_lights(material, surfel_position, surfel_normal, surfel_to_camera);

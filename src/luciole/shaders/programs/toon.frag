@@ -1,7 +1,8 @@
 #version 330 core
 // Toon shading over every light: banded (or ramp-mapped) diffuse, an optional hard-edged
 // highlight, and the course's optional rim darkening (rim colour where V.N <= threshold).
-// An optional diffuse map multiplies the colour and ambient, with an alpha cut-out.
+// An optional diffuse map multiplies the colour and ambient, with an alpha cut-out; so does
+// the geometry's vertex colour with USE_VERTEX_COLORS.
 #define LIGHT_MATERIAL ToonMaterial
 #include "surface_varyings_fs"
 #include "light_record"
@@ -29,6 +30,9 @@ out vec4 f_color;
 
 void main() {
     vec4 texel = u_use_texture ? diffuse_map_texel(v_uv) : vec4(1.0);
+#ifdef USE_VERTEX_COLORS
+    texel *= v_color;
+#endif
 
     vec3 surfel_position = v_world_position;
     vec3 surfel_normal = surfel_normal_world();
@@ -42,5 +46,9 @@ void main() {
     if (u_rim && dot(surfel_to_camera, surfel_normal) <= u_rim_threshold) {
         color = u_rim_color;
     }
+#ifdef USE_VERTEX_COLORS
+    f_color = surface_output(clamp(color, 0.0, 1.0), v_color.a);
+#else
     f_color = surface_output(clamp(color, 0.0, 1.0), 1.0);
+#endif
 }

@@ -296,7 +296,8 @@ class LRenderer {
     const prepared = new Set();
     const draw = (item, cull) => {
       const material = scene.materials[item.mesh.material];
-      const program = this.program(material.program);
+      // a mesh whose geometry has vertex colours names its own variant of the program
+      const program = this.program(item.mesh.program ?? material.program);
       gl.useProgram(program.program);
       if (!prepared.has(program)) {
         prepared.add(program);
