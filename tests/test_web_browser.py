@@ -199,8 +199,9 @@ def _cube_scene():
 
 
 def _vertex_colors_scene():
-    """Vertex colours (Geometry.colors) on a Phong sphere and a toon box, and a plain sphere
-    sharing the Phong material (it keeps the material's own program)."""
+    """Vertex colours (Geometry.colors) on a Phong sphere and a toon box, a plain sphere
+    sharing the Phong material (it keeps the material's own program), and a rotated texture
+    with a wrap mode per axis."""
     scene = lc.Scene(background=(0.1, 0.1, 0.12))
     sphere = lc.geometry.sphere(0.9)
     sphere.colors = 0.5 + 0.5 * sphere.normals  # a colour per direction, alpha 1
@@ -210,6 +211,12 @@ def _vertex_colors_scene():
     box = lc.geometry.box(1, 1, 1)
     box.colors = np.clip(box.positions + 0.5, 0.0, 1.0)
     scene.add(lc.Mesh(box, lc.ToonMaterial(color=(1, 1, 1)), translation=(1.1, 0, 0)))
+    # a rotated texture with a wrap mode per axis (KHR_texture_transform, wrapS / wrapT)
+    turned = lc.Texture(lc.textures.checker(4, 8).image, wrap=("mirrored_repeat", "clamp_to_edge"),
+                        uv_scale=(2.0, 1.5), uv_offset=(-0.2, -0.1), uv_rotation=0.5)  # fmt: skip
+    floor = lc.PhongMaterial(diffuse=0.8, texture=turned)
+    scene.add(lc.Mesh(lc.geometry.plane(5, 3), floor, translation=(0, -1, -1),
+                      rotation=lc.math.quat_from_axis_angle((1, 0, 0), -70)))  # fmt: skip
     scene.add(lc.PointLight(position=(-1, 2, 2), linear=0.2))
     scene.add(lc.DirectionalLight(direction=(0.3, -1, -0.4), diffuse=0.4))
     return scene, lc.PerspectiveCamera(position=(0, 1, 4.5), target=(0, 0, 0))

@@ -67,6 +67,28 @@ def _uv_pair(value, name: str) -> np.ndarray:
     return as_finite_vector(value, 2, name)
 
 
+def _wrap_pair(value, name: str) -> tuple[str, str]:
+    """One wrap mode for both axes, or ``(wrap_s, wrap_t)``; ``clamp_to_border`` on both or
+    neither (the border ring frames the whole image)."""
+    if isinstance(value, (tuple, list)) and len(value) == 2:
+        pair = tuple(as_choice(v, name, WRAP_MODES, ignore_case=True) for v in value)
+    else:
+        mode = as_choice(value, name, WRAP_MODES, ignore_case=True)
+        pair = (mode, mode)
+    if ("clamp_to_border" in pair) and pair[0] != pair[1]:
+        raise ValidationError(
+            f"{name}: clamp_to_border applies to both axes or neither, got {pair!r}"
+        )
+    return pair
+
+
+def _angle(value, name: str) -> float:
+    """A finite number (radians)."""
+    if isinstance(value, (bool, str)) or not is_scalar(value):
+        raise ValidationError(f"{name}: expected a number (radians), got {value!r}")
+    return float(as_finite_vector([value], 1, name)[0])
+
+
 class Texture(Animatable):
     """An image sampled by materials, with its wrap mode, filter and colour space.
 
@@ -78,6 +100,7 @@ class Texture(Animatable):
     wrap : {"repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border"}, default "repeat"
         What texture coordinates outside [0, 1] read, in both directions: the image tiled,
         tiled with every other copy mirrored, the nearest edge texel, or ``border_color``.
+        A pair ``(wrap_s, wrap_t)`` sets u and v apart (``clamp_to_border`` on both only).
     filter : {"nearest", "linear", "mipmap"}, default "linear"
         ``"nearest"``: the texel under the sample point. ``"linear"``: bilinear between the
         four nearest texel centres. ``"mipmap"``: trilinear (bilinear in the two nearest
@@ -97,6 +120,10 @@ class Texture(Animatable):
         Texture transform applied to the mesh's coordinates before wrapping:
         ``st = uv * uv_scale + uv_offset`` (``uv_scale = (4, 4)`` tiles the image 4 times).
         Animatable, like ``border_color`` (``texture.animate("uv_offset", ...)`` scrolls it).
+    uv_rotation : float, default 0
+        Radians, counter-clockwise about the uv origin (v up), applied after the scale:
+        ``st = R(uv_rotation) (uv * uv_scale) + uv_offset`` (glTF's
+        ``KHR_texture_transform``). Animatable.
     name : str, optional
 
     Raises
@@ -117,6 +144,7 @@ class Texture(Animatable):
         border_color=(0.0, 0.0, 0.0, 0.0),
         uv_scale=(1.0, 1.0),
         uv_offset=(0.0, 0.0),
+        uv_rotation: float = 0.0,
         name: str | None = None,
     ):
         self.id = next(_ids)
@@ -130,6 +158,7 @@ class Texture(Animatable):
         self.border_color = border_color
         self.uv_scale = uv_scale
         self.uv_offset = uv_offset
+        self.uv_rotation = uv_rotation
 
     def effective_colorspace(self, output: str = "linear", data: bool = False) -> str:
         """``"linear"`` or ``"srgb"``: how a renderer writing ``output`` reads the stored
@@ -139,7 +168,7 @@ class Texture(Animatable):
     def __repr__(self) -> str:
         what = f"{str(self.path)!r}" if self.path is not None else f"{self.width}x{self.height}"
         return (
-            f"Texture({what}, wrap={self._wrap!r}, filter={self._filter!r}, "
+            f"Texture({what}, wrap={self.wrap!r}, filter={self._filter!r}, "
             f"colorspace={self._colorspace!r})"
         )
 
@@ -193,13 +222,29 @@ class Texture(Animatable):
             return f"Texture {str(self.path)!r}"
         return "Texture"
 
-    wrap = validated_property(
-        "wrap",
-        partial(as_choice, ignore_case=True, options=WRAP_MODES),
-        'What coordinates outside [0, 1] read: ``"repeat"``, ``"mirrored_repeat"``, '
-        '``"clamp_to_edge"`` or ``"clamp_to_border"``.',
-        label=_label,
-    )
+    @property
+    def wrap(self) -> str | tuple[str, str]:
+        """What coordinates outside [0, 1] read: ``"repeat"``, ``"mirrored_repeat"``,
+        ``"clamp_to_edge"`` or ``"clamp_to_border"``; a pair ``(wrap_s, wrap_t)`` sets the
+        two axes apart (glTF's ``wrapS`` / ``wrapT``; ``clamp_to_border`` only on both).
+        Reads back as one name when both axes agree, else as the pair."""
+        s, t = self._wraps
+        return s if s == t else (s, t)
+
+    @wrap.setter
+    def wrap(self, value) -> None:
+        self._wraps = _wrap_pair(value, f"{self._label()}.wrap")
+
+    @property
+    def wrap_s(self) -> str:
+        """The wrap mode along u (the image's width)."""
+        return self._wraps[0]
+
+    @property
+    def wrap_t(self) -> str:
+        """The wrap mode along v (the image's height)."""
+        return self._wraps[1]
+
     filter = validated_property(
         "filter",
         partial(as_choice, ignore_case=True, options=FILTERS),
@@ -232,6 +277,13 @@ class Texture(Animatable):
         _uv_pair,
         "Offset of the texture transform ``st = uv * uv_scale + uv_offset`` (2 numbers).",
         copy=True,
+        label=_label,
+    )
+    uv_rotation = validated_property(
+        "uv_rotation",
+        _angle,
+        "Rotation (radians, counter-clockwise about the uv origin, v up) of the texture "
+        "transform ``st = R(uv_rotation) (uv * uv_scale) + uv_offset`` (default 0).",
         label=_label,
     )
 

@@ -18,10 +18,11 @@ import numpy as np
 
 from luciole.geometry.deformation import MAX_MORPH_TARGETS
 from luciole.gl.uniforms import set_uniform
+from luciole.render.layouts import TEXTURE_UNITS
 
 #: texture units of the deformation data (no material or pass uses them)
-JOINT_MATRICES_UNIT = 29
-MORPH_DELTAS_UNIT = 30
+JOINT_MATRICES_UNIT = TEXTURE_UNITS["joint_matrices"]
+MORPH_DELTAS_UNIT = TEXTURE_UNITS["morph_deltas"]
 #: vertices per row of a morph texture
 MORPH_WIDTH = 1024
 

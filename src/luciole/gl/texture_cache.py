@@ -27,7 +27,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.uniforms import set_uniform
-from luciole.render.layouts import stored_texels, texel_transform
+from luciole.render.layouts import stored_texels, texture_mapping
 from luciole.textures import Texture
 
 GL_SRGB8_ALPHA8 = 0x8C43
@@ -88,10 +88,8 @@ class TextureCache(OwnedEntries):
         self.use(texture, unit, data)
         set_uniform(program, name, unit)
         mapping = (name[: -len("_map")] if name.endswith("_map") else name) + "_mapping"
-        uv = np.concatenate([texture.uv_scale, texture.uv_offset])
-        set_uniform(program, f"{mapping}.uv_transform", uv)
-        set_uniform(program, f"{mapping}.texel_transform", texel_transform(texture))
-        set_uniform(program, f"{mapping}.mirror", int(texture.wrap == "mirrored_repeat"))
+        for field, value in texture_mapping(texture).items():
+            set_uniform(program, f"{mapping}.{field}", value)
 
     # -- uploads ---------------------------------------------------------------------------
     def _entry(self, texture: Texture, data: bool = False) -> GpuTexture:
@@ -124,7 +122,7 @@ class TextureCache(OwnedEntries):
         return GpuTexture(gl_texture, content, weakref.ref(texture), padded)
 
     def _apply_state(self, entry: GpuTexture, texture: Texture) -> None:
-        repeat = texture.wrap == "repeat"
+        repeat = (texture.wrap_s == "repeat", texture.wrap_t == "repeat")
         state = (texture.filter, repeat)
         if entry.state == state:
             return
@@ -132,5 +130,5 @@ class TextureCache(OwnedEntries):
             entry.texture.build_mipmaps()
             entry.has_mipmaps = True
         entry.texture.filter = _FILTERS[texture.filter]
-        entry.texture.repeat_x = entry.texture.repeat_y = repeat
+        entry.texture.repeat_x, entry.texture.repeat_y = repeat
         entry.state = state

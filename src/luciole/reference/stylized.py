@@ -72,25 +72,32 @@ def _fetch(texels, border, i, j):
 def sample_texture(texture, uv, *, filter: str | None = None) -> np.ndarray:
     """The texture's linear RGBA at texture coordinates ``uv`` (..., 2), base level.
 
-    ``st = uv * uv_scale + uv_offset``; nearest reads texel ``floor(st * size)``; linear
-    blends the four texels around ``st * size - 0.5``; both wrap indices as OpenGL does.
+    ``st = R(uv_rotation) (uv * uv_scale) + uv_offset``; nearest reads texel
+    ``floor(st * size)``; linear blends the four texels around ``st * size - 0.5``; both
+    wrap indices as OpenGL does, each axis with its own mode (``wrap_s``, ``wrap_t``).
     """
     filter = filter or texture.filter
     texels = texture_texels(texture)
     height, width = texels.shape[:2]
     border = np.asarray(texture.border_color, np.float64)
-    st = np.asarray(uv, np.float64) * texture.uv_scale + texture.uv_offset
+    scaled = np.asarray(uv, np.float64) * texture.uv_scale
+    angle = float(texture.uv_rotation)
+    if angle:
+        c, s = np.cos(angle), np.sin(angle)
+        scaled = np.stack([c * scaled[..., 0] - s * scaled[..., 1],
+                           s * scaled[..., 0] + c * scaled[..., 1]], axis=-1)  # fmt: skip
+    st = scaled + texture.uv_offset
     x, y = st[..., 0] * width, st[..., 1] * height
-    wrap = texture.wrap
+    wrap_s, wrap_t = texture.wrap_s, texture.wrap_t
     if filter == "nearest":
-        i = wrap_texel_index(np.floor(x), width, wrap)
-        j = wrap_texel_index(np.floor(y), height, wrap)
+        i = wrap_texel_index(np.floor(x), width, wrap_s)
+        j = wrap_texel_index(np.floor(y), height, wrap_t)
         return _fetch(texels, border, i, j)
     x, y = x - 0.5, y - 0.5
     i0, j0 = np.floor(x), np.floor(y)
     a, b = (x - i0)[..., None], (y - j0)[..., None]
-    i = [wrap_texel_index(i0 + k, width, wrap) for k in (0, 1)]
-    j = [wrap_texel_index(j0 + k, height, wrap) for k in (0, 1)]
+    i = [wrap_texel_index(i0 + k, width, wrap_s) for k in (0, 1)]
+    j = [wrap_texel_index(j0 + k, height, wrap_t) for k in (0, 1)]
     bottom = (1 - a) * _fetch(texels, border, i[0], j[0]) + a * _fetch(texels, border, i[1], j[0])
     top = (1 - a) * _fetch(texels, border, i[0], j[1]) + a * _fetch(texels, border, i[1], j[1])
     return (1 - b) * bottom + b * top

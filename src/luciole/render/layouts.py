@@ -30,7 +30,25 @@ TEXTURE_UNITS = {
     "brdf_lut": 15,  # the split-sum table of image-based light
     "environment": 11,
     "skybox": 12,
+    "joint_matrices": 29,  # read by the vertex stage of skinned meshes (gl/deformation.py)
+    "morph_deltas": 30,
 }
+
+
+def texture_mapping(texture: Texture) -> dict[str, object]:
+    """The fields of the ``TextureMapping`` uniform (``texture_sampling.glsl``) of a texture:
+    ``uv_transform`` (scale, offset), ``uv_rotation`` (cos, sin), ``texel_transform`` and
+    ``mirror`` (per axis: 1 for mirrored repeat), the same for both executors."""
+    angle = float(texture.uv_rotation)
+    return {
+        "uv_transform": np.concatenate([texture.uv_scale, texture.uv_offset]),
+        "uv_rotation": np.array([np.cos(angle), np.sin(angle)]),
+        "texel_transform": texel_transform(texture),
+        "mirror": (
+            int(texture.wrap_s == "mirrored_repeat"),
+            int(texture.wrap_t == "mirrored_repeat"),
+        ),
+    }
 
 
 def texel_transform(texture: Texture) -> np.ndarray:

@@ -18,5 +18,5 @@ def texture_record(texture: Texture, blob, output: str = "linear", data: bool = 
         "pixels": blob(pixels),
         "srgb": colorspace == "srgb",
         "filter": texture.filter,
-        "repeat": texture.wrap == "repeat",
+        "repeat": [texture.wrap_s == "repeat", texture.wrap_t == "repeat"],
     }

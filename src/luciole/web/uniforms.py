@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from luciole.render.layouts import texel_transform
+from luciole.render.layouts import texture_mapping
 from luciole.render.material_uniforms import ANIMATED_UNIFORMS, material_uniforms
 from luciole.render.programs import material_program
 
@@ -44,11 +44,8 @@ def page_material_uniforms(material, register_texture, register_cube=None, envir
         texture = binding.texture
         values[binding.uniform] = register_texture(texture, binding.data)
         samplers.append(binding.uniform)
-        mapping = binding.mapping
-        uv = np.concatenate([texture.uv_scale, texture.uv_offset])
-        values[f"{mapping}.uv_transform"] = _page_value(list(uv))
-        values[f"{mapping}.texel_transform"] = _page_value(list(texel_transform(texture)))
-        values[f"{mapping}.mirror"] = int(texture.wrap == "mirrored_repeat")
+        for field, value in texture_mapping(texture).items():
+            values[f"{binding.mapping}.{field}"] = _page_value(list(value))
     cubes = {}
     if register_cube is not None:
         cubes = {int(b.unit): register_cube(b.cube) for b in uniforms.cubes}

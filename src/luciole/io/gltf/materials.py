@@ -199,15 +199,19 @@ class MaterialReader:
             raise doc.error(here, "has no source image (or only one in an unsupported extension)")
         image = self._image(spec.source, f"{here}.source")
         wrap, filter_ = self._sampler(spec.sampler, here)
-        scale, offset = transform
-        # glTF's uv origin is the image's top-left corner, luciole's its bottom-left
+        scale, offset, rotation = transform
+        # glTF's uv origin is the image's top-left corner and its v runs down, luciole's v
+        # up from the bottom-left: st_g = o + R_g(r) (s * (u, 1 - v)), t = 1 - t_g, gives
+        # luciole's st = R(r) (s * uv) + (o_x + sin(r) s_y, 1 - o_y - cos(r) s_y)
+        c, s = math.cos(rotation), math.sin(rotation)
         texture = Texture(
             image,
             wrap,
             filter_,
             colorspace,
             uv_scale=scale,
-            uv_offset=(offset[0], 1.0 - scale[1] - offset[1]),
+            uv_offset=(offset[0] + s * scale[1], 1.0 - offset[1] - c * scale[1]),
+            uv_rotation=rotation,
             name=spec.name or doc.gltf.images[spec.source].name or here,
         )
         self._textures[key] = texture
@@ -243,9 +247,9 @@ class MaterialReader:
         self._images[index] = pixels
         return pixels
 
-    def _sampler(self, index, where) -> tuple[str, str]:
+    def _sampler(self, index, where) -> tuple[tuple[str, str], str]:
         if index is None:
-            return "repeat", "mipmap"
+            return ("repeat", "repeat"), "mipmap"
         doc = self.doc
         spec = doc.item("samplers", index, f"{where}.sampler")
         here = f"samplers[{index}]"
@@ -256,30 +260,27 @@ class MaterialReader:
             if value not in _WRAPS:
                 raise doc.error(f"{here}.{axis}", f"unknown wrap mode {value!r}")
             wraps.append(_WRAPS[value])
-        if wraps[0] != wraps[1]:
-            doc.warn(
-                here,
-                f"wrapS {wraps[0]} and wrapT {wraps[1]} differ; luciole uses {wraps[0]} for both",
-            )
         if spec.magFilter == _NEAREST and spec.minFilter not in _MIPMAP_FILTERS:
             filter_ = "nearest"
         elif spec.minFilter in (_NEAREST, _LINEAR):
             filter_ = "linear"
         else:
             filter_ = "mipmap"
-        return wraps[0], filter_
+        return (wraps[0], wraps[1]), filter_
 
 
-def _texture_transform(doc, info, where) -> tuple[tuple, tuple]:
+def _texture_transform(doc, info, where) -> tuple[tuple, tuple, float]:
+    """``KHR_texture_transform``'s scale, offset and rotation (radians), or the identity."""
     ext = (getattr(info, "extensions", None) or {}).get("KHR_texture_transform")
     if not ext:
-        return (1.0, 1.0), (0.0, 0.0)
+        return (1.0, 1.0), (0.0, 0.0), 0.0
     here = f"{where}.extensions.KHR_texture_transform"
-    if ext.get("rotation"):
-        doc.warn(here, "the rotation is not supported (offset and scale are)")
     scale = _factor(doc, ext.get("scale"), 2, (1.0, 1.0), f"{here}.scale")
     offset = _factor(doc, ext.get("offset"), 2, (0.0, 0.0), f"{here}.offset")
-    return tuple(scale), tuple(offset)
+    rotation = _number(doc, ext.get("rotation"), 0.0, f"{here}.rotation")
+    if ext.get("texCoord") not in (None, 0):
+        doc.warn(here, f"texCoord {ext.get('texCoord')} is not supported; TEXCOORD_0 is used")
+    return tuple(scale), tuple(offset), rotation
 
 
 def _number(doc, value, default: float, where: str) -> float:
