@@ -12,6 +12,9 @@ import pytest
 import luciole as lc
 from conftest import assert_images_close
 from gltf_builder import GltfBuilder, quad
+from luciole.reference.phong import to_unorm8
+from luciole.reference.stylized import shade_material_surface
+from luciole.reference.vertex_colors import barycentric_weights
 from stylized_support import expected_image, facing_plane, front_camera, random_image
 
 CLOSE = dict(tolerance=2, fraction=0.995, mean=0.5)
@@ -104,3 +107,52 @@ def test_gltf_rotation_and_wraps_follow_the_specification(tmp_path):
             + loaded.uv_offset
         )
         np.testing.assert_allclose(ours, (s_g, 1.0 - t_g), atol=1e-12)  # fmt: skip
+
+
+CORNERS = np.array([[-0.9, -0.9, 0.0], [0.9, -0.8, 0.0], [-0.2, 0.9, 0.0]])
+UVS1 = np.array([[0.1, 0.9], [2.3, 0.2], [-0.4, -1.2]])
+
+
+def test_a_texture_on_the_second_uv_set_matches_the_reference(make_renderer):
+    """uv_set 1 reads Geometry.uvs1 (interpolated at the GPU's own positions here); the
+    other map of the same material still reads uvs."""
+    uvs = (CORNERS[:, :2] + 1.0) / 2.0
+    geometry = lc.geometry.Geometry(CORNERS, np.tile([0, 0, 1.0], (3, 1)), uvs, [[0, 1, 2]],
+                                    uvs1=UVS1)  # fmt: skip
+    second = lc.Texture(random_image(5, 6, 4, seed=4), filter="nearest", uv_set=1)
+    emission = lc.Texture(random_image(3, 3, 4, seed=5), filter="nearest")
+    material = lc.PhongMaterial(0.3, 0.7, 0.0, 1.0, texture=second, emissive=0.3,
+                                emissive_map=emission)  # fmt: skip
+    scene = _lit(lc.Mesh(geometry, material))
+    renderer = make_renderer(48, 48)
+    image = renderer.render(scene, front_camera())
+    debug = renderer.render_debug(scene, front_camera())
+    mask = debug.item == 0
+    position = debug.position[mask].astype(np.float64)
+    uv1 = barycentric_weights(position, *CORNERS) @ UVS1
+    frame = debug.frame
+    color, _ = shade_material_surface(material, frame.light_objects, position,
+                                      debug.normal[mask].astype(np.float64), frame.camera_position,
+                                      (debug.uv[mask].astype(np.float64), uv1))  # fmt: skip
+    expected = np.empty(mask.shape + (3,))
+    expected[:] = frame.background
+    expected[mask] = color
+    assert_images_close("texture_uv1", image, to_unorm8(expected), **CLOSE)
+    plain = lc.Texture(second.image, filter="nearest")  # the same image on the first set
+    other = renderer.render(_lit(lc.Mesh(geometry, material.copy(texture=plain))), front_camera())
+    assert np.abs(other.astype(int) - image).max() > 60
+
+
+def test_gltf_texcoord_1(tmp_path):
+    builder = GltfBuilder()
+    positions, normals, uvs, _, indices = quad()
+    texture = builder.texture(random_image(4, 4, 4))
+    info = {"index": texture, "texCoord": 1}
+    material = builder.material(pbrMetallicRoughness={"baseColorTexture": info})
+    mesh = builder.mesh(positions, indices, normals, uvs, material=material)
+    builder.gltf.meshes[mesh].primitives[0].attributes.TEXCOORD_1 = builder.accessor(uvs * 2.0)
+    builder.node(mesh=mesh)
+    model = lc.load_gltf(builder.save_glb(tmp_path / "uv1.glb"))
+    geometry = model.nodes[0].geometry
+    np.testing.assert_allclose(geometry.uvs1, np.column_stack([uvs[:, 0] * 2, 1 - uvs[:, 1] * 2]))
+    assert model.nodes[0].material.texture.uv_set == 1

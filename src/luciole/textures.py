@@ -124,6 +124,9 @@ class Texture(Animatable):
         Radians, counter-clockwise about the uv origin (v up), applied after the scale:
         ``st = R(uv_rotation) (uv * uv_scale) + uv_offset`` (glTF's
         ``KHR_texture_transform``). Animatable.
+    uv_set : {0, 1}, default 0
+        Which texture coordinates it is read at: the geometry's ``uvs`` (0) or ``uvs1`` (1,
+        glTF's ``texCoord: 1``); a geometry without ``uvs1`` reads ``uvs``.
     name : str, optional
 
     Raises
@@ -145,6 +148,7 @@ class Texture(Animatable):
         uv_scale=(1.0, 1.0),
         uv_offset=(0.0, 0.0),
         uv_rotation: float = 0.0,
+        uv_set: int = 0,
         name: str | None = None,
     ):
         self.id = next(_ids)
@@ -159,6 +163,7 @@ class Texture(Animatable):
         self.uv_scale = uv_scale
         self.uv_offset = uv_offset
         self.uv_rotation = uv_rotation
+        self.uv_set = uv_set
 
     def effective_colorspace(self, output: str = "linear", data: bool = False) -> str:
         """``"linear"`` or ``"srgb"``: how a renderer writing ``output`` reads the stored
@@ -234,6 +239,17 @@ class Texture(Animatable):
     @wrap.setter
     def wrap(self, value) -> None:
         self._wraps = _wrap_pair(value, f"{self._label()}.wrap")
+
+    @property
+    def uv_set(self) -> int:
+        """0: read at the geometry's ``uvs``; 1: at its ``uvs1`` (``uvs`` where it has none)."""
+        return self._uv_set
+
+    @uv_set.setter
+    def uv_set(self, value) -> None:
+        if isinstance(value, bool) or value not in (0, 1):
+            raise ValidationError(f"{self._label()}.uv_set: expected 0 or 1, got {value!r}")
+        self._uv_set = int(value)
 
     @property
     def wrap_s(self) -> str:

@@ -85,6 +85,9 @@ class Geometry:
         colour and ambient, the cartoon texture's colour, ``C = C_material * c_vertex``, and
         the fragment's alpha by ``a_vertex`` (it matters where the material blends or cuts
         out). None (default): no colour attribute at all, the material's colour alone.
+    uvs1 : (N, 2) float32 or None
+        A second set of texture coordinates (glTF's ``TEXCOORD_1``, v up like :attr:`uvs`),
+        read by textures whose ``uv_set`` is 1 (occlusion maps often use it).
     joints, weights : (N, 4) uint16 and float32, or None
         The skin joints each vertex follows and their weights (glTF's ``JOINTS_0`` /
         ``WEIGHTS_0``), used by a :class:`~luciole.scene.Mesh` with a
@@ -106,18 +109,20 @@ class Geometry:
 
     def __init__(self, positions, normals=None, uvs=None, indices=None, *, name=None,
                  closed: bool | None = None, tangents=None, colors=None, joints=None,
-                 weights=None, morph_positions=None, morph_normals=None):  # fmt: skip
+                 weights=None, morph_positions=None, morph_normals=None,
+                 uvs1=None):  # fmt: skip
         self.name = name
         self.id = next(_ids)
         self.version = 0
         self.set_arrays(positions, normals, uvs, indices, closed=closed, tangents=tangents,
                         colors=colors, joints=joints, weights=weights,
-                        morph_positions=morph_positions, morph_normals=morph_normals)  # fmt: skip
+                        morph_positions=morph_positions, morph_normals=morph_normals,
+                        uvs1=uvs1)  # fmt: skip
 
     def set_arrays(self, positions, normals=None, uvs=None, indices=None, *,
                    closed: bool | None = None, tangents=None, colors=None, joints=None,
-                   weights=None, morph_positions=None,
-                   morph_normals=None) -> None:  # fmt: skip
+                   weights=None, morph_positions=None, morph_normals=None,
+                   uvs1=None) -> None:  # fmt: skip
         """Replace the arrays (validated); missing normals are computed, missing uvs are 0.
 
         ``closed`` as for the constructor (``None``: detected again from the new arrays).
@@ -126,7 +131,8 @@ class Geometry:
         computes them from the uvs on first use. ``colors``: (N, 3) or (N, 4) linear vertex
         colours, finite and >= 0 (see the class docstring); ``None`` (default): none.
         ``joints`` and ``weights`` (skinning, given together) and ``morph_positions`` /
-        ``morph_normals`` (morph targets): see the class docstring.
+        ``morph_normals`` (morph targets), ``uvs1`` (a second uv set): see the class
+        docstring.
         """
         positions = _array(positions, np.float32, 3, "positions")
         n = len(positions)
@@ -148,6 +154,9 @@ class Geometry:
             tangents = _frozen(_tangent_array(tangents, n), "tangents")
         self._given_tangents = tangents
         self._colors = None if colors is None else _frozen(_color_array(colors, n), "colors")
+        self._uvs1 = None
+        if uvs1 is not None:
+            self._uvs1 = _frozen(_array(uvs1, np.float32, 2, "uvs1", rows=n), "uvs1")
         self._set_deformation(n, joints, weights, morph_positions, morph_normals)
         self._computed_normals = normals_given is None
         self._positions, self._normals = (
@@ -220,6 +229,16 @@ class Geometry:
     def tangents_given(self) -> bool:
         """Whether :attr:`tangents` came with the arrays (a file's) rather than computed."""
         return self._given_tangents is not None
+
+    @property
+    def uvs1(self) -> FrozenArray | None:
+        """(N, 2) float32 second texture coordinates, or None (read-only; assign a new array,
+        or None to remove them)."""
+        return self._uvs1
+
+    @uvs1.setter
+    def uvs1(self, value) -> None:
+        self._replace(uvs1=value)
 
     @property
     def colors(self) -> FrozenArray | None:
@@ -322,7 +341,7 @@ class Geometry:
             colors=new.get("colors", self._colors if same_count else None),
             **{
                 key: new.get(key, getattr(self, "_" + key) if same_count else None)
-                for key in ("joints", "weights", "morph_positions", "morph_normals")
+                for key in ("joints", "weights", "morph_positions", "morph_normals", "uvs1")
             },
         )
 

@@ -18,6 +18,8 @@ from luciole.render.batching import INSTANCE_ATTRIBUTES, INSTANCE_FORMAT
 TANGENT_ATTRIBUTE = "a_tangent"
 #: the per-vertex RGBA of programs drawing vertex colours (Geometry.colors)
 COLOR_ATTRIBUTE = "a_color"
+#: the second texture coordinates of programs reading them (Geometry.uvs1)
+UV1_ATTRIBUTE = "a_uv1"
 #: the skin joints and weights of skinned programs (Geometry.joints, Geometry.weights)
 JOINTS_ATTRIBUTE, WEIGHTS_ATTRIBUTE = "a_joints", "a_weights"
 
@@ -43,6 +45,7 @@ class GpuGeometry:
     tangents: moderngl.Buffer | None = None  # uploaded when a normal-mapped program needs it
     colors: moderngl.Buffer | None = None  # uploaded when a vertex-colour program needs it
     skin: moderngl.Buffer | None = None  # joints (as floats) and weights, 8 floats a vertex
+    uvs1: moderngl.Buffer | None = None  # the second texture coordinates
 
     def forget_programs(self) -> None:
         for vao in self.vaos.values():
@@ -53,7 +56,7 @@ class GpuGeometry:
         self.forget_programs()
         self.vbo.release()
         self.ibo.release()
-        for extra in (self.tangents, self.colors, self.skin):
+        for extra in (self.tangents, self.colors, self.skin, self.uvs1):
             if extra is not None:
                 extra.release()
 
@@ -130,6 +133,12 @@ class GeometryCache(OwnedEntries):
                     entry.colors = self.ctx.buffer(colors.tobytes())
                     self.uploads += 1
                 content.append((entry.colors, "4f", COLOR_ATTRIBUTE))
+            if UV1_ATTRIBUTE in program and geometry.uvs1 is not None:
+                if entry.uvs1 is None:
+                    uvs1 = np.ascontiguousarray(geometry.uvs1, np.float32)
+                    entry.uvs1 = self.ctx.buffer(uvs1.tobytes())
+                    self.uploads += 1
+                content.append((entry.uvs1, "2f", UV1_ATTRIBUTE))
             if JOINTS_ATTRIBUTE in program and geometry.joints is not None:
                 if entry.skin is None:
                     skin = np.hstack([geometry.joints, geometry.weights]).astype(np.float32)

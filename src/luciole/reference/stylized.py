@@ -75,7 +75,11 @@ def sample_texture(texture, uv, *, filter: str | None = None) -> np.ndarray:
     ``st = R(uv_rotation) (uv * uv_scale) + uv_offset``; nearest reads texel
     ``floor(st * size)``; linear blends the four texels around ``st * size - 0.5``; both
     wrap indices as OpenGL does, each axis with its own mode (``wrap_s``, ``wrap_t``).
+    ``uv`` may be a pair ``(uvs, uvs1)`` of the surface's two coordinate sets: the
+    texture's ``uv_set`` picks one (``uvs`` when ``uvs1`` is None), as the shader does.
     """
+    if isinstance(uv, tuple):
+        uv = uv[1] if texture.uv_set == 1 and uv[1] is not None else uv[0]
     filter = filter or texture.filter
     texels = texture_texels(texture)
     height, width = texels.shape[:2]

@@ -38,7 +38,8 @@ TEXTURE_UNITS = {
 def texture_mapping(texture: Texture) -> dict[str, object]:
     """The fields of the ``TextureMapping`` uniform (``texture_sampling.glsl``) of a texture:
     ``uv_transform`` (scale, offset), ``uv_rotation`` (cos, sin), ``texel_transform`` and
-    ``mirror`` (per axis: 1 for mirrored repeat), the same for both executors."""
+    ``mirror`` (per axis: 1 for mirrored repeat) and ``uv_set``, the same for both
+    executors."""
     angle = float(texture.uv_rotation)
     return {
         "uv_transform": np.concatenate([texture.uv_scale, texture.uv_offset]),
@@ -48,6 +49,7 @@ def texture_mapping(texture: Texture) -> dict[str, object]:
             int(texture.wrap_s == "mirrored_repeat"),
             int(texture.wrap_t == "mirrored_repeat"),
         ),
+        "uv_set": int(texture.uv_set),
     }
 
 

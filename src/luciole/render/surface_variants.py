@@ -2,7 +2,8 @@
 
 A material chooses its program (``MaterialProgram``: files and defines); the mesh's geometry
 adds what its vertex stage must read: ``USE_VERTEX_COLORS`` for
-:attr:`~luciole.geometry.Geometry.colors`, ``USE_SKINNING`` for a mesh with a
+:attr:`~luciole.geometry.Geometry.colors`, ``USE_UV1`` for
+:attr:`~luciole.geometry.Geometry.uvs1`, ``USE_SKINNING`` for a mesh with a
 :class:`~luciole.scene.skin.Skin`, ``USE_MORPH_TARGETS`` for a geometry with morph targets.
 Every other draw keeps the program it had, so scenes without them compile and render as
 before.
@@ -22,11 +23,13 @@ import numpy as np
 from luciole.geometry.deformation import MAX_MORPH_TARGETS
 
 VERTEX_COLORS_DEFINE = ("USE_VERTEX_COLORS", 1)
+UV1_DEFINE = ("USE_UV1", 1)
 SKINNING_DEFINE = ("USE_SKINNING", 1)
 MORPH_TARGETS_DEFINE = ("USE_MORPH_TARGETS", 1)
 
 __all__ = [
     "MAX_MORPH_TARGETS",
+    "attribute_defines",
     "deformation_defines",
     "deformation_signature",
     "deformed_bounding_sphere",
@@ -54,9 +57,18 @@ def deformation_defines(mesh) -> tuple:
 
 def surface_defines(mesh) -> tuple:
     """Every define the mesh's geometry adds to a surface program."""
-    defines = deformation_defines(mesh)
-    if mesh.geometry.colors is not None:
-        defines = (VERTEX_COLORS_DEFINE, *defines)
+    return attribute_defines(mesh) + deformation_defines(mesh)
+
+
+def attribute_defines(mesh) -> tuple:
+    """The defines of the geometry's optional attributes the fragment stage reads (vertex
+    colours, a second uv set): what the web page compiles too."""
+    geometry = mesh.geometry
+    defines = ()
+    if geometry.colors is not None:
+        defines += (VERTEX_COLORS_DEFINE,)
+    if geometry.uvs1 is not None:
+        defines += (UV1_DEFINE,)
     return defines
 
 

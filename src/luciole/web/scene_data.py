@@ -26,7 +26,7 @@ from luciole.render.batching import is_transparent
 from luciole.render.hull_mesh import weld_for_outline
 from luciole.render.layouts import cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
-from luciole.render.surface_variants import VERTEX_COLORS_DEFINE, with_defines
+from luciole.render.surface_variants import attribute_defines, with_defines
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
@@ -58,6 +58,7 @@ VERTEX_ARRAYS = {
     "a_uv": "uvs",
     "a_tangent": "tangents",
     "a_color": "colors",
+    "a_uv1": "uvs1",
 }
 #: Attribute locations in every program; instance attributes take 3-10 (i_model: 4 slots,
 #: i_normal_matrix: 3, i_item), other vertex attributes the next free ones.
@@ -210,12 +211,12 @@ class SceneExporter:
         material = self.material(mesh.material)
         program = self.programs[self.materials[material]["program"]]
         record = {"material": material}
-        if getattr(geometry, "colors", None) is not None:
-            # the material's program compiled to read the vertex colours (as the desktop's)
+        extra = attribute_defines(mesh)
+        if extra:
+            # the material's program compiled to read the vertex colours or the second uv
+            # set (as the desktop's)
             vertex, fragment, defines = self.material_specs[material]
-            name, merged = material_program_key(
-                vertex, fragment, with_defines(defines, (VERTEX_COLORS_DEFINE,))
-            )
+            name, merged = material_program_key(vertex, fragment, with_defines(defines, extra))
             if name not in self.programs:
                 self.programs[name] = web_program(vertex, fragment, merged)
             program, record["program"] = self.programs[name], name

@@ -45,7 +45,7 @@ def page_material_uniforms(material, register_texture, register_cube=None, envir
         values[binding.uniform] = register_texture(texture, binding.data)
         samplers.append(binding.uniform)
         for field, value in texture_mapping(texture).items():
-            values[f"{binding.mapping}.{field}"] = _page_value(list(value))
+            values[f"{binding.mapping}.{field}"] = _page_value(value)
     cubes = {}
     if register_cube is not None:
         cubes = {int(b.unit): register_cube(b.cube) for b in uniforms.cubes}

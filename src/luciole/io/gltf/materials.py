@@ -187,10 +187,9 @@ class MaterialReader:
         """The luciole texture of a ``textureInfo`` (its sampler, colour space and
         ``KHR_texture_transform``), shared by every material that uses it the same way."""
         doc = self.doc
-        if getattr(info, "texCoord", 0) not in (0, None):
-            doc.warn(where, f"texCoord {info.texCoord} is not supported; TEXCOORD_0 is used")
         transform = _texture_transform(doc, info, where)
-        key = (info.index, colorspace, transform)
+        uv_set = _uv_set(doc, info, where)
+        key = (info.index, colorspace, transform, uv_set)
         if key in self._textures:
             return self._textures[key]
         spec = doc.item("textures", info.index, f"{where}.index")
@@ -212,6 +211,7 @@ class MaterialReader:
             uv_scale=scale,
             uv_offset=(offset[0] + s * scale[1], 1.0 - offset[1] - c * scale[1]),
             uv_rotation=rotation,
+            uv_set=uv_set,
             name=spec.name or doc.gltf.images[spec.source].name or here,
         )
         self._textures[key] = texture
@@ -278,9 +278,18 @@ def _texture_transform(doc, info, where) -> tuple[tuple, tuple, float]:
     scale = _factor(doc, ext.get("scale"), 2, (1.0, 1.0), f"{here}.scale")
     offset = _factor(doc, ext.get("offset"), 2, (0.0, 0.0), f"{here}.offset")
     rotation = _number(doc, ext.get("rotation"), 0.0, f"{here}.rotation")
-    if ext.get("texCoord") not in (None, 0):
-        doc.warn(here, f"texCoord {ext.get('texCoord')} is not supported; TEXCOORD_0 is used")
     return tuple(scale), tuple(offset), rotation
+
+
+def _uv_set(doc, info, where) -> int:
+    """The texture's ``texCoord`` (``KHR_texture_transform``'s overrides it): 0 or 1."""
+    ext = (getattr(info, "extensions", None) or {}).get("KHR_texture_transform") or {}
+    value = ext.get("texCoord", getattr(info, "texCoord", None))
+    value = 0 if value is None else value
+    if value not in (0, 1) or isinstance(value, bool):
+        doc.warn(where, f"texCoord {value!r} is not supported (0 and 1 are); TEXCOORD_0 is used")
+        return 0
+    return int(value)
 
 
 def _number(doc, value, default: float, where: str) -> float:

@@ -60,16 +60,20 @@ def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitiv
         return None
     normals = _optional(doc, attributes, "NORMAL", ("VEC3",), count, at)
     uvs = _optional(doc, attributes, "TEXCOORD_0", ("VEC2",), count, at)
+    uvs1 = _optional(doc, attributes, "TEXCOORD_1", ("VEC2",), count, at)
     tangents = _optional(doc, attributes, "TANGENT", ("VEC4",), count, at)
     colors = _colors(doc, attributes, count, at)
     joints, weights = _skin_attributes(doc, attributes, count, at)
     morph_positions, morph_normals = _targets(doc, primitive, count, where)
     if uvs is not None:
         uvs = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1]])  # glTF's v runs down the image
+    if uvs1 is not None:
+        uvs1 = np.column_stack([uvs1[:, 0], 1.0 - uvs1[:, 1]])
     if normals is None:  # the specification asks for flat normals
         corners = triangles.reshape(-1)
         positions, triangles = positions[corners], np.arange(len(corners)).reshape(-1, 3)
         uvs = None if uvs is None else uvs[corners]
+        uvs1 = None if uvs1 is None else uvs1[corners]
         tangents = None if tangents is None else tangents[corners]
         colors = None if colors is None else colors[corners]
         joints = None if joints is None else joints[corners]
@@ -84,7 +88,7 @@ def _read_primitive(doc: Document, primitive, where: str, name: str) -> Primitiv
         geometry = Geometry(positions, normals, uvs, triangles, name=name, tangents=tangents,
                             colors=colors, joints=joints, weights=weights,
                             morph_positions=morph_positions,
-                            morph_normals=morph_normals)  # fmt: skip
+                            morph_normals=morph_normals, uvs1=uvs1)  # fmt: skip
     except ValidationError as exc:
         raise doc.error(where, f"invalid mesh data ({exc})") from None
     return Primitive(geometry, primitive.material)

@@ -28,6 +28,12 @@ out vec2 v_uv;
 flat out float v_item;
 flat out float v_instance;  // gl_InstanceID: the instance of an InstancedMesh ("instance" output)
 
+#ifdef USE_UV1
+in vec2 a_uv1;  // the second texture coordinates (Geometry.uvs1)
+
+out vec2 v_uv1;
+#endif
+
 #ifdef USE_VERTEX_COLORS
 in vec4 a_color;  // linear RGBA vertex colour (Geometry.colors)
 

@@ -11,7 +11,18 @@ struct TextureMapping {
     vec2 uv_rotation;      // cos and sin of the rotation
     vec4 texel_transform;  // xy: scale, zw: offset from st to the stored image's coordinates
     ivec2 mirror;          // per axis, 1: mirrored repeat
+    int uv_set;            // 1: read at the second texture coordinates (where there are any)
 };
+
+// The surface's coordinates this texture reads: v_uv1 for uv set 1 when the program has
+// them (USE_UV1: the geometry has a second set), else the ones given.
+vec2 texture_uv(TextureMapping mapping, vec2 uv) {
+#ifdef USE_UV1
+    return mapping.uv_set == 1 ? v_uv1 : uv;
+#else
+    return uv;
+#endif
+}
 
 vec2 texture_coordinates(TextureMapping mapping, vec2 st) {
     if (mapping.mirror.x != 0 || mapping.mirror.y != 0) {
@@ -35,7 +46,7 @@ vec2 texture_st(TextureMapping mapping, vec2 uv) {
 // The mipmap level comes from the derivatives of the unfolded coordinates, so mirror folds
 // do not select a wrong level. Call in uniform control flow, before any discard.
 vec4 sample_texture(sampler2D image, TextureMapping mapping, vec2 uv) {
-    vec2 st = texture_st(mapping, uv);
+    vec2 st = texture_st(mapping, texture_uv(mapping, uv));
     vec2 scale = mapping.texel_transform.xy;
     return textureGrad(image, texture_coordinates(mapping, st), dFdx(st) * scale,
                        dFdy(st) * scale);

@@ -24,6 +24,9 @@ void main() {
     v_diffuse = i_diffuse;
     v_specular_shininess = i_specular_shininess;
 #endif
+#ifdef USE_UV1
+    v_uv1 = a_uv1;
+#endif
 #ifdef USE_VERTEX_COLORS
     v_color = a_color;
 #endif
