@@ -473,3 +473,25 @@ def test_the_page_evaluates_the_emitters_closed_form_as_luciole_does(browser, tm
         np.testing.assert_allclose(got[:, :3], frame.positions, rtol=0, atol=1e-4)
         np.testing.assert_allclose(got[:, 3:7], frame.colors, rtol=0, atol=1e-6)
         np.testing.assert_allclose(got[:, 7], frame.sizes, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("model, time", [("rigged_simple", 0.6), ("morph_cube", 1.4)])
+def test_skins_and_morph_targets_play_in_the_page(browser, tmp_path, model, time):
+    """The page deforms skinned and morphed meshes as the desktop does, at a time of their
+    animation (joints are animated nodes; morph weights an animated mesh property)."""
+    import skinned_models
+
+    path = getattr(skinned_models, model)(tmp_path)
+    loaded = load_scene(path)
+    page_path = tmp_path / f"{model}.html"
+    assert lc.export_html(loaded.scene, loaded.camera, page_path, size=SIZE,
+                          samples=loaded.samples, colorspace=loaded.colorspace) == []  # fmt: skip
+    page = open_page(browser, page_path, f"?time={time}&still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    expected = loaded.render(*SIZE, time=time)
+    assert_images_close(f"web_{model}", actual, expected, **TOLERANCE)
+    still = loaded.render(*SIZE, time=0.0)
+    assert np.abs(still.astype(int) - expected).max() > 40  # the deformation shows

@@ -10,7 +10,6 @@ are uploaded once per geometry version: target ``t``'s position deltas in rows
 
 from __future__ import annotations
 
-import math
 import weakref
 
 import moderngl
@@ -18,31 +17,12 @@ import numpy as np
 
 from luciole.geometry.deformation import MAX_MORPH_TARGETS
 from luciole.gl.uniforms import set_uniform
+from luciole.render.deformation_layout import MORPH_WIDTH, joint_matrix_texels, morph_texels
 from luciole.render.layouts import TEXTURE_UNITS
 
 #: texture units of the deformation data (no material or pass uses them)
 JOINT_MATRICES_UNIT = TEXTURE_UNITS["joint_matrices"]
 MORPH_DELTAS_UNIT = TEXTURE_UNITS["morph_deltas"]
-#: vertices per row of a morph texture
-MORPH_WIDTH = 1024
-
-
-def joint_matrix_texels(matrices: np.ndarray) -> np.ndarray:
-    """(J, 4, 4) matrices as (J, 4, 4) float32 texels: row j, texel c = column c."""
-    return np.ascontiguousarray(np.asarray(matrices).transpose(0, 2, 1), np.float32)
-
-
-def morph_texels(geometry) -> tuple[np.ndarray, int]:
-    """The morph texture's (rows, MORPH_WIDTH, 4) float32 texels and R (rows per block)."""
-    positions = np.asarray(geometry.morph_positions, np.float32)
-    count, n = positions.shape[:2]
-    normals = geometry.morph_normals
-    normals = np.zeros_like(positions) if normals is None else np.asarray(normals, np.float32)
-    rows = max(1, math.ceil(n / MORPH_WIDTH))
-    texels = np.zeros((2 * count, rows * MORPH_WIDTH, 4), np.float32)
-    texels[0::2, :n, :3] = positions
-    texels[1::2, :n, :3] = normals
-    return texels.reshape(2 * count * rows, MORPH_WIDTH, 4), rows
 
 
 class DeformationTextures:

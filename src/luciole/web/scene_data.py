@@ -23,10 +23,11 @@ from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, P
 from luciole.math.transforms import decompose_trs
 from luciole.reference.fog import FOG_MODE_CODES
 from luciole.render.batching import is_transparent
+from luciole.render.deformation_layout import morph_texels
 from luciole.render.hull_mesh import weld_for_outline
-from luciole.render.layouts import cube_faces_in_gl_order
+from luciole.render.layouts import TEXTURE_UNITS, cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
-from luciole.render.surface_variants import attribute_defines, with_defines
+from luciole.render.surface_variants import surface_defines, with_defines
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
@@ -59,6 +60,8 @@ VERTEX_ARRAYS = {
     "a_tangent": "tangents",
     "a_color": "colors",
     "a_uv1": "uvs1",
+    "a_joints": "joints",
+    "a_weights": "weights",
 }
 #: Attribute locations in every program; instance attributes take 3-10 (i_model: 4 slots,
 #: i_normal_matrix: 3, i_item), other vertex attributes the next free ones.
@@ -113,6 +116,9 @@ class SceneExporter:
         self.materials: list[dict] = []
         self.material_index: dict[int, int] = {}
         self.material_specs: list[tuple] = []  # (vertex, fragment, defines) by material
+        self._skins: list[tuple[dict, object]] = []  # (mesh record, Skin) to resolve
+        self.morphs: list[dict] = []
+        self.morph_index: dict[int, int] = {}
         self.textures: list[dict] = []
         self.texture_index: dict[int, int] = {}
         self.cubes: list[dict] = []
@@ -158,6 +164,8 @@ class SceneExporter:
             self.add_instances(node, index)
         elif isinstance(node, Mesh):
             record["mesh"] = self.mesh_record(node)
+            if node.geometry.morph_target_count:  # animatable like a node property
+                record["morph_weights"] = _floats(node.morph_weights)
         elif isinstance(node, Light):
             record["light"] = self.light_record(node)
         elif isinstance(node, Camera):
@@ -211,20 +219,21 @@ class SceneExporter:
         material = self.material(mesh.material)
         program = self.programs[self.materials[material]["program"]]
         record = {"material": material}
-        extra = attribute_defines(mesh)
+        extra = surface_defines(mesh)
         if extra:
-            # the material's program compiled to read the vertex colours or the second uv
-            # set (as the desktop's)
+            # the material's program compiled to read the vertex colours, the second uv set,
+            # the skin or the morph targets (as the desktop's)
             vertex, fragment, defines = self.material_specs[material]
             name, merged = material_program_key(vertex, fragment, with_defines(defines, extra))
             if name not in self.programs:
                 self.programs[name] = web_program(vertex, fragment, merged)
             program, record["program"] = self.programs[name], name
         record["geometry"] = self.geometry(geometry, program["attributes"])
-        if mesh.skin is not None or geometry.morph_target_count:
-            label = mesh.name or "a mesh"
-            self.warn(f"{label}: its skin and morph targets are not drawn in the page yet "
-                      "(it shows the geometry as stored)")  # fmt: skip
+        if mesh.skin is not None:
+            # joint node indices are resolved once every node has one (export_scene)
+            self._skins.append((record, mesh.skin))
+        if geometry.morph_target_count:
+            record["morph"] = self.morph(geometry)
         outline = getattr(mesh, "outline", None)
         if isinstance(outline, Outline):
             record["outline"] = self.outline(outline)
@@ -286,6 +295,32 @@ class SceneExporter:
         index = self.geometry_index[key]
         self.geometry_needs[index] |= set(attributes)
         return index
+
+    def morph(self, geometry) -> int:
+        """The morph-target texture of ``geometry`` (gl/deformation.morph_texels' layout)."""
+        key = id(geometry)
+        if key not in self.morph_index:
+            texels, rows = morph_texels(geometry)
+            self.morph_index[key] = len(self.morphs)
+            self.morphs.append({"width": int(texels.shape[1]), "height": int(texels.shape[0]),
+                                "rows": int(rows), "count": int(geometry.morph_target_count),
+                                "data": blob(texels)})  # fmt: skip
+        return self.morph_index[key]
+
+    def finish_skins(self) -> None:
+        """Each skinned mesh's joints as node indices, with the inverse bind matrices."""
+        for record, skin in self._skins:
+            joints = []
+            for joint in skin.joints:
+                if id(joint) not in self.node_index:
+                    self.warn(f"a skin joint {joint.name!r} is outside the exported scene: "
+                              "the mesh is drawn in its bind pose")  # fmt: skip
+                    joints = None
+                    break
+                joints.append(self.node_index[id(joint)])
+            if joints is not None:
+                binds = np.asarray(skin.inverse_bind_matrices, np.float64)
+                record["skin"] = {"joints": joints, "inverse_bind": binds.reshape(-1).tolist()}
 
     def finish_geometries(self) -> None:
         """Each geometry's arrays, for every attribute a program drawing it reads."""
@@ -468,6 +503,8 @@ class SceneExporter:
                 allowed |= CAMERA_PROPERTIES
             if obj is self.scene:
                 allowed |= {"background"}
+            if isinstance(obj, Mesh) and obj.geometry.morph_target_count:
+                allowed |= {"morph_weights"}
             return "node", self.node_index[key], allowed
         if key in self.material_index:
             index = self.material_index[key]
@@ -607,6 +644,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
     fog = exporter.fog(getattr(scene, "fog", None))
     tracks = exporter.tracks()
     exporter.finish_geometries()
+    exporter.finish_skins()
     duration = scene.duration
     ends = [max(t["times"]) for t in tracks]
     return {
@@ -619,6 +657,8 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "camera": exporter.node_index[id(camera)],
         "nodes": exporter.nodes,
         "geometries": exporter.geometries,
+        "morphs": exporter.morphs,
+        "texture_units": {k: TEXTURE_UNITS[k] for k in ("joint_matrices", "morph_deltas")},
         "materials": exporter.materials,
         "textures": exporter.textures,
         "cubes": exporter.cubes,

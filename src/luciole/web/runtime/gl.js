@@ -28,6 +28,8 @@ class LRenderer {
     this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
     this.cubes = data.cubes.map((c, i) => this.uploadCube(c, blobs.cubes[i]));
     this.pointsPass = new LPointsPass(this, blobs.points || {});
+    this.morphs = data.morphs.map((m, i) => this.uploadFloats(m.width, m.height, blobs.morphs[i]));
+    this.jointTexture = null; // rewritten for every skinned draw
     gl.activeTexture(gl.TEXTURE0 + EMPTY_CUBE_UNIT);
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.uploadCube(
       { size: 1, srgb: false, filter: "nearest" }, new Uint8Array(24)));
@@ -102,6 +104,47 @@ class LRenderer {
     gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, arrays.indices, gl.STATIC_DRAW);
     gl.bindVertexArray(null);
     return { vao, count: record.count };
+  }
+
+  // An RGBA32F data texture, read with texelFetch (morph deltas, joint matrices).
+  uploadFloats(width, height, texels, texture = null) {
+    const gl = this.gl;
+    texture = texture || gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, width, height, 0, gl.RGBA, gl.FLOAT, texels);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    return texture;
+  }
+
+  // A skinned or morphed mesh's joint matrices and morph weights (vertex_deformation.glsl),
+  // laid out as render/deformation_layout.py does for the desktop.
+  bindDeformation(program, item) {
+    const gl = this.gl;
+    if (item.joints) {
+      const texels = new Float32Array(16 * item.joints.length);
+      item.joints.forEach((m, j) => {
+        for (let c = 0; c < 4; c++) {
+          for (let r = 0; r < 4; r++) texels[16 * j + 4 * c + r] = m[4 * r + c];
+        }
+      });
+      gl.activeTexture(gl.TEXTURE0 + this.data.texture_units.joint_matrices);
+      this.jointTexture = this.uploadFloats(4, item.joints.length, texels, this.jointTexture);
+      this.set(program, "u_joint_matrices", this.data.texture_units.joint_matrices);
+    }
+    const morph = item.mesh.morph;
+    if (morph !== undefined) {
+      const record = this.data.morphs[morph];
+      gl.activeTexture(gl.TEXTURE0 + this.data.texture_units.morph_deltas);
+      gl.bindTexture(gl.TEXTURE_2D, this.morphs[morph]);
+      const weights = new Float32Array(32);
+      (item.morphWeights || []).forEach((w, t) => { weights[t] = w; });
+      this.set(program, "u_morph_deltas", this.data.texture_units.morph_deltas);
+      this.set(program, "u_morph_count", record.count);
+      this.set(program, "u_morph_width", record.width);
+      this.set(program, "u_morph_rows", record.rows);
+      this.set(program, "u_morph_weights", weights);
+    }
   }
 
   uploadTexture(record, pixels) {
@@ -307,6 +350,7 @@ class LRenderer {
         this.set(program, "u_camera_position", camera.eye);
       }
       this.bindMaterial(program, material);
+      if (item.joints || item.mesh.morph !== undefined) this.bindDeformation(program, item);
       this.drawSurface(item, cull);
     };
     // Faces culled as visibility.cull_faces decides (the same picture either way for opaque

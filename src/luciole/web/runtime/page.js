@@ -29,7 +29,9 @@ async function decodeBlobs(data) {
       async (key) => new Float32Array(await inflate(node.points[key]))));
     points[i] = LPointsPass.interleave(positions, colors, sizes);
   }));
-  return { geometries, textures, cubes, points };
+  const morphs = await Promise.all(
+    data.morphs.map(async (m) => new Float32Array(await inflate(m.data))));
+  return { geometries, textures, cubes, points, morphs };
 }
 
 // Turns about a pivot in front of the scene's camera; takes over from it on the first drag.

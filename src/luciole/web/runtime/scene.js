@@ -101,13 +101,26 @@ class LScene {
           (k) => model[k * 4] * c[0] + model[k * 4 + 1] * c[1] + model[k * 4 + 2] * c[2]
             + model[k * 4 + 3]);
         const radius = c[3] * LMath.largestStretch(model);
-        meshes.push({ node: i, mesh: node.mesh, model, centre, radius, closed: g.closed });
+        // a deformed mesh may reach past its stored sphere: never taken as outside it
+        const deformed = node.mesh.skin || node.mesh.morph !== undefined;
+        meshes.push({ node: i, mesh: node.mesh, model, centre, closed: g.closed,
+                      radius: deformed ? Infinity : radius,
+                      morphWeights: node.morph_weights });
       } else if (node.light && node.light.enabled) {
         lights.push({ light: node.light, world });
       } else if (node.points) {
         points.push({ node: i, record: node.points, world });
       }
     });
+    // Joint matrices inverse(M_mesh) W_joint B (luciole.scene.skin), once every world is
+    // known (joints are nodes anywhere in the list).
+    for (const item of meshes) {
+      const skin = item.mesh.skin;
+      if (!skin) continue;
+      const inverse = LMath.invert(item.model);
+      item.joints = skin.joints.map((joint, j) => LMath.multiply(
+        LMath.multiply(inverse, worlds[joint]), skin.inverse_bind.slice(16 * j, 16 * j + 16)));
+    }
     const cameraNode = this.nodes[this.data.camera];
     const cameraWorld = worlds[this.data.camera];
     return {
