@@ -236,7 +236,9 @@ def test_a_materials_texture_is_a_target_and_only_its_parameters_are_offered():
         _load(checker.replace('"uv_offset"', '"version"'))
     message = str(info.value)
     assert "animation[0].property: the texture of [materials.floor] has no animatable " in message
-    assert "(animatable: border_color, uv_offset, uv_scale)" in message  # no bookkeeping
+    assert (
+        "(animatable: border_color, uv_offset, uv_rotation, uv_scale)" in message
+    )  # no bookkeeping
     with pytest.raises(SceneFileError, match=r"animation\[0\].target: \[materials.paint\] has no"):
         _load(SCENE + _table(material='"paint"', target='"texture"', property='"uv_scale"',
                              times="[0]", values="[1]"))  # fmt: skip

@@ -137,6 +137,8 @@ class Texture(Animatable):
         An array of the wrong shape or dtype, or an unknown wrap, filter or colour space.
     """
 
+    animation_excluded = {"uv_set": "which texture coordinates a texture reads is a choice"}
+
     def __init__(
         self,
         source,

@@ -23,7 +23,10 @@ class Mesh(Node):
     geometry's morph targets (animatable).
     """
 
-    animation_excluded = {"object_id": "an object id is a label, not a quantity"}
+    animation_excluded = {
+        "object_id": "an object id is a label, not a quantity",
+        "skin": "a skin is a set of joint nodes: animate the joints",
+    }
 
     cast_shadow = flag_property(
         "cast_shadow", "Whether the mesh casts shadows from lights with cast_shadow (True)."
