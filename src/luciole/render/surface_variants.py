@@ -55,19 +55,21 @@ def deformation_defines(mesh) -> tuple:
     return defines
 
 
-def surface_defines(mesh) -> tuple:
-    """Every define the mesh's geometry adds to a surface program."""
-    return attribute_defines(mesh) + deformation_defines(mesh)
+def surface_defines(geometry, deformed=None) -> tuple:
+    """Every define a batch adds to a surface program: its geometry's optional attributes,
+    and the deformation of ``deformed`` (the batch's skinned or morphed mesh, or None)."""
+    extra = () if deformed is None else deformation_defines(deformed)
+    return attribute_defines(geometry) + extra
 
 
-def attribute_defines(mesh) -> tuple:
-    """The defines of the geometry's optional attributes the fragment stage reads (vertex
-    colours, a second uv set): what the web page compiles too."""
-    geometry = mesh.geometry
+def attribute_defines(geometry) -> tuple:
+    """The defines of a geometry's optional attributes the fragment stage reads (vertex
+    colours, a second uv set). Anything drawn with a material may pass through: a
+    geometry-like object without these arrays adds nothing."""
     defines = ()
-    if geometry.colors is not None:
+    if getattr(geometry, "colors", None) is not None:
         defines += (VERTEX_COLORS_DEFINE,)
-    if geometry.uvs1 is not None:
+    if getattr(geometry, "uvs1", None) is not None:
         defines += (UV1_DEFINE,)
     return defines
 
@@ -83,10 +85,12 @@ def _variant(spec, extra: tuple):
     return dataclasses.replace(spec, defines=with_defines(spec.defines, extra))
 
 
-def surface_program(spec, mesh):
-    """``spec`` (a MaterialProgram), or its variant for what ``mesh``'s geometry needs (one
-    object per spec and set of defines, so batches of it group together)."""
-    extra = surface_defines(mesh)
+def surface_program(spec, geometry, deformed=None):
+    """``spec`` (a ProgramSpec), or its variant for what a batch of ``geometry`` (and its
+    deformed mesh) needs: one object per spec and set of defines, so batches of it group
+    together. Batches that are not meshes of the scene (a dynamic system's instances) pass
+    their geometry alone."""
+    extra = surface_defines(geometry, deformed)
     return spec if not extra else _variant(spec, extra)
 
 

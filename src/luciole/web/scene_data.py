@@ -27,7 +27,7 @@ from luciole.render.deformation_layout import morph_texels
 from luciole.render.hull_mesh import weld_for_outline
 from luciole.render.layouts import TEXTURE_UNITS, cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
-from luciole.render.surface_variants import surface_defines, with_defines
+from luciole.render.surface_variants import is_deformed, surface_defines, with_defines
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
@@ -219,7 +219,7 @@ class SceneExporter:
         material = self.material(mesh.material)
         program = self.programs[self.materials[material]["program"]]
         record = {"material": material}
-        extra = surface_defines(mesh)
+        extra = surface_defines(geometry, mesh if is_deformed(mesh) else None)
         if extra:
             # the material's program compiled to read the vertex colours, the second uv set,
             # the skin or the morph targets (as the desktop's)
