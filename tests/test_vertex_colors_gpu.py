@@ -65,6 +65,7 @@ MATERIALS = {
         0.3, 0.8, 0.3, 10.0, texture=lc.Texture(random_image(4, 4, seed=2), filter="nearest")
     ),
     "toon": lambda: lc.ToonMaterial(color=(0.9, 0.8, 0.7)),
+    "standard": lambda: lc.StandardMaterial((0.9, 0.8, 0.7), 0.3, 0.5),
     "cartoon": lambda: lc.CartoonTextureMaterial(
         texture=lc.Texture(random_image(4, 4, seed=3), filter="nearest")
     ),

@@ -148,7 +148,7 @@ def shade_standard_surface(lights, material, position, normal, camera_position, 
 
 def shade_standard_material(lights, material, position, normal, camera_position, uv=None,
                             visibility=None, clamp=True, *, environment=None,
-                            environment_intensity=1.0):  # fmt: skip
+                            environment_intensity=1.0, vertex_color=None):  # fmt: skip
     """Colour (linear), alpha and kept mask of a StandardMaterial's points, maps included.
 
     ``normal`` is the shading normal (perturbed already where there is a normal map, see
@@ -156,6 +156,8 @@ def shade_standard_material(lights, material, position, normal, camera_position,
     GPU does (:func:`luciole.reference.stylized.sample_texture`). ``environment``: the
     scene's cube, used when the material has none, for the image-based light
     (:func:`luciole.reference.environment.environment_light`, slow: keep cubes small).
+    ``vertex_color`` (..., 4): the points' vertex colours, multiplying the base colour and
+    the alpha after the base colour map.
     """
     from luciole.reference.stylized import sample_texture
 
@@ -170,6 +172,10 @@ def shade_standard_material(lights, material, position, normal, camera_position,
         texel = sample_texture(material.base_color_map, uv)
         base = base * texel[..., :3]
         alpha = alpha * texel[..., 3]
+    if vertex_color is not None:  # Geometry.colors, after the map (standard.frag)
+        vertex_color = np.asarray(vertex_color, np.float64)
+        base = base * vertex_color[..., :3]
+        alpha = alpha * vertex_color[..., 3]
     if material.metallic_roughness_map is not None:
         texel = sample_texture(material.metallic_roughness_map, uv)
         roughness = roughness * texel[..., 1]

@@ -262,7 +262,8 @@ def shade_material_surface(
         from luciole.reference.standard import shade_standard_material
 
         color, _, kept = shade_standard_material(lights, material, position, normal,
-                                                 camera_position, uv, visibility)  # fmt: skip
+                                                 camera_position, uv, visibility,
+                                                 vertex_color=vertex_color)  # fmt: skip
         return color, kept
     texture = getattr(material, "texture", None)
     texel = None if texture is None else sample_texture(texture, uv)

@@ -64,6 +64,10 @@ void main() {
     base_color *= texel.rgb;
     alpha = texel.a;
 #endif
+#ifdef USE_VERTEX_COLORS
+    base_color *= v_color.rgb;  // the geometry's vertex colour (Geometry.colors)
+    alpha *= v_color.a;
+#endif
     vec2 metal_rough = metallic_roughness(v_uv);
     float occlusion = ambient_occlusion(v_uv);
 #ifdef USE_EMISSIVE
