@@ -1,5 +1,6 @@
 """A loaded glTF scene renders exactly as the same scene built by hand with luciole's API
-(the documented mappings applied by hand), and ``luciole render`` takes a .glb directly."""
+(the documented Phong mappings applied by hand, ``materials="phong"``), and ``luciole render``
+takes a .glb directly."""
 
 from __future__ import annotations
 
@@ -159,7 +160,7 @@ def hand_built():
 
 
 def test_loaded_scene_renders_as_the_hand_built_one(tmp_path, make_renderer):
-    model = lc.load_gltf(gltf_scene(tmp_path / "scene.glb"))
+    model = lc.load_gltf(gltf_scene(tmp_path / "scene.glb"), materials="phong")
     renderer = make_renderer(128, 96)
     loaded = renderer.render(model.scene, model.camera)
     scene, camera = hand_built()
@@ -253,7 +254,7 @@ def surfaces_by_hand():
 
 
 def test_normal_maps_emission_and_blending_render_as_by_hand(tmp_path, make_renderer):
-    model = lc.load_gltf(surfaces_gltf(tmp_path / "surfaces.glb"))
+    model = lc.load_gltf(surfaces_gltf(tmp_path / "surfaces.glb"), materials="phong")
     renderer = make_renderer(96, 96)
     loaded = renderer.render(model.scene, model.camera)
     expected = renderer.render(*surfaces_by_hand())

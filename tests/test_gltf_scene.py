@@ -320,7 +320,7 @@ def test_materials_alpha_modes_sides_and_textures(tmp_path):
         ),
     )
     default = builder.node(mesh=builder.mesh(*cube()[:1], indices=cube()[2]))
-    model = lc.load_gltf(builder.save_glb(tmp_path / "mat.glb"))
+    model = lc.load_gltf(builder.save_glb(tmp_path / "mat.glb"), materials="phong")
     m = model.nodes[masked].material
     assert m.side == "both" and m.alpha_cutoff == pytest.approx(0.4 / 0.8)
     assert m.texture.colorspace == "srgb" and m.texture.wrap == "clamp_to_edge"

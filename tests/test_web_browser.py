@@ -482,7 +482,7 @@ def test_skins_and_morph_targets_play_in_the_page(browser, tmp_path, model, time
     import skinned_models
 
     path = getattr(skinned_models, model)(tmp_path)
-    loaded = load_scene(path)
+    loaded = load_scene(path, materials="phong")  # the page draws Phong (see NOT_IN_THE_PAGE)
     page_path = tmp_path / f"{model}.html"
     assert lc.export_html(loaded.scene, loaded.camera, page_path, size=SIZE,
                           samples=loaded.samples, colorspace=loaded.colorspace) == []  # fmt: skip

@@ -295,7 +295,8 @@ def load_gltf_scene(path: str | os.PathLike, **options) -> LoadedScene:
     wide, the camera's aspect), 4x MSAA and sRGB output (glTF colours are linear).
 
     ``options`` go to :func:`luciole.io.gltf.load_gltf` (``scene``, ``camera``,
-    ``animation``, ``loop``, ``default_lights``).
+    ``animation``, ``loop``, ``default_lights``, ``materials``); the tone mapping is the
+    model's (``"neutral"`` with the viewer set-up of a file without lights).
 
     Raises
     ------
@@ -307,7 +308,7 @@ def load_gltf_scene(path: str | os.PathLike, **options) -> LoadedScene:
     model = load_gltf(path, **options)
     width, height = model.size
     return LoadedScene(model.scene, model.camera, width, height, GLTF_SAMPLES, Path(path),
-                       "srgb")  # fmt: skip
+                       "srgb", tone_mapping=model.tone_mapping)  # fmt: skip
 
 
 def loads_scene(text: str, path: str | os.PathLike | None = None) -> LoadedScene:

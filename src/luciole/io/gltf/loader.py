@@ -3,6 +3,7 @@ cameras, lights, animations)."""
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +24,8 @@ from luciole.materials import PhongMaterial
 from luciole.scene import Camera, Mesh, Node, Scene
 from luciole.scene.framing import animation_samples, fit_camera, scene_corners
 
+#: the tone mapping of the viewer set-up (files without lights)
+VIEWER_TONE_MAPPING = "neutral"
 #: three.js's glTF viewer background, #191919, as linear RGB
 BACKGROUND = (0.0097, 0.0097, 0.0097)
 DEFAULT_WIDTH, DEFAULT_HEIGHT = 640, 480
@@ -46,12 +49,17 @@ class GltfScene:
     cameras, lights : list
         The file's cameras and ``KHR_lights_punctual`` lights as placed in the scene, in node
         order (a camera used by two nodes appears twice).
-    materials : list of PhongMaterial
+    materials : list of StandardMaterial (or PhongMaterial)
         Each glTF material, by index (meshes share them).
     animations : list of luciole.io.gltf.animations.Animation
         The animations applied: name, duration and tracks.
     size : (int, int)
         A default image size: 640 wide, the height from the camera's aspect ratio.
+    tone_mapping : None or "neutral"
+        The tone mapping to render with: ``"neutral"`` where :func:`load_gltf` gave the
+        file the viewer set-up (no lights, StandardMaterials), else None. Pass it on:
+        ``lc.render(model.scene, model.camera, tone_mapping=model.tone_mapping,
+        colorspace="srgb")``; ``lc.load_scene`` does.
     path : Path
     """
 
@@ -64,6 +72,7 @@ class GltfScene:
     materials: list = field(default_factory=list)
     animations: list = field(default_factory=list)
     size: tuple[int, int] = (DEFAULT_WIDTH, DEFAULT_HEIGHT)
+    tone_mapping: str | None = None
 
     @property
     def duration(self) -> float:
@@ -79,6 +88,7 @@ def load_gltf(
     animation="all",
     loop: bool = True,
     default_lights: bool = True,
+    materials: str = "standard",
 ) -> GltfScene:
     """Read a ``.gltf`` or ``.glb`` file as a luciole scene.
 
@@ -103,7 +113,15 @@ def load_gltf(
     default_lights : bool, default True
         For a file without ``KHR_lights_punctual`` lights: add the viewer's default light
         (a directional light from the camera's right-front with a little ambient, a child
-        of the camera) so the model is not black.
+        of the camera) so the model is not black. With ``materials="standard"`` such a file
+        also gets the viewer's look-dev set-up: ``scene.environment`` =
+        :func:`luciole.cube_textures.room` (the image-based light every viewer lights
+        assets with) and :attr:`GltfScene.tone_mapping` ``"neutral"`` (Khronos PBR Neutral;
+        ``lc.load_scene`` and the CLI render with it, in sRGB).
+    materials : {"standard", "phong"}, default "standard"
+        ``"standard"``: :class:`~luciole.StandardMaterial`, glTF's metallic-roughness model
+        with every core texture (:mod:`luciole.io.gltf.standard_materials`); ``"phong"``:
+        the Phong approximation (:func:`luciole.io.gltf.materials.phong_from_pbr`).
 
     Returns
     -------
@@ -120,7 +138,7 @@ def load_gltf(
         JSON path, e.g. ``model.gltf: nodes[3].mesh: index 7 is out of range``.
     """
     doc = Document(path)
-    builder = _Builder(doc)
+    builder = _Builder(doc, materials)
     roots = builder.roots(scene)
     root = Scene(background=BACKGROUND, name=None)
     for index in roots:
@@ -134,8 +152,12 @@ def load_gltf(
     chosen, aspect = builder.choose_camera(camera, root)
     if chosen.parent is None:
         root.add(chosen)
+    tone_mapping = None
     if default_lights and not builder.lights:
         chosen.add(headlight())
+        if builder.materials.kind == "standard":  # the viewers' look-dev set-up
+            root.environment = viewer_environment()
+            tone_mapping = VIEWER_TONE_MAPPING
     root.camera = chosen
     height = DEFAULT_HEIGHT if aspect is None else max(1, round(DEFAULT_WIDTH / aspect))
     nodes = [builder.objects.get(i) for i in range(len(doc.gltf.nodes or []))]
@@ -153,15 +175,24 @@ def load_gltf(
         materials,
         applied,
         (DEFAULT_WIDTH, height),
+        tone_mapping,
     )
+
+
+@functools.cache
+def viewer_environment():
+    """The room environment of files without lights (one cube per process: it is data)."""
+    from luciole.cube_textures import room
+
+    return room()
 
 
 class _Builder:
     """Creates the luciole objects of one document, each glTF node once."""
 
-    def __init__(self, doc: Document):
+    def __init__(self, doc: Document, materials: str = "standard"):
         self.doc = doc
-        self.materials = MaterialReader(doc)
+        self.materials = MaterialReader(doc, materials)
         self.objects: dict[int, Node] = {}
         self.cameras: list[Camera] = []
         self.lights: list[Light] = []

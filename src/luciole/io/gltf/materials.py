@@ -81,14 +81,27 @@ class MappedMaterial:
     """A glTF material as luciole sees it: the material, and whether meshes using it are
     drawn at all (``alphaMode: MASK`` with a base alpha below the cut-off hides them)."""
 
-    material: PhongMaterial
+    material: object  # a StandardMaterial, or a PhongMaterial with materials="phong"
     visible: bool = True
 
 
-class MaterialReader:
-    """Builds each material and texture of a document once (meshes share them)."""
+#: what ``load_gltf(materials=...)`` accepts
+MATERIAL_KINDS = ("standard", "phong")
 
-    def __init__(self, doc: Document):
+
+class MaterialReader:
+    """Builds each material and texture of a document once (meshes share them).
+
+    ``kind``: ``"standard"`` (StandardMaterial, the model as the file states it, see
+    :mod:`luciole.io.gltf.standard_materials`) or ``"phong"`` (:func:`phong_from_pbr`).
+    """
+
+    def __init__(self, doc: Document, kind: str = "standard"):
+        if kind not in MATERIAL_KINDS:
+            raise ValidationError(
+                f"load_gltf: materials must be 'standard' or 'phong', got {kind!r}"
+            )
+        self.kind = kind
         self.doc = doc
         self._materials: dict = {}
         self._textures: dict = {}
@@ -102,6 +115,14 @@ class MaterialReader:
         return self._materials[index]
 
     def _build(self, index, where) -> MappedMaterial:
+        if self.kind == "standard":
+            from luciole.io.gltf.standard_materials import build_standard
+
+            return build_standard(self, index, where)
+        return self.build_phong(index, where)
+
+    def build_phong(self, index, where) -> MappedMaterial:
+        """``materials[index]`` mapped to a PhongMaterial (:func:`phong_from_pbr`)."""
         doc = self.doc
         if index is None:
             return MappedMaterial(
