@@ -229,9 +229,10 @@ class SceneExporter:
                 self.programs[name] = web_program(vertex, fragment, merged)
             program, record["program"] = self.programs[name], name
         record["geometry"] = self.geometry(geometry, program["attributes"])
-        if mesh.skin is not None:
+        skin = getattr(mesh, "skin", None)  # an InstancedMesh's placed copies have none
+        if skin is not None:
             # joint node indices are resolved once every node has one (export_scene)
-            self._skins.append((record, mesh.skin))
+            self._skins.append((record, skin))
         if geometry.morph_target_count:
             record["morph"] = self.morph(geometry)
         outline = getattr(mesh, "outline", None)
