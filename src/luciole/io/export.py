@@ -319,6 +319,7 @@ def export_frames(
         done = _resume_state(writer, settings, count, overwrite)
         if files is not None:
             done = {k for k in done if files.complete(k)}
+        writer.frames_expected = count - len(done)  # the first frame checks the disk space
     todo = (k for k in range(count) if k not in done)  # never a list of N frames
     rendered = frames(todo, writer.sequential, count - len(done))
     _run(rendered, count, len(done), writer, queue_size, progress, files)

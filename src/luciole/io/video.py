@@ -30,6 +30,7 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -464,7 +465,10 @@ class PngSequenceWriter(FrameWriter):
     -----
     Opening the writer deletes temporary files that an interrupted run left behind;
     :meth:`completed_frames` lists the frames already complete (an undamaged RGB PNG of the
-    right size), so an export can skip them.
+    right size), so an export can skip them. With :attr:`frames_expected` set (the frames
+    this run will write), the first frame written measures the disk space the others need:
+    when the disk holds less, an :class:`~luciole.errors.ExportError` says so then, not when
+    the disk fills up hours later (:func:`check_disk_space`).
     """
 
     kind = "png"
@@ -472,6 +476,7 @@ class PngSequenceWriter(FrameWriter):
 
     def __init__(self, path, width, height, fps, *, compress_level: int = 1):
         super().__init__(path, width, height, fps)
+        self.frames_expected: int | None = None
         self.compress_level = int(compress_level)
         self.folder = self.path.parent
         self.pattern = self.path.name
@@ -503,12 +508,53 @@ class PngSequenceWriter(FrameWriter):
 
     def _write(self, index: int, frame: np.ndarray) -> None:
         write_png_atomic(self.frame_path(index), frame, compress_level=self.compress_level)
+        self._check_space(index)
 
     def write_encoded(self, index: int, data: bytes) -> None:
         """Write frame ``index`` from the bytes of its PNG file, encoded elsewhere (a render
         farm's worker) with :func:`luciole.io.images.encode_png` at :attr:`compress_level`."""
         write_bytes_atomic(self.frame_path(index), data)
+        self._check_space(index)
         self.frames_written += 1
+
+    def _check_space(self, index: int) -> None:
+        if self.frames_written == 0 and self.frames_expected:
+            check_disk_space(self.frame_path(index), self.frames_expected - 1, self.folder)
+
+
+#: The share of a disk an export keeps free beyond its estimate (frames differ in size).
+DISK_MARGIN = 0.1
+
+
+def check_disk_space(first_frame: Path, frames_left: int, folder: Path) -> None:
+    """Refuse, after the first frame, a PNG sequence the disk cannot hold.
+
+    The estimate is ``frames_left`` more files of the first one's size, plus
+    :data:`DISK_MARGIN` (10 %); it is compared with the free space of ``folder``'s disk.
+
+    Raises
+    ------
+    ExportError
+        When the estimate exceeds the free space: the message gives both, and what to do.
+    """
+    try:
+        size = first_frame.stat().st_size
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        return  # nothing to measure: the writes themselves will say what fails
+    needed = size * frames_left * (1.0 + DISK_MARGIN)
+    if needed > free:
+        raise ExportError(
+            f"{folder}: the {frames_left} frames left need about {_megabytes(needed)} (the "
+            f"first one, {first_frame.name}, took {_megabytes(size)}), but only "
+            f"{_megabytes(free)} is free on that disk; free some space, write them elsewhere, "
+            "or write fewer or smaller frames (--duration, --fps, --size) or an MP4; the "
+            "frames written are kept and the same command resumes"
+        )
+
+
+def _megabytes(count: float) -> str:
+    return f"{count / 1e6:.1f} MB" if count >= 1e5 else f"{count / 1e3:.1f} kB"
 
 
 def _make_folder(folder: Path) -> None:
