@@ -196,3 +196,23 @@ def test_a_refused_resize_keeps_the_renderer_at_its_old_size(monkeypatch):
                 renderer.resize(W * 2, H * 2)
         assert renderer.size == (W, H)
         np.testing.assert_array_equal(renderer.render(scene, camera), before)
+
+
+def test_two_renderers_animating_one_scene_at_once_each_draw_their_own_time(expected):
+    # Each renderer's lock serializes its own calls only; the scene is held for each frame,
+    # so one thread's evaluation cannot land between another's evaluation and its draw.
+    scene, camera = sweep_scene()
+    renderers = [lc.Renderer(W, H) for _ in range(THREADS)]
+    try:
+
+        def work(index):
+            renderer = renderers[index]
+            return [(t, renderer.render(scene, camera, time=t)) for t in times_of(index)[:60]]
+
+        results = run_threads(work)
+    finally:
+        for renderer in renderers:
+            renderer.release()
+    wrong = [(i, t) for i, frames in enumerate(results) for t, image in frames
+             if not np.array_equal(image, expected[t])]  # fmt: skip
+    assert not wrong, f"{len(wrong)} of {THREADS * 60} frames differ, e.g. {wrong[:3]}"

@@ -334,11 +334,14 @@ class Renderer:
             if "color" in names:
                 self.draw(scene, camera, time=time)
             else:  # only geometry wanted: nothing to shade
-                if time is not None:
-                    from luciole.animation import evaluate_frame
+                from luciole.animation.scene_locks import frame_of
 
-                    evaluate_frame(scene, camera, time)
-                self.last_frame = self.frame_state(scene, camera)
+                with frame_of(scene):  # as draw(): one frame of the scene at a time
+                    if time is not None:
+                        from luciole.animation import evaluate_frame
+
+                        evaluate_frame(scene, camera, time)
+                    self.last_frame = self.frame_state(scene, camera)
                 result = self.read_outputs(names)
                 self.surfaces.end_frame()  # what _draw does: free buffers no frame uses
                 return result
@@ -410,8 +413,14 @@ class Renderer:
         return handle
 
     def draw(self, scene: Scene, camera: Camera | None = None, *, time: float | None = None):
-        """Draw into the offscreen target without reading it back; returns the frame state."""
-        with self._current():
+        """Draw into the offscreen target without reading it back; returns the frame state.
+
+        The scene is held for the frame (:func:`luciole.animation.scene_locks.frame_of`):
+        renderers on other threads drawing the same scene wait, so none draws a mixture of
+        two animation times."""
+        from luciole.animation.scene_locks import frame_of
+
+        with self._current(), frame_of(scene):
             return self._draw(scene, camera, time)
 
     def _draw(self, scene: Scene, camera: Camera | None, time: float | None) -> FrameState:
