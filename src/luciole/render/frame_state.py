@@ -16,7 +16,7 @@ from luciole.render.batching import (
     instance_records,
 )
 from luciole.render.instanced_items import instance_mirroring, instanced_records
-from luciole.render.light_packing import PackedLights, pack_lights
+from luciole.render.light_packing import PackedLights, field_slice, pack_lights
 from luciole.render.programs import material_program
 from luciole.render.scene_table import SceneTable, scene_table
 from luciole.render.shadow_planning import SceneMeshes
@@ -24,6 +24,7 @@ from luciole.render.surface_variants import deformed_bounding_sphere
 from luciole.scene.camera import Camera
 from luciole.scene.mesh import Mesh
 from luciole.scene.scene import Scene
+from luciole.scene.world_limits import check_world_matrices, world_matrix_message
 
 
 @dataclass(slots=True)
@@ -106,6 +107,7 @@ def build_frame_state(
     if table.frame_cache is not None and table.frame_cache[0] == key:
         items, batches, culled, everything, outlined = table.frame_cache[1]
     else:
+        check_world_matrices(table.meshes, table.models)  # the GPU's float32 must hold them
         items, records, culled, everything, outlined, codes = _visible_items(
             table, view, projection @ view, eye, frustum_culling
         )
@@ -123,7 +125,7 @@ def build_frame_state(
         camera_position=eye,
         background=scene.background,
         draw_items=items,
-        lights=pack_lights(lights),
+        lights=_packed(lights),
         light_objects=lights,
         batches=batches,
         culled_count=culled,
@@ -131,6 +133,19 @@ def build_frame_state(
         environment=scene.environment,
         outlined=outlined,
     )
+
+
+def _packed(lights: list) -> PackedLights:
+    """:func:`pack_lights`, refusing a light whose world position float32 cannot hold."""
+    with np.errstate(over="ignore"):  # an overflow in the float32 cast is refused below
+        packed = pack_lights(lights)
+    positions = packed.records[:, field_slice("position")]
+    bad = np.flatnonzero(~np.isfinite(positions).all(axis=1))
+    if bad.size:
+        light = packed.lights[int(bad[0])]
+        largest = float(np.abs(light.world_matrix).max())
+        raise ValidationError(world_matrix_message(light, largest))
+    return packed
 
 
 def _check_texture_coordinates(items: list[DrawItem]) -> None:
