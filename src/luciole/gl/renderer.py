@@ -218,6 +218,7 @@ class Renderer:
         width, height = check_size(width, height)
         if (width, height) != self._target.size:
             with self._current():
+                check_target(self.ctx, width, height, self.samples)  # the driver's limits
                 target = self._new_target(width, height, self._target.hdr)  # before releasing
                 self._target.release()
                 self._target = target

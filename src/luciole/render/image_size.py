@@ -6,7 +6,12 @@ from luciole.errors import ValidationError
 
 
 def check_size(width, height) -> tuple[int, int]:
-    """Validate a render size in pixels."""
+    """Validate a render size in pixels: positive whole numbers.
+
+    How large a size may be is the driver's to say (``GL_MAX_TEXTURE_SIZE``,
+    ``GL_MAX_RENDERBUFFER_SIZE``, ``GL_MAX_VIEWPORT_DIMS``, and memory on a software
+    renderer): :func:`luciole.gl.context.check_target`, asked wherever a target is made.
+    """
     try:
         w, h = int(width), int(height)
     except (TypeError, ValueError):
@@ -17,6 +22,4 @@ def check_size(width, height) -> tuple[int, int]:
         raise ValidationError(
             f"render size: expected positive whole pixels, got {width} x {height}"
         )
-    if w > 16384 or h > 16384:
-        raise ValidationError(f"render size: at most 16384 x 16384, got {w} x {h}")
     return w, h

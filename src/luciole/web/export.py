@@ -20,6 +20,11 @@ class WebExportWarning(LucioleWarning):
     """Something of the scene that the exported page does not draw (listed in the page too)."""
 
 
+#: The largest page size exported: the browser's driver is not there to ask at export time,
+#: and 16384 is what desktop WebGL2 implementations commonly allow (MAX_TEXTURE_SIZE).
+WEB_MAX_SIZE = 16384
+
+
 def export_html(
     scene: Scene,
     camera: Camera | None,
@@ -83,6 +88,11 @@ def export_html(
     except (TypeError, ValueError):
         raise ValidationError(f"export_html: size must be (width, height), got {size!r}") from None
     width, height = check_size(width, height)
+    if max(width, height) > WEB_MAX_SIZE:  # no driver to ask: the page's is the browser's
+        raise ValidationError(
+            f"render size: at most {WEB_MAX_SIZE} x {WEB_MAX_SIZE} for a web page (what WebGL2 "
+            f"browsers commonly allow), got {width} x {height}"
+        )
     if colorspace not in ("linear", "srgb"):
         raise ValidationError(f"colorspace: expected 'linear' or 'srgb', got {colorspace!r}")
     if int(samples) < 0:
