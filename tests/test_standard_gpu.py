@@ -144,3 +144,18 @@ def test_data_outputs_and_outlines_treat_it_as_any_surface(make_renderer):
     outlined = renderer.render(standard_scene, camera)
     magenta = (outlined[..., 0] > 200) & (outlined[..., 1] < 40) & (outlined[..., 2] > 200)
     assert magenta.sum() > 20 and not ((plain[..., 0] > 200) & (plain[..., 1] < 40)).any()
+
+
+def test_data_maps_are_read_as_stored_whatever_the_output(make_renderer):
+    # an "auto" texture shows colours as painted (decoded for sRGB output); maps that hold
+    # numbers must read as stored in both outputs, as an explicitly linear one does
+    texels = random_image(8, 8, 3, seed=6)
+    for colorspace in ("linear", "srgb"):
+        renderer = make_renderer(32, 32, colorspace=colorspace)
+        images = []
+        for space in ("auto", "linear"):
+            data = lc.Texture(texels, filter="nearest", colorspace=space)
+            material = lc.StandardMaterial((0.8, 0.7, 0.6), 1.0, 1.0, occlusion_map=data,
+                                           metallic_roughness_map=data)  # fmt: skip
+            images.append(renderer.render(_scene(material, sphere=False), front_camera()))
+        np.testing.assert_array_equal(images[0], images[1])

@@ -114,7 +114,8 @@ class EnvironmentMaps(OwnedEntries):
         self.last_prefilter_ms = 0.0
 
     def get(self, cube: CubeTexture) -> PrefilteredEnvironment:
-        content = (cube.version, cube.colorspace)
+        output = self.cube_textures.output_colorspace  # how an "auto" cube is read
+        content = (cube.version, cube.effective_colorspace(output))
         entry = self._entries.get(cube.id)
         if entry is None or entry.content != content or entry.owner() is not cube:
             if entry is not None:
@@ -180,7 +181,8 @@ class EnvironmentMaps(OwnedEntries):
         finally:
             framebuffer.release()
             placeholder.release()
-        sh = irradiance_sh(cube_faces_linear(cube)).astype(np.float32)
+        faces = cube_faces_linear(cube, self.cube_textures.output_colorspace)
+        sh = irradiance_sh(faces).astype(np.float32)
         self.prefilters += 1
         self.ctx.finish()
         self.last_prefilter_ms = (time.perf_counter() - start) * 1000.0

@@ -221,12 +221,12 @@ def standard_uniforms(material: StandardMaterial, environment=None) -> MaterialU
         values["u_alpha_cutoff"] = -1.0  # the cut-out is standard.frag's own
     if material._metallic_roughness_map is not None:
         out.bind_texture("u_metallic_roughness_map", material._metallic_roughness_map,
-                         "metallic_roughness_map")  # fmt: skip
+                         "metallic_roughness_map", data=True)  # fmt: skip
     if material._normal_map is not None:
-        out.bind_texture("u_normal_map", material._normal_map, "normal_map")
+        out.bind_texture("u_normal_map", material._normal_map, "normal_map", data=True)
         values["u_normal_scale"] = float(material._normal_scale)
     if material._occlusion_map is not None:
-        out.bind_texture("u_occlusion_map", material._occlusion_map, "occlusion_map")
+        out.bind_texture("u_occlusion_map", material._occlusion_map, "occlusion_map", data=True)
     values["u_emissive"] = material._emissive
     if material._emissive_map is not None:
         out.bind_texture("u_emissive_map", material._emissive_map, "emissive_map")
