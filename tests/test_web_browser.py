@@ -115,7 +115,6 @@ TIMES = {
 NOT_IN_THE_PAGE: dict[str, str] = {
     "spring_net.py": "the page does not draw dynamic systems or lines yet",
     "bouncing_balls.py": "the page does not draw dynamic systems yet",
-    "fireflies.py": "the page does not move EmitterLights' lights yet",
 }
 #: Examples compared with another tolerance, and why.
 TOLERANCE_FOR = {

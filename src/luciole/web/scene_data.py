@@ -29,6 +29,7 @@ from luciole.render.layouts import TEXTURE_UNITS, cube_faces_in_gl_order
 from luciole.render.light_packing import INFINITE_RANGE, LIGHT_OFFSETS, LIGHT_TEXELS, LIGHTS_PER_ROW
 from luciole.render.surface_variants import is_deformed, surface_defines, with_defines
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.emitter_lights import EmitterLights
 from luciole.scene.instanced_mesh import InstancedMesh
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
@@ -130,6 +131,7 @@ class SceneExporter:
         self.fog_index: dict[int, int] = {}
         self.warnings: list[str] = []
         self.skybox: int | None = None
+        self.emitter_lights: list[tuple[dict, object]] = []  # resolved by finish_points
 
     def warn(self, message: str) -> None:
         if message not in self.warnings:
@@ -172,6 +174,10 @@ class SceneExporter:
             record["camera"] = camera_record(node)
         elif isinstance(node, POINT_KINDS):
             record["points"] = point_record(self, node, blob)
+        elif isinstance(node, EmitterLights):
+            record["emitter_lights"] = {"emitter": None, "lights": [],
+                                        "terms": [_floats(t) for t in node._terms]}  # fmt: skip
+            self.emitter_lights.append((record, node))
         self.check_unsupported(node, record["name"])
         for child in node.children:
             self.add_node(child, index)
@@ -213,6 +219,17 @@ class SceneExporter:
                 "geometry_rotation": _floats(shape.rotation),
                 "geometry_scale": _floats(shape.scale), "mesh": record_mesh,
             })  # fmt: skip
+
+    def finish_points(self) -> None:
+        """Point each EmitterLights record at its emitter's and its lights' node indices."""
+        for record, node in self.emitter_lights:
+            emitter = self.node_index.get(id(node.emitter))
+            if emitter is None:
+                self.warn(f"{record['name']}: its emitter is not in the scene")
+                continue
+            record["emitter_lights"]["emitter"] = emitter
+            record["emitter_lights"]["lights"] = [self.node_index[id(light)]
+                                                  for light in node.lights]  # fmt: skip
 
     def mesh_record(self, mesh: Mesh) -> dict:
         geometry = mesh.geometry
@@ -646,6 +663,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
     tracks = exporter.tracks()
     exporter.finish_geometries()
     exporter.finish_skins()
+    exporter.finish_points()
     duration = scene.duration
     ends = [max(t["times"]) for t in tracks]
     return {

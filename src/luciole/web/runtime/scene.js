@@ -76,6 +76,43 @@ class LScene {
     }
   }
 
+  // The world matrix of node `index` from the nodes' current values.
+  worldOf(index) {
+    let world = LMath.identity();
+    for (let i = index; i >= 0; i = this.nodes[i].parent) {
+      const n = this.nodes[i];
+      world = LMath.multiply(LMath.composeTRS(n.translation, n.rotation, n.scale), world);
+    }
+    return world;
+  }
+
+  // EmitterLights (scene/emitter_lights.py): light s carries the live particle k with
+  // k mod count == s, at its position, its terms times the particle's opacity.
+  placeEmitterLights(index, groupWorld) {
+    const spec = this.nodes[index].emitter_lights;
+    if (spec.emitter === null) return;
+    const record = this.nodes[spec.emitter].points;
+    const data = LEmission.frame(record, this.time, this.poseAt(spec.emitter,
+      this.worldOf(spec.emitter)));
+    const toLocal = LMath.invert(groupWorld);
+    const count = spec.lights.length;
+    for (const i of spec.lights) this.nodes[i].light.enabled = false;
+    const first = LEmission.aliveRange(this.time, record.rate, record.lifetime, record.start,
+      record.max_particles)[0];
+    for (let row = 0; row < data.length / POINT_FLOATS; row++) {
+      const at = row * POINT_FLOATS;
+      const node = this.nodes[spec.lights[(first + row) % count]];
+      const p = [data[at], data[at + 1], data[at + 2]];
+      node.translation = [0, 1, 2].map((k) => toLocal[k * 4] * p[0] + toLocal[k * 4 + 1] * p[1]
+        + toLocal[k * 4 + 2] * p[2] + toLocal[k * 4 + 3]);
+      const alpha = data[at + 6];
+      node.light.enabled = true;
+      node.light.ambient = spec.terms[0].map((v) => v * alpha);
+      node.light.diffuse = spec.terms[1].map((v) => v * alpha);
+      node.light.specular = spec.terms[2].map((v) => v * alpha);
+    }
+  }
+
   // World matrices (parents come before children in the node list) and what is visible.
   frame(aspect) {
     const worlds = [], shown = [], meshes = [], lights = [], points = [];
@@ -86,6 +123,7 @@ class LScene {
       if (parent >= 0 && !LMath.isIdentity(local)) world = LMath.multiply(worlds[parent], local);
       else if (parent >= 0) world = worlds[parent];
       worlds.push(world);
+      if (node.emitter_lights) this.placeEmitterLights(i, world); // before its lights
       shown.push(node.visible && (parent < 0 || shown[parent]));
       if (!shown[i]) return;
       if (node.mesh && this.data.geometries[node.mesh.geometry].count > 0) {
