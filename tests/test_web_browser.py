@@ -112,10 +112,7 @@ TIMES = {
     "practical6.toml": (0.0,),
 }
 #: Examples the page does not draw as luciole render does yet, and why.
-NOT_IN_THE_PAGE: dict[str, str] = {
-    "spring_net.py": "the page does not draw dynamic systems or lines yet",
-    "bouncing_balls.py": "the page does not draw dynamic systems yet",
-}
+NOT_IN_THE_PAGE: dict[str, str] = {}
 #: Examples compared with another tolerance, and why.
 TOLERANCE_FOR = {
     # hundreds of 2-4 px sparks are nearly all edge pixels, whose 4x MSAA coverage differs

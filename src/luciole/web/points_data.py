@@ -83,3 +83,27 @@ def point_record(exporter, node, blob) -> dict:
             opacity_end=e.opacity_end,
         )  # fmt: skip
     return record
+
+
+def lines_record(exporter, node, blob) -> dict:
+    """A Lines node: its points (or, for SpringLines, the particle at each end, read from
+    the system's bake in the page), colours, width and segment pairs."""
+    from luciole.dynamics.spring_lines import SpringLines
+
+    if "lines" not in exporter.programs:
+        exporter.programs["lines"] = web_program("lines.vert", "lines.frag")
+    starts, ends = node.segment_ends()
+    record = {
+        "program": "lines",
+        "width": float(node.width),
+        "starts": starts.tolist(),
+        "ends": ends.tolist(),
+        "colors": blob(np.asarray(node.colors, np.float32)),
+        "follows": None,
+    }
+    if isinstance(node, SpringLines):
+        record["follows"] = node._system  # resolved to a node index by finish_points
+        record["particles"] = node._ends.tolist()
+    else:
+        record["points"] = blob(np.asarray(node.points, np.float32))
+    return record

@@ -17,6 +17,7 @@ import numpy as np
 
 from luciole.animation import interpolation as interp
 from luciole.animation.evaluate import animatables
+from luciole.dynamics import DynamicSystem
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import ValidationError
 from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
@@ -31,9 +32,11 @@ from luciole.render.surface_variants import is_deformed, surface_defines, with_d
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.emitter_lights import EmitterLights
 from luciole.scene.instanced_mesh import InstancedMesh
+from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
-from luciole.web.points_data import POINT_KINDS, point_record
+from luciole.web.dynamics_data import DEFAULT_SECONDS, dynamics_record
+from luciole.web.points_data import POINT_KINDS, lines_record, point_record
 from luciole.web.programs import PASS_PROGRAMS, material_program_key, web_program
 from luciole.web.textures import texture_record
 from luciole.web.uniforms import ANIMATED_UNIFORMS, page_material_uniforms
@@ -68,16 +71,6 @@ VERTEX_ARRAYS = {
 #: i_normal_matrix: 3, i_item), other vertex attributes the next free ones.
 FIXED_LOCATIONS = {"a_position": 0, "a_normal": 1, "a_smooth_normal": 1, "a_uv": 2,
                    "i_model": 3, "i_normal_matrix": 7, "i_item": 10}  # fmt: skip
-
-
-def _not_in_the_page() -> tuple:
-    from luciole.dynamics import DynamicSystem
-    from luciole.scene import Lines
-
-    return (Lines, DynamicSystem)
-
-
-_NOT_IN_THE_PAGE = _not_in_the_page()
 
 
 def blob(array: np.ndarray) -> str:
@@ -132,6 +125,8 @@ class SceneExporter:
         self.warnings: list[str] = []
         self.skybox: int | None = None
         self.emitter_lights: list[tuple[dict, object]] = []  # resolved by finish_points
+        self.dynamics: list[tuple[dict, object]] = []
+        self.lines: list[dict] = []
 
     def warn(self, message: str) -> None:
         if message not in self.warnings:
@@ -174,10 +169,15 @@ class SceneExporter:
             record["camera"] = camera_record(node)
         elif isinstance(node, POINT_KINDS):
             record["points"] = point_record(self, node, blob)
+        elif isinstance(node, Lines):
+            record["lines"] = lines_record(self, node, blob)
+            self.lines.append(record)
         elif isinstance(node, EmitterLights):
             record["emitter_lights"] = {"emitter": None, "lights": [],
                                         "terms": [_floats(t) for t in node._terms]}  # fmt: skip
             self.emitter_lights.append((record, node))
+        elif isinstance(node, DynamicSystem):
+            self.dynamics.append((record, node))  # baked by finish_dynamics
         self.check_unsupported(node, record["name"])
         for child in node.children:
             self.add_node(child, index)
@@ -220,8 +220,19 @@ class SceneExporter:
                 "geometry_scale": _floats(shape.scale), "mesh": record_mesh,
             })  # fmt: skip
 
+    def finish_dynamics(self, end: float) -> None:
+        """Bake each dynamic system over the page's time range ``[0, end]``."""
+        for record, system in self.dynamics:
+            if system.particle_count:
+                record["dynamics"] = dynamics_record(self, system, blob, end)
+
     def finish_points(self) -> None:
-        """Point each EmitterLights record at its emitter's and its lights' node indices."""
+        """Point each EmitterLights record at its emitter's and its lights' node indices, and
+        each SpringLines record at its system's."""
+        for record in self.lines:
+            system = record["lines"]["follows"]
+            if system is not None:
+                record["lines"]["follows"] = self.node_index.get(id(system))
         for record, node in self.emitter_lights:
             emitter = self.node_index.get(id(node.emitter))
             if emitter is None:
@@ -286,12 +297,9 @@ class SceneExporter:
         return record
 
     def check_unsupported(self, obj, label: str) -> None:
-        """Report what of ``obj`` the page does not draw: shadows cast by a light; lines and
-        dynamic systems."""
+        """Report what of ``obj`` the page does not draw: shadows cast by a light."""
         if isinstance(obj, Light) and getattr(obj, "cast_shadow", False) is True:
             self.warn(f"{label}: its shadows (cast_shadow=True) are not drawn in the page yet")
-        if isinstance(obj, _NOT_IN_THE_PAGE):
-            self.warn(f"{label}: {type(obj).__name__} nodes are not drawn in the page yet")
 
     # -- resources ---------------------------------------------------------------------------
     def geometry(self, geometry, attributes=("a_position", "a_normal", "a_uv")) -> int:
@@ -661,18 +669,22 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
     }
     fog = exporter.fog(getattr(scene, "fog", None))
     tracks = exporter.tracks()
+    duration = scene.duration
+    ends = [max(t["times"]) for t in tracks]
+    end = float(duration) if duration else max(ends, default=0.0)
+    if exporter.dynamics and end <= 0.0:
+        end = DEFAULT_SECONDS  # a simulation plays for a while even with nothing keyed
+    exporter.finish_dynamics(end)
     exporter.finish_geometries()
     exporter.finish_skins()
     exporter.finish_points()
-    duration = scene.duration
-    ends = [max(t["times"]) for t in tracks]
     return {
         "size": [int(size[0]), int(size[1])],
         "samples": int(samples),
         "colorspace": colorspace,
         "background": exporter.nodes[0]["background"],
         "duration": None if duration is None else float(duration),
-        "animation_end": float(duration) if duration else max(ends, default=0.0),
+        "animation_end": end,
         "camera": exporter.node_index[id(camera)],
         "nodes": exporter.nodes,
         "geometries": exporter.geometries,

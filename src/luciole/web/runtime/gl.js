@@ -30,6 +30,7 @@ class LRenderer {
     this.pointsPass = new LPointsPass(this, blobs.points || {});
     this.morphs = data.morphs.map((m, i) => this.uploadFloats(m.width, m.height, blobs.morphs[i]));
     this.jointTexture = null; // rewritten for every skinned draw
+    this.linesPass = new LLinesPass(this);
     gl.activeTexture(gl.TEXTURE0 + EMPTY_CUBE_UNIT);
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.uploadCube(
       { size: 1, srgb: false, filter: "nearest" }, new Uint8Array(24)));
@@ -371,6 +372,7 @@ class LRenderer {
     const opaque = items.filter((item) => !scene.materials[item.mesh.material].transparent);
     for (const item of opaque) draw(item, item.cull);
     this.pointsPass.draw(scene, frame, "opaque", viewProjection);
+    this.linesPass.draw(frame, viewProjection);
     if (this.data.skybox !== null) this.drawSkybox(viewProjection);
     // Transparent meshes: premultiplied "over", back to front, depth tested but not written,
     // a two-sided one back faces first (gl/renderer.py and batching.two_sided_passes).

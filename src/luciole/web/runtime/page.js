@@ -29,6 +29,13 @@ async function decodeBlobs(data) {
       async (key) => new Float32Array(await inflate(node.points[key]))));
     points[i] = LPointsPass.interleave(positions, colors, sizes);
   }));
+  await Promise.all(data.nodes.map(async (node) => {
+    if (node.dynamics) node.dynamics.samples = new Float32Array(await inflate(node.dynamics.positions));
+    if (node.lines) {
+      node.lines.colorArray = new Float32Array(await inflate(node.lines.colors));
+      if (node.lines.points) node.lines.pointArray = new Float32Array(await inflate(node.lines.points));
+    }
+  }));
   const morphs = await Promise.all(
     data.morphs.map(async (m) => new Float32Array(await inflate(m.data))));
   return { geometries, textures, cubes, points, morphs };

@@ -207,3 +207,65 @@ class LPointsPass {
     return out;
   }
 }
+
+// Lines (gl/passes/lines.py): each segment an instanced strip `width` pixels wide, opaque.
+class LLinesPass {
+  constructor(renderer) {
+    this.renderer = renderer;
+    this.gl = renderer.gl;
+    this.buffers = new Map();
+  }
+
+  draw(frame, viewProjection) {
+    if (!frame.lines.length) return;
+    const gl = this.gl, r = this.renderer;
+    gl.disable(gl.CULL_FACE);
+    const program = r.program("lines");
+    gl.useProgram(program.program);
+    r.set(program, "u_viewport", [r.width, r.height]);
+    for (const item of frame.lines) {
+      const rec = item.record, p = item.points, c = rec.colorArray;
+      const count = rec.starts.length;
+      if (count === 0) continue;
+      const data = new Float32Array(count * 14);
+      for (let s = 0; s < count; s++) {
+        const a = rec.starts[s], b = rec.ends[s], at = s * 14;
+        data.set(p.subarray(a * 3, a * 3 + 3), at);
+        data.set(p.subarray(b * 3, b * 3 + 3), at + 3);
+        data.set(c.subarray(a * 4, a * 4 + 4), at + 6);
+        data.set(c.subarray(b * 4, b * 4 + 4), at + 10);
+      }
+      r.set(program, "u_model_view_projection",
+        LMath.glMat4(LMath.multiply(viewProjection, item.world)));
+      r.set(program, "u_width", rec.width);
+      gl.bindVertexArray(this.vertexArray(item.node, data));
+      gl.drawArraysInstanced(gl.TRIANGLE_STRIP, 0, 4, count);
+      gl.bindVertexArray(null);
+    }
+  }
+
+  vertexArray(node, data) {
+    const gl = this.gl;
+    let entry = this.buffers.get(node);
+    if (!entry) {
+      const vao = gl.createVertexArray();
+      const buffer = gl.createBuffer();
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+      const layout = [["a_start", 3, 0], ["a_end", 3, 12], ["a_start_color", 4, 24],
+        ["a_end_color", 4, 40]];
+      for (const [name, size, offset] of layout) {
+        const location = this.renderer.locations[name];
+        gl.enableVertexAttribArray(location);
+        gl.vertexAttribPointer(location, size, gl.FLOAT, false, 56, offset);
+        gl.vertexAttribDivisor(location, 1);
+      }
+      gl.bindVertexArray(null);
+      entry = { vao, buffer };
+      this.buffers.set(node, entry);
+    }
+    gl.bindBuffer(gl.ARRAY_BUFFER, entry.buffer);
+    gl.bufferData(gl.ARRAY_BUFFER, data, gl.DYNAMIC_DRAW);
+    return entry.vao;
+  }
+}

@@ -113,9 +113,44 @@ class LScene {
     }
   }
 
+  // A Lines node's points: its own, or (SpringLines) the baked particles at each end.
+  linePoints(record) {
+    if (record.follows === null) return record.pointArray;
+    const d = this.data.nodes[record.follows].dynamics;
+    const out = new Float32Array(record.particles.length * 3);
+    if (!d) return out;
+    const s = Math.min(Math.max(this.time * d.rate, 0), d.frames - 1);
+    const n = Math.min(Math.floor(s), d.frames - 1), f = s - n, next = Math.min(n + 1, d.frames - 1);
+    record.particles.forEach((p, row) => {
+      for (let k = 0; k < 3; k++) {
+        const a = d.samples[(n * d.count + p) * 3 + k], b = d.samples[(next * d.count + p) * 3 + k];
+        out[row * 3 + k] = a + f * (b - a);
+      }
+    });
+    return out;
+  }
+
+  // A baked DynamicSystem (web/dynamics_data.py): each particle a mesh of the system's
+  // sphere at the positions blended between the two samples around the scene time.
+  dynamicsMeshes(d, world, index, meshes) {
+    const s = Math.min(Math.max(this.time * d.rate, 0), d.frames - 1);
+    const n = Math.min(Math.floor(s), d.frames - 1), f = s - n, next = Math.min(n + 1, d.frames - 1);
+    const stretch = LMath.largestStretch(world);
+    for (let p = 0; p < d.count; p++) {
+      const a = (n * d.count + p) * 3, b = (next * d.count + p) * 3;
+      const x = [0, 1, 2].map((k) => d.samples[a + k] + f * (d.samples[b + k] - d.samples[a + k]));
+      const r = d.radii[p];
+      const local = [r, 0, 0, x[0], 0, r, 0, x[1], 0, 0, r, x[2], 0, 0, 0, 1];
+      const model = LMath.multiply(world, local);
+      const centre = [model[3], model[7], model[11]];
+      meshes.push({ node: index, mesh: { geometry: d.geometry, material: d.material }, model,
+        centre, radius: r * stretch, closed: true });
+    }
+  }
+
   // World matrices (parents come before children in the node list) and what is visible.
   frame(aspect) {
-    const worlds = [], shown = [], meshes = [], lights = [], points = [];
+    const worlds = [], shown = [], meshes = [], lights = [], points = [], lines = [];
     this.nodes.forEach((node, i) => {
       const local = LMath.composeTRS(node.translation, node.rotation, node.scale);
       const parent = node.parent;
@@ -148,6 +183,10 @@ class LScene {
         lights.push({ light: node.light, world });
       } else if (node.points) {
         points.push({ node: i, record: node.points, world });
+      } else if (node.dynamics) {
+        this.dynamicsMeshes(node.dynamics, world, i, meshes);
+      } else if (node.lines) {
+        lines.push({ node: i, record: node.lines, world, points: this.linePoints(node.lines) });
       }
     });
     // Joint matrices inverse(M_mesh) W_joint B (luciole.scene.skin), once every world is
@@ -164,6 +203,7 @@ class LScene {
     return {
       meshes,
       points,
+      lines,
       lights: this.packLights(lights),
       camera: this.cameraMatrices(cameraNode.camera, cameraWorld, aspect),
     };
