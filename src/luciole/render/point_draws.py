@@ -2,7 +2,7 @@
 
 Each :class:`PointDraw` holds local positions with the model matrix that places them (an
 emitter's particles are already in world space: identity), colours, sizes and the style, in
-the order to draw them (back to front when the style sorts). Draws go in three phases after
+the order to draw them (``order``: back to front when the style sorts). Draws go in three phases after
 the opaque surfaces: ``"opaque"`` (normal blending, every point opaque: depth written),
 ``"blended"`` (normal blending with translucency: "over", after the transparent surfaces)
 and ``"additive"`` (added last, depth tested, never written).
@@ -34,8 +34,10 @@ class PointDraw:
     phase: str
     opacity: float = 1.0  # multiplies every alpha (an emitter's is in its colours)
     aspect: float = 1.0  # width / height of each quad (a Sprite's; points are square)
-    #: (id, version) when the arrays are the source's own, unsorted (kept on the GPU), else None
+    #: (id, version) when the arrays are the source's own (kept interleaved), else None
     content: tuple | None = None
+    #: the drawing order (back to front) when the style sorts, else None (as stored)
+    order: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -80,10 +82,6 @@ def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
         else:
             continue
         if node.resolved_sort == "back_to_front" and draw.count > 1:
-            order = back_to_front(draw.positions, view @ draw.model)
-            draw.positions = draw.positions[order]
-            draw.colors = draw.colors[order]
-            draw.sizes = draw.sizes[order]
-            draw.content = None
+            draw.order = back_to_front(draw.positions, view @ draw.model)
         draws.append(draw)
     return draws

@@ -26,15 +26,20 @@ class _PointBuffer:
         self.owner = weakref.ref(owner)
         self.buffer: moderngl.Buffer | None = None
         self.content: tuple | None = None
+        self.records: np.ndarray | None = None  # the source's records, interleaved, as stored
         self.vaos: dict[int, moderngl.VertexArray] = {}
 
     def fill(self, draw: PointDraw) -> None:
-        if draw.content is not None and draw.content == self.content:
-            return
-        records = np.empty(draw.count, _RECORD)
-        records["position"] = draw.positions
-        records["color"] = draw.colors
-        records["size"] = draw.sizes
+        same = draw.content is not None and draw.content == self.content
+        if same and draw.order is None:
+            return  # unchanged and unsorted: the buffer holds it
+        if not same:
+            records = np.empty(draw.count, _RECORD)
+            records["position"] = draw.positions
+            records["color"] = draw.colors
+            records["size"] = draw.sizes
+            self.records = records
+        records = self.records if draw.order is None else self.records[draw.order]
         data = records.tobytes()
         if self.buffer is None or self.buffer.size < len(data):
             self.release()
