@@ -1,9 +1,9 @@
 """What a frame draws of its points: one record per Points node or emitter (no GL).
 
 Each :class:`PointDraw` holds local positions with the model matrix that places them (an
-emitter's particles are already in world space: identity), colours, sizes and the style, in
-the order to draw them (``order``: back to front when the style sorts). Draws go in three phases after
-the opaque surfaces: ``"opaque"`` (normal blending, every point opaque: depth written),
+emitter's particles are already in world space: identity), colours, sizes and the style, and
+the order to draw them in (``order``: back to front when the style sorts). Draws go in three
+phases after the opaque surfaces: ``"opaque"`` (normal blending, every point opaque: depth written),
 ``"blended"`` (normal blending with translucency: "over", after the transparent surfaces)
 and ``"additive"`` (added last, depth tested, never written).
 """
