@@ -269,3 +269,17 @@ def test_the_viewer_arrows_steer_and_f5_forgets_the_steering():
     steering.restart(forces)
     assert push.force_at(0.6).tolist() == [0, 0, 0]
     assert system.positions_at(1.0).tolist() == [[0.0, 0.0, 0.0]]
+
+
+def test_a_baked_system_pickles_with_its_cache_for_the_farm():
+    import pickle
+
+    system = DynamicSystem(dt=0.01)
+    system.add_particles([(0, 1, 0), (0.3, 2, 0)], radii=0.1)
+    system.add_force(Gravity())
+    system.add_collision(PlaneCollision())
+    system.bake(1.0)
+    worker = pickle.loads(pickle.dumps(system))
+    worker._step = None  # the shipped steps are not simulated again
+    for t in (0.0, 0.55, 1.0):
+        np.testing.assert_array_equal(worker.positions_at(t), system.positions_at(t))
