@@ -13,6 +13,7 @@ from luciole.dynamics.solver import euler_step
 from luciole.errors import ValidationError
 from luciole.materials import Material, PhongMaterial
 from luciole.math.vectors import as_finite_scalar
+from luciole.scene import live_drawables
 from luciole.scene.node import Node
 
 _EPSILON = 1e-9  # of a step: t = n dt computed in floating point still lands on step n
@@ -83,6 +84,7 @@ class DynamicSystem(Node):
         self._prepared: tuple | None = None
         self._cache: StepCache | None = None
         self._seen_revisions: dict[int, int] = {}
+        live_drawables.register(self)
 
     # -- properties ----------------------------------------------------------------------------
     @property

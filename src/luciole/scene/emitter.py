@@ -7,6 +7,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.math.transforms import compose_trs
 from luciole.math.vectors import as_colour, as_finite_vector
+from luciole.scene import live_drawables
 from luciole.scene.emission import (
     EmitterFrame,
     alive_range,
@@ -138,6 +139,7 @@ class ParticleEmitter(Node, PointStyle):
         self.color_end = color_end
         self.opacity_end = opacity_end
         self._set_style(size_space, shape, sprite, opacity, blending, sort, soft)
+        live_drawables.register(self)
         self._object_id = next_object_id() if object_id is None else check_object_id(
             object_id, "ParticleEmitter.object_id")  # fmt: skip
         self._poses = _PoseMemo()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
 from luciole.scene.points import as_point_colours, as_positions
@@ -53,6 +54,7 @@ class Lines(Node):
         self.points = points
         self.colors = colors
         self.width = width
+        live_drawables.register(self)
         self._object_id = next_object_id() if object_id is None else check_object_id(
             object_id, "Lines.object_id")  # fmt: skip
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
 from luciole.scene.point_style import PointStyle
@@ -111,6 +112,7 @@ class Points(Node, PointStyle):
         self._colors = as_point_colours(colors, self.count, "Points.colors")
         self._sizes = as_point_sizes(sizes, self.count, "Points.sizes")
         self._set_style(size_space, shape, sprite, opacity, blending, sort, soft)
+        live_drawables.register(self)
         self._object_id = next_object_id() if object_id is None else check_object_id(
             object_id, "Points.object_id")  # fmt: skip
 

@@ -6,6 +6,7 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_colour, as_finite_vector
+from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
 from luciole.scene.point_style import PointStyle
@@ -52,6 +53,7 @@ class Sprite(Node, PointStyle):
         self.size = size
         self.color = as_colour(color, "Sprite.color")
         self._set_style("world", "square", texture, opacity, blending, None, 0.0)
+        live_drawables.register(self)
         self._object_id = next_object_id() if object_id is None else check_object_id(
             object_id, "Sprite.object_id")  # fmt: skip
 

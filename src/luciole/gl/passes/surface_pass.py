@@ -19,6 +19,7 @@ from luciole.render.material_uniforms import material_uniforms
 from luciole.render.point_draws import plan_point_draws
 from luciole.render.programs import ProgramSpec, material_program, per_instance_variant
 from luciole.render.surface_variants import surface_program
+from luciole.scene import live_drawables
 
 _SHADOWED_KIND_DEFINES = (
     "SHADOWED_DIRECTIONAL_LIGHTS",
@@ -109,7 +110,7 @@ class LitSurfacePass:
         # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
         # points (luciole.render.point_draws): opaque points with the opaque surfaces, before
         # the sky; translucent and additive ones after the transparent surfaces
-        nodes = list(frame.scene._visible_nodes())
+        nodes = list(frame.scene._visible_nodes()) if live_drawables.any_alive() else []
         spheres = dynamics_batches(nodes)
         opaque = [batch for batch in frame.batches + spheres if not batch.transparent]
         draws = self.surfaces.draw(opaque, program_for, before)
