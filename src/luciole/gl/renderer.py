@@ -257,8 +257,6 @@ class Renderer:
                 self.skybox.release()
                 self.points.release()
                 self.lines.release()
-                self.points.release()
-                self.lines.release()
                 self.effect_chain.release()
                 self.programs.release()
                 self.lights.release()
