@@ -64,6 +64,9 @@ class FrameState:
     environment: object = None
     #: indices into ``draw_items`` of the meshes with an outline
     outlined: list[int] | None = None
+    #: the visible nodes that are neither meshes, lights, cameras nor groups, in scene order
+    #: (points, emitters, sprites, lines, dynamic systems), kept with the scene's table
+    other_nodes: list | None = None
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -132,6 +135,7 @@ def build_frame_state(
         scene_meshes=everything if shadowed else None,
         environment=scene.environment,
         outlined=outlined,
+        other_nodes=table.others,
     )
 
 

@@ -25,10 +25,15 @@ from luciole.render import visibility
 from luciole.render.batching import MaterialCodes, material_row
 from luciole.render.programs import material_program
 from luciole.render.surface_variants import is_deformed
+from luciole.scene.camera import Camera
 from luciole.scene.instanced_mesh import InstancedMesh, compose_trs_arrays
 from luciole.scene.mesh import Mesh
+from luciole.scene.node import Node
+from luciole.scene.scene import Scene
 
 _IDENTITY = np.eye(4)
+#: node types that only group and place their children
+_GROUPS = (Node, Scene)
 
 
 class SceneTable:
@@ -69,6 +74,9 @@ class SceneTable:
     # -- the full walk -------------------------------------------------------------------
     def _rebuild(self) -> None:
         self.meshes, self.lights = [], []
+        #: the other visible nodes that draw something (points, emitters, sprites, lines,
+        #: dynamic systems...), in scene order: what the passes after the meshes look into
+        self.others: list = []
         self._rows: dict[int, int] = {}  # id(mesh) -> row
         self._worlds: dict[int, tuple] = {}  # id(node with children) -> (node, world|None)
         models: list[np.ndarray] = []
@@ -167,8 +175,15 @@ class SceneTable:
                     if isinstance(node, InstancedMesh):  # its instances may have moved
                         self.local_centres[row], self.local_radii[row] = node.bounding_sphere()
                     self._changed.append(row)
-            elif models is not None and isinstance(node, Light) and node.enabled:
-                self.lights.append(node)
+            elif models is not None and isinstance(node, Light):
+                if node.enabled:
+                    self.lights.append(node)
+            elif (
+                models is not None
+                and type(node) not in _GROUPS
+                and not isinstance(node, (Camera, Mesh))
+            ):
+                self.others.append(node)
             children = node._children
             if children:
                 worlds[id(node)] = (node, world)

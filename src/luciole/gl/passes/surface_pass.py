@@ -110,7 +110,9 @@ class LitSurfacePass:
         # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
         # points (luciole.render.point_draws): opaque points with the opaque surfaces, before
         # the sky; translucent and additive ones after the transparent surfaces
-        nodes = list(frame.scene._visible_nodes()) if live_drawables.any_alive() else []
+        nodes = frame.other_nodes  # the scene's table lists them: no walk over every node
+        if nodes is None:
+            nodes = list(frame.scene._visible_nodes()) if live_drawables.any_alive() else []
         spheres = dynamics_batches(nodes)
         opaque = [batch for batch in frame.batches + spheres if not batch.transparent]
         draws = self.surfaces.draw(opaque, program_for, before)
