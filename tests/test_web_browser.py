@@ -235,6 +235,42 @@ def test_surfaces_match_luciole_render(browser, tmp_path, build):
     assert_images_close(f"web_surfaces_{build.__name__}", actual, expected, **TOLERANCE)
 
 
+def _many_lights(count: int):
+    """``count`` small point lights over a floor and a ball: past the unrolled loops' limit
+    (40), past the uniform block's capacity (180: the data texture)."""
+    scene = lc.Scene(background=0.1)
+    scene.add(lc.Mesh(lc.geometry.box(8, 0.2, 8), lc.materials.PEARL, translation=(0, -1, 0)))
+    scene.add(lc.Mesh(lc.geometry.sphere(0.8), lc.materials.GOLD))
+    angles = np.linspace(0.0, 2.0 * np.pi, count, endpoint=False)
+    for k, angle in enumerate(angles):
+        colour = [(0.3, 0.05, 0.05), (0.05, 0.3, 0.05), (0.05, 0.05, 0.3)][k % 3]
+        radius = 1.5 + 2.0 * (k % 5) / 5
+        position = (radius * np.cos(angle), -0.4 + 0.3 * (k % 4), radius * np.sin(angle))
+        scene.add(lc.PointLight(position=position, diffuse=colour, specular=colour,
+                                linear=1.0, quadratic=2.0))  # fmt: skip
+    scene.add(lc.DirectionalLight(direction=(0.2, -1, -0.3), diffuse=0.2))
+    return scene, lc.PerspectiveCamera(position=(0, 4, 6), target=(0, -0.5, 0))
+
+
+@pytest.mark.parametrize("count", [40, 180])
+def test_light_loops_and_storages_match_luciole_render(browser, tmp_path, count):
+    """Up to 32 lights the page writes its light loops out (every example); past that it
+    loops, and past the uniform block's 170 records it reads a data texture."""
+    scene, camera = _many_lights(count)
+    path = tmp_path / "lights.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    page = open_page(browser, path, "?still=1")
+    try:
+        actual = canvas_image(page)
+        storage = page.evaluate("[window.luciole.data.lights_in_texture,"
+                                " window.luciole.data.unrolled_light_counts]")  # fmt: skip
+    finally:
+        page.close()
+    assert storage == [count > 170, None]
+    expected = lc.render(scene, camera, *SIZE, samples=4)
+    assert_images_close(f"web_lights_{count}", actual, expected, **TOLERANCE)
+
+
 def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
     """Every material kind, both outline methods, fog and the sRGB output, compiled by
     Chromium's GLSL ES compiler (the pages compile a program on first use)."""

@@ -104,7 +104,7 @@ def test_each_material_is_drawn_with_its_desktop_program():
     for name in names:
         assert programs[name]["fragment"].startswith("#version 300 es")
     toon = programs[names[3]]["fragment"]
-    assert "#define MAX_TOON_BANDS 8" in toon and "#define LIGHTS_IN_TEXTURE 1" in toon
+    assert "#define MAX_TOON_BANDS 8" in toon and "#define LIGHT_BLOCK_CAPACITY 170" in toon
     assert "LightResponse light_response(ToonMaterial" in toon
     assert programs[names[0]]["attributes"] == ["a_normal", "a_position", "a_uv"]
     assert web_program(*PASS_PROGRAMS["outline_hull"])["attributes"] == [
@@ -139,3 +139,42 @@ def test_unsupported_constructs_are_refused_naming_file_and_line():
 def test_noperspective_is_rewritten():
     text = to_glsl_es("#version 330 core\nnoperspective out vec2 v_st;\n")
     assert "noperspective" not in text and "out vec2 v_st;" in text
+
+
+def test_marked_loops_are_written_out_for_the_given_counts():
+    from luciole.web.unroll import unroll_loops
+
+    text = (
+        "void f() {\n    int n = 0;\n    // @unroll u_count\n"
+        "    for (int i = first; i < first + u_count; ++i) {\n"
+        "        if (i > 0) {\n            n += i;\n        }\n    }\n    // @unroll u_other\n"
+        "    for (int j = 0; j < u_other; ++j) {\n        n -= j;\n    }\n}\n"
+    )
+    out = unroll_loops(text, {"u_count": 2})
+    assert "for (int i" not in out and "for (int j = 0; j < u_other; ++j) {" in out
+    assert out.count("int i = (first) + 0;") == 1 and out.count("int i = (first) + 1;") == 1
+    assert out.count("n += i;") == 2 and out.count("{") == out.count("}")
+    none_and_three = unroll_loops(text, {"u_count": 0, "u_other": 3})
+    assert "for (int" not in none_and_three and "n += i;" not in none_and_three
+    assert none_and_three.count("n -= j;") == 3
+    assert unroll_loops(text, {}) == text
+
+
+def test_a_marker_without_its_loop_is_refused():
+    from luciole.errors import ShaderError
+    from luciole.web.unroll import unroll_loops
+
+    with pytest.raises(ShaderError, match="@unroll u_count"):
+        unroll_loops("// @unroll u_count\nint i = 0;\n", {"u_count": 1})
+
+
+def test_the_light_loops_of_every_material_program_are_marked():
+    """The page writes out all three light loops of the block variant (none is left)."""
+    data = _page()
+    assert data["unrolled_light_counts"] == [0, 0, 0]
+    for material in data["materials"]:
+        program = data["programs"][material["program"]]
+        bounds = ("i < DIRECTIONAL_LOOP_COUNT", "i < first_spot", "first_spot + SPOT_LOOP_COUNT")
+        for bound in bounds:
+            assert bound in program["fragment"] and bound not in program["unrolled"]
+        assert "#define LIGHT_POINT_COUNT 0" in program["unrolled"]

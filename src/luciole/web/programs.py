@@ -11,12 +11,23 @@ from __future__ import annotations
 import re
 from functools import cache
 
-import luciole.render.light_packing  # noqa: F401 - registers the generated light_record chunk
+from luciole.render.light_packing import LIGHT_RECORD_BYTES  # also registers light_record
 from luciole.shaders.compose import PROGRAM_DIR, compose
 from luciole.web.glsl_es import to_glsl_es
+from luciole.web.unroll import unroll_loops
 
-#: The page reads its light records from a float texture (no capacity to fit), unclustered.
-LIGHT_DEFINES = {"LIGHTS_IN_TEXTURE": 1}
+#: The page's light records: a std140 uniform block of this many records (16 KiB, what every
+#: WebGL2 offers), looped over unclustered as the desktop does for its unclustered frames;
+#: past it, the data texture (no capacity).
+LIGHT_BLOCK_CAPACITY = 16384 // LIGHT_RECORD_BYTES
+BLOCK_DEFINES = {"LIGHT_BLOCK_CAPACITY": LIGHT_BLOCK_CAPACITY}
+TEXTURE_DEFINES = {"LIGHTS_IN_TEXTURE": 1}
+#: Up to this many lights in all, a material program is also exported with its light loops
+#: written out for the scene's counts (:mod:`luciole.web.unroll`), which the page uses
+#: while the counts are those.
+UNROLL_LIMIT = 32
+#: Each kind's loop count (directional, point, spot), as light_loop.glsl marks its loops.
+LOOP_COUNTS = ("DIRECTIONAL_LOOP_COUNT", "POINT_LOOP_COUNT", "SPOT_LOOP_COUNT")
 
 #: name -> (vertex file, fragment file, defines) of the passes the page runs.
 PASS_PROGRAMS: dict[str, tuple[str, str, dict]] = {
@@ -93,9 +104,23 @@ def web_program(vertex: str, fragment: str, defines: dict | tuple = ()) -> dict:
     }
 
 
-def material_program_key(vertex: str, fragment: str, defines: tuple) -> tuple[str, dict]:
-    """The page's name of a material program and its defines (the light variant added)."""
-    merged = {**dict(defines), **LIGHT_DEFINES}
+def unrolled_fragment(fragment: str, defines: dict, counts) -> str:
+    """The fragment stage ``programs/<fragment>`` (with the page's ``defines``) with the light
+    counts compiled in (``LIGHT_COUNTS``, as the desktop does for a few lights) and its light
+    loops written out for them (:mod:`luciole.web.unroll`): ``counts`` is (directional,
+    point, spot)."""
+    directional, point, spot = (int(c) for c in counts)
+    compiled = {**dict(defines), "LIGHT_COUNTS": 1, "LIGHT_DIRECTIONAL_COUNT": directional,
+                "LIGHT_POINT_COUNT": point, "LIGHT_SPOT_COUNT": spot}  # fmt: skip
+    text = web_stage(fragment, tuple(compiled.items()))
+    return unroll_loops(text, dict(zip(LOOP_COUNTS, (directional, point, spot), strict=True)))
+
+
+def material_program_key(
+    vertex: str, fragment: str, defines: tuple, in_texture: bool = False
+) -> tuple[str, dict]:
+    """The page's name of a material program and its defines (the light storage added)."""
+    merged = {**dict(defines), **(TEXTURE_DEFINES if in_texture else BLOCK_DEFINES)}
     name = fragment.rsplit(".", 1)[0]
     extra = "".join(f",{k}={v}" for k, v in sorted(dict(defines).items()))
     return name + extra, merged

@@ -37,7 +37,14 @@ from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
 from luciole.web.dynamics_data import DEFAULT_SECONDS, dynamics_record
 from luciole.web.points_data import POINT_KINDS, lines_record, point_record
-from luciole.web.programs import PASS_PROGRAMS, material_program_key, web_program
+from luciole.web.programs import (
+    LIGHT_BLOCK_CAPACITY,
+    PASS_PROGRAMS,
+    UNROLL_LIMIT,
+    material_program_key,
+    unrolled_fragment,
+    web_program,
+)
 from luciole.web.textures import texture_record
 from luciole.web.uniforms import ANIMATED_UNIFORMS, page_material_uniforms
 
@@ -97,6 +104,8 @@ class SceneExporter:
     def __init__(self, scene, camera: Camera, colorspace: str = "linear"):
         self.scene, self.camera = scene, camera
         self.colorspace = colorspace  # the page's output: how "auto" images are read
+        #: Past the uniform block's capacity the page reads its lights from a data texture.
+        self.lights_in_texture = sum(1 for _ in scene.lights()) > LIGHT_BLOCK_CAPACITY
         self.nodes: list[dict] = []
         self.node_index: dict[int, int] = {}
         self.geometries: list[dict] = []
@@ -106,6 +115,7 @@ class SceneExporter:
         self.programs: dict[str, dict] = {
             name: web_program(*spec) for name, spec in PASS_PROGRAMS.items()
         }
+        self.material_sources: dict[str, tuple[str, dict]] = {}  # program -> (file, defines)
         self.hulls: dict[int, int] = {}
         self.materials: list[dict] = []
         self.material_index: dict[int, int] = {}
@@ -252,9 +262,12 @@ class SceneExporter:
             # the material's program compiled to read the vertex colours, the second uv set,
             # the skin or the morph targets (as the desktop's)
             vertex, fragment, defines = self.material_specs[material]
-            name, merged = material_program_key(vertex, fragment, with_defines(defines, extra))
+            name, merged = material_program_key(
+                vertex, fragment, with_defines(defines, extra), self.lights_in_texture
+            )
             if name not in self.programs:
                 self.programs[name] = web_program(vertex, fragment, merged)
+                self.material_sources[name] = (fragment, merged)
             program, record["program"] = self.programs[name], name
         record["geometry"] = self.geometry(geometry, program["attributes"])
         skin = getattr(mesh, "skin", None)  # an InstancedMesh's placed copies have none
@@ -433,9 +446,12 @@ class SceneExporter:
             spec, uniforms, samplers, cubes = page_material_uniforms(
                 _plain_phong(material), register
             )
-        name, defines = material_program_key(spec.vertex, spec.fragment, spec.defines)
+        name, defines = material_program_key(
+            spec.vertex, spec.fragment, spec.defines, self.lights_in_texture
+        )
         if name not in self.programs:
             self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
+            self.material_sources[name] = (spec.fragment, defines)
         # Cube samplers hold a unit; the page binds the cube found there.
         cube_samplers = {}
         for sampler in _CUBE_SAMPLER.findall(self.programs[name]["fragment"]):
@@ -463,6 +479,31 @@ class SceneExporter:
             }
         )
         return self.material_index[key]
+
+    def light_counts(self) -> list[int]:
+        """Directional, point and spot lights the page draws (enabled, in a shown chain)."""
+        counts = [0, 0, 0]
+        shown: list[bool] = []
+        for node in self.nodes:
+            parent = node["parent"]
+            shown.append(node["visible"] and (parent < 0 or shown[parent]))
+            light = node.get("light")
+            if light is not None and light["enabled"] and shown[-1]:
+                counts[light["kind"]] += 1
+        return counts
+
+    def unroll_light_loops(self) -> list[int] | None:
+        """Each material program also with its light loops written out for the scene's
+        counts (see :mod:`luciole.web.unroll`), up to UNROLL_LIMIT lights; the counts."""
+        counts = self.light_counts()
+        if sum(counts) > UNROLL_LIMIT:
+            return None
+        names = {material["program"] for material in self.materials}
+        names |= {n["mesh"]["program"] for n in self.nodes if "program" in n.get("mesh", {})}
+        for name in names:
+            fragment, defines = self.material_sources[name]
+            self.programs[name]["unrolled"] = unrolled_fragment(fragment, defines, counts)
+        return counts
 
     def _cube_objects(self, cubes: dict[int, int]):
         wanted = set(cubes.values())
@@ -678,6 +719,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
     exporter.finish_geometries()
     exporter.finish_skins()
     exporter.finish_points()
+    unrolled_counts = exporter.unroll_light_loops()
     return {
         "size": [int(size[0]), int(size[1])],
         "samples": int(samples),
@@ -703,6 +745,9 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "attribute_locations": attribute_locations(exporter.programs),
         "light_layout": {"texels": LIGHT_TEXELS, "offsets": dict(LIGHT_OFFSETS)},
         "lights_per_row": LIGHTS_PER_ROW,
+        "lights_in_texture": exporter.lights_in_texture,
+        "light_block_capacity": LIGHT_BLOCK_CAPACITY,
+        "unrolled_light_counts": unrolled_counts,
         "infinite_range": INFINITE_RANGE,
         "range_threshold": AUTOMATIC_RANGE_THRESHOLD,
         "warnings": exporter.warnings,

@@ -20,6 +20,8 @@
 // shadowed light this frame (SHADOWED_DIRECTIONAL_LIGHTS, _POINT_, _SPOT_) look shadows up:
 // a CPU driver such as llvmpipe runs both sides of a branch, so a per-light test would make
 // every light pay for the lookup.
+// The web page writes the loops marked `@unroll` out for its light counts (web/unroll.py):
+// SwiftShader, unlike llvmpipe, does not unroll even a loop of constant bounds.
 // Needs: light_record, attenuation, cone_factor, cluster_lookup, shadow_record,
 // shadow_sampling, light_response and a light_response().
 #ifndef LIGHT_MATERIAL
@@ -108,6 +110,7 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
 
 void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material,
                             vec3 surfel_position, vec3 surfel_normal, vec3 surfel_to_camera) {
+    // @unroll DIRECTIONAL_LOOP_COUNT
     for (int i = 0; i < DIRECTIONAL_LOOP_COUNT; ++i) {
         Light light = fetch_light(i);  // position.xyz is the unit vector to the light
         float shadow = 1.0;
@@ -182,6 +185,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = DIRECTIONAL_LOOP_COUNT;
     int first_spot = first_point + POINT_LOOP_COUNT;
+    // @unroll POINT_LOOP_COUNT
     for (int i = first_point; i < first_spot; ++i) {
         Light light = fetch_light(i);
         vec3 offset = light.position - surfel_position;
@@ -190,6 +194,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
         add_point_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
                         distance_squared, in_range, LIGHT_CASTS(i));
     }
+    // @unroll SPOT_LOOP_COUNT
     for (int i = first_spot; i < first_spot + SPOT_LOOP_COUNT; ++i) {
         Light light = fetch_light(i);
         vec3 offset = light.position - surfel_position;

@@ -4,6 +4,7 @@
 // translated to GLSL ES 3.00 at export time.
 "use strict";
 
+const LIGHT_BLOCK_BINDING = 0;
 const LIGHT_UNIT = 0, CLUSTER_UNIT = 1, FIRST_MATERIAL_UNIT = 2, POST_UNIT = 0;
 // Every samplerCube no material binds points here (an empty cube): samplers of two types on
 // one unit would make WebGL refuse the draw.
@@ -35,6 +36,7 @@ class LRenderer {
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.uploadCube(
       { size: 1, srgb: false, filter: "nearest" }, new Uint8Array(24)));
     this.lightTexture = gl.createTexture();
+    this.lightBlock = gl.createBuffer();
     this.lightRows = 0;
     this.clusterCells = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_2D, this.clusterCells);
@@ -45,12 +47,16 @@ class LRenderer {
   }
 
   // -- resources --------------------------------------------------------------------------
-  program(name) {
-    if (!(name in this.programs)) {
-      const source = this.data.programs[name];
-      this.programs[name] = this.compile(name, source.vertex, source.fragment);
+  // `unrolled`: the variant with the light loops written out for the exported light counts
+  // (web/unroll.py), where the program has one; SwiftShader runs it several times faster.
+  program(name, unrolled = false) {
+    const source = this.data.programs[name];
+    const key = unrolled && source.unrolled ? `${name}|unrolled` : name;
+    if (!(key in this.programs)) {
+      const fragment = key === name ? source.fragment : source.unrolled;
+      this.programs[key] = this.compile(key, source.vertex, fragment);
     }
-    return this.programs[name];
+    return this.programs[key];
   }
 
   compile(name, vertex, fragment) {
@@ -74,6 +80,8 @@ class LRenderer {
     if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
       throw new Error(`${name}: ${gl.getProgramInfoLog(program)}`);
     }
+    const block = gl.getUniformBlockIndex(program, "LightBlock");
+    if (block !== gl.INVALID_INDEX) gl.uniformBlockBinding(program, block, LIGHT_BLOCK_BINDING);
     const uniforms = {};
     const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
     for (let i = 0; i < count; i++) {
@@ -271,8 +279,22 @@ class LRenderer {
     }
   }
 
+  // The records to the uniform block (sized for its whole capacity, as WebGL requires), or
+  // past its capacity to the data texture.
   uploadLights(lights) {
     const gl = this.gl;
+    if (!this.data.lights_in_texture) {
+      gl.bindBuffer(gl.UNIFORM_BUFFER, this.lightBlock);
+      if (!this.lightBlockSized) {
+        this.lightBlockSized = true;
+        gl.bufferData(gl.UNIFORM_BUFFER, this.data.light_block_capacity * lights.texels * 16,
+          gl.DYNAMIC_DRAW);
+      }
+      gl.bufferSubData(gl.UNIFORM_BUFFER, 0, lights.records.subarray(0,
+        lights.count * lights.texels * 4));
+      gl.bindBufferBase(gl.UNIFORM_BUFFER, LIGHT_BLOCK_BINDING, this.lightBlock);
+      return;
+    }
     const perRow = this.data.lights_per_row;
     const texels = lights.texels;
     const rows = Math.max(1, Math.ceil(lights.count / perRow));
@@ -339,10 +361,13 @@ class LRenderer {
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LESS);
     const prepared = new Set();
+    const exported = this.data.unrolled_light_counts;
+    const unrolled = exported !== null
+      && frame.lights.counts.every((count, kind) => count === exported[kind]);
     const draw = (item, cull) => {
       const material = scene.materials[item.mesh.material];
       // a mesh whose geometry has vertex colours names its own variant of the program
-      const program = this.program(item.mesh.program ?? material.program);
+      const program = this.program(item.mesh.program ?? material.program, unrolled);
       gl.useProgram(program.program);
       if (!prepared.has(program)) {
         prepared.add(program);
@@ -369,7 +394,8 @@ class LRenderer {
         + item.centre[2] * view[10] + view[11]);
       return { ...item, index, cull, depth };
     });
-    const opaque = items.filter((item) => !scene.materials[item.mesh.material].transparent);
+    const opaque = LRenderer.frontToBack(scene, items.filter(
+      (item) => !scene.materials[item.mesh.material].transparent));
     for (const item of opaque) draw(item, item.cull);
     this.pointsPass.draw(scene, frame, "opaque", viewProjection);
     this.linesPass.draw(frame, viewProjection);
@@ -398,26 +424,51 @@ class LRenderer {
     if (scene.chain.outlines) this.drawHulls(scene, frame, viewProjection);
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.DEPTH_TEST);
+    const screen = LScreenOutlines.planned(scene, items);
+    const fog = scene.activeFog(camera.eye);
+    if (screen.size && !this.floatTargets && !this.warnedOutlines) {
+      this.warnedOutlines = true; // the exporter cannot know the browser's formats
+      console.warn("luciole: this browser cannot render to float targets: no screen outlines");
+    }
+    const outlined = screen.size && this.floatTargets;
     if (this.draw !== this.resolved) {
       gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.draw);
       gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, this.resolved);
       gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
         gl.COLOR_BUFFER_BIT, gl.NEAREST);
-      gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
-        gl.DEPTH_BUFFER_BIT, gl.NEAREST);
+      if (fog || outlined) { // the passes after this one that read the scene's depth
+        gl.blitFramebuffer(0, 0, this.width, this.height, 0, 0, this.width, this.height,
+          gl.DEPTH_BUFFER_BIT, gl.NEAREST);
+      }
     }
     let image = { texture: this.color, depth: this.depth, fbo: this.resolved };
-    const screen = LScreenOutlines.planned(scene, items);
-    if (screen.size && this.floatTargets) {
+    if (outlined) {
       this.screenOutlines = this.screenOutlines || new LScreenOutlines(this);
       image = this.screenOutlines.apply(scene, items, screen, camera, viewProjection, image);
-    } else if (screen.size && !this.warnedOutlines) {
-      this.warnedOutlines = true; // the exporter cannot know the browser's formats
-      console.warn("luciole: this browser cannot render to float targets: no screen outlines");
     }
-    const fog = scene.activeFog(camera.eye);
     if (fog) image = this.applyFog(fog, camera, image);
     this.present(image);
+  }
+
+  // Opaque items in batching.py's order: grouped by program, then by material, front to back
+  // within a group, the groups nearest first (the depth test then rejects hidden fragments
+  // before they are shaded).
+  static frontToBack(scene, opaque) {
+    const nearest = (key) => {
+      const found = new Map();
+      for (const item of opaque) {
+        const k = key(item);
+        found.set(k, Math.min(found.has(k) ? found.get(k) : Infinity, item.depth));
+      }
+      return found;
+    };
+    const program = (item) => scene.materials[item.mesh.material].program;
+    const material = (item) => item.mesh.material;
+    const programs = nearest(program), materials = nearest(material);
+    const order = (x, y) => (x < y ? -1 : x > y ? 1 : 0);
+    return opaque.slice().sort((a, b) => programs.get(program(a)) - programs.get(program(b))
+      || order(program(a), program(b)) || materials.get(material(a)) - materials.get(material(b))
+      || material(a) - material(b) || a.depth - b.depth);
   }
 
   // The background cube behind every opaque surface: a far-plane triangle, depth test <=.
