@@ -235,6 +235,51 @@ def test_surfaces_match_luciole_render(browser, tmp_path, build):
     assert_images_close(f"web_surfaces_{build.__name__}", actual, expected, **TOLERANCE)
 
 
+def test_hidpi_draws_at_the_device_pixel_ratio(browser, tmp_path):
+    """deviceScaleFactor 2: a drawing buffer of twice the size (sharp), the canvas's CSS size
+    unchanged, the picture that of luciole render at the doubled size."""
+    scene, camera = _surfaces_scene()
+    path = tmp_path / "hidpi.html"
+    lc.export_html(scene, camera, path, size=SIZE)
+    context = browser.new_context(viewport={"width": 480, "height": 320}, device_scale_factor=2)
+    page = context.new_page()
+    try:
+        page.goto(path.as_uri() + "?still=1")
+        page.wait_for_function("document.body.dataset.ready === '1'", timeout=30000)
+        sizes = page.evaluate(
+            "(() => { const c = document.getElementById('luciole');"
+            " return [c.width, c.height, c.clientWidth, c.clientHeight]; })()"
+        )
+        actual = canvas_image(page)
+    finally:
+        context.close()
+    assert sizes == [2 * SIZE[0], 2 * SIZE[1], *SIZE]
+    assert actual.shape == (2 * SIZE[1], 2 * SIZE[0], 3)
+    expected = lc.render(scene, camera, 2 * SIZE[0], 2 * SIZE[1], samples=4)
+    assert_images_close("web_hidpi", actual, expected, **TOLERANCE)
+
+
+@pytest.mark.parametrize("start", [1.0, 0.4])
+def test_opacity_animated_across_one_switches_the_pass(browser, tmp_path, start):
+    """A glass ball's opacity keyed 1 -> 0.3 -> 1 (and 0.4 -> 1 -> 0.4): blended below 1,
+    opaque at 1, in the page as on the desktop, whichever side the export started on."""
+    scene, camera = _cube_scene()
+    ball = scene.add(lc.Mesh(lc.geometry.sphere(0.6), lc.PhongMaterial(diffuse=(0.2, 0.8, 0.3)),
+                             translation=(-0.8, 0.3, 1.2)))  # fmt: skip
+    other = 0.3 if start == 1.0 else 1.0
+    ball.material.animate("opacity", [0.0, 1.0, 2.0], [start, other, start])
+    path = tmp_path / "opacity.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    for time in (0.0, 1.0):
+        page = open_page(browser, path, f"?time={time}&still=1")
+        try:
+            actual = canvas_image(page)
+        finally:
+            page.close()
+        expected = lc.render(scene, camera, *SIZE, samples=4, time=time)
+        assert_images_close(f"web_opacity_{start:g}_{time:g}", actual, expected, **TOLERANCE)
+
+
 def _many_lights(count: int):
     """``count`` small point lights over a floor and a ball: past the unrolled loops' limit
     (40), past the uniform block's capacity (180: the data texture)."""

@@ -53,7 +53,9 @@ def export_html(
     path : str or Path
         The HTML file to write (its folder must exist).
     size : (width, height), default (640, 360)
-        The canvas in CSS pixels, which is also its drawing buffer.
+        The canvas in CSS pixels. Its drawing buffer is that times the screen's
+        ``devicePixelRatio`` (the same pixels at 1, sharp on a HiDPI screen; outline widths
+        are CSS pixels).
     samples : int, default 4
         Multisampling of the page (capped at what the browser's WebGL offers).
     colorspace : {"linear", "srgb"}

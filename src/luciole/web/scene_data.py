@@ -10,6 +10,7 @@ derives the same way. Everything the page cannot draw yet is listed in ``warning
 from __future__ import annotations
 
 import base64
+import copy
 import re
 import zlib
 
@@ -466,19 +467,38 @@ class SceneExporter:
                 self.warn(f"material {label}.{attribute.lstrip('_')}: not drawn in the page yet")
         self.material_index[key] = len(self.materials)
         self.material_specs.append((spec.vertex, spec.fragment, tuple(spec.defines)))
-        self.materials.append(
-            {
-                "name": label,
-                "program": name,
-                "uniforms": uniforms,
-                "samplers": samplers,
-                "cubes": cube_samplers,
-                "side": getattr(material, "side", None),
-                "transparent": is_transparent(material),
-                "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
-            }
-        )
+        record = {
+            "name": label,
+            "program": name,
+            "uniforms": uniforms,
+            "samplers": samplers,
+            "cubes": cube_samplers,
+            "side": getattr(material, "side", None),
+            "transparent": is_transparent(material),
+            "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
+        }
+        if _animates(material, "opacity"):
+            record["variants"] = self.opacity_variants(material, name, record["transparent"])
+        self.materials.append(record)
         return self.material_index[key]
+
+    def opacity_variants(self, material, name: str, transparent: bool) -> dict[str, str]:
+        """An opacity animated across 1 switches programs as on the desktop (BLENDED below
+        1, drawn in the transparent pass): the program of each side, ``blended`` and
+        ``opaque``."""
+        other = copy.copy(material)
+        other.opacity = 1.0 if transparent else 0.5
+        spec, *_ = page_material_uniforms(
+            other, self.texture, self.cube, getattr(self.scene, "environment", None)
+        )
+        other_name, defines = material_program_key(
+            spec.vertex, spec.fragment, spec.defines, self.lights_in_texture
+        )
+        if other_name not in self.programs:
+            self.programs[other_name] = web_program(spec.vertex, spec.fragment, defines)
+            self.material_sources[other_name] = (spec.fragment, defines)
+        blended, opaque = (name, other_name) if transparent else (other_name, name)
+        return {"blended": blended, "opaque": opaque}
 
     def light_counts(self) -> list[int]:
         """Directional, point and spot lights the page draws (enabled, in a shown chain)."""
@@ -500,6 +520,8 @@ class SceneExporter:
             return None
         names = {material["program"] for material in self.materials}
         names |= {n["mesh"]["program"] for n in self.nodes if "program" in n.get("mesh", {})}
+        for material in self.materials:
+            names |= set(material.get("variants", {}).values())
         for name in names:
             fragment, defines = self.material_sources[name]
             self.programs[name]["unrolled"] = unrolled_fragment(fragment, defines, counts)
@@ -613,6 +635,10 @@ class _Placed:
     def __init__(self, mesh, material):
         self.geometry, self.material = mesh.geometry, material
         self.outline = getattr(mesh, "outline", None)
+
+
+def _animates(obj, property_name: str) -> bool:
+    return any(len(t) and t.property_name == property_name for t in getattr(obj, "tracks", ()))
 
 
 def _plain_phong(material):

@@ -20,8 +20,14 @@ class LRenderer {
     this.data = data;
     // Bound before linking (the exporter's one table), so a vertex array serves every program.
     this.locations = data.attribute_locations;
-    this.width = data.size[0];
-    this.height = data.size[1];
+    // The drawing buffer: the canvas's CSS size (data.size) times the screen's pixel ratio,
+    // so a HiDPI screen shows it sharp; outline widths, given in CSS pixels, scale with it.
+    const ratio = window.devicePixelRatio > 0 ? window.devicePixelRatio : 1;
+    this.width = Math.max(1, Math.round(data.size[0] * ratio));
+    this.height = Math.max(1, Math.round(data.size[1] * ratio));
+    this.pixelRatio = this.width / data.size[0];
+    canvas.width = this.width;
+    canvas.height = this.height;
     this.floatTargets = !!gl.getExtension("EXT_color_buffer_float");
     this.samples = Math.min(data.samples, gl.getParameter(gl.MAX_SAMPLES));
     this.programs = {}; // compiled on first use (a page compiles only what it draws)
@@ -534,7 +540,7 @@ class LRenderer {
       gl.cullFace(LMath.determinant3(m) < 0 ? gl.BACK : gl.FRONT);
       this.set(program, "u_model", LMath.glMat4(m));
       this.set(program, "u_normal_matrix", [n[0], n[3], n[6], n[1], n[4], n[7], n[2], n[5], n[8]]);
-      this.set(program, "u_width", outline.width);
+      this.set(program, "u_width", outline.width * this.pixelRatio);
       this.set(program, "u_outline_color", outline.color);
       const hull = this.geometries[item.mesh.hull];
       gl.bindVertexArray(hull.vao);

@@ -67,6 +67,11 @@ class LScene {
       if (rule === "max_1e-4") value = Math.max(value, 1e-4);
       else if (rule === "environment" && Object.keys(material.cubes).length === 0) value = 0.0;
       material.uniforms[uniform] = value;
+      if (name === "opacity" && material.variants) { // batching.is_transparent, per frame
+        material.transparent = value < 1.0;
+        material.program = material.transparent ? material.variants.blended
+          : material.variants.opaque;
+      }
     } else if (track.target === "fog") {
       this.fogs[track.index][name] = value;
     } else if (track.target === "outline") {

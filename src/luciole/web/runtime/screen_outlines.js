@@ -68,7 +68,7 @@ class LScreenOutlines {
     this.r.set(composite, "u_color", 0);
     this.r.set(composite, "u_depth", 1);
     this.r.set(composite, "u_edges", 5);
-    const widest = Math.max(...[...outlines.values()].map((o) => o.width));
+    const widest = Math.max(...[...outlines.values()].map((o) => o.width)) * this.r.pixelRatio;
     this.r.set(composite, "u_radius", Math.ceil(widest));
     this.r.set(composite, "u_depth_threshold", scene.chain.depth_threshold);
     this.r.fullscreen(composite, this.output);
@@ -116,7 +116,7 @@ class LScreenOutlines {
     const rows = Math.floor((count + 1 + TABLE_COLUMNS - 1) / TABLE_COLUMNS);
     const table = new Float32Array(rows * TABLE_COLUMNS * 4);
     for (const [index, outline] of outlines) {
-      table.set([...outline.color, outline.width], (index + 1) * 4);
+      table.set([...outline.color, outline.width * this.r.pixelRatio], (index + 1) * 4);
     }
     gl.activeTexture(gl.TEXTURE0 + 4);
     gl.bindTexture(gl.TEXTURE_2D, this.table);
