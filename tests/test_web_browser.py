@@ -8,6 +8,7 @@ serves the whole module; pages are small (160 x 90).
 
 from __future__ import annotations
 
+import base64
 import io
 import os
 import shutil
@@ -257,6 +258,33 @@ def test_hidpi_draws_at_the_device_pixel_ratio(browser, tmp_path):
     assert actual.shape == (2 * SIZE[1], 2 * SIZE[0], 3)
     expected = lc.render(scene, camera, 2 * SIZE[0], 2 * SIZE[1], samples=4)
     assert_images_close("web_hidpi", actual, expected, **TOLERANCE)
+
+
+def test_a_new_pixel_ratio_resizes_the_drawing_buffer(browser, tmp_path):
+    """A page shown at ratio 1, then at 2 (a window moved to a HiDPI screen): redrawn sharp."""
+    scene, camera = _surfaces_scene()
+    path = tmp_path / "moved.html"
+    lc.export_html(scene, camera, path, size=SIZE)
+    page = open_page(browser, path, "?still=1")
+    try:
+        assert page.evaluate("document.getElementById('luciole').width") == SIZE[0]
+        cdp = page.context.new_cdp_session(page)
+        metrics = {"width": 480, "height": 320, "deviceScaleFactor": 2, "mobile": False}
+        cdp.send("Emulation.setDeviceMetricsOverride", metrics)
+        page.wait_for_function(f"document.getElementById('luciole').width === {2 * SIZE[0]}")
+        start = page.evaluate("window.luciole.frames")
+        page.wait_for_function(f"window.luciole.frames > {start - 1}")
+        page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        # The drawing buffer itself (Playwright's screenshots keep the context's own scale).
+        url = page.evaluate("document.getElementById('luciole').toDataURL('image/png')")
+    finally:
+        page.close()
+    from PIL import Image
+
+    png = base64.b64decode(url.split(",", 1)[1])
+    actual = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    expected = lc.render(scene, camera, 2 * SIZE[0], 2 * SIZE[1], samples=4)
+    assert_images_close("web_moved_to_hidpi", actual, expected, **TOLERANCE)
 
 
 @pytest.mark.parametrize("start", [1.0, 0.4])

@@ -20,14 +20,8 @@ class LRenderer {
     this.data = data;
     // Bound before linking (the exporter's one table), so a vertex array serves every program.
     this.locations = data.attribute_locations;
-    // The drawing buffer: the canvas's CSS size (data.size) times the screen's pixel ratio,
-    // so a HiDPI screen shows it sharp; outline widths, given in CSS pixels, scale with it.
-    const ratio = window.devicePixelRatio > 0 ? window.devicePixelRatio : 1;
-    this.width = Math.max(1, Math.round(data.size[0] * ratio));
-    this.height = Math.max(1, Math.round(data.size[1] * ratio));
-    this.pixelRatio = this.width / data.size[0];
-    canvas.width = this.width;
-    canvas.height = this.height;
+    this.canvas = canvas;
+    this.sizeToScreen();
     this.floatTargets = !!gl.getExtension("EXT_color_buffer_float");
     this.samples = Math.min(data.samples, gl.getParameter(gl.MAX_SAMPLES));
     this.programs = {}; // compiled on first use (a page compiles only what it draws)
@@ -49,6 +43,32 @@ class LRenderer {
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32UI, 1, 1, 0, gl.RGBA_INTEGER, gl.UNSIGNED_INT,
       new Uint32Array(4));
     this.emptyVao = gl.createVertexArray();
+    this.makeTargets();
+  }
+
+  // The drawing buffer: the canvas's CSS size (data.size) times the screen's pixel ratio, so
+  // a HiDPI screen shows it sharp; outline widths, given in CSS pixels, scale with it. True
+  // when the size changed (the page calls it every frame: a window moved to another screen).
+  sizeToScreen() {
+    const ratio = window.devicePixelRatio > 0 ? window.devicePixelRatio : 1;
+    const width = Math.max(1, Math.round(this.data.size[0] * ratio));
+    const height = Math.max(1, Math.round(this.data.size[1] * ratio));
+    if (width === this.width && height === this.height) return false;
+    this.width = width;
+    this.height = height;
+    this.pixelRatio = width / this.data.size[0];
+    this.canvas.width = width;
+    this.canvas.height = height;
+    return true;
+  }
+
+  // Targets at the new size after sizeToScreen() changed it (the old ones deleted).
+  resize() {
+    const gl = this.gl;
+    for (const texture of [this.color, this.depth, this.postColor]) gl.deleteTexture(texture);
+    for (const fbo of new Set([this.resolved, this.post, this.draw])) gl.deleteFramebuffer(fbo);
+    for (const rb of this.renderbuffers) gl.deleteRenderbuffer(rb);
+    this.screenOutlines = null; // its buffers are made at the size of the first use
     this.makeTargets();
   }
 
@@ -249,11 +269,13 @@ class LRenderer {
     this.postColor = color();
     this.post = this.framebuffer(this.postColor, null);
     this.draw = this.resolved;
+    this.renderbuffers = [];
     if (this.samples > 0) {
       this.draw = gl.createFramebuffer();
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
       const buffer = (format, attachment) => {
         const rb = gl.createRenderbuffer();
+        this.renderbuffers.push(rb);
         gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
         gl.renderbufferStorageMultisample(gl.RENDERBUFFER, this.samples, format, this.width,
           this.height);

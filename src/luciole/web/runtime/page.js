@@ -152,6 +152,10 @@ class LPage {
   }
 
   tick(now) {
+    if (this.renderer.sizeToScreen()) { // another pixel ratio (zoom, another screen)
+      this.renderer.resize();
+      this.dirty = true;
+    }
     if (this.playing) {
       if (this.lastTick !== null) this.time += (now - this.lastTick) / 1000.0;
       this.lastTick = now;
