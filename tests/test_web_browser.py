@@ -272,11 +272,12 @@ def test_a_new_pixel_ratio_resizes_the_drawing_buffer(browser, tmp_path):
         metrics = {"width": 480, "height": 320, "deviceScaleFactor": 2, "mobile": False}
         cdp.send("Emulation.setDeviceMetricsOverride", metrics)
         page.wait_for_function(f"document.getElementById('luciole').width === {2 * SIZE[0]}")
-        start = page.evaluate("window.luciole.frames")
-        page.wait_for_function(f"window.luciole.frames > {start - 1}")
-        page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
-        # The drawing buffer itself (Playwright's screenshots keep the context's own scale).
-        url = page.evaluate("document.getElementById('luciole').toDataURL('image/png')")
+        # The drawing buffer itself (Playwright's screenshots keep the context's own scale),
+        # read in the task that draws it.
+        url = page.evaluate(
+            "(() => { window.luciole.frame();"
+            " return document.getElementById('luciole').toDataURL(); })()"
+        )
     finally:
         page.close()
     from PIL import Image

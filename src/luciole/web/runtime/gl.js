@@ -13,7 +13,7 @@ const EMPTY_CUBE_UNIT = 15;
 class LRenderer {
   constructor(canvas, data, blobs) {
     const gl = canvas.getContext("webgl2", {
-      antialias: false, alpha: false, depth: false, preserveDrawingBuffer: true,
+      antialias: false, alpha: false, depth: false, preserveDrawingBuffer: false,
     });
     if (!gl) throw new Error("this browser has no WebGL2");
     this.gl = gl;
