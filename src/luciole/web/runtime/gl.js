@@ -270,6 +270,12 @@ class LRenderer {
     this.post = this.framebuffer(this.postColor, null);
     this.draw = this.resolved;
     this.renderbuffers = [];
+    // Without a pass after the scene pass (no fog, no screen outline, linear output) the
+    // multisampled colour is resolved straight onto the canvas: the same RGB8 format, one
+    // full-screen copy fewer.
+    const data = this.data;
+    this.direct = this.samples > 0 && data.fog === null && data.colorspace === "linear"
+      && !data.outlines.some((outline) => outline.method === "screen");
     if (this.samples > 0) {
       this.draw = gl.createFramebuffer();
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
@@ -281,7 +287,7 @@ class LRenderer {
           this.height);
         gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, rb);
       };
-      buffer(this.colorFormat[0], gl.COLOR_ATTACHMENT0);
+      buffer(this.direct ? gl.RGB8 : this.colorFormat[0], gl.COLOR_ATTACHMENT0);
       buffer(gl.DEPTH_COMPONENT24, gl.DEPTH_ATTACHMENT);
     }
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
@@ -459,6 +465,10 @@ class LRenderer {
       console.warn("luciole: this browser cannot render to float targets: no screen outlines");
     }
     const outlined = screen.size && this.floatTargets;
+    if (this.direct) {
+      this.present({ fbo: this.draw });
+      return;
+    }
     if (this.draw !== this.resolved) {
       gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.draw);
       gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, this.resolved);
