@@ -7,7 +7,7 @@ import pytest
 
 import luciole as lc
 from luciole.errors import ValidationError
-from luciole.render.batching import INSTANCE_FLOATS
+from luciole.render.instanced_items import STREAM_BYTES
 
 N = 24
 TWO = np.tile(np.eye(4), (2, 1, 1))
@@ -109,7 +109,8 @@ def test_writes_in_place_upload_the_changed_rows_only(make_renderer):
     inst.positions[5] += (0.3, 0.2, 0.0)
     inst.changed(5, 6)
     image = renderer.render(instanced, camera)
-    assert renderer.stats["instances_bytes_written"] - written == INSTANCE_FLOATS * 4
+    # one row of each stream: placement, translation and material row
+    assert renderer.stats["instances_bytes_written"] - written == sum(STREAM_BYTES.values())
     (fresh_scene, separate), _ = _scenes()
     fresh = fresh_scene.children[0].children[0]
     moved = fresh.positions.copy()
@@ -249,7 +250,7 @@ def test_a_pickled_scene_of_instances_renders_the_same(make_renderer):
     copy = pickle.loads(pickle.dumps((instanced, camera)))
     assert "_scene_table" not in copy[0].__dict__
     inst = copy[0].children[0].children[0]
-    assert "_records_cache" not in inst.__dict__
+    assert "_instance_streams" not in inst.__dict__
     assert np.array_equal(make_renderer(64, 48).render(*copy), image)
     inst.positions = inst.positions + (0.5, 0, 0)  # the copy's setters still report
     assert not np.array_equal(make_renderer(64, 48).render(*copy), image)

@@ -106,8 +106,10 @@ class GeometryCache(OwnedEntries):
         """The vertex array of ``geometry`` for ``program`` (uploading the geometry if needed).
 
         ``instances`` is ``(buffer, token)`` of per-instance records
-        (:data:`luciole.render.batching.INSTANCE_FORMAT`), from
-        :class:`luciole.gl.instances.InstanceBuffers`; the array is cached under the token.
+        (:data:`luciole.render.batching.INSTANCE_FORMAT`), or ``(binding, token)`` of an
+        InstancedMesh's streams (:class:`luciole.gl.instances.StreamBinding`, bound from
+        instance 0), from :class:`luciole.gl.instances.InstanceBuffers`; the array is
+        cached under the token.
         """
         entry = self._entries.get(geometry.id)
         if entry is None or entry.version != geometry.version:
@@ -145,7 +147,8 @@ class GeometryCache(OwnedEntries):
                     entry.skin = self.ctx.buffer(skin.tobytes())
                     self.uploads += 1
                 content.append((entry.skin, "4f 4f", JOINTS_ATTRIBUTE, WEIGHTS_ATTRIBUTE))
-            if instances is not None:
+            streams = instances is not None and not isinstance(instances[0], moderngl.Buffer)
+            if instances is not None and not streams:
                 content.append((instances[0], INSTANCE_FORMAT, *INSTANCE_ATTRIBUTES))
             vao = entry.vaos[key] = self.ctx.vertex_array(
                 program,
@@ -154,6 +157,8 @@ class GeometryCache(OwnedEntries):
                 index_element_size=4,
                 skip_errors=self._skip_errors,
             )
+        if instances is not None and not isinstance(instances[0], moderngl.Buffer):
+            instances[0].attach(vao, program)  # an InstancedMesh's streams, from instance 0
         return vao
 
     def forget_instances(self, token: int) -> None:

@@ -42,6 +42,7 @@ class SurfaceDraws:
         """
         ctx = self.ctx
         culling = None
+        calls = 0
         for batch in batches:
             program = program_for(batch)
             if before is not None:
@@ -58,13 +59,33 @@ class SurfaceDraws:
                 culling = batch.cull
             # A mirroring matrix turns the winding over: its outward faces are clockwise.
             ctx.front_face = "cw" if batch.mirrored else "ccw"
+            if batch.node is not None:
+                calls += self._draw_streams(batch, program)
+                continue
             instances = self.instances.buffer(batch.key, batch.instances)
             vao = self.geometries.vertex_array(batch.geometry, program, instances)
             vao.render(moderngl.TRIANGLES, instances=batch.count)
+            calls += 1
         if culling is not None:
             ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
-        return len(batches)
+        return calls
+
+    def _draw_streams(self, batch: DrawBatch, program: moderngl.Program) -> int:
+        """An InstancedMesh: a draw per run of visible blocks, its attributes moved to the
+        run's first instance and ``u_instance_base`` set to it (the ``instance`` output)."""
+        binding = self.instances.streams(batch.key, batch.instances, int(batch.items[0]))
+        vao = self.geometries.vertex_array(batch.geometry, program, binding)
+        runs = [(0, batch.count)] if batch.runs is None else batch.runs
+        base = program.get("u_instance_base", None)
+        for first, count in runs:
+            binding[0].attach(vao, program, first)
+            if base is not None:
+                base.value = float(first)
+            vao.render(moderngl.TRIANGLES, instances=count)
+        if base is not None:
+            base.value = 0.0
+        return len(runs)
 
     def end_frame(self) -> None:
         """Free what the last frames no longer use."""

@@ -58,10 +58,19 @@ class DrawBatch:
     #: the instances' material rows differ: draw with the per-instance material variant
     material_rows: bool = False
     deformed: object = None  # the mesh, when it is skinned or morphed (a batch of its own)
+    #: an InstancedMesh drawn from its streams (``instances``), and the ``(start, count)``
+    #: runs of its instances to draw (None: all)
+    node: object = None
+    runs: list | None = None
 
     @property
     def count(self) -> int:
         return len(self.instances)
+
+    @property
+    def drawn(self) -> int:
+        """The instances drawn (those of the runs)."""
+        return self.count if self.runs is None else sum(count for _, count in self.runs)
 
     @property
     def key(self) -> tuple:
@@ -70,7 +79,8 @@ class DrawBatch:
         shade = () if self.receive_shadow else ("no shadow",)
         rows = ("rows",) if self.material_rows else ()
         material = id(self.geometry), id(self.material)
-        return (*material, self.cull, self.mirrored, *shade, *rows, *extra)
+        node = () if self.node is None else ("node", id(self.node))
+        return (*material, self.cull, self.mirrored, *shade, *rows, *extra, *node)
 
 
 def material_row(material) -> np.ndarray:
@@ -282,8 +292,9 @@ def _opaque_batches(items, records, c: ItemCodes, opaque: np.ndarray, instancing
 def _batch(items, records, members: np.ndarray, *, transparent: bool = False,
            rows: bool = False) -> DrawBatch:  # fmt: skip
     first = items[members[0]]
-    if getattr(first, "instances", None) is not None:
-        instances = first.instances  # its item column holds its index among the items
+    node = runs = None
+    if getattr(first, "instances", None) is not None:  # an InstancedMesh's streams
+        instances, node, runs = first.instances, first.mesh, first.runs
         mixed = first.mesh.colors is not None
     else:
         instances = np.ascontiguousarray(records[members])
@@ -300,4 +311,6 @@ def _batch(items, records, members: np.ndarray, *, transparent: bool = False,
         receive_shadow=first.mesh._receive_shadow,
         material_rows=mixed,
         deformed=first.mesh if is_deformed(first.mesh) else None,
+        node=node,
+        runs=runs,
     )

@@ -15,7 +15,7 @@ from luciole.render.batching import (
     build_batches,
     instance_records,
 )
-from luciole.render.instanced_items import instance_mirroring, instanced_records
+from luciole.render.instanced_items import instance_mirroring, instance_streams, visible_runs
 from luciole.render.light_packing import PackedLights, field_slice, pack_lights
 from luciole.render.programs import material_program
 from luciole.render.scene_table import SceneTable, scene_table
@@ -39,8 +39,10 @@ class DrawItem:
     depth: float = 0.0
     cull: str | None = None
     mirrored: bool = False
-    #: an InstancedMesh's instance records (its ``model`` is then the node's world matrix)
-    instances: np.ndarray | None = None
+    #: an InstancedMesh's instance streams (its ``model`` is then the node's world matrix)
+    instances: object = None
+    #: the ``(start, count)`` runs of its instances whose blocks may be seen (None: all)
+    runs: list | None = None
 
 
 @dataclass
@@ -74,7 +76,7 @@ class FrameState:
 
     @property
     def triangle_count(self) -> int:
-        return sum(batch.count * batch.geometry.triangle_count for batch in self.batches)
+        return sum(batch.drawn * batch.geometry.triangle_count for batch in self.batches)
 
 
 def build_frame_state(
@@ -208,9 +210,13 @@ def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndar
              for index, model, normal, depth, face, flip in zip(
                  kept.tolist(), kept_models, kept_normals, depths.tolist(), cull.tolist(),
                  mirrored.tolist(), strict=True)]  # fmt: skip
+    planes = visibility.frustum_planes(view_projection) if frustum_culling else None
+    outlined_rows = set(table.outlined.tolist())
     for position in np.flatnonzero(table.own[kept]).tolist():  # InstancedMesh items
         item = items[position]
-        item.instances = instanced_records(item.mesh, item.model, position)
+        item.instances = instance_streams(item.mesh, item.model)
+        if planes is not None and int(kept[position]) not in outlined_rows:
+            item.runs = visible_runs(item.mesh, item.model, planes)  # blocks culled
         flips = instance_mirroring(item.mesh)
         # Instances mirrored and not in one draw: neither winding is front for all.
         item.mirrored = mirrored[position] = bool(flips)

@@ -1,10 +1,25 @@
-"""The instance records of an :class:`~luciole.scene.instanced_mesh.InstancedMesh` (no GL).
+"""The per-instance data of an :class:`~luciole.scene.instanced_mesh.InstancedMesh` as the
+GPU reads it (no GL), kept on the node and rewritten only where it changed.
 
 Instance ``i`` is drawn with ``model_i = world @ matrices[i] @ geometry_matrix`` and its
-normal matrix (the inverse transpose of its 3x3 part), with the same arithmetic as a separate
-mesh placed there; the material row of each instance is the material's, its ambient and
-diffuse colours times ``colors[i]``. Records are computed once per change of the instances,
-the node's world matrix or the scene's materials, and kept on the node.
+normal matrix (the inverse transpose of its 3x3 part), with the same float64 arithmetic as a
+separate mesh placed there, then float32; its material row is the material's, its ambient
+and diffuse colours times ``colors[i]``. The data is held in three streams, each a buffer of
+its own on the GPU, so a frame uploads only the streams (and the rows) that changed:
+
+* ``placement`` (N, 21) float32: columns 0-2 of ``i_model`` (four floats each, ``w = 0``)
+  and ``i_normal_matrix`` (column-major): they change with the instances' rotations and
+  scales and the node's world rotation and scale;
+* ``translation`` (N, 3) float32: column 3 of ``i_model`` (its ``w = 1`` is GL's default
+  for a missing component): all that changes when only ``positions`` move;
+* ``rows`` (N, 10) float32 material rows, with ``colors`` only (``None`` otherwise).
+
+Assigning ``positions`` every frame thus rewrites 12 bytes an instance (the hand-written
+draw of issue 17 rewrites its 64-byte matrices). The draw item is not per instance: it is
+the same for every instance of the node (bound once per draw).
+
+Blocks of :data:`BLOCK` consecutive instances each get a sphere (node space), so a frame
+culls whole blocks against the view (:func:`visible_runs`) at a cost of one test a block.
 """
 
 from __future__ import annotations
@@ -14,63 +29,193 @@ import numpy as np
 from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.materials import PhongMaterial
-from luciole.render.batching import MATERIAL_ROW, instance_records, material_row
+from luciole.render import visibility
+from luciole.render.batching import material_row
 
 _IDENTITY = np.eye(4)
+#: instances a culling block holds
+BLOCK = 1024
+#: the attributes each stream feeds, in order: (attribute, location offset, floats)
+STREAM_FORMATS = {
+    "placement": (("i_model", 0, 4), ("i_model", 1, 4), ("i_model", 2, 4),
+                  ("i_normal_matrix", 0, 3), ("i_normal_matrix", 1, 3),
+                  ("i_normal_matrix", 2, 3)),
+    "translation": (("i_model", 3, 3),),  # w: 1, GL's default for a missing component
+    "rows": (("i_ambient", 0, 3), ("i_diffuse", 0, 3), ("i_specular_shininess", 0, 4)),
+}  # fmt: skip
+#: bytes per instance of each stream
+STREAM_BYTES = {name: 4 * sum(size for _, _, size in attributes)
+                for name, attributes in STREAM_FORMATS.items()}  # fmt: skip
+#: runs of visible blocks a draw is split into at most (nearby runs are merged)
+MAX_RUNS = 16
 
 
-def instanced_records(mesh, world: np.ndarray, item: int = 0) -> np.ndarray:
-    """(count, INSTANCE_FLOATS) float32 records of ``mesh``'s drawn instances under
-    ``world`` (the node's world matrix), drawn as draw item ``item``. Never modified once
-    made (the instance buffers skip comparing an array they already hold)."""
-    key = (mesh.instance_version, world.tobytes(), CHANGES.structure, item)
-    kept = mesh.__dict__.get("_records_cache") or {}
-    if key in kept:  # two kept: the lit pass's (its item index) and the shadow pass's
-        return kept[key]
+class InstanceStreams:
+    """The drawn instances' streams (see the module docstring) and what changed in them.
+
+    ``versions[name]`` grows whenever stream ``name`` changes; ``changed[name]`` is the
+    ``(start, stop)`` rows that differ from the previous version (all rows when the length
+    changed). ``mirroring`` is True when every instance's matrix mirrors, False when none
+    does, None when mixed.
+    """
+
+    def __init__(self):
+        self.count = 0
+        self.placement = np.empty((0, 21), np.float32)
+        self.translation = np.empty((0, 3), np.float32)
+        self.rows: np.ndarray | None = None
+        self.versions = {"placement": 0, "translation": 0, "rows": 0}
+        self.changed = {"placement": (0, 0), "translation": (0, 0), "rows": (0, 0)}
+        self.mirroring: bool | None = False
+        self._flips = np.zeros(0, bool)
+        self._keys: dict = {}
+
+    def __len__(self) -> int:
+        return self.count
+
+    def _mark(self, name: str, start: int, stop: int) -> None:
+        self.versions[name] += 1
+        self.changed[name] = (start, stop)
+
+    def models(self) -> np.ndarray:
+        """(N, 16) float32 model matrices, column-major (what ``i_model`` reads)."""
+        out = np.zeros((self.count, 16), np.float32)
+        out[:, :12] = self.placement[:, :12]
+        out[:, 12:15] = self.translation
+        out[:, 15] = 1.0
+        return out
+
+    def normal_matrices(self) -> np.ndarray:
+        """(N, 9) float32 normal matrices, column-major."""
+        return self.placement[:, 12:]
+
+
+def instance_streams(mesh, world: np.ndarray) -> InstanceStreams:
+    """The streams of ``mesh``'s drawn instances under ``world`` (the node's world matrix),
+    brought up to date (kept on the node; the arrays are updated in place)."""
+    streams = mesh.__dict__.get("_instance_streams")
+    if streams is None:
+        streams = InstanceStreams()
+        object.__setattr__(mesh, "_instance_streams", streams)
     if mesh.colors is not None and not isinstance(mesh.material, PhongMaterial):
         raise ValidationError(
             f"{mesh._label()}.colors: instance colours multiply a PhongMaterial's ambient and "
             f"diffuse colours; this one has a {type(mesh.material).__name__}"
         )
     n = mesh.count
-    models = mesh.matrices[:n]
-    if not np.array_equal(world, _IDENTITY):
-        models = world @ models
     shape = mesh.geometry_transform.composed_or_none()
+    shape_key = None if shape is None else shape.tobytes()
+    keys = streams._keys
+    linear_key = (mesh.linear_version, world[:3, :3].tobytes(), shape_key, n)
+    placing_key = (mesh.instance_version, world.tobytes(), shape_key, n)
+    rows_key = (mesh.colors_version, CHANGES.structure, id(mesh.material), n)
+    dirty = mesh._take_dirty_rows()
+    resized = n != streams.count
+    if resized:
+        streams.count = n
+        streams.placement = np.empty((n, 21), np.float32)
+        streams.translation = np.empty((n, 3), np.float32)
+        streams._flips = np.zeros(n, bool)
+        keys.clear()
+    written = None  # rows written in place (``changed``): their colours too
+    if keys.get("placing") != placing_key:
+        # Rows written in place when nothing else moved; all rows otherwise.
+        whole = resized or dirty is None or keys.get("world") != (world.tobytes(), shape_key)
+        start, stop = (0, n) if whole else (min(dirty[0], n), min(dirty[1], n))
+        if dirty is not None:
+            written = (start, stop)
+        linear = keys.get("linear") != linear_key
+        _place(streams, mesh, world, shape, start, stop, linear)
+        keys.update(placing=placing_key, linear=linear_key, world=(world.tobytes(), shape_key))
+    if mesh.colors is None:
+        streams.rows = None
+    elif keys.get("rows") != rows_key or streams.rows is None:
+        streams.rows = _material_rows(mesh, 0, n)
+        streams._mark("rows", 0, n)
+        keys["rows"] = rows_key
+    elif written is not None and written[1] > written[0]:
+        streams.rows[written[0] : written[1]] = _material_rows(mesh, *written)
+        streams._mark("rows", *written)
+    return streams
+
+
+def _material_rows(mesh, start: int, stop: int) -> np.ndarray:
+    """(stop - start, 10) float32 material rows of instances ``start:stop``."""
+    rows = np.broadcast_to(material_row(mesh.material), (stop - start, 10)).copy()
+    colours = mesh.colors[start:stop]
+    rows[:, 0:3] *= colours
+    rows[:, 3:6] *= colours
+    return rows.astype(np.float32)
+
+
+def _place(streams: InstanceStreams, mesh, world, shape, start: int, stop: int,
+           linear: bool) -> None:  # fmt: skip
+    """Rows ``start:stop`` of the placement (when ``linear``) and translation streams."""
+    if stop <= start:
+        return
+    rows = slice(start, stop)
+    matrices = mesh.matrices[rows]
+    plain = shape is None and np.array_equal(world, _IDENTITY)
+    if plain and not linear:  # positions moved: the matrices' last column, as it is
+        positions = mesh._positions  # the same numbers, contiguous
+        streams.translation[rows] = matrices[:, :3, 3] if positions is None else positions[rows]
+        streams._mark("translation", start, stop)
+        return
+    models = matrices if np.array_equal(world, _IDENTITY) else world @ matrices
     if shape is not None:
         models = models @ shape
-    normals, _ = _linear_parts(mesh, models, world, shape)
-    rows = np.broadcast_to(material_row(mesh.material), (n, 10)).copy()
-    if mesh.colors is not None:
-        colours = mesh.colors[:n]
-        rows[:, 0:3] *= colours
-        rows[:, 3:6] *= colours
-    records = instance_records(models, normals, rows)
-    records[:, 25] = item
-    assert records.shape[1] - MATERIAL_ROW == 10
-    records.flags.writeable = False
-    object.__setattr__(mesh, "_records_cache", {**dict(list(kept.items())[-1:]), key: records})
-    return records
-
-
-def _linear_parts(mesh, models: np.ndarray, world: np.ndarray, shape) -> tuple:
-    """The instances' normal matrices and whether their matrices mirror (True, False, or
-    None when mixed), kept while their 3x3 parts stay (only translations moving)."""
-    key = (mesh.linear_version, world[:3, :3].tobytes(), None if shape is None else
-           shape[:3, :3].tobytes(), len(models))  # fmt: skip
-    cached = mesh.__dict__.get("_normals_cache")
-    if cached is not None and cached[0] == key:
-        return cached[1]
-    linear = models[:, :3, :3]
-    normals = np.linalg.inv(linear).transpose(0, 2, 1)
-    flips = np.linalg.det(linear) < 0.0
-    mirroring = bool(flips[0]) if len(flips) and (flips.all() or not flips.any()) else (
-        None if len(flips) else False)  # fmt: skip
-    object.__setattr__(mesh, "_normals_cache", (key, (normals, mirroring)))
-    return normals, mirroring
+    streams.translation[rows] = models[:, :3, 3]
+    streams._mark("translation", start, stop)
+    if linear:
+        three = models[:, :3, :3]
+        placement = streams.placement[rows]  # a view: written in place
+        for column in range(3):
+            placement[:, 4 * column : 4 * column + 3] = three[:, :, column]
+            placement[:, 4 * column + 3] = 0.0
+        # the normal matrix inv(M)^T, column-major: the rows of inv(M)
+        placement[:, 12:] = np.linalg.inv(three).reshape(-1, 9)
+        streams._flips[rows] = np.linalg.det(three) < 0.0
+        flips = streams._flips
+        mixed = flips.any() and not flips.all()
+        streams.mirroring = None if mixed else bool(len(flips) and flips[0])
+        streams._mark("placement", start, stop)
 
 
 def instance_mirroring(mesh) -> bool | None:
     """True when every drawn instance's matrix mirrors, False when none does, None when
-    mixed, as of the last :func:`instanced_records` of ``mesh``."""
-    return mesh.__dict__["_normals_cache"][1][1]
+    mixed, as of the last :func:`instance_streams` of ``mesh``."""
+    return mesh.__dict__["_instance_streams"].mirroring
+
+
+def visible_runs(mesh, world: np.ndarray, planes: np.ndarray) -> list[tuple[int, int]] | None:
+    """``(start, count)`` runs of the drawn instances whose blocks may be in the view of
+    ``planes`` (:func:`~luciole.render.visibility.frustum_planes`); None for all of them.
+
+    At most :data:`MAX_RUNS` runs: the shortest gaps between runs are drawn rather than
+    split on, so a view costs a few draws whatever the count.
+    """
+    centres, radii = mesh.block_spheres()
+    n = mesh.count
+    if len(radii) <= 1:
+        return None
+    centres, radii = _world_blocks(world, centres, radii)
+    inside = visibility.in_frustum(planes, centres, radii)
+    if inside.all():
+        return None
+    if not inside.any():
+        return []
+    edges = np.flatnonzero(np.diff(np.r_[False, inside, False].astype(np.int8)))
+    starts, stops = edges[0::2], edges[1::2]  # in blocks
+    if len(starts) > MAX_RUNS:
+        gaps = starts[1:] - stops[:-1]
+        keep = np.sort(np.argsort(gaps, kind="stable")[len(gaps) - (MAX_RUNS - 1) :])
+        starts = np.r_[starts[0], starts[1:][keep]]
+        stops = np.r_[stops[:-1][keep], stops[-1]]
+    return [(int(a) * BLOCK, min(int(b) * BLOCK, n) - int(a) * BLOCK)
+            for a, b in zip(starts.tolist(), stops.tolist(), strict=True)]  # fmt: skip
+
+
+def _world_blocks(world: np.ndarray, centres: np.ndarray, radii: np.ndarray):
+    """Block spheres moved by the node's world matrix (one stretch for all)."""
+    _, stretch = visibility.world_spheres(world[None], np.zeros((1, 3)), np.ones(1))
+    return centres @ world[:3, :3].T + world[:3, 3], radii * stretch[0]

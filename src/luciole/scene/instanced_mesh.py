@@ -64,8 +64,11 @@ class InstancedMesh(Mesh):
     Assigning an array (``inst.matrices = m``, ``inst.positions = p``, ``inst.colors = c``)
     validates its shape and values and uploads it again. The getters return the stored arrays
     themselves: write into them in place, then call :meth:`changed` with the rows written.
-    The renderer culls the node as a whole (one sphere holding every instance), draws the
-    instances in index order, and gives every instance the node's ``object_id``.
+    The renderer culls by blocks of 1024 consecutive instances (a sphere each,
+    :meth:`block_spheres`): the visible blocks are drawn as a few runs. Assigning
+    ``positions`` (or ``matrices`` whose rotations and scales are unchanged) uploads the
+    translations only, 12 bytes an instance. Every instance writes the node's
+    ``object_id``.
     """
 
     animation_excluded = {
@@ -80,9 +83,14 @@ class InstancedMesh(Mesh):
         self._positions = self._rotations = self._scales = None
         self._colors = None
         self._count = None
+        #: grows when the matrices or the count changed (the instances moved)
         self.instance_version = 0
         #: grows when the matrices' 3x3 parts (rotation and scale) may have changed
         self.linear_version = 0
+        #: grows when the colours changed
+        self.colors_version = 0
+        self._dirty_rows: tuple[int, int] | None = None  # rows moved since last read; None: all
+        self._blocks = None  # (instance_version, linear_version, count, centres, radii)
         trs = positions is not None or rotations is not None or scales is not None
         if matrices is not None:
             if trs:
@@ -122,10 +130,15 @@ class InstancedMesh(Mesh):
             )
         if np.any(np.abs(np.linalg.det(m[:, :3, :3])) < 1e-300):
             raise ValidationError(f"{self._label()}.matrices: a matrix is singular")
+        old = self.__dict__.get("_matrices")
+        # Matrices assigned again with the same rotations and scales (only moved): the
+        # normal matrices derived from them are kept.
+        same = old is not None and old.shape == m.shape and np.array_equal(
+            old[:, :3, :3], m[:, :3, :3])  # fmt: skip
         self._matrices = m
         self._positions = self._rotations = self._scales = None
         self._check_colors(len(m))
-        self._changed()
+        self._changed(linear=not same)
 
     @property
     def positions(self) -> np.ndarray:
@@ -189,7 +202,8 @@ class InstancedMesh(Mesh):
                     f"{where}: expected {self.instance_total} rows (one per instance), got {len(c)}"
                 )
             self._colors = c
-        self._changed()
+        self.colors_version += 1
+        CHANGES.moved(self)  # the planner recomputes this node's instances
 
     @property
     def count(self) -> int:
@@ -235,33 +249,75 @@ class InstancedMesh(Mesh):
             self._matrices[rows] = compose_trs_arrays(
                 self._positions[rows], self._rotations[rows], self._scales[rows]
             )
-        self._changed()
+        self._changed(rows=(start, stop))  # colours written in place too: those rows' again
 
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
         """``(centre, radius)`` in the node's space of a sphere holding every drawn instance
-        (the geometry's sphere moved by each instance and the geometry transform)."""
-        n = self.count
-        if n == 0:
+        (it holds the spheres of :meth:`block_spheres`)."""
+        centres, radii = self.block_spheres()
+        if not len(radii):
             return np.zeros(3), 0.0
-        centre, radius = self.geometry.bounding_sphere
-        shape = self.geometry_transform.composed()
-        centre = shape[:3, :3] @ centre + shape[:3, 3]
-        radius = radius * float(np.linalg.norm(shape[:3, :3], 2))
-        m = self._matrices[:n]
-        if centre.any():
-            centres = np.einsum("nij,j->ni", m[:, :3, :3], centre) + m[:, :3, 3]
-        else:  # a geometry centred on its origin: the instances' translations
-            centres = m[:, :3, 3]
-        # The largest singular value: max |s| for T R S (the rotation keeps lengths); for
-        # any other matrix the Frobenius norm bounds it.
-        if self._positions is not None:
-            stretch = np.abs(self._scales[:n]).max(axis=1)
-        else:
-            stretch = np.sqrt(np.sum(m[:, :3, :3] ** 2, axis=(1, 2)))
-        radii = radius * stretch
-        low, high = centres.min(axis=0), centres.max(axis=0)
+        low, high = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
         middle = (low + high) / 2
         return middle, float(np.max(np.linalg.norm(centres - middle, axis=1) + radii))
+
+    def block_spheres(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(centres (B, 3), radii (B,))`` in the node's space: a sphere per block of
+        :data:`~luciole.render.instanced_items.BLOCK` consecutive drawn instances, holding
+        the geometry's sphere moved by each instance and the geometry transform (what
+        frames cull by). Kept until the instances change."""
+        from luciole.render.instanced_items import BLOCK
+
+        n = self.count
+        key = (self.instance_version, self.geometry.version, n,
+               self.geometry_transform.composed().tobytes())  # fmt: skip
+        if self._blocks is not None and self._blocks[0] == key:
+            return self._blocks[1]
+        if n == 0:
+            blocks = (np.zeros((0, 3)), np.zeros(0))
+        else:
+            centre, radius = self.geometry.bounding_sphere
+            shape = self.geometry_transform.composed()
+            centre = shape[:3, :3] @ centre + shape[:3, 3]
+            radius = radius * float(np.linalg.norm(shape[:3, :3], 2))
+            m = self._matrices[:n]
+            if centre.any():
+                centres = np.einsum("nij,j->ni", m[:, :3, :3], centre) + m[:, :3, 3]
+            elif self._positions is not None:  # centred on its origin: the translations
+                centres = self._positions[:n]
+            else:
+                centres = np.ascontiguousarray(m[:, :3, 3])
+            stretch = self._stretch(n)
+            starts = np.arange(0, n, BLOCK)
+            low = np.minimum.reduceat(centres, starts, axis=0)
+            high = np.maximum.reduceat(centres, starts, axis=0)
+            reach = radius * np.maximum.reduceat(stretch, starts)
+            middle = (low + high) / 2
+            blocks = (middle, np.linalg.norm(high - low, axis=1) / 2 + reach)
+        self._blocks = (key, blocks)
+        return blocks
+
+    def _stretch(self, n: int) -> np.ndarray:
+        """(n,) bounds of the instances' largest singular values: max |s| for T R S (the
+        rotation keeps lengths), the Frobenius norm for any other matrix (kept while the
+        rotations and scales stay)."""
+        kept = self.__dict__.get("_stretch_cache")
+        if kept is not None and kept[0] == (self.linear_version, n):
+            return kept[1]
+        if self._positions is not None:
+            a = np.abs(self._scales[:n])
+            stretch = np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
+        else:
+            m = self._matrices[:n, :3, :3]
+            stretch = np.sqrt(np.einsum("nij,nij->n", m, m))
+        self._stretch_cache = ((self.linear_version, n), stretch)
+        return stretch
+
+    def _take_dirty_rows(self) -> tuple[int, int] | None:
+        """The rows moved since the last call (None: all), and forget them (the planner's)."""
+        rows = self._dirty_rows
+        self._dirty_rows = (0, 0)
+        return rows
 
     # -- internals ---------------------------------------------------------------------------
     def _need_trs(self, name: str) -> None:
@@ -309,10 +365,19 @@ class InstancedMesh(Mesh):
                 f"{n}: assign colors of {n} rows first (or colors = None)"
             )
 
-    def _changed(self, linear: bool = True) -> None:
+    def _changed(self, linear: bool = True, rows: tuple[int, int] | None = None) -> None:
+        """The instances moved: ``rows`` (start, stop) of them (None: all); ``linear``: their
+        rotations or scales may have changed too."""
         self.instance_version += 1
         if linear:
             self.linear_version += 1
+        dirty = self.__dict__.get("_dirty_rows")
+        if rows is None or dirty is None:
+            self._dirty_rows = None
+        elif dirty[0] >= dirty[1]:
+            self._dirty_rows = rows
+        else:
+            self._dirty_rows = (min(dirty[0], rows[0]), max(dirty[1], rows[1]))
         CHANGES.moved(self)  # the planner recomputes this node's row and instances
 
 

@@ -12,7 +12,7 @@ from luciole.errors import ValidationError
 from luciole.scene.transform import Transform
 
 #: caches frame planners keep on nodes, never pickled or copied
-DERIVED_ATTRIBUTES = ("_scene_table", "_records_cache", "_normals_cache")
+DERIVED_ATTRIBUTES = ("_scene_table", "_instance_streams")
 #: attributes whose assignment changes what a frame draws or how it batches (see
 #: :mod:`luciole.changes`); a transform change is logged by the transform itself
 STRUCTURE_ATTRIBUTES = frozenset(

@@ -65,11 +65,12 @@ class HullOutlines:
             if item.instances is None:
                 matrices = [(matrix_bytes(item.model), matrix_bytes(item.normal_matrix),
                              np.linalg.det(item.model[:3, :3]))]  # fmt: skip
-            else:  # an InstancedMesh: a hull per instance, from its records (column-major)
-                records = item.instances
-                dets = np.linalg.det(records[:, :16].reshape(-1, 4, 4)[:, :3, :3].astype(float))
-                matrices = [(r[:16].tobytes(), r[16:25].tobytes(), d)
-                            for r, d in zip(records, dets.tolist(), strict=True)]  # fmt: skip
+            else:  # an InstancedMesh: a hull per instance, from its streams (column-major)
+                models = item.instances.models()
+                normals = np.ascontiguousarray(item.instances.normal_matrices())
+                dets = np.linalg.det(models.reshape(-1, 4, 4)[:, :3, :3].astype(float))
+                pairs = zip(models, normals, dets.tolist(), strict=True)
+                matrices = [(m.tobytes(), n.tobytes(), d) for m, n, d in pairs]
             for model, normal_matrix, det in matrices:
                 # A mirroring transform turns the winding over: cull the other side then.
                 ctx.cull_face = "back" if det < 0.0 else "front"

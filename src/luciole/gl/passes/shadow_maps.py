@@ -26,7 +26,7 @@ from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render.batching import instance_records
-from luciole.render.instanced_items import instance_mirroring, instanced_records
+from luciole.render.instanced_items import instance_mirroring, instance_streams
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
@@ -225,10 +225,11 @@ class ShadowMaps:
             program = program_for(deformed)
             if deformed is not None:
                 self._deformation.bind(program, deformed)
-            if isinstance(geometry, InstancedMesh):  # one node, its instances as records
+            streams = None
+            if isinstance(geometry, InstancedMesh):  # one node, drawn from its streams
                 mesh, index = geometry, int(members[0])
-                records = instanced_records(mesh, scene.models[index])
-                geometry, members = mesh.geometry, records
+                streams = instance_streams(mesh, scene.models[index])
+                geometry = mesh.geometry
                 flips = instance_mirroring(mesh)
                 cull = cull if flips is not None else None
                 mirrored = bool(flips)
@@ -242,10 +243,15 @@ class ShadowMaps:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
-            instances = self._instances.buffer((*slot, id(key[0]), cull, mirrored, id(deformed)),
-                                               records)  # fmt: skip
+            buffer_key = (*slot, id(key[0]), cull, mirrored, id(deformed))
+            if streams is not None:
+                instances = self._instances.streams(buffer_key, streams, 0)
+                count = len(streams)
+            else:
+                instances = self._instances.buffer(buffer_key, records)
+                count = len(members)
             vao = self._geometries.vertex_array(geometry, program, instances)
-            vao.render(moderngl.TRIANGLES, instances=len(members))
+            vao.render(moderngl.TRIANGLES, instances=count)
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
 

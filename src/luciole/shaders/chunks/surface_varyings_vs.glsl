@@ -21,12 +21,13 @@ flat out vec4 v_specular_shininess;
 #endif
 
 uniform mat4 u_view_projection;  // world -> clip
+uniform float u_instance_base;  // the first instance of the run drawn (an InstancedMesh's blocks)
 
 out vec3 v_world_position;
 out vec3 v_world_normal;
 out vec2 v_uv;
 flat out float v_item;
-flat out float v_instance;  // gl_InstanceID: the instance of an InstancedMesh ("instance" output)
+flat out float v_instance;  // the instance of an InstancedMesh ("instance" output)
 
 #ifdef USE_UV1
 in vec2 a_uv1;  // the second texture coordinates (Geometry.uvs1)

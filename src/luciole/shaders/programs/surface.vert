@@ -18,7 +18,7 @@ void main() {
     v_world_normal = i_normal_matrix * normal;
     v_uv = a_uv;
     v_item = i_item;
-    v_instance = float(gl_InstanceID);
+    v_instance = u_instance_base + float(gl_InstanceID);
 #ifdef MATERIAL_PER_INSTANCE
     v_ambient = i_ambient;
     v_diffuse = i_diffuse;

@@ -1,0 +1,104 @@
+"""An InstancedMesh culled by blocks of instances, drawn as runs, and uploaded by streams."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import luciole as lc
+from luciole.render.instanced_items import BLOCK, MAX_RUNS, STREAM_BYTES, visible_runs
+from luciole.render.visibility import frustum_planes
+
+
+def _row_scene(count: int, spacing: float = 0.5):
+    """``count`` small boxes along x from the origin, most far outside a narrow view."""
+    positions = np.column_stack([np.arange(count) * spacing, np.zeros(count), np.zeros(count)])
+    colours = np.column_stack([np.linspace(0.2, 1, count), np.full(count, 0.5),
+                               np.linspace(1, 0.2, count)])  # fmt: skip
+    scene = lc.Scene(background=0.1)
+    inst = lc.InstancedMesh(lc.geometry.box(0.3, 0.3, 0.3), positions=positions, colors=colours)
+    scene.add(inst)
+    scene.add(lc.DirectionalLight(direction=(-0.3, -0.5, -1)))
+    camera = lc.PerspectiveCamera(fov=40, position=(3, 1.5, 6), target=(3, 0, 0))
+    return scene, inst, camera
+
+
+def test_blocks_off_screen_are_not_drawn_and_the_image_stays(make_renderer):
+    scene, inst, camera = _row_scene(6 * BLOCK)
+    renderer = make_renderer(96, 64)
+    outputs = ("color", "instance", "depth")
+    culled = renderer.render(scene, camera, outputs=outputs)
+    drawn = renderer.stats["triangles"]
+    assert renderer.stats["draw_calls"] == 1  # one run: the first block
+    assert drawn == BLOCK * inst.geometry.triangle_count
+    renderer.frustum_culling = False
+    whole = renderer.render(scene, camera, outputs=outputs)
+    assert renderer.stats["triangles"] == 6 * BLOCK * inst.geometry.triangle_count
+    for name in outputs:
+        assert np.array_equal(culled[name], whole[name]), name
+
+
+def test_a_run_far_down_the_arrays_names_its_instances(make_renderer):
+    scene, inst, camera = _row_scene(6 * BLOCK)
+    camera.translation = (3 * BLOCK * 0.5 + 3, 1.5, 6)  # looking at block 3's start
+    camera.look_at((3 * BLOCK * 0.5 + 3, 0, 0))
+    renderer = make_renderer(96, 64)
+    ours = renderer.render(scene, camera, outputs=("color", "instance"))
+    assert 1 <= renderer.stats["draw_calls"] <= 2
+    seen = ours["instance"][ours["instance"] >= 0]
+    assert seen.size and seen.min() >= 3 * BLOCK - 20 and seen.max() < 4 * BLOCK
+    renderer.frustum_culling = False
+    whole = renderer.render(scene, camera, outputs=("color", "instance"))
+    assert np.array_equal(ours["color"], whole["color"])
+    assert np.array_equal(ours["instance"], whole["instance"])
+
+
+def test_runs_are_merged_to_a_few_draws():
+    count = 64 * BLOCK
+    # every other block near the origin, the others far away: 32 visible runs
+    positions = np.zeros((count, 3))
+    far = (np.arange(count) // BLOCK) % 2 == 1
+    positions[far, 0] = 1000.0
+    inst = lc.InstancedMesh(lc.geometry.box(0.1, 0.1, 0.1), positions=positions)
+    camera = lc.PerspectiveCamera(fov=40, position=(0, 0, 5), target=(0, 0, 0))
+    planes = frustum_planes(camera.projection_matrix(1.0) @ camera.view_matrix)
+    runs = visible_runs(inst, np.eye(4), planes)
+    assert len(runs) == MAX_RUNS
+    covered = np.zeros(count, bool)
+    for start, size in runs:
+        covered[start : start + size] = True
+    assert covered[~far].all()  # every visible block is drawn
+    assert runs[0][0] == 0 and sum(size for _, size in runs) < count
+
+
+def test_moving_positions_uploads_the_translations_only(make_renderer):
+    scene, inst, camera = _row_scene(2 * BLOCK)
+    renderer = make_renderer(64, 48)
+    renderer.render(scene, camera)
+    written = renderer.stats["instances_bytes_written"]
+    inst.positions = inst.positions + (0.0, 0.1, 0.0)
+    image = renderer.render(scene, camera)
+    assert (
+        renderer.stats["instances_bytes_written"] - written
+        == 2 * BLOCK * (STREAM_BYTES["translation"])
+    )
+    fresh_scene, _, _ = _row_scene(2 * BLOCK)
+    fresh_scene.children[0].positions = inst.positions.copy()
+    assert np.array_equal(image, make_renderer(64, 48).render(fresh_scene, camera))
+
+
+def test_matrices_assigned_again_with_the_same_rotations_keep_the_placement(make_renderer):
+    scene, inst, camera = _row_scene(BLOCK)
+    matrices = inst.matrices.copy()
+    moved = lc.InstancedMesh(inst.geometry, matrices=matrices, colors=inst.colors)
+    scene.remove(inst)
+    scene.add(moved)
+    renderer = make_renderer(64, 48)
+    renderer.render(scene, camera)
+    written = renderer.stats["instances_bytes_written"]
+    matrices = matrices.copy()
+    matrices[:, 1, 3] += 0.1
+    moved.matrices = matrices
+    renderer.render(scene, camera)
+    assert (
+        renderer.stats["instances_bytes_written"] - written == BLOCK * (STREAM_BYTES["translation"])
+    )
