@@ -26,7 +26,9 @@ there; fragments run on its worker threads), so the baseline's ``cpu`` is roughl
 the driver sets and luciole's excess over it is Python.
 
 ``--profile COUNT`` instead prints cProfile's top functions of luciole's still frame of
-COUNT one-material meshes.
+COUNT one-material meshes. ``--culling COUNT`` times an InstancedMesh of COUNT still boxes
+with ``renderer.frustum_culling`` on and off (per-block culling), for a view of the whole
+grid and one of a corner.
 """
 
 from __future__ import annotations
@@ -344,6 +346,32 @@ def run_row(ctx, renderer, count, kind, instanced, budget_s, rounds) -> str:
     return line
 
 
+def culling_rows(ctx, count: int, budget_s: float, rounds: int) -> None:
+    """Per-block culling of one InstancedMesh of ``count`` still boxes: the frame with
+    ``frustum_culling`` on and off, alternating, for a view of the whole grid (every block
+    on screen: what the block test costs) and a view of one corner (most blocks off)."""
+    renderer = lc.Renderer(WIDTH, HEIGHT, ctx=ctx)
+    case = Case(count, "one material", True)
+    half = np.sqrt(count) * SPACING / 2
+    corner = lc.PerspectiveCamera(fov=30.0, position=half * np.array([-1.0, 0.2, -1.0]),
+                                  target=half * np.array([-0.8, 0.0, -0.8]),
+                                  far=half / 2)  # fmt: skip
+    for name, camera in (("all blocks on screen", case.camera), ("a corner", corner)):
+
+        def frame(on: bool, camera=camera):
+            renderer.frustum_culling = on
+            return renderer.render(case.scene, camera)
+
+        medians = alternate({"on": lambda: frame(True), "off": lambda: frame(False)},
+                            budget_s, rounds)  # fmt: skip
+        frame(True)
+        drawn, calls = renderer.stats["triangles"], renderer.stats["draw_calls"]
+        (nw, nc), (fw, fc) = medians["on"], medians["off"]
+        print(f"{count:,} InstancedMesh, {name:<22}{nw:>9.1f}{nc:>8.1f}{fw:>9.1f}{fc:>8.1f}"
+              f"{nw / fw:>7.2f}   {drawn // 12:,} instances in {calls} draws")  # fmt: skip
+    renderer.release()
+
+
 def profile(ctx, count: int) -> None:
     renderer = lc.Renderer(WIDTH, HEIGHT, ctx=ctx)
     case = Case(count, "one material", False)
@@ -370,11 +398,18 @@ def main(argv=None) -> int:
     parser.add_argument("--counts", default="20000,100000", help="comma-separated box counts")
     parser.add_argument("--million", action="store_true", help="add the 1,000,000 rows")
     parser.add_argument("--profile", type=int, help="profile luciole's still frame instead")
+    parser.add_argument("--culling", type=int, metavar="COUNT",
+                        help="time culling by blocks of COUNT instances instead")  # fmt: skip
     args = parser.parse_args(argv)
     budget_s, rounds = (0.3, 2) if args.quick else (1.0, 4)
     ctx = create_context()
     if args.profile:
         profile(ctx, args.profile)
+        return 0
+    if args.culling:
+        print(f"{'scene':<42}{'on':>9}{'cpu':>8}{'off':>9}{'cpu':>8}{'ratio':>7}")
+        culling_rows(ctx, args.culling, budget_s, rounds)
+        print("on / off = median ms per frame with renderer.frustum_culling on / off.")
         return 0
     renderer = lc.Renderer(WIDTH, HEIGHT, ctx=ctx)
     info = renderer.info()

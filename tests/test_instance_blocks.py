@@ -102,3 +102,39 @@ def test_matrices_assigned_again_with_the_same_rotations_keep_the_placement(make
     assert (
         renderer.stats["instances_bytes_written"] - written == BLOCK * (STREAM_BYTES["translation"])
     )
+
+
+def _glass_boxes(instanced: bool, reverse: bool = False):
+    """Overlapping translucent boxes in a row going away from the camera."""
+    count = 12
+    positions = np.column_stack([np.linspace(-1, 1, count), np.zeros(count),
+                                 -np.linspace(0, 6, count)])  # fmt: skip
+    colours = np.column_stack([np.linspace(1, 0.2, count), np.linspace(0.2, 1, count),
+                               np.full(count, 0.6)])  # fmt: skip
+    if reverse:  # farthest first (index order is nearest first otherwise)
+        positions, colours = positions[::-1], colours[::-1]
+    box = lc.geometry.box(0.8, 0.8, 0.8)
+    scene = lc.Scene(background=0.05)
+    scene.add(lc.Mesh(lc.geometry.plane(20, 20), translation=(0, 0, -9)))
+    if instanced:
+        glass = lc.PhongMaterial(ambient=0.3, diffuse=0.9, opacity=0.5)
+        scene.add(lc.InstancedMesh(box, glass, positions=positions, colors=colours))
+    else:
+        for p, c in zip(positions, colours, strict=True):
+            material = lc.PhongMaterial(ambient=0.3 * c, diffuse=0.9 * c, opacity=0.5)
+            scene.add(lc.Mesh(box, material, translation=p))
+    scene.add(lc.DirectionalLight(direction=(-0.3, -0.5, -1)))
+    camera = lc.PerspectiveCamera(fov=40, position=(0.5, 0.8, 4), target=(0, 0, -3))
+    return scene, camera
+
+
+def test_transparent_instances_blend_back_to_front_like_separate_meshes(make_renderer):
+    for reverse in (False, True):
+        scene, camera = _glass_boxes(True, reverse)
+        image = make_renderer(96, 64).render(scene, camera)
+        separate, _ = _glass_boxes(False, reverse)
+        assert np.array_equal(image, make_renderer(96, 64).render(separate, camera))
+    scene, camera = _glass_boxes(True)
+    renderer = make_renderer(96, 64)
+    renderer.sort_objects = False  # index order, nearest first: blended wrongly
+    assert not np.array_equal(renderer.render(scene, camera), image)

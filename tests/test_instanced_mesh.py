@@ -186,10 +186,7 @@ def test_outlines_of_instances(make_renderer, method):
         mesh.outline = lc.Outline(method=method, width=2)
     image = make_renderer(96, 64).render(instanced, camera)
     expected = make_renderer(96, 64).render(separate, camera)
-    if method == "hull":
-        assert np.array_equal(image, expected)
-    else:  # one id for all instances: edges between touching instances come from depth only
-        assert np.mean(np.any(image != expected, axis=2)) < 0.02
+    assert np.array_equal(image, expected)  # screen: each instance outlined apart
 
 
 def test_instances_under_fog(make_renderer):

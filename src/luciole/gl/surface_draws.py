@@ -33,12 +33,14 @@ class SurfaceDraws:
         batches: list[DrawBatch],
         program_for: Callable[[DrawBatch], moderngl.Program],
         before: Callable[[moderngl.Program, DrawBatch], None] | None = None,
+        blended: bool = False,
     ) -> int:
         """Draw ``batches`` in order into the bound framebuffer; returns the draw calls.
 
         ``program_for(batch)`` picks each batch's program, ``before(program, batch)`` sets
         its uniforms. Face culling and winding are set per batch and restored after
-        (culling off, counter-clockwise front faces).
+        (culling off, counter-clockwise front faces). ``blended``: the lit pass's blended
+        phase, which draws a transparent InstancedMesh's instances back to front.
         """
         ctx = self.ctx
         culling = None
@@ -60,7 +62,7 @@ class SurfaceDraws:
             # A mirroring matrix turns the winding over: its outward faces are clockwise.
             ctx.front_face = "cw" if batch.mirrored else "ccw"
             if batch.node is not None:
-                calls += self._draw_streams(batch, program)
+                calls += self._draw_streams(batch, program, blended)
                 continue
             instances = self.instances.buffer(batch.key, batch.instances)
             vao = self.geometries.vertex_array(batch.geometry, program, instances)
@@ -71,12 +73,16 @@ class SurfaceDraws:
         ctx.front_face = "ccw"
         return calls
 
-    def _draw_streams(self, batch: DrawBatch, program: moderngl.Program) -> int:
+    def _draw_streams(self, batch: DrawBatch, program: moderngl.Program, blended: bool) -> int:
         """An InstancedMesh: a draw per run of visible blocks, its attributes moved to the
-        run's first instance and ``u_instance_base`` set to it (the ``instance`` output)."""
-        binding = self.instances.streams(batch.key, batch.instances, int(batch.items[0]))
+        run's first instance and ``u_instance_base`` set to it (the ``instance`` output);
+        blended back to front, one draw of its sorted streams."""
+        streams, runs, key = batch.instances, batch.runs, batch.key
+        if blended and batch.sorted_instances is not None:
+            streams, runs, key = batch.sorted_instances, None, (*key, "sorted")
+        binding = self.instances.streams(key, streams, int(batch.items[0]))
         vao = self.geometries.vertex_array(batch.geometry, program, binding)
-        runs = [(0, batch.count)] if batch.runs is None else batch.runs
+        runs = [(0, len(streams))] if runs is None else runs
         base = program.get("u_instance_base", None)
         for first, count in runs:
             binding[0].attach(vao, program, first)

@@ -62,6 +62,8 @@ class DrawBatch:
     #: runs of its instances to draw (None: all)
     node: object = None
     runs: list | None = None
+    #: a transparent InstancedMesh's streams back to front (the lit pass draws these)
+    sorted_instances: object = None
 
     @property
     def count(self) -> int:

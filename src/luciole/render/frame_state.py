@@ -15,7 +15,13 @@ from luciole.render.batching import (
     build_batches,
     instance_records,
 )
-from luciole.render.instanced_items import instance_mirroring, instance_streams, visible_runs
+from luciole.render.instanced_items import (
+    back_to_front,
+    instance_mirroring,
+    instance_streams,
+    sorted_streams,
+    visible_runs,
+)
 from luciole.render.light_packing import PackedLights, field_slice, pack_lights
 from luciole.render.programs import material_program
 from luciole.render.scene_table import SceneTable, scene_table
@@ -120,6 +126,8 @@ def build_frame_state(
             _check_texture_coordinates(items)
         batches = build_batches(items, records, material_program, instancing=instancing,
                                 sort=sort_objects, codes=codes)  # fmt: skip
+        if sort_objects:
+            _sort_transparent_instances(batches, items, view)
         table.frame_cache = (key, (items, batches, culled, everything, outlined))
     shadowed = any(light.cast_shadow for light in lights)
     return FrameState(
@@ -139,6 +147,17 @@ def build_frame_state(
         outlined=outlined,
         other_nodes=table.others,
     )
+
+
+def _sort_transparent_instances(batches: list[DrawBatch], items: list[DrawItem],
+                                view: np.ndarray) -> None:  # fmt: skip
+    """Transparent InstancedMeshes blend back to front, instance by instance (as separate
+    meshes do): their batches get their streams in that order."""
+    for batch in batches:
+        if batch.transparent and batch.node is not None:
+            item = items[int(batch.items[0])]
+            order = back_to_front(batch.node, item.model, view, batch.runs)
+            batch.sorted_instances = sorted_streams(batch.instances, order)
 
 
 def _packed(lights: list) -> PackedLights:

@@ -18,8 +18,8 @@ Assigning ``positions`` every frame thus rewrites 12 bytes an instance (the hand
 draw of issue 17 rewrites its 64-byte matrices). The draw item is not per instance: it is
 the same for every instance of the node (bound once per draw).
 
-Blocks of :data:`BLOCK` consecutive instances each get a sphere (node space), so a frame
-culls whole blocks against the view (:func:`visible_runs`) at a cost of one test a block.
+Blocks of :data:`BLOCK` consecutive instances each get a box (node space), so a frame culls
+whole blocks against the view (:func:`visible_runs`) at a cost of one test a block.
 """
 
 from __future__ import annotations
@@ -29,7 +29,6 @@ import numpy as np
 from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.materials import PhongMaterial
-from luciole.render import visibility
 from luciole.render.batching import material_row
 
 _IDENTITY = np.eye(4)
@@ -191,15 +190,20 @@ def visible_runs(mesh, world: np.ndarray, planes: np.ndarray) -> list[tuple[int,
     """``(start, count)`` runs of the drawn instances whose blocks may be in the view of
     ``planes`` (:func:`~luciole.render.visibility.frustum_planes`); None for all of them.
 
-    At most :data:`MAX_RUNS` runs: the shortest gaps between runs are drawn rather than
-    split on, so a view costs a few draws whatever the count.
+    Each block's box (:meth:`~luciole.InstancedMesh.block_boxes`) moved by ``world`` is
+    tested against the planes (a box entirely outside one is culled). At most
+    :data:`MAX_RUNS` runs: the shortest gaps between runs are drawn rather than split on,
+    so a view costs a few draws whatever the count.
     """
-    centres, radii = mesh.block_spheres()
+    centres, halves = mesh.block_boxes()
     n = mesh.count
-    if len(radii) <= 1:
+    if len(centres) <= 1:
         return None
-    centres, radii = _world_blocks(world, centres, radii)
-    inside = visibility.in_frustum(planes, centres, radii)
+    # The box moved by an affine map: its centre moved, half extents |A| h.
+    centres = centres @ world[:3, :3].T + world[:3, 3]
+    halves = halves @ np.abs(world[:3, :3]).T
+    reach = halves @ np.abs(planes[:, :3]).T  # (B, 6): how far each box reaches each normal
+    inside = np.all(centres @ planes[:, :3].T + planes[:, 3] >= -reach, axis=1)
     if inside.all():
         return None
     if not inside.any():
@@ -215,7 +219,37 @@ def visible_runs(mesh, world: np.ndarray, planes: np.ndarray) -> list[tuple[int,
             for a, b in zip(starts.tolist(), stops.tolist(), strict=True)]  # fmt: skip
 
 
-def _world_blocks(world: np.ndarray, centres: np.ndarray, radii: np.ndarray):
-    """Block spheres moved by the node's world matrix (one stretch for all)."""
-    _, stretch = visibility.world_spheres(world[None], np.zeros((1, 3)), np.ones(1))
-    return centres @ world[:3, :3].T + world[:3, 3], radii * stretch[0]
+def back_to_front(mesh, world: np.ndarray, view: np.ndarray, runs) -> np.ndarray:
+    """Indices of the drawn instances (those of ``runs``; all when None) farthest first
+    from the camera of ``view``: by the view depth of each instance's bounding-sphere
+    centre, ties in index order, as separate transparent meshes are sorted."""
+    n = mesh.count
+    if runs is None:
+        chosen = np.arange(n)
+    else:
+        chosen = np.concatenate([np.arange(start, start + count) for start, count in runs]
+                                or [np.zeros(0, np.int64)])  # fmt: skip
+    models = mesh.matrices[chosen]
+    if not np.array_equal(world, _IDENTITY):
+        models = world @ models
+    shape = mesh.geometry_transform.composed_or_none()
+    if shape is not None:
+        models = models @ shape
+    centre = np.broadcast_to(np.asarray(mesh.geometry.bounding_sphere[0], np.float64),
+                             (len(chosen), 3))  # fmt: skip
+    # visibility.world_spheres' arithmetic, then frame_state's depth: the separate meshes'
+    centres = np.einsum("nij,nj->ni", models[:, :3, :3], centre) + models[:, :3, 3]
+    depths = -(centres @ view[2, :3] + view[2, 3])
+    return chosen[np.argsort(-depths, kind="stable")]
+
+
+def sorted_streams(streams: InstanceStreams, order: np.ndarray) -> InstanceStreams:
+    """A copy of ``streams`` holding the instances of ``order`` in that order (drawn
+    back to front)."""
+    out = InstanceStreams()
+    out.count = len(order)
+    out.placement = streams.placement[order]
+    out.translation = streams.translation[order]
+    out.rows = None if streams.rows is None else streams.rows[order]
+    out.mirroring = streams.mirroring
+    return out

@@ -64,8 +64,8 @@ class InstancedMesh(Mesh):
     Assigning an array (``inst.matrices = m``, ``inst.positions = p``, ``inst.colors = c``)
     validates its shape and values and uploads it again. The getters return the stored arrays
     themselves: write into them in place, then call :meth:`changed` with the rows written.
-    The renderer culls by blocks of 1024 consecutive instances (a sphere each,
-    :meth:`block_spheres`): the visible blocks are drawn as a few runs. Assigning
+    The renderer culls by blocks of 1024 consecutive instances (a box each,
+    :meth:`block_boxes`): the visible blocks are drawn as a few runs. Assigning
     ``positions`` (or ``matrices`` whose rotations and scales are unchanged) uploads the
     translations only, 12 bytes an instance. Every instance writes the node's
     ``object_id``.
@@ -253,19 +253,19 @@ class InstancedMesh(Mesh):
 
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
         """``(centre, radius)`` in the node's space of a sphere holding every drawn instance
-        (it holds the spheres of :meth:`block_spheres`)."""
-        centres, radii = self.block_spheres()
-        if not len(radii):
+        (it holds the boxes of :meth:`block_boxes`)."""
+        centres, halves = self.block_boxes()
+        if not len(centres):
             return np.zeros(3), 0.0
-        low, high = (centres - radii[:, None]).min(axis=0), (centres + radii[:, None]).max(axis=0)
+        low, high = (centres - halves).min(axis=0), (centres + halves).max(axis=0)
         middle = (low + high) / 2
-        return middle, float(np.max(np.linalg.norm(centres - middle, axis=1) + radii))
+        return middle, float(np.max(np.linalg.norm(np.abs(centres - middle) + halves, axis=1)))
 
-    def block_spheres(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(centres (B, 3), radii (B,))`` in the node's space: a sphere per block of
-        :data:`~luciole.render.instanced_items.BLOCK` consecutive drawn instances, holding
-        the geometry's sphere moved by each instance and the geometry transform (what
-        frames cull by). Kept until the instances change."""
+    def block_boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(centres (B, 3), half_extents (B, 3))`` in the node's space: an axis-aligned
+        box per block of :data:`~luciole.render.instanced_items.BLOCK` consecutive drawn
+        instances, holding the geometry's bounding sphere moved by each instance and the
+        geometry transform (what frames cull by). Kept until the instances change."""
         from luciole.render.instanced_items import BLOCK
 
         n = self.count
@@ -274,7 +274,7 @@ class InstancedMesh(Mesh):
         if self._blocks is not None and self._blocks[0] == key:
             return self._blocks[1]
         if n == 0:
-            blocks = (np.zeros((0, 3)), np.zeros(0))
+            blocks = (np.zeros((0, 3)), np.zeros((0, 3)))
         else:
             centre, radius = self.geometry.bounding_sphere
             shape = self.geometry_transform.composed()
@@ -287,13 +287,11 @@ class InstancedMesh(Mesh):
                 centres = self._positions[:n]
             else:
                 centres = np.ascontiguousarray(m[:, :3, 3])
-            stretch = self._stretch(n)
             starts = np.arange(0, n, BLOCK)
             low = np.minimum.reduceat(centres, starts, axis=0)
             high = np.maximum.reduceat(centres, starts, axis=0)
-            reach = radius * np.maximum.reduceat(stretch, starts)
-            middle = (low + high) / 2
-            blocks = (middle, np.linalg.norm(high - low, axis=1) / 2 + reach)
+            reach = radius * np.maximum.reduceat(self._stretch(n), starts)
+            blocks = ((low + high) / 2, (high - low) / 2 + reach[:, None])
         self._blocks = (key, blocks)
         return blocks
 

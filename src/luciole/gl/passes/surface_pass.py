@@ -130,7 +130,8 @@ class LitSurfacePass:
             ctx.enable(moderngl.BLEND)
             ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
             target.draw.depth_mask = False
-            draws += self.surfaces.draw(two_sided_passes(transparent), program_for, before)
+            draws += self.surfaces.draw(two_sided_passes(transparent), program_for, before,
+                                        blended=True)  # fmt: skip
             target.draw.depth_mask = True
             ctx.disable(moderngl.BLEND)
         for phase in ("blended", "additive"):

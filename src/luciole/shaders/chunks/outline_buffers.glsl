@@ -3,7 +3,7 @@
 
 uniform sampler2D u_surface_normal;    // xyz: view-space unit normal
 uniform sampler2D u_surface_depth_id;  // x: linear depth z, y: object id (0 background),
-                                       // z: window depth
+                                       // z: window depth, w: instance + 1
 uniform sampler2D u_outline_table;     // object id -> (colour rgb, width px); 256 per row
 
 const float FAR_AWAY = 1e30;           // the depth of the background
@@ -15,6 +15,12 @@ bool inside_image(ivec2 pixel) {
 
 int object_id(vec4 depth_id) {
     return int(depth_id.y + 0.5);
+}
+
+// Whether two pixels show the same surface: one object and, for an InstancedMesh, one
+// instance (touching instances are outlined apart, like separate meshes).
+bool same_surface(vec4 a, vec4 b) {
+    return object_id(a) == object_id(b) && a.w == b.w;
 }
 
 float linear_depth(vec4 depth_id) {

@@ -1,6 +1,6 @@
 #version 330 core
 // Screen outlines, last pass: paint every pixel within an outlined object's reach.
-//   silhouette: p is not object a, is not clearly nearer than a pixel q of a
+//   silhouette: p is not object a (nor its instance), is not clearly nearer than a pixel q of a
 //               (z_q < z_p (1 + depth_threshold): contact lines count), |p - q| <= width(a);
 //   inner edge: q of a is an edge pixel, |p - q| <= (width(a) - 1) / 2 and p is not in
 //               front of q (z_p >= z_q (1 - depth_threshold)).
@@ -19,7 +19,6 @@ layout(location = 1) out vec4 f_depth;  // r = window depth, for the fog pass
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     vec4 s_p = texelFetch(u_surface_depth_id, p, 0);
-    int id_p = object_id(s_p);
     float z_p = linear_depth(s_p);
     float best_z = FAR_AWAY;
     vec3 best_color = vec3(0.0);
@@ -43,7 +42,7 @@ void main() {
             if (width <= 0.0 || z_q >= best_z) {
                 continue;
             }
-            bool hit = id_q != id_p && z_q < z_p * (1.0 + u_depth_threshold)
+            bool hit = !same_surface(s_q, s_p) && z_q < z_p * (1.0 + u_depth_threshold)
                        && d2 <= width * width;
             float inner = 0.5 * (width - 1.0);
             if (!hit && inner >= 0.0 && d2 <= inner * inner
