@@ -66,9 +66,11 @@ class Material(Animatable):
 
     def __setattr__(self, name: str, value) -> None:
         # Any value may change how frames batch (opacity, side, the program's features):
-        # frame planners keep their tables only while no material changed.
+        # frame planners keep their tables only while no material a mesh holds changed
+        # (one no mesh was given yet, being built, changes no frame).
         object.__setattr__(self, name, value)
-        CHANGES.changed_structure()
+        if self.__dict__.get("_in_use"):
+            CHANGES.changed_structure()
 
     side = validated_property(
         "side",

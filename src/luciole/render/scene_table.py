@@ -44,6 +44,8 @@ class SceneTable:
         self.version = 0
         self._structure = -1
         self._position = -1
+        self._reshaped_position = -1
+        self._members: set[int] = set()  # ids of the nodes the walk reached (hidden ones too)
         self._geometry_versions: list[tuple] = []
         self.meshes: list[Mesh] = []
         self.lights: list[Light] = []
@@ -53,20 +55,31 @@ class SceneTable:
     def update(self) -> bool:
         """Bring the rows up to date; True when anything changed since the last call."""
         moved = None
-        if self._structure == CHANGES.structure and self._geometries_unchanged():
-            moved = CHANGES.moved_since(self._position)
+        structure = CHANGES.structure
+        reshaped, reshaped_position = CHANGES.reshaped.since(self._reshaped_position)
+        if (structure == self._structure and reshaped is not None and self._geometries_unchanged()
+                and not self._touches(reshaped)):  # fmt: skip
+            moved, position = CHANGES.motion.since(self._position)
             if moved is not None and not moved:
+                self._reshaped_position = reshaped_position
                 return False
-        self._position = CHANGES.position
         if moved is None:
+            self._position = CHANGES.position
             self._rebuild()
         else:
+            self._position = position
             self._apply_moves(moved)
-            if not self._changed:  # lights, cameras, other scenes' nodes moved: no row
-                return False
-        self._structure = CHANGES.structure
+        self._reshaped_position = reshaped_position
+        self._structure = structure
+        if moved is not None and not self._changed:  # lights, cameras, other scenes' nodes
+            return False
         self.version += 1
         return True
+
+    def _touches(self, nodes: list) -> bool:
+        """Whether any of ``nodes`` (reshaped since the last frame) is in this scene."""
+        members = self._members
+        return any(id(node) in members for node in nodes)
 
     def _geometries_unchanged(self) -> bool:
         return all(g.version == v for g, v in self._geometry_versions)
@@ -78,6 +91,7 @@ class SceneTable:
         #: dynamic systems...), in scene order: what the passes after the meshes look into
         self.others: list = []
         self._rows: dict[int, int] = {}  # id(mesh) -> row
+        self._members = set()
         self._worlds: dict[int, tuple] = {}  # id(node with children) -> (node, world|None)
         models: list[np.ndarray] = []
         self._walk(self.scene, None, models)
@@ -154,8 +168,10 @@ class SceneTable:
         """Append (or, for a subtree walk, overwrite) the rows of ``root``'s subtree."""
         rows, worlds = self._rows, self._worlds
         stack: list = [(root, root_parent_world)]
+        members = self._members
         while stack:
             node, parent_world = stack.pop()
+            members.add(id(node))  # a hidden node too: showing it reshapes the scene
             if not node.visible:
                 continue
             local = node.transform.composed_or_none()

@@ -142,6 +142,8 @@ class Mesh(Node):
     def material(self, value: Material) -> None:
         if not isinstance(value, Material):
             raise ValidationError(f"Mesh.material: expected a Material, got {type(value).__name__}")
+        # From now on its values may be drawn: their changes count (luciole.changes).
+        object.__setattr__(value, "_in_use", True)
         self._material = value
 
 

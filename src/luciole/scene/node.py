@@ -35,6 +35,9 @@ class Node(Animatable):
     stale. Meshes, lights and cameras are nodes and follow their parents.
     """
 
+    #: a root that frames are planned from (a Scene): its changes are logged parentless
+    _is_root = False
+
     def __init__(
         self,
         name: str | None = None,
@@ -84,7 +87,9 @@ class Node(Animatable):
                 # counted as structure (rare: planners then compose moved meshes in bulk).
                 value._owner = self if name == "transform" else None
                 value._structural = name == "geometry_transform"
-            CHANGES.changed_structure()
+            # A node in no scene yet changes no scene's tables (adding it logs its parent).
+            if self.__dict__.get("_parent") is not None or self._is_root:
+                CHANGES.changed_node(self)
         object.__setattr__(self, name, value)
 
     # -- hierarchy ---------------------------------------------------------------------------
@@ -112,7 +117,7 @@ class Node(Animatable):
                 node._parent.remove(node)
             node._parent = self
             self._children.append(node)
-            CHANGES.changed_structure()
+            CHANGES.changed_node(self)
         return nodes[0]
 
     def remove(self, node: Node) -> None:
@@ -122,7 +127,7 @@ class Node(Animatable):
         except ValueError:
             raise ValidationError(f"remove: {node!r} is not a child of {self!r}") from None
         node._parent = None
-        CHANGES.changed_structure()
+        CHANGES.changed_node(self)
 
     def traverse(self) -> Iterator[Node]:
         """This node and all its descendants, depth first, parents before children."""

@@ -37,6 +37,7 @@ class Scene(Node):
 
     #: properties that exist but cannot be animated, with the reason (luciole.animation)
     animation_excluded = {"duration": "the scene's loop length cannot itself be animated"}
+    _is_root = True
 
     def __init__(self, background=(0.8, 0.8, 0.8), *, duration: float | None = None, name=None,
                  environment: CubeTexture | None = None,
