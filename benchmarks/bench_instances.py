@@ -1,7 +1,8 @@
 """Many small objects: luciole against one hand-written instanced draw, in the same run.
 
     python benchmarks/bench_instances.py [--quick] [--only WORD] [--counts 20000,100000]
-                                         [--profile COUNT]
+                                         [--million] [--one-process] [--profile COUNT]
+                                         [--culling COUNT]
 
 Scenes (issue 17): ``N`` small boxes (12 triangles each) on a grid, one directional and four
 point lights, 1280x720, read back every frame. Each row is one of
@@ -17,7 +18,9 @@ point lights, 1280x720, read back every frame. Each row is one of
 The baseline is the best simple code for these scenes: one instanced draw of all boxes with a
 per-instance model matrix and colour (vertex attributes), the matrices computed in NumPy and
 written to one buffer when they move, the same Phong equation and lights, back faces culled.
-The renderers take turns in blocks of frames (machine noise hits them alike); medians.
+Each renderer runs in a process of its own (``instances_processes.py``; ``--one-process``
+keeps both in this one), taking turns in blocks of frames (machine noise hits them alike);
+medians.
 
 Columns: ``frame`` is the wall time of one frame (render + read-back, and the update when
 moving); ``cpu`` is the CPU time of the calling thread in that frame (``time.thread_time``):
@@ -41,6 +44,7 @@ import statistics
 import sys
 import time
 
+import instances_processes
 import moderngl
 import numpy as np
 from baseline_phong import light_records
@@ -398,6 +402,16 @@ def main(argv=None) -> int:
     parser.add_argument("--counts", default="20000,100000", help="comma-separated box counts")
     parser.add_argument("--million", action="store_true", help="add the 1,000,000 rows")
     parser.add_argument("--profile", type=int, help="profile luciole's still frame instead")
+    parser.add_argument(
+        "--pygfx",
+        action="store_true",
+        help="add pygfx's InstancedMesh to the InstancedMesh rows it can draw",
+    )
+    parser.add_argument(
+        "--one-process",
+        action="store_true",
+        help="both renderers in this process (default: a process each)",
+    )
     parser.add_argument("--culling", type=int, metavar="COUNT",
                         help="time culling by blocks of COUNT instances instead")  # fmt: skip
     args = parser.parse_args(argv)
@@ -414,8 +428,12 @@ def main(argv=None) -> int:
     renderer = lc.Renderer(WIDTH, HEIGHT, ctx=ctx)
     info = renderer.info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | {WIDTH}x{HEIGHT}, read-back")
-    print(f"{'scene':<42}{'frame':>9}{'cpu':>8}{'base':>9}{'cpu':>8}{'ratio':>7}"
-          f"{'build s':>8}{'first s':>8}{'diff':>6}")  # fmt: skip
+    if args.one_process:
+        print(f"{'scene':<42}{'frame':>9}{'cpu':>8}{'base':>9}{'cpu':>8}{'ratio':>7}"
+              f"{'build s':>8}{'first s':>8}{'diff':>6}")  # fmt: skip
+    else:
+        print("# each renderer in a process of its own, blocks of frames taking turns")
+        print(instances_processes.header())
     instanced = hasattr(lc, "InstancedMesh")
     rows = []
     for count in (int(c) for c in args.counts.split(",")):
@@ -429,12 +447,20 @@ def main(argv=None) -> int:
         name = f"{count} {'InstancedMesh' if as_instances else 'lc.Mesh'} {kind}"
         if args.only and args.only not in name:
             continue
-        print(run_row(ctx, renderer, count, kind, as_instances, budget_s, rounds))
+        if args.one_process:
+            print(run_row(ctx, renderer, count, kind, as_instances, budget_s, rounds))
+        else:
+            print(
+                instances_processes.run_row(count, kind, as_instances, budget_s, rounds, args.pygfx)
+            )
         sys.stdout.flush()
     if not instanced:
         print("# InstancedMesh rows: luciole has no lc.InstancedMesh yet")
     print("frame = median ms per frame (update + render + read-back); cpu = calling thread's")
     print("CPU ms in that frame (Python + the driver's vertex stage); ratio = frame / base.")
+    if not args.one_process:
+        print("py = calling thread's CPU ms before any draw (setters and planning; the")
+        print("baseline's NumPy update and buffer write).")
     print("build s = building and adding the nodes; first s = the first frame (uploads).")
     print("diff = largest 8-bit channel difference between luciole's image and the baseline's.")
     renderer.release()
