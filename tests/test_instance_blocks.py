@@ -138,3 +138,29 @@ def test_transparent_instances_blend_back_to_front_like_separate_meshes(make_ren
     renderer = make_renderer(96, 64)
     renderer.sort_objects = False  # index order, nearest first: blended wrongly
     assert not np.array_equal(renderer.render(scene, camera), image)
+
+
+def test_shadow_maps_draw_the_blocks_they_see(make_renderer):
+    """A point light among rows of boxes: each cube face draws the blocks it sees; the
+    picture is that of the same boxes as separate meshes."""
+    count = 3 * BLOCK
+    side = 64
+    positions = np.column_stack([(np.arange(count) % side - side / 2) * 0.4, np.zeros(count),
+                                 (np.arange(count) // side - count / side / 2) * 0.4])  # fmt: skip
+    box = lc.geometry.box(0.2, 0.2, 0.2)
+    scenes = []
+    for instanced in (True, False):
+        scene = lc.Scene(background=0.1)
+        floor = scene.add(lc.Mesh(lc.geometry.plane(40, 40), translation=(0, -0.1, 0)))
+        floor.rotation = (-np.sqrt(0.5), 0, 0, np.sqrt(0.5))
+        if instanced:
+            scene.add(lc.InstancedMesh(box, positions=positions))
+        else:
+            for p in positions:
+                scene.add(lc.Mesh(box, translation=p))
+        scene.add(lc.PointLight(position=(0, 1.0, 0), cast_shadow=True, linear=0.2))
+        scenes.append(scene)
+    camera = lc.PerspectiveCamera(fov=50, position=(0, 4, 5), target=(0, 0, 0))
+    image = make_renderer(96, 64).render(scenes[0], camera)
+    expected = make_renderer(96, 64).render(scenes[1], camera)
+    assert np.abs(image.astype(int) - expected).max() <= 1

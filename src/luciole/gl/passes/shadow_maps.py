@@ -25,8 +25,9 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.uniforms import matrix_bytes, set_uniform
+from luciole.render import visibility
 from luciole.render.batching import instance_records
-from luciole.render.instanced_items import instance_mirroring, instance_streams
+from luciole.render.instanced_items import instance_mirroring, instance_streams, visible_runs
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
@@ -244,14 +245,19 @@ class ShadowMaps:
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
             buffer_key = (*slot, id(key[0]), cull, mirrored, id(deformed))
-            if streams is not None:
-                instances = self._instances.streams(buffer_key, streams, 0)
-                count = len(streams)
-            else:
+            if streams is None:
                 instances = self._instances.buffer(buffer_key, records)
-                count = len(members)
-            vao = self._geometries.vertex_array(geometry, program, instances)
-            vao.render(moderngl.TRIANGLES, instances=count)
+                vao = self._geometries.vertex_array(geometry, program, instances)
+                vao.render(moderngl.TRIANGLES, instances=len(members))
+                continue
+            # The blocks of instances this map can see (the planner's test for casters).
+            planes = visibility.frustum_planes(view.view_projection)
+            runs = visible_runs(mesh, scene.models[index], planes)
+            binding = self._instances.streams(buffer_key, streams, 0)
+            vao = self._geometries.vertex_array(geometry, program, binding)
+            for first, count in [(0, len(streams))] if runs is None else runs:
+                binding[0].attach(vao, program, first)
+                vao.render(moderngl.TRIANGLES, instances=count)
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
 
