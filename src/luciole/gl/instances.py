@@ -44,7 +44,7 @@ class StreamBinding:
         self.ctx = ctx
         self.token = next(_tokens)
         self.buffers: dict[str, moderngl.Buffer] = {}
-        self.written: dict[str, tuple] = {}  # stream -> (streams object id, version) held
+        self.written: dict[str, tuple] = {}  # stream -> (streams, version, rows) held
         self.item = ctx.buffer(reserve=4)
         self.item_value: float | None = None
         self.last_frame = 0
@@ -58,9 +58,9 @@ class StreamBinding:
             array = getattr(streams, name)
             if array is None:
                 continue
-            version = (id(streams), streams.versions[name], len(array))
+            version = (streams, streams.versions[name], len(array))  # held: ids stay unique
             held = self.written.get(name)
-            if held == version:
+            if held is not None and held[0] is streams and held[1:] == version[1:]:
                 continue
             buffer = self.buffers.get(name)
             if buffer is None or buffer.size < max(array.nbytes, 4):
@@ -69,11 +69,7 @@ class StreamBinding:
                 buffer = self.buffers[name] = self.ctx.buffer(reserve=max(array.nbytes, 4))
                 held = None
                 self._generation += 1  # vertex arrays point at the old buffer
-            if (
-                held is not None
-                and held[:2] == (version[0], version[1] - 1)
-                and (held[2] == version[2])
-            ):
+            if held is not None and held[0] is streams and held[1:] == (version[1] - 1, version[2]):
                 start, stop = streams.changed[name]  # only what the last change touched
             else:
                 start, stop = 0, len(array)

@@ -30,10 +30,9 @@ from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.materials import PhongMaterial
 from luciole.render.batching import material_row
+from luciole.scene.instanced_mesh import BLOCK
 
 _IDENTITY = np.eye(4)
-#: instances a culling block holds
-BLOCK = 1024
 #: the attributes each stream feeds, in order: (attribute, location offset, floats)
 STREAM_FORMATS = {
     "placement": (("i_model", 0, 4), ("i_model", 1, 4), ("i_model", 2, 4),

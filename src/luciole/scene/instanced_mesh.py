@@ -36,6 +36,10 @@ def compose_trs_arrays(positions: np.ndarray, rotations: np.ndarray,
     return m
 
 
+#: instances a culling block holds (:meth:`InstancedMesh.block_boxes`)
+BLOCK = 1024
+
+
 class InstancedMesh(Mesh):
     """``count`` instances of ``geometry`` with ``material``, one node, one draw.
 
@@ -263,11 +267,9 @@ class InstancedMesh(Mesh):
 
     def block_boxes(self) -> tuple[np.ndarray, np.ndarray]:
         """``(centres (B, 3), half_extents (B, 3))`` in the node's space: an axis-aligned
-        box per block of :data:`~luciole.render.instanced_items.BLOCK` consecutive drawn
+        box per block of :data:`BLOCK` consecutive drawn
         instances, holding the geometry's bounding sphere moved by each instance and the
         geometry transform (what frames cull by). Kept until the instances change."""
-        from luciole.render.instanced_items import BLOCK
-
         n = self.count
         key = (self.instance_version, self.geometry.version, n,
                self.geometry_transform.composed().tobytes())  # fmt: skip
