@@ -22,17 +22,23 @@ def _camera():
 
 
 def test_a_point_lights_empty_face_is_cleared_once_and_never_redrawn(make_renderer):
+    """Every face drawn (none skipped, map_size's sides): only -Y holds a caster's box."""
     scene, box, lamp = _scene()
     renderer = make_renderer(64, 48)
+    renderer.shadows.skip_unseen, renderer.shadows.texels_per_pixel = False, None
     renderer.render(scene, _camera())
     stats = renderer.stats
     assert stats["shadow_maps"] == 6 and stats["shadow_map_sizes"] == (128,) * 6
-    assert stats["shadow_empty_views"] == 1  # +Y: nothing above the light
-    assert stats["shadow_redraws"] == 5
+    # the floor's and the box's spheres reach the side faces, their boxes do not
+    assert stats["shadow_empty_views"] == 5
+    assert stats["shadow_redraws"] == 1
     lamp.translation = (0.2, 2.0, 0.1)  # every face's volume moves
     moved = renderer.render(scene, _camera())
-    assert renderer.stats["shadow_redraws"] == 5 and renderer.stats["shadow_empty_views"] == 1
-    np.testing.assert_array_equal(moved, make_renderer(64, 48).render(scene, _camera()))
+    assert renderer.stats["shadow_redraws"] == 1 and renderer.stats["shadow_empty_views"] == 5
+    fresh = make_renderer(64, 48)
+    fresh.shadows.texels_per_pixel = None  # the same sizes; its unseen faces not drawn
+    np.testing.assert_array_equal(moved, fresh.render(scene, _camera()))
+    assert fresh.stats["shadow_skipped_views"] == 5
 
 
 def test_a_face_that_empties_is_cleared(make_renderer):

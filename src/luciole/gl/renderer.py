@@ -436,7 +436,8 @@ class Renderer:
         width, height = self._target.size
         for cube in frame_environments(frame.batches, frame.environment):
             self.environment_maps.get(cube)  # before the scene pass: prefiltering draws elsewhere
-        self.shadows.update(frame, frame.scene_meshes)  # fills the lights' shadow fields
+        # fills the lights' shadow fields; the maps' sizes follow the screen
+        self.shadows.update(frame, frame.scene_meshes, (width, height))
         self.lights.upload(frame, (width, height))
         target = self._target
         target.draw.use()

@@ -246,7 +246,8 @@ def _visible_items(table: SceneTable, view: np.ndarray, view_projection: np.ndar
                       table.no_shadow[kept], table.transparent[kept], table.own[kept],
                       table.deformed[kept])  # fmt: skip
     records = instance_records(kept_models, kept_normals, table.material_rows[kept])
-    everything = SceneMeshes(meshes, models.copy(), centres.copy(), radii.copy())
+    everything = SceneMeshes(meshes, models.copy(), centres.copy(), radii.copy(),
+                             keep & ~table.no_shadow)  # fmt: skip
     # Outlined meshes are always kept: their item is their row's place among the kept rows.
     outlined = np.searchsorted(kept, table.outlined).tolist()
     return items, records, int(len(meshes) - len(kept)), everything, outlined, codes

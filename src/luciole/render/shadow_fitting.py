@@ -110,22 +110,26 @@ def spot_view(position, axis, outer_angle: float, far: float, size: int) -> Shad
     )
 
 
-def cube_views(position, far: float, size: int) -> list[ShadowView]:
-    """The six faces of an omnidirectional map, in :data:`CUBE_FACES` order."""
-    tan_half = 1.0 + 2.0 * FACE_MARGIN_TEXELS / size
-    fov = 2.0 * math.degrees(math.atan(tan_half))
-    projection = perspective(fov, 1.0, far * 1e-4, far)
+def cube_views(position, far: float, size) -> list[ShadowView]:
+    """The six faces of an omnidirectional map, in :data:`CUBE_FACES` order; ``size`` is
+    one side for every face or a side per face."""
+    sizes = [int(size)] * 6 if np.ndim(size) == 0 else [int(s) for s in size]
     position = np.asarray(position, float)
-    return [
-        ShadowView(
-            projection @ basis_view(position, forward, up),
-            far,
-            2.0 * tan_half / size,
-            True,
-            position,
+    views = []
+    for (forward, up), side in zip(CUBE_FACES, sizes, strict=True):
+        tan_half = 1.0 + 2.0 * FACE_MARGIN_TEXELS / side
+        fov = 2.0 * math.degrees(math.atan(tan_half))
+        projection = perspective(fov, 1.0, far * 1e-4, far)
+        views.append(
+            ShadowView(
+                projection @ basis_view(position, forward, up),
+                far,
+                2.0 * tan_half / side,
+                True,
+                position,
+            )
         )
-        for forward, up in CUBE_FACES
-    ]
+    return views
 
 
 def cascade_count(near: float, far: float) -> int:

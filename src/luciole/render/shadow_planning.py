@@ -11,7 +11,8 @@ redraws only the directional cascades whose fit moved.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import weakref
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -28,16 +29,22 @@ from luciole.render.shadow_fitting import (
     spot_view,
 )
 from luciole.render.surface_variants import deformation_signature, is_deformed
+from luciole.scene.instanced_mesh import InstancedMesh
 
 
 @dataclass
 class SceneMeshes:
-    """Every drawable mesh of the frame (visible or not), with world matrices and spheres."""
+    """Every drawable mesh of the frame (visible or not), with world matrices and spheres.
+
+    ``receivers``: the meshes the camera may see that take shadows (None: every mesh), the
+    only ones a shadow map must serve (:mod:`~luciole.render.shadow_resolution`)."""
 
     meshes: list
     models: np.ndarray  # (n, 4, 4)
     centres: np.ndarray  # (n, 3)
     radii: np.ndarray  # (n,)
+    receivers: np.ndarray | None = None  # (n,) bool
+    _boxes: tuple | None = field(default=None, repr=False, compare=False)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
         if not self.meshes:
@@ -45,6 +52,34 @@ class SceneMeshes:
         return (self.centres - self.radii[:, None]).min(axis=0), (
             self.centres + self.radii[:, None]
         ).max(axis=0)
+
+    def boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        """World axis-aligned boxes ``(lows, highs)`` (n, 3): each mesh's bounding-sphere
+        box, cut to its geometry's box moved by its matrix where that holds every vertex
+        drawn (not for instanced, skinned or morphed meshes)."""
+        if self._boxes is None:
+            radii = self.radii[:, None]
+            lows, highs = self.centres - radii, self.centres + radii
+            rigid = [k for k, mesh in enumerate(self.meshes)
+                     if not isinstance(mesh, InstancedMesh) and not is_deformed(mesh)]  # fmt: skip
+            if rigid:
+                local = np.array([_geometry_box(self.meshes[k].geometry) for k in rigid])
+                low, high = visibility.world_boxes(self.models[rigid], local[:, 0], local[:, 1])
+                lows[rigid] = np.maximum(lows[rigid], low)
+                highs[rigid] = np.minimum(highs[rigid], high)
+            self._boxes = (lows, highs)
+        return self._boxes
+
+
+_GEOMETRY_BOXES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _geometry_box(geometry) -> np.ndarray:
+    """The geometry's bounds (2, 3), float64, kept while its version stays."""
+    entry = _GEOMETRY_BOXES.get(geometry)
+    if entry is None or entry[0] != geometry.version:
+        entry = _GEOMETRY_BOXES[geometry] = (geometry.version, geometry.bounds.astype(np.float64))
+    return entry[1]
 
 
 @dataclass
@@ -69,6 +104,8 @@ class LightShadowPlan:
     cube: bool = False
     depth_range: tuple[float, float] | None = None
     views: list[PlannedView] = field(default_factory=list)
+    #: per view, whether no pixel the camera sees reads it (not drawn; shadow_resolution)
+    skipped: list[bool] = field(default_factory=list)
 
 
 class FitCache:
@@ -138,33 +175,70 @@ def fit_views(
     cache: FitCache | None = None,
 ) -> None:
     """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling)."""
+    fitted = fitted_views(plan, packed, scene, view, projection, sizes, cache)
+    casters = np.array([m.cast_shadow for m in scene.meshes], bool)
+    reach = None if plan.kind == 0 else light_reach(plan, packed)
+    plan.views = [_planned(v, scene, casters, reach) for v in fitted]
+
+
+def fitted_views(plan: LightShadowPlan, packed, scene: SceneMeshes, view, projection,
+                 sizes: list[int], cache: FitCache | None = None) -> list[ShadowView]:  # fmt: skip
+    """The volumes of ``plan``'s maps for map ``sizes``: a directional light's cascades are
+    fitted (and cached) once for every size, only their texel width follows the size."""
     record = packed.records[plan.row]
     bounds = scene.bounds()
     if plan.kind == 0:
         direction = -record[field_slice("position")].astype(np.float64)
-        key = _camera_key(view, projection, bounds, direction.tolist(), sizes, plan.depth_range)
-        fitted = (cache or FitCache()).get(
+        key = _camera_key(view, projection, bounds, direction.tolist(), plan.depth_range,
+                          len(sizes))  # fmt: skip
+        unit = (cache or FitCache()).get(
             ("cascades", id(plan.light)),
             key,
             lambda: directional_views(
-                direction, view, projection, *bounds, sizes, plan.depth_range
+                direction, view, projection, *bounds, [1] * len(sizes), plan.depth_range
             ),
-        )
-    else:
-        position = record[field_slice("position")].astype(np.float64)
-        far = light_far(position, float(record[field_slice("range")][0]), *bounds)
-        if plan.cube:
-            fitted = cube_views(position, far, sizes[0])
-        else:
-            axis = -record[field_slice("spot_axis")].astype(np.float64)
-            fitted = [spot_view(position, axis, plan.light.outer_angle, far, sizes[0])]
-    casters = np.array([m.cast_shadow for m in scene.meshes], bool)
-    plan.views = [_planned(v, scene, casters) for v in fitted]
+        )  # texel_scale of a one-texel map: the cascade's side
+        return [
+            replace(v, texel_scale=v.texel_scale / size)
+            for v, size in zip(unit, sizes, strict=True)
+        ]
+    position = record[field_slice("position")].astype(np.float64)
+    far = light_far(position, float(record[field_slice("range")][0]), *bounds)
+    if plan.cube:
+        return cube_views(position, far, sizes)
+    axis = -record[field_slice("spot_axis")].astype(np.float64)
+    return [spot_view(position, axis, plan.light.outer_angle, far, sizes[0])]
 
 
-def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray) -> PlannedView:
+def light_reach(plan: LightShadowPlan, packed) -> tuple[np.ndarray, float]:
+    """A point or spot light's position and range: nothing farther casts or takes its
+    shadow."""
+    record = packed.records[plan.row]
+    position = record[field_slice("position")].astype(np.float64)
+    return position, float(record[field_slice("range")][0])
+
+
+def view_members(view: ShadowView, centres, radii, boxes, reach=None) -> np.ndarray:
+    """Mask of the meshes (bounding spheres ``centres``, ``radii``, world ``boxes`` (lows,
+    highs)) that may meet the map's volume and, given ``reach``, a light's ``(position,
+    range)`` sphere: by sphere first, then by box (a large floor's sphere reaches every
+    face of a cube; its box only those it meets)."""
     planes = visibility.frustum_planes(view.view_projection)
-    inside = visibility.in_frustum(planes, scene.centres, scene.radii) & casters
+    inside = visibility.in_frustum(planes, centres, radii)
+    if reach is not None:
+        position, range_ = reach
+        inside &= np.linalg.norm(centres - position, axis=1) - radii <= range_
+    rows = np.flatnonzero(inside)
+    if len(rows):
+        lows, highs = boxes
+        corners = visibility.frustum_corners(view.view_projection)
+        inside[rows] = visibility.boxes_in_frustum(planes, corners, lows[rows], highs[rows])
+    return inside
+
+
+def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray,
+             reach=None) -> PlannedView:  # fmt: skip
+    inside = view_members(view, scene.centres, scene.radii, scene.boxes(), reach) & casters
     indices = np.flatnonzero(inside)
     parts = [view.key()]
     if len(indices):

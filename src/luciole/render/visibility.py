@@ -83,3 +83,44 @@ def cull_faces(side: str | None, closed: bool, outside: bool) -> str | None:
     if side is None:
         return "back" if closed and outside else None
     return _CULLED_FACE[side]
+
+
+def world_boxes(models: np.ndarray, lows: np.ndarray, highs: np.ndarray):
+    """Axis-aligned world boxes of object-space boxes ``lows``-``highs`` (N, 3) moved by
+    ``models`` (N, 4, 4): ``(lows, highs)``, each box holding its transformed corners."""
+    models = np.asarray(models, np.float64)
+    centres = (np.asarray(lows, np.float64) + highs) / 2.0
+    halves = (np.asarray(highs, np.float64) - lows) / 2.0
+    linear = models[:, :3, :3]
+    moved = np.einsum("nij,nj->ni", linear, centres) + models[:, :3, 3]
+    reach = np.einsum("nij,nj->ni", np.abs(linear), halves)
+    return moved - reach, moved + reach
+
+
+def frustum_corners(view_projection: np.ndarray) -> np.ndarray:
+    """The eight world corners of a clip matrix's volume (OpenGL's -1..1 cube): (8, 3)."""
+    cube = np.array([[x, y, z, 1.0] for x in (-1.0, 1.0) for y in (-1.0, 1.0)
+                     for z in (-1.0, 1.0)])  # fmt: skip
+    world = cube @ np.linalg.inv(np.asarray(view_projection, np.float64)).T
+    return world[:, :3] / world[:, 3:]
+
+
+def boxes_in_frustum(planes: np.ndarray, corners: np.ndarray, lows: np.ndarray,
+                     highs: np.ndarray) -> np.ndarray:  # fmt: skip
+    """Mask of the boxes ``lows``-``highs`` (N, 3) that may meet a frustum, given by its
+    inward ``planes`` (:func:`frustum_planes`) and ``corners`` (:func:`frustum_corners`).
+
+    A box is out when it lies wholly outside one plane (its corner farthest along the
+    plane's normal is outside), or when the frustum lies wholly beyond one of the box's
+    faces (every frustum corner past it): the second test catches a large flat box that
+    straddles the side planes of a frustum it misses (a floor below a light's upward face).
+    """
+    lows, highs = np.asarray(lows, np.float64), np.asarray(highs, np.float64)
+    normals, offsets = planes[:, :3], planes[:, 3]
+    farthest = np.where(normals[None, :, :] >= 0.0, highs[:, None, :], lows[:, None, :])
+    reach = np.einsum("npk,pk->np", farthest, normals) + offsets
+    inside = np.all(reach >= -1e-9 * (1.0 + np.abs(offsets)), axis=1)
+    scale = 1e-9 * (1.0 + np.abs(corners).max())
+    beyond_low = np.all(corners[None, :, :] < lows[:, None, :] - scale, axis=1)
+    beyond_high = np.all(corners[None, :, :] > highs[:, None, :] + scale, axis=1)
+    return inside & ~np.any(beyond_low | beyond_high, axis=1)

@@ -73,6 +73,12 @@ def _stats(stats: dict, window_ms: float) -> None:
             "  sizes " + ", ".join(f"{side} x{n}" for side, n in counts.items())
             + f"; {stats.get('shadow_empty_views', 0)} empty (not drawn)"
         )  # fmt: skip
+        imgui.text(
+            f"  off screen (not drawn): {stats.get('shadow_skipped_views', 0)} views, "
+            f"{stats.get('shadow_skipped_lights', 0)} lights"
+        )
+    elif stats.get("shadow_skipped_lights"):
+        imgui.text(f"shadow maps 0 ({stats['shadow_skipped_lights']} lights off screen)")
 
 
 def _time(state: ViewerState) -> ViewerState:

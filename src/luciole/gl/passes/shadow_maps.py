@@ -39,6 +39,7 @@ from luciole.render.shadow_planning import (
     shadow_requests,
 )
 from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
+from luciole.render.shadow_resolution import TEXELS_PER_PIXEL, SizeMemory, screen_plan
 from luciole.render.surface_variants import deformation_defines, is_deformed
 from luciole.scene.instanced_mesh import InstancedMesh
 
@@ -62,10 +63,13 @@ class ShadowMaps:
         Maps drawn since creation (``stats["shadow_redraws"]`` counts the last frame's).
     stats : dict
         Of the last frame: ``shadow_maps`` (views), ``shadow_redraws`` (views drawn),
-        ``shadow_empty_views`` (views with no caster: not drawn), ``shadow_map_sizes``
-        (the side of each view's map in texels, in view order), ``shadow_atlas`` ((width,
-        height) or None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were
-        shrunk to fit), ``shadow_ms``.
+        ``shadow_empty_views`` (views with no caster: not drawn), ``shadow_skipped_views``
+        (views no pixel on screen reads: not drawn), ``shadow_skipped_lights`` (shadowed
+        lights whose maps no pixel on screen reads: no map), ``shadow_map_sizes`` (the
+        side of each view's map in texels, in view order: from the screen,
+        :mod:`~luciole.render.shadow_resolution`), ``shadow_atlas`` ((width, height) or
+        None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were shrunk to
+        fit), ``shadow_ms``.
     """
 
     def __init__(self, ctx: moderngl.Context, programs, geometries, deformation=None):
@@ -94,11 +98,18 @@ class ShadowMaps:
         self._fits = FitCache()
         self.active = False
         self.redraws = 0
+        self._sides = SizeMemory()
+        #: texels per screen pixel across each map's shadowed region (None: every map at
+        #: its ``Shadow.map_size``); see :mod:`~luciole.render.shadow_resolution`
+        self.texels_per_pixel: float | None = TEXELS_PER_PIXEL
+        #: leave undrawn the maps no pixel on screen reads (False: draw every map)
+        self.skip_unseen = True
         self.stats: dict = _stats(0, 0, None, 0, 1, 0.0, 0, ())
 
-    def update(self, frame, scene_meshes: SceneMeshes | None) -> None:
+    def update(self, frame, scene_meshes: SceneMeshes | None, viewport=None) -> None:
         """Plan, place, fit and redraw the frame's maps; fill the light records' shadow
-        fields (before the lights are uploaded)."""
+        fields (before the lights are uploaded). ``viewport``: the frame's (width, height)
+        in pixels, which sizes the maps (None: every map at its ``map_size``)."""
         import time
 
         start = time.perf_counter()
@@ -108,9 +119,18 @@ class ShadowMaps:
             plans = shadow_requests(packed, scene_meshes, frame.view, frame.projection, self._fits)
         names = [(what, id(plan.light)) for plan in plans for what in ("range", "cascades")]
         self._fits.keep_only(names)
+        self._sides.keep_only([plan.light for plan in plans])
+        skipped_lights = 0
+        if plans:
+            plans, skipped_lights = screen_plan(
+                plans, packed, scene_meshes, frame.view, frame.projection, viewport or (1, 1),
+                self._sides, self._fits, self.texels_per_pixel if viewport else None,
+                self.skip_unseen,
+            )  # fmt: skip
         self.active = bool(plans)
         if not plans:
             self.stats = _stats(0, 0, self._size(), self._memory(), 1, 0.0, 0, ())
+            self.stats["shadow_skipped_lights"] = skipped_lights
             return
         requested = tuple(size for plan in plans for size in plan.sizes)
         if requested != self._requested:
@@ -118,21 +138,23 @@ class ShadowMaps:
         allocation = self._allocation
         rects = allocation.rects
         width, height = allocation.width, allocation.height
-        records, redrawn, empty, square = [], 0, 0, 0
+        records, redrawn, empty, skipped, square = [], 0, 0, 0, 0
         for plan in plans:
             sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
             fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits)
             first = len(records)
             settings = plan.light.shadow
-            for planned in plan.views:
+            for planned, unseen in zip(plan.views, plan.skipped, strict=True):
                 x, y, side = rects[square]
                 nothing = not len(planned.casters)  # cleared once, whatever the volume
                 signature = _EMPTY_VIEW if nothing else planned.signature
-                if self._signatures[square] != signature:
+                if unseen:  # no pixel reads it: left as it is (its signature says what)
+                    skipped += 1
+                elif self._signatures[square] != signature:
                     self._draw_view(planned, scene_meshes, (x, y, side), plan.kind != 0)
                     self._signatures[square] = signature
                     redrawn += not nothing
-                empty += nothing
+                empty += nothing and not unseen
                 records.append(
                     pack_shadow_view(
                         planned.view,
@@ -169,6 +191,8 @@ class ShadowMaps:
             empty,
             tuple(rect[2] for rect in rects),
         )
+        self.stats["shadow_skipped_views"] = skipped
+        self.stats["shadow_skipped_lights"] = skipped_lights
 
     def _size(self):
         return None if self._texture is None else self._texture.size
@@ -324,6 +348,8 @@ def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float, em
         "shadow_maps": maps,
         "shadow_redraws": redraws,
         "shadow_empty_views": empty,
+        "shadow_skipped_views": 0,
+        "shadow_skipped_lights": 0,
         "shadow_map_sizes": sizes,
         "shadow_atlas": size,
         "shadow_memory_bytes": memory,
