@@ -137,3 +137,23 @@ def test_a_light_touching_nothing_visible_draws_no_map(make_renderer, light):
     assert renderer.stats["shadow_maps"] == 0
     lamp.cast_shadow = False
     np.testing.assert_array_equal(shadowed, make_renderer(96, 72).render(scene, _top_camera()))
+
+
+def test_convex_vertices_bound_the_same_region_as_the_exact_clip():
+    from luciole.math.transforms import perspective
+    from luciole.render.shadow_fitting import basis_view, clip_box
+    from luciole.render.shadow_resolution import convex_vertices
+    from luciole.render.visibility import frustum_planes
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        low = rng.uniform(-3, 0, 3)
+        high = low + rng.uniform(0, 4, 3) * (rng.uniform(0, 1, 3) > 0.2)  # some flat boxes
+        eye = rng.uniform(-5, 5, 3)
+        clip = perspective(60.0, 1.5, 0.1, 20.0) @ basis_view(eye, -eye, (0.0, 1.0, 0.0))
+        planes = frustum_planes(clip)
+        exact, fast = clip_box(low, high, planes), convex_vertices(low, high, planes)
+        assert len(exact) == 0 or len(fast) > 0
+        if len(exact):
+            np.testing.assert_allclose(fast.min(axis=0), exact.min(axis=0), atol=1e-6)
+            np.testing.assert_allclose(fast.max(axis=0), exact.max(axis=0), atol=1e-6)

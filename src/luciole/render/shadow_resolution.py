@@ -44,7 +44,7 @@ import math
 import numpy as np
 
 from luciole.render import visibility
-from luciole.render.shadow_fitting import CASCADE_BLEND, clip_box
+from luciole.render.shadow_fitting import CASCADE_BLEND
 from luciole.render.shadow_planning import (
     LightShadowPlan,
     SceneMeshes,
@@ -67,6 +67,8 @@ class SizeMemory:
 
     def __init__(self):
         self._sides: dict[tuple, int] = {}
+        #: per light: the inputs of its last plan and what it gave (sizes, skipped views)
+        self.plans: dict[int, tuple[bytes, list[int], list[bool]]] = {}
 
     def choose(self, name: tuple, wanted: float, low: int, high: int) -> int:
         """The power-of-two side for a map that asks for ``wanted`` texels, in
@@ -86,6 +88,8 @@ class SizeMemory:
         ids = {id(light) for light in lights}
         for name in [name for name in self._sides if name[0] not in ids]:
             del self._sides[name]
+        for name in set(self.plans) - ids:
+            del self.plans[name]
 
 
 def _power_of_two(wanted: float, low: int, high: int) -> int:
@@ -112,36 +116,61 @@ def screen_plan(
     """
     camera = projection @ view
     camera_planes = visibility.frustum_planes(camera)
-    lows, highs = _receivers_in_view(scene, camera_planes)
+    receivers = None  # the receivers' boxes in view, when some light's plan is not cached
+    lows, highs = scene.boxes()
+    if scene.receivers is not None:
+        lows, highs = lows[scene.receivers], highs[scene.receivers]
+    settings = repr((viewport, texels_per_pixel, skip_unseen)).encode()
+    frame_key = b"".join([camera.tobytes(), settings, lows.tobytes(), highs.tobytes()])
     kept, skipped_lights = [], 0
     for plan in plans:
-        views = fitted_views(plan, packed, scene, view, projection, plan.sizes, cache)
-        reach = None if plan.kind == 0 else light_reach(plan, packed)
-        sizes, skipped = [], []
-        pcss = plan.light.shadow.filter == "pcss"  # keeps its map_size (module docstring)
-        for k, shadow_view in enumerate(views):
-            name = (id(plan.light), plan.kind, len(views), k)
-            region = _region(shadow_view, views, k, plan, scene, lows, highs, camera_planes,
-                             view, reach)  # fmt: skip
-            high = plan.sizes[k]
-            low = min(MIN_VIEW_SIDE, high)
-            if region is None and skip_unseen:
-                skipped.append(True)  # no visible pixel reads it: keep its place and size
-                remembered = memory.remembered(name)
-                sizes.append(high if texels_per_pixel is None else (remembered or low))
-                continue
-            skipped.append(False)
-            if texels_per_pixel is None or region is None or pcss:
-                sizes.append(high)
-                continue
-            wanted = texels_per_pixel * _texels_wanted(region, camera, shadow_view, viewport)
-            sizes.append(memory.choose(name, wanted, low, high))
+        shadow = plan.light.shadow
+        inputs = (plan.kind, plan.sizes, plan.depth_range, shadow.map_size, shadow.filter)
+        key = frame_key + packed.records[plan.row].tobytes() + repr(inputs).encode()
+        entry = memory.plans.get(id(plan.light))
+        if entry is not None and entry[0] == key:  # nothing it depends on changed
+            sizes, skipped = list(entry[1]), list(entry[2])
+        else:
+            if receivers is None:
+                receivers = _receivers_in_view(scene, camera_planes)
+            sizes, skipped = _plan_sizes(plan, packed, scene, view, projection, viewport, memory,
+                                         cache, texels_per_pixel, skip_unseen, receivers,
+                                         camera, camera_planes)  # fmt: skip
+            memory.plans[id(plan.light)] = (key, list(sizes), list(skipped))
         if all(skipped):
             skipped_lights += 1
             continue
         plan.sizes, plan.skipped = sizes, skipped
         kept.append(plan)
     return kept, skipped_lights
+
+
+def _plan_sizes(plan, packed, scene, view, projection, viewport, memory, cache,
+                texels_per_pixel, skip_unseen, receivers, camera, camera_planes):  # fmt: skip
+    """One light's view sides and skipped views (see :func:`screen_plan`)."""
+    lows, highs = receivers
+    views = fitted_views(plan, packed, scene, view, projection, plan.sizes, cache)
+    reach = None if plan.kind == 0 else light_reach(plan, packed)
+    sizes, skipped = [], []
+    pcss = plan.light.shadow.filter == "pcss"  # keeps its map_size (module docstring)
+    for k, shadow_view in enumerate(views):
+        name = (id(plan.light), plan.kind, len(views), k)
+        region = _region(shadow_view, views, k, plan, scene, lows, highs, camera_planes,
+                         view, reach)  # fmt: skip
+        high = plan.sizes[k]
+        low = min(MIN_VIEW_SIDE, high)
+        if region is None and skip_unseen:
+            skipped.append(True)  # no visible pixel reads it: keep its place and size
+            remembered = memory.remembered(name)
+            sizes.append(high if texels_per_pixel is None else (remembered or low))
+            continue
+        skipped.append(False)
+        if texels_per_pixel is None or region is None or pcss:
+            sizes.append(high)
+            continue
+        wanted = texels_per_pixel * _texels_wanted(region, camera, shadow_view, viewport)
+        sizes.append(memory.choose(name, wanted, low, high))
+    return sizes, skipped
 
 
 def _receivers_in_view(scene: SceneMeshes, camera_planes: np.ndarray):
@@ -156,7 +185,7 @@ def _receivers_in_view(scene: SceneMeshes, camera_planes: np.ndarray):
     cut = np.flatnonzero(~np.all(distances >= 0.0, axis=(1, 2)))
     keep = np.ones(len(rows), bool)
     for k in cut.tolist():
-        points = clip_box(lows[k], highs[k], camera_planes)
+        points = convex_vertices(lows[k], highs[k], camera_planes)
         if len(points) == 0:
             keep[k] = False
         else:
@@ -178,7 +207,8 @@ def _region(shadow_view, views, k, plan, scene, lows, highs, camera_planes, view
     planes = [camera_planes, visibility.frustum_planes(shadow_view.view_projection)]
     if plan.kind == 0:
         planes.append(_cascade_slab(views, k, plan.depth_range, view))
-    points = clip_box(lows[inside].min(axis=0), highs[inside].max(axis=0), np.vstack(planes))
+    points = convex_vertices(lows[inside].min(axis=0), highs[inside].max(axis=0),
+                             np.vstack(planes))  # fmt: skip
     return points if len(points) else None
 
 
@@ -219,3 +249,49 @@ def _clip_xy(points: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     clip = points @ m[:, :3].T + m[:, 3]
     w = np.maximum(clip[:, 3:], 1e-12)
     return np.clip(clip[:, :2] / w, -1.0, 1.0)
+
+
+_TRIPLES: dict[int, np.ndarray] = {}
+
+
+def convex_vertices(low, high, planes: np.ndarray) -> np.ndarray:
+    """The vertices of the box ``low``-``high`` cut by the half-spaces ``n . p + d >= 0``
+    (rows of ``planes``): (M, 3), empty when nothing is left. Every vertex of a convex
+    polytope is where three of its planes meet: all triples of the box's six planes and
+    ``planes`` are solved at once and the points inside every plane kept (a flat box, such
+    as a floor's, keeps the points on it)."""
+    low, high = np.asarray(low, np.float64), np.asarray(high, np.float64)
+    planes = np.asarray(planes, np.float64)
+    corners = np.where(_CORNER_BITS, high, low)
+    distances = corners @ planes[:, :3].T + planes[:, 3]
+    if np.any(np.all(distances < 0.0, axis=0)):
+        return np.empty((0, 3))  # wholly outside one plane
+    cutting = planes[~np.all(distances >= 0.0, axis=0)]  # the others hold the whole box
+    if not len(cutting):
+        return corners
+    box = np.array(
+        [
+            [1, 0, 0, -low[0]],
+            [0, 1, 0, -low[1]],
+            [0, 0, 1, -low[2]],
+            [-1, 0, 0, high[0]],
+            [0, -1, 0, high[1]],
+            [0, 0, -1, high[2]],
+        ],
+        np.float64,
+    )
+    planes = np.vstack([box, cutting])
+    planes = planes / np.maximum(np.linalg.norm(planes[:, :3], axis=1, keepdims=True), 1e-300)
+    count = len(planes)
+    triples = _TRIPLES.get(count)
+    if triples is None:
+        triples = _TRIPLES[count] = np.array(
+            [(i, j, k) for i in range(count) for j in range(i + 1, count)
+             for k in range(j + 1, count)]
+        )  # fmt: skip
+    matrices = planes[triples, :3]
+    solvable = np.abs(np.linalg.det(matrices)) > 1e-9
+    points = np.linalg.solve(matrices[solvable], -planes[triples[solvable], 3][..., None])[..., 0]
+    size = 1.0 + float(np.abs(np.concatenate([low, high])).max())
+    inside = np.all(points @ planes[:, :3].T + planes[:, 3] >= -1e-7 * size, axis=1)
+    return points[inside]
