@@ -58,7 +58,7 @@ def test_a_smaller_frame_gets_smaller_maps(make_renderer):
 
 
 def test_a_map_changes_size_only_past_the_hysteresis():
-    memory = SizeMemory()
+    memory = SizeMemory(hysteresis=True)
     name = ("light", 0)
     assert memory.choose(name, 900.0, 64, 2048) == 1024
     assert memory.choose(name, 1100.0, 64, 2048) == 2048  # grows at once
@@ -157,3 +157,25 @@ def test_convex_vertices_bound_the_same_region_as_the_exact_clip():
         if len(exact):
             np.testing.assert_allclose(fast.min(axis=0), exact.min(axis=0), atol=1e-6)
             np.testing.assert_allclose(fast.max(axis=0), exact.max(axis=0), atol=1e-6)
+
+
+def test_a_frame_is_the_same_after_other_frames_and_fresh(make_renderer):
+    """The sizes are a function of the frame alone: drawn after a close-up (which asks for
+    larger maps) or by a fresh renderer, a frame is the same bit for bit."""
+    scene = _floor_scene()
+    scene.add(lc.Mesh(lc.geometry.box(0.5, 0.5, 0.5), lc.materials.GOLD, translation=(0, 1, 0)))
+    scene.add(_spot(0.0, 0.0, 40.0))
+    far = lc.PerspectiveCamera(fov=60.0, position=(0.0, 14.0, 0.01), target=(0.0, 0.0, 0.0))
+    near = lc.PerspectiveCamera(fov=60.0, position=(0.0, 5.0, 0.01), target=(0.0, 0.0, 0.0))
+    used = make_renderer(160, 120)
+    used.render(scene, near)
+    after = used.render(scene, far)
+    sides = used.stats["shadow_map_sizes"]
+    fresh = make_renderer(160, 120)
+    np.testing.assert_array_equal(after, fresh.render(scene, far))
+    assert fresh.stats["shadow_map_sizes"] == sides
+    sticky = make_renderer(160, 120)
+    sticky.shadows.hysteresis = True  # an interactive session's choice: history counts
+    sticky.render(scene, near)
+    sticky.render(scene, far)
+    assert sticky.stats["shadow_map_sizes"][0] > sides[0]

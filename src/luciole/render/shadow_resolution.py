@@ -18,10 +18,13 @@ as the screen has pixels where its shadow falls. For each view of a shadowed lig
    one texel covers at most ``1 / texels_per_pixel`` pixels across the shadowed region: a
    shadow's edge (a texel, widened by the filter's radius in texels) is as sharp on screen
    whatever the map's size. The side is rounded up to a power of two between
-   :data:`MIN_VIEW_SIDE` and ``Shadow.map_size`` (half of it for a cube face, as before),
-   with hysteresis: it grows as soon as the rule asks for more, and shrinks only once the
-   rule asks for less than ``1 / SHRINK_MARGIN`` of the next size down, so a map moving
-   across the screen does not change size (and the atlas is not redrawn) at every frame.
+   :data:`MIN_VIEW_SIDE` and ``Shadow.map_size`` (half of it for a cube face, as before):
+   a function of the frame alone, so a frame is the same whatever was drawn before (farm
+   workers, resumed videos, any render order). A renderer of an interactive session may
+   ask for hysteresis (``renderer.shadows.hysteresis = True``): a side then grows as soon
+   as the rule asks for more and shrinks only once it asks for less than
+   ``1 / SHRINK_MARGIN`` of the next size down, so a map wavering across a power of two
+   does not change size (and the atlas is not redrawn) at every frame.
 
 A light whose shadowed region covers a corner of the screen gets a small map; a frame
 drawn at a small size gets small maps.
@@ -63,9 +66,11 @@ SHRINK_MARGIN = 1.25
 
 
 class SizeMemory:
-    """The side last chosen for each view, by ``(light, view index)``: the hysteresis."""
+    """The side last chosen for each view, by ``(light, view index)``, for the hysteresis
+    (off: every side a function of the frame alone), and each light's last plan."""
 
-    def __init__(self):
+    def __init__(self, hysteresis: bool = False):
+        self.hysteresis = hysteresis
         self._sides: dict[tuple, int] = {}
         #: per light: the inputs of its last plan and what it gave (sizes, skipped views)
         self.plans: dict[int, tuple[bytes, list[int], list[bool]]] = {}
@@ -74,6 +79,8 @@ class SizeMemory:
         """The power-of-two side for a map that asks for ``wanted`` texels, in
         ``[low, high]``."""
         side = _power_of_two(wanted, low, high)
+        if not self.hysteresis:
+            return side
         previous = self._sides.get(name)
         if previous is not None and low <= previous <= high and side < previous:
             # keep the larger map until even a margin above the wish fits the smaller one
@@ -82,7 +89,7 @@ class SizeMemory:
         return side
 
     def remembered(self, name: tuple) -> int | None:
-        return self._sides.get(name)
+        return self._sides.get(name) if self.hysteresis else None
 
     def keep_only(self, lights) -> None:
         ids = {id(light) for light in lights}
@@ -120,7 +127,7 @@ def screen_plan(
     lows, highs = scene.boxes()
     if scene.receivers is not None:
         lows, highs = lows[scene.receivers], highs[scene.receivers]
-    settings = repr((viewport, texels_per_pixel, skip_unseen)).encode()
+    settings = repr((viewport, texels_per_pixel, skip_unseen, memory.hysteresis)).encode()
     frame_key = b"".join([camera.tobytes(), settings, lows.tobytes(), highs.tobytes()])
     kept, skipped_lights = [], 0
     for plan in plans:

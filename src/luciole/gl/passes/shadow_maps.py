@@ -104,6 +104,9 @@ class ShadowMaps:
         self.texels_per_pixel: float | None = TEXELS_PER_PIXEL
         #: leave undrawn the maps no pixel on screen reads (False: draw every map)
         self.skip_unseen = True
+        #: keep a map's size while the screen rule wavers across a power of two (an
+        #: interactive session); frames then depend on what this renderer drew before
+        self.hysteresis = False
         self.stats: dict = _stats(0, 0, None, 0, 1, 0.0, 0, ())
 
     def update(self, frame, scene_meshes: SceneMeshes | None, viewport=None) -> None:
@@ -121,6 +124,7 @@ class ShadowMaps:
         self._fits.keep_only(names)
         self._sides.keep_only([plan.light for plan in plans])
         skipped_lights = 0
+        self._sides.hysteresis = self.hysteresis
         if plans:
             plans, skipped_lights = screen_plan(
                 plans, packed, scene_meshes, frame.view, frame.projection, viewport or (1, 1),
