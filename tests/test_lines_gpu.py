@@ -61,3 +61,26 @@ def test_bad_lines_are_clear_errors():
         lc.Lines([(0, 0, 0), (1, 0, 0), (2, 0, 0)], segments=True)
     with pytest.raises(ValidationError, match="Lines.width"):
         lc.Lines([(0, 0, 0), (1, 0, 0)], width=0)
+
+
+def test_a_segment_crossing_the_near_plane_draws_its_visible_part(make_renderer):
+    from luciole.reference.lines import clip_segment_near, segment_distances, window_of_clip
+
+    camera = lc.PerspectiveCamera(fov=60, position=(0, 0, 5), target=(0, 0, 0), near=0.5)
+    vp = camera.projection_matrix(W / H) @ camera.view_matrix
+    # from in front of the camera to behind it, passing beside it
+    a, b = (-1.0, -0.4, 0.0), (1.5, 0.6, 9.0)
+    scene = lc.Scene(background=(0, 0, 0))
+    scene.add(lc.Lines([a, b], colors=(1, 1, 1), width=3.0))
+    image = make_renderer(W, H).render(scene, camera)
+    clip_a, clip_b = clip_segment_near(a, b, vp)
+    along, across, length = segment_distances(window_of_clip(clip_a, W, H),
+                                              window_of_clip(clip_b, W, H), W, H)  # fmt: skip
+    inside = (along > 0.05) & (along < length - 0.05) & (np.abs(across) < 1.5 - 0.05)
+    outside = (along < -0.05) | (along > length + 0.05) | (np.abs(across) > 1.5 + 0.05)
+    drawn = image[:, :, 0] > 0
+    assert inside.sum() > 20
+    assert drawn[inside].all() and not drawn[outside].any()
+    wholly_behind = lc.Scene(background=(0, 0, 0))
+    wholly_behind.add(lc.Lines([(-1, 0, 6), (1, 0.5, 8)], width=3.0))
+    assert make_renderer(W, H).render(wholly_behind, camera).max() == 0

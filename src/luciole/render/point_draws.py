@@ -38,6 +38,8 @@ class PointDraw:
     content: tuple | None = None
     #: the drawing order (back to front) when the style sorts, else None (as stored)
     order: np.ndarray | None = None
+    #: an emitter's particle numbers (the ``instance`` output), else None (the index)
+    ids: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -56,8 +58,9 @@ def back_to_front(positions: np.ndarray, model_view: np.ndarray) -> np.ndarray:
     return np.argsort(z, kind="stable")
 
 
-def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
-    """The :class:`PointDraw` of every visible Points node, emitter and Sprite in ``nodes``."""
+def plan_point_draws(nodes, view: np.ndarray, *, sort: bool = True) -> list[PointDraw]:
+    """The :class:`PointDraw` of every visible Points node, emitter and Sprite in ``nodes``
+    (``sort=False``: never ordered, for the data pass)."""
     draws = []
     for node in nodes:
         if isinstance(node, Points):
@@ -72,7 +75,7 @@ def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
                 continue
             draw = PointDraw(node, _IDENTITY, frame.positions.astype(np.float32),
                              frame.colors.astype(np.float32), frame.sizes.astype(np.float32),
-                             point_phase(node))  # fmt: skip
+                             point_phase(node), ids=frame.ids)  # fmt: skip
         elif isinstance(node, Sprite):
             width, height = node.size
             colour = np.append(node.color, 1.0).astype(np.float32)[None]
@@ -81,7 +84,7 @@ def plan_point_draws(nodes, view: np.ndarray) -> list[PointDraw]:
                              aspect=float(width / height))  # fmt: skip
         else:
             continue
-        if node.resolved_sort == "back_to_front" and draw.count > 1:
+        if sort and node.resolved_sort == "back_to_front" and draw.count > 1:
             draw.order = back_to_front(draw.positions, view @ draw.model)
         draws.append(draw)
     return draws

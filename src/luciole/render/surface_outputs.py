@@ -13,11 +13,14 @@ name         array                        value (background)
 ``normal``   (H, W, 3) float32            world-space unit normal the surface is shaded
                                           with, turned towards the camera on back faces
                                           (``0, 0, 0``)
-``id``       (H, W) uint32                ``mesh.object_id`` of the nearest surface (``0``)
+``id``       (H, W) uint32                ``object_id`` of the nearest surface, point or
+                                          line (``0``)
 ``position`` (H, W, 3) float32            world-space position of the surface (``nan``)
 ``instance`` (H, W) int32                 index of the :class:`~luciole.InstancedMesh`
-                                          instance covering the pixel (``-1``, and on
-                                          other meshes)
+                                          instance, dynamics particle, point (an
+                                          emitter's particle number) or Lines segment
+                                          covering the pixel (``-1``, and on other
+                                          meshes and sprites)
 ============ ============================ ==================================================
 
 The data outputs are one extra single-sampled draw of the frame's surfaces (the same batches,
@@ -26,6 +29,15 @@ surface at the pixel's centre, never an average across a silhouette (the colour 
 multisampled image). They ignore post effects (outlines, fog, the underwater look, custom
 passes) and the colorspace: they describe the geometry, not the picture. The world position
 is interpolated in float32 on the GPU; depth is computed from it in float64.
+
+Points, emitters, sprites and lines are in them too (:mod:`luciole.render.node_items`),
+translucent and additive ones included (as transparent meshes are). They are flat quads
+facing the camera, so their ``position`` is the point of that quad under the pixel's centre
+(a point's ``depth`` is its centre's; a line's follows the segment), and their ``normal`` is
+the quad's: the unit vector back along the view axis, towards the camera. (three.js and
+pygfx give a picked point no normal at all; a quad's normal keeps the output a unit vector
+wherever something is drawn.) A point's shape (circles), its sprite's transparent texels
+and points of alpha 0 are not there.
 """
 
 from __future__ import annotations
@@ -72,9 +84,12 @@ def check_outputs(outputs) -> tuple[str, ...]:
     return names
 
 
-def object_id_table(frame) -> np.ndarray:
-    """uint32 lookup from draw-item index + 1 to ``mesh.object_id`` (entry 0: background)."""
+def object_id_table(frame, extras=None) -> np.ndarray:
+    """uint32 lookup from draw-item index + 1 to ``object_id`` (entry 0: background): the
+    meshes' items, then ``extras``' nodes (:class:`~luciole.render.node_items.NodeItems`)."""
     ids = [0] + [item.mesh.object_id for item in frame.draw_items]
+    if extras is not None:
+        ids += [node.object_id for node in extras.nodes]
     return np.array(ids, np.uint32)
 
 
@@ -85,11 +100,11 @@ def view_depth(position: np.ndarray, view: np.ndarray) -> np.ndarray:
     return x * row[0] + y * row[1] + z * row[2] + row[3]  # elementwise: no (N, 3) copies
 
 
-def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame) -> dict:
+def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame, extras=None) -> dict:
     """The data outputs among ``names`` from the data targets
     (:mod:`luciole.gl.passes.surface_data`): ``position`` and ``normal`` (H, W, 4) float32,
     the draw item in ``position``'s ``w`` (-1 where no surface is; the targets are cleared to
-    (0, 0, 0, -1))."""
+    (0, 0, 0, -1)); ``extras`` the frame's node items after the meshes'."""
     item = position[..., 3].astype(np.int32)  # exact: whole numbers written as floats
     covered = item >= 0
     result = {}
@@ -100,19 +115,33 @@ def data_outputs(names, position: np.ndarray, normal: np.ndarray, frame) -> dict
         elif name == "normal":
             result[name] = np.ascontiguousarray(normal[..., :3])  # cleared to 0 off surfaces
         elif name == "id":
-            result[name] = object_id_table(frame)[item + 1]
+            result[name] = object_id_table(frame, extras)[item + 1]
         elif name == "position":
             result[name] = np.where(covered[..., None], position[..., :3], np.float32(np.nan))
         elif name == "instance":
-            result[name] = np.where(instanced_items(frame)[item + 1],
-                                    np.rint(normal[..., 3]).astype(np.int32) - 1, -1)  # fmt: skip
+            result[name] = instance_output(frame, item, normal[..., 3], extras)
     return result
 
 
-def instanced_items(frame) -> np.ndarray:
-    """bool lookup from draw-item index + 1: the item is an InstancedMesh (entry 0: no)."""
+def instanced_items(frame, extras=None) -> np.ndarray:
+    """bool lookup from draw-item index + 1: the item is an InstancedMesh or a node item
+    (entry 0: no)."""
     flags = [False] + [getattr(item, "instances", None) is not None for item in frame.draw_items]
+    if extras is not None:
+        flags += [True] * len(extras.nodes)
     return np.array(flags, bool)
+
+
+def instance_output(frame, item: np.ndarray, written: np.ndarray, extras=None) -> np.ndarray:
+    """The ``instance`` output from the draw items and the index + 1 the GPU wrote."""
+    raw = np.rint(written).astype(np.int32) - 1
+    result = np.where(instanced_items(frame, extras)[item + 1], raw, -1)
+    if extras is not None:
+        first = len(frame.draw_items)
+        for k in (np.unique(item[item >= first]) - first).tolist():
+            where = item == first + k
+            result[where] = extras.element_indices(k, raw[where])
+    return result
 
 
 @dataclass(frozen=True)
@@ -121,8 +150,10 @@ class Pick:
 
     Attributes
     ----------
-    mesh : Mesh
-        The mesh whose surface covers the pixel's centre.
+    mesh : Mesh or node
+        The mesh whose surface covers the pixel's centre, or the Points, ParticleEmitter,
+        Sprite, Lines or :class:`~luciole.dynamics.DynamicSystem` drawn there (also
+        :attr:`node`).
     position : (3,) float64
         World-space point of that surface at the pixel's centre.
     normal : (3,) float64
@@ -135,7 +166,8 @@ class Pick:
         ``(x, y)``: column from the left, row from the top.
     instance : int or None
         The instance under the pixel when ``mesh`` is an :class:`~luciole.InstancedMesh`,
-        as in the ``instance`` output; None for other meshes.
+        the point's index (an emitter's particle number), the segment's of a Lines, the
+        particle's of a DynamicSystem, as in the ``instance`` output; None otherwise.
     """
 
     mesh: object
@@ -145,6 +177,11 @@ class Pick:
     object_id: int
     pixel: tuple[int, int]
     instance: int | None = None
+
+    @property
+    def node(self):
+        """The node hit (:attr:`mesh`, by a name that fits points and lines too)."""
+        return self.mesh
 
 
 def check_pixel(x, y, size: tuple[int, int]) -> tuple[int, int]:
@@ -165,16 +202,20 @@ def check_pixel(x, y, size: tuple[int, int]) -> tuple[int, int]:
     return picked[0], picked[1]
 
 
-def pick_result(frame, pixel, position: np.ndarray, normal: np.ndarray) -> Pick | None:
+def pick_result(frame, pixel, position: np.ndarray, normal: np.ndarray,
+                extras=None) -> Pick | None:  # fmt: skip
     """The :class:`Pick` of one pixel from its (4,) data-target values (None: background)."""
     item = int(np.rint(position[3]))
     if item < 0:
         return None
-    draw_item = frame.draw_items[item]
     point = position[:3].astype(np.float64)
     depth = float(view_depth(point[None], frame.view)[0])
-    instance = None
-    if getattr(draw_item, "instances", None) is not None:
-        instance = int(np.rint(normal[3])) - 1
-    return Pick(draw_item.mesh, point, normal[:3].astype(np.float64), depth,
-                int(object_id_table(frame)[item + 1]), pixel, instance)  # fmt: skip
+    object_id = int(object_id_table(frame, extras)[item + 1])
+    instance = int(instance_output(frame, np.array([item]), normal[3:4], extras)[0])
+    if item >= len(frame.draw_items):
+        node = extras.nodes[item - len(frame.draw_items)]
+    else:
+        mesh = frame.draw_items[item].mesh
+        node = getattr(mesh, "drawn_for", mesh)  # a dynamic system's spheres: the system
+    return Pick(node, point, normal[:3].astype(np.float64), depth, object_id, pixel,
+                instance if instance >= 0 else None)  # fmt: skip

@@ -16,6 +16,17 @@ _RECORD = np.dtype([("start", "f4", 3), ("end", "f4", 3), ("start_color", "f4", 
 _LAYOUT = ("3f 3f 4f 4f/i", "a_start", "a_end", "a_start_color", "a_end_color")
 
 
+def line_records(node: Lines) -> np.ndarray:
+    """One record per segment of ``node``: its two ends and their colours."""
+    starts, ends = node.segment_ends()
+    records = np.empty(len(starts), _RECORD)
+    records["start"] = node._points[starts]
+    records["end"] = node._points[ends]
+    records["start_color"] = node._colors[starts]
+    records["end_color"] = node._colors[ends]
+    return records
+
+
 class LinesPass:
     """One instanced draw per Lines node; its buffer is written again when it changes."""
 
@@ -52,17 +63,12 @@ class LinesPass:
         if entry is not None:
             entry[3].release()
             entry[2].release()
-        starts, ends = node.segment_ends()
-        records = np.empty(len(starts), _RECORD)
-        records["start"] = node._points[starts]
-        records["end"] = node._points[ends]
-        records["start_color"] = node._colors[starts]
-        records["end_color"] = node._colors[ends]
+        records = line_records(node)
         buffer = self.ctx.buffer(records.tobytes())
         vao = self.ctx.vertex_array(program, [(buffer, *_LAYOUT)])
         self._entries[key] = (weakref.ref(node), node.version, buffer, vao, program.glo,
-                              len(starts))  # fmt: skip
-        return vao, len(starts)
+                              len(records))  # fmt: skip
+        return vao, len(records)
 
     def end_frame(self) -> None:
         for key in [k for k in self._entries if k not in self._seen]:

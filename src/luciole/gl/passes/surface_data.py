@@ -18,9 +18,11 @@ import moderngl
 import numpy as np
 
 from luciole.gl.material_binders import apply_material_uniforms
+from luciole.gl.passes.node_data import draw_node_items
 from luciole.gl.uniforms import matrix_bytes
 from luciole.render.frame_state import FrameState
 from luciole.render.material_uniforms import diffuse_map_uniforms
+from luciole.render.node_items import NodeItems, plan_node_items
 from luciole.render.surface_outputs import Pick, check_pixel, data_outputs, pick_result
 from luciole.render.surface_variants import deformation_defines
 
@@ -44,9 +46,11 @@ class SurfaceDataTarget:
         self.depth = ctx.depth_texture((width, height))
         self.fbo = ctx.framebuffer(color_attachments=self.textures, depth_attachment=self.depth)
 
-    def draw(self, renderer, frame: FrameState, pixel: tuple[int, int] | None = None) -> None:
-        """Draw ``frame``'s batches; only the pixel ``(x, y)`` (GL's origin, bottom-left)
-        when given (a pick), the whole target otherwise."""
+    def draw(self, renderer, frame: FrameState, pixel: tuple[int, int] | None = None,
+             extras: NodeItems | None = None) -> None:  # fmt: skip
+        """Draw ``frame``'s batches, then ``extras`` (its points and lines, items after the
+        meshes'); only the pixel ``(x, y)`` (GL's origin, bottom-left) when given (a pick),
+        the whole target otherwise."""
         ctx = self.ctx
         width, height = self.size
         plain = renderer.programs.get("surface.vert", "debug_surface.frag")
@@ -77,6 +81,8 @@ class SurfaceDataTarget:
             self.fbo.scissor = region
             self.fbo.clear(0.0, 0.0, 0.0, -1.0, depth=1.0, viewport=region)
             renderer.surfaces.draw(frame.batches, program_for, before)
+            if extras is not None and extras.nodes:
+                draw_node_items(renderer, frame, extras, len(frame.draw_items), self.size)
         finally:
             self.fbo.scissor = None
 
@@ -102,6 +108,13 @@ def cuts_out(material) -> bool:
             and getattr(material, "alpha_cutoff", None) is not None)  # fmt: skip
 
 
+def node_items(frame: FrameState) -> NodeItems | None:
+    """The frame's points and lines for the data pass (None when it has none)."""
+    if not frame.other_nodes:
+        return None
+    return plan_node_items(frame.other_nodes, frame.view)
+
+
 class SurfaceDataPass:
     """A renderer's data pass: its :class:`SurfaceDataTarget` (made on first use, at the
     renderer's size, kept between frames) and what is derived from it."""
@@ -121,8 +134,10 @@ class SurfaceDataPass:
     def outputs(self, frame: FrameState, names) -> dict:
         """The data outputs ``names`` (no ``color``) of ``frame`` (see :mod:`.surface_outputs`)."""
         target = self.target()
-        target.draw(self.renderer, frame)
-        return data_outputs(names, target.read("position"), target.read("normal"), frame)
+        extras = node_items(frame)
+        target.draw(self.renderer, frame, extras=extras)
+        return data_outputs(names, target.read("position"), target.read("normal"), frame,
+                            extras)  # fmt: skip
 
     def pick(self, frame: FrameState, x, y) -> Pick | None:
         """What ``frame`` shows at column ``x``, row ``y`` from the top (one pixel drawn)."""
@@ -130,10 +145,11 @@ class SurfaceDataPass:
         width, height = target.size
         column, row = check_pixel(x, y, (width, height))
         gl_pixel = (column, height - 1 - row)  # GL counts rows from the bottom
-        target.draw(self.renderer, frame, pixel=gl_pixel)
+        extras = node_items(frame)
+        target.draw(self.renderer, frame, pixel=gl_pixel, extras=extras)
         region = (*gl_pixel, 1, 1)
         position, normal = target.read("position", region), target.read("normal", region)
-        return pick_result(frame, (column, row), position[0, 0], normal[0, 0])
+        return pick_result(frame, (column, row), position[0, 0], normal[0, 0], extras)
 
     def release(self) -> None:
         if self._target is not None:
