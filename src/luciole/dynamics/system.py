@@ -6,15 +6,18 @@ import math
 
 import numpy as np
 
+from luciole.changes import CHANGES
 from luciole.dynamics.bake import DynamicsBake, StepCache
 from luciole.dynamics.collisions import Collision
 from luciole.dynamics.forces import ControlledForce, Force, Spring, SpringSet
 from luciole.dynamics.solver import euler_step
+from luciole.dynamics.spheres import SystemSpheres
 from luciole.errors import ValidationError
 from luciole.materials import Material, PhongMaterial
 from luciole.math.vectors import as_finite_scalar
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
+from luciole.scene.object_ids import check_object_id, next_object_id
 
 _EPSILON = 1e-9  # of a step: t = n dt computed in floating point still lands on step n
 
@@ -38,11 +41,15 @@ class DynamicSystem(Node):
         The spheres' material (a white :class:`~luciole.PhongMaterial` by default).
     sphere_segments : int >= 3, default 16
         Segments around each drawn sphere (half as many rings).
+    object_id : int, optional
+        What the spheres write into the ``id`` output (``instance``: the particle index).
 
     Notes
     -----
     A render at time ``t`` (``render(..., time=t)``, videos, the viewer) draws the particles
-    at ``positions_at(t)``; without a time, at the last time evaluated (0 at first).
+    at ``positions_at(t)``; without a time, at the last time evaluated (0 at first). They
+    are drawn as :attr:`spheres`, an :class:`~luciole.InstancedMesh` (one draw): they cast
+    and receive shadows, take outlines and fog, and are in the data outputs like any mesh.
 
     Examples
     --------
@@ -57,11 +64,19 @@ class DynamicSystem(Node):
     0.945
     """
 
-    animation_excluded = {"dt": "the step of a simulation is fixed"}
+    animation_excluded = {
+        "dt": "the step of a simulation is fixed",
+        "object_id": "an object id is a label, not a quantity",
+    }
 
     def __init__(self, dt: float = 1.0 / 120.0, material: Material | None = None, *,
-                 sphere_segments: int = 16, **node_kwargs):  # fmt: skip
+                 sphere_segments: int = 16, object_id: int | None = None,
+                 **node_kwargs):  # fmt: skip
         super().__init__(**node_kwargs)
+        self._object_id = next_object_id()
+        self._object_id_set = False
+        if object_id is not None:
+            self.object_id = object_id
         if not isinstance(sphere_segments, int) or sphere_segments < 3:
             raise ValidationError(
                 f"DynamicSystem.sphere_segments: expected an integer >= 3, got {sphere_segments!r}"
@@ -73,7 +88,11 @@ class DynamicSystem(Node):
         if dt <= 0:
             raise ValidationError(f"DynamicSystem.dt: expected > 0 seconds, got {dt}")
         self._dt = dt
-        self.material = material if material is not None else PhongMaterial()
+        self._spheres_placed = False
+        self._spheres = SystemSpheres(
+            self, self.sphere_geometry, material if material is not None else PhongMaterial()
+        )
+        self.material = self._spheres.material
         self._x0 = np.zeros((0, 3))
         self._v0 = np.zeros((0, 3))
         self._mass = np.zeros(0)
@@ -95,6 +114,40 @@ class DynamicSystem(Node):
     def evaluate_animation(self, time: float) -> None:
         super().evaluate_animation(time)
         self._time = float(time)
+        self._place_spheres()
+
+    @property
+    def spheres(self) -> SystemSpheres:
+        """The :class:`~luciole.InstancedMesh` drawing the particles at :attr:`time` (set its
+        ``cast_shadow``, ``receive_shadow`` or ``outline`` as on any mesh)."""
+        return self._spheres
+
+    @property
+    def drawn_parts(self) -> tuple:
+        if not self.particle_count:
+            return ()
+        if not self._spheres_placed:
+            self._place_spheres()
+        return (self._spheres,)
+
+    @property
+    def object_id(self) -> int:
+        """The id the spheres write into the ``id`` output (1 to 4294967295)."""
+        return self._object_id
+
+    @object_id.setter
+    def object_id(self, value: int) -> None:
+        self._object_id = check_object_id(value, "DynamicSystem.object_id")
+        self._object_id_set = True
+
+    @property
+    def object_id_is_set(self) -> bool:
+        return self._object_id_set
+
+    def _place_spheres(self) -> None:
+        if self.particle_count:
+            self._spheres.place(self.positions_at(self._time), self._radius)
+            self._spheres_placed = True
 
     @property
     def sphere_geometry(self):
@@ -122,6 +175,7 @@ class DynamicSystem(Node):
                 f"DynamicSystem.material: expected a Material, got {type(value).__name__}"
             )
         self._material = value
+        self._spheres.material = value
 
     @property
     def particle_count(self) -> int:
@@ -219,6 +273,8 @@ class DynamicSystem(Node):
     def _changed(self) -> None:
         self._prepared = None
         self._cache = None
+        self._spheres_placed = False  # placed when next drawn (drawn_parts)
+        CHANGES.changed_structure()  # the spheres may appear: the scene table walks again
 
     # -- simulation ----------------------------------------------------------------------------
     def _prepare(self):
@@ -296,6 +352,7 @@ class DynamicSystem(Node):
         self._prepare()
         self._cache = StepCache.from_bake(bake)
         self._seen_revisions = {id(f): f._revision()[0] for f in self._controlled()}
+        self._place_spheres()
 
 
 def _rows(value, name: str, count: int | None = None) -> np.ndarray:

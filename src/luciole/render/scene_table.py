@@ -201,9 +201,11 @@ class SceneTable:
             ):
                 self.others.append(node)
             children = node._children
-            if children:
+            parts = node.drawn_parts  # drawn like children (a dynamic system's spheres)
+            if children or parts:
                 worlds[id(node)] = (node, world)
                 stack.extend((child, world) for child in reversed(children))
+                stack.extend((part, world) for part in parts)
 
     @staticmethod
     def _model(mesh: Mesh, world) -> np.ndarray:

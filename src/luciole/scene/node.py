@@ -141,6 +141,10 @@ class Node(Animatable):
         """The first node in this subtree called ``name``, or None."""
         return next((n for n in self.traverse() if n.name == name), None)
 
+    #: meshes drawn as parts of this node, placed by it but not among its children (a
+    #: dynamic system's spheres): the renderer's scene table walks them as children
+    drawn_parts: tuple = ()
+
     # -- inherited transform -----------------------------------------------------------------
     @property
     def translation(self) -> np.ndarray:

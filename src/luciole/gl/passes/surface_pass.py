@@ -12,7 +12,6 @@ from luciole.gl.material_binders import apply_material_uniforms
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import programs as program_choice
 from luciole.render.batching import two_sided_passes
-from luciole.render.dynamics_batches import dynamics_batches
 from luciole.render.frame_state import FrameState
 from luciole.render.light_packing import light_kind
 from luciole.render.material_uniforms import material_uniforms
@@ -107,14 +106,13 @@ class LitSurfacePass:
                                         self.environment_maps)  # fmt: skip
                 previous = (program, material)
 
-        # dynamic systems' spheres (colour pass only for now: no shadows, no id output) and
         # points (luciole.render.point_draws): opaque points with the opaque surfaces, before
-        # the sky; translucent and additive ones after the transparent surfaces
+        # the sky; translucent and additive ones after the transparent surfaces (a dynamic
+        # system's spheres are an InstancedMesh among the batches)
         nodes = frame.other_nodes  # the scene's table lists them: no walk over every node
         if nodes is None:
             nodes = list(frame.scene._visible_nodes()) if live_drawables.any_alive() else []
-        spheres = dynamics_batches(nodes)
-        opaque = [batch for batch in frame.batches + spheres if not batch.transparent]
+        opaque = [batch for batch in frame.batches if not batch.transparent]
         draws = self.surfaces.draw(opaque, program_for, before)
         points = plan_point_draws(nodes, frame.view)
         draws += self.points.draw(points, "opaque", frame, target.draw)
@@ -122,7 +120,7 @@ class LitSurfacePass:
         if isinstance(frame.background, CubeTexture):
             self.skybox.draw(frame.background, frame.view_projection, size)
             ctx.enable_only(moderngl.DEPTH_TEST)
-        transparent = [batch for batch in frame.batches + spheres if batch.transparent]
+        transparent = [batch for batch in frame.batches if batch.transparent]
         if transparent:
             # "over", premultiplied, back to front (batching's order), testing depth against
             # the opaque surfaces without writing it; a mesh drawn on both sides draws its
