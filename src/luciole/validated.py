@@ -158,6 +158,29 @@ def member_property(
     return property(fget, fset, doc=doc)
 
 
+def uploaded_array_property(name: str, store: Callable[[Any, Any], np.ndarray],
+                            doc: str) -> property:  # fmt: skip
+    """A per-element array a renderer uploads, stored in ``self._<name>``.
+
+    The getter returns a read-only view (write by assigning); the setter stores
+    ``store(self, value)`` (which converts and checks it, and may adjust the object's other
+    arrays) and increments ``self.version``, which tells the renderer to upload again.
+    """
+    attribute = f"_{name}"
+
+    def fget(self):
+        view = getattr(self, attribute).view()
+        view.flags.writeable = False
+        return view
+
+    def fset(self, value) -> None:
+        setattr(self, attribute, store(self, value))
+        self.version += 1
+
+    fget.__name__ = fset.__name__ = name
+    return property(fget, fset, doc=doc)
+
+
 def bounded_scalar(
     value,
     where: str,

@@ -9,7 +9,7 @@ from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
 from luciole.scene.points import as_point_colours, as_positions
-from luciole.validated import scalar_property
+from luciole.validated import scalar_property, uploaded_array_property
 
 
 class Lines(Node):
@@ -34,7 +34,8 @@ class Lines(Node):
 
     Notes
     -----
-    Segment ends behind the camera are not clipped: keep lines in front of the near plane.
+    A segment crossing the camera's near plane is clipped there (its visible part drawn);
+    one wholly behind it is not drawn.
     """
 
     animation_excluded = {
@@ -62,34 +63,27 @@ class Lines(Node):
     def segments(self) -> bool:
         return self._segments
 
-    @property
-    def points(self) -> np.ndarray:
-        view = self._points.view()
-        view.flags.writeable = False
-        return view
-
-    @points.setter
-    def points(self, value) -> None:
+    def _store_points(self, value) -> np.ndarray:
         points = as_positions(value, "Lines.points")
         if self._segments and len(points) % 2:
             raise ValidationError(
                 f"Lines.points: segments=True takes pairs of points, got {len(points)} points"
             )
-        self._points = points
         if getattr(self, "_colors", None) is not None and len(self._colors) != len(points):
             self._colors = np.repeat(self._colors[:1], len(points), axis=0)
-        self.version += 1
+        return points
 
-    @property
-    def colors(self) -> np.ndarray:
-        view = self._colors.view()
-        view.flags.writeable = False
-        return view
-
-    @colors.setter
-    def colors(self, value) -> None:
-        self._colors = as_point_colours(value, len(self._points), "Lines.colors")
-        self.version += 1
+    points = uploaded_array_property(
+        "points",
+        _store_points,
+        "(N, 3) float32 local points (read-only view; assign to "
+        "change: colours follow a new count).",
+    )
+    colors = uploaded_array_property(
+        "colors",
+        lambda self, value: as_point_colours(value, len(self._points), "Lines.colors"),
+        "(N, 4) float32 linear RGBA (read-only view; assign to change).",
+    )
 
     @property
     def object_id(self) -> int:

@@ -9,6 +9,7 @@ from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import check_object_id, next_object_id
 from luciole.scene.point_style import PointStyle
+from luciole.validated import uploaded_array_property
 
 
 def as_positions(value, where: str) -> np.ndarray:
@@ -88,7 +89,7 @@ class Points(Node, PointStyle):
     size_space, shape, sprite, opacity, blending, sort, soft
         See :class:`~luciole.scene.point_style.PointStyle`.
     object_id : int, optional
-        A label for the points (the ``id`` output does not draw points yet).
+        What the points write into the ``id`` output (``instance``: the point's index).
 
     Notes
     -----
@@ -120,45 +121,29 @@ class Points(Node, PointStyle):
     def count(self) -> int:
         return len(self._positions)
 
-    @property
-    def positions(self) -> np.ndarray:
-        """(N, 3) float32 local positions (read-only view; assign to change)."""
-        view = self._positions.view()
-        view.flags.writeable = False
-        return view
-
-    @positions.setter
-    def positions(self, value) -> None:
+    def _store_positions(self, value) -> np.ndarray:
         positions = as_positions(value, "Points.positions")
         if len(positions) != self.count:  # new count: colours and sizes follow if uniform
             self._colors = _resized(self._colors, len(positions), "Points.colors")
             self._sizes = _resized(self._sizes, len(positions), "Points.sizes")
-        self._positions = positions
-        self.version += 1
+        return positions
 
-    @property
-    def colors(self) -> np.ndarray:
-        """(N, 4) float32 linear RGBA (read-only view; assign to change)."""
-        view = self._colors.view()
-        view.flags.writeable = False
-        return view
-
-    @colors.setter
-    def colors(self, value) -> None:
-        self._colors = as_point_colours(value, self.count, "Points.colors")
-        self.version += 1
-
-    @property
-    def sizes(self) -> np.ndarray:
-        """(N,) float32 diameters (read-only view; assign to change)."""
-        view = self._sizes.view()
-        view.flags.writeable = False
-        return view
-
-    @sizes.setter
-    def sizes(self, value) -> None:
-        self._sizes = as_point_sizes(value, self.count, "Points.sizes")
-        self.version += 1
+    positions = uploaded_array_property(
+        "positions",
+        _store_positions,
+        "(N, 3) float32 local positions (read-only view; "
+        "assign to change: colours and sizes follow a new count when uniform).",
+    )
+    colors = uploaded_array_property(
+        "colors",
+        lambda self, value: as_point_colours(value, self.count, "Points.colors"),
+        "(N, 4) float32 linear RGBA (read-only view; assign to change).",
+    )
+    sizes = uploaded_array_property(
+        "sizes",
+        lambda self, value: as_point_sizes(value, self.count, "Points.sizes"),
+        "(N,) float32 diameters (read-only view; assign to change).",
+    )
 
     @property
     def object_id(self) -> int:
