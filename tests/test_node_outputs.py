@@ -147,3 +147,18 @@ def test_pick_a_line_segment(make_renderer):
     picked = renderer.pick(16 + 6.2, 11.5)
     assert picked.node is lines and picked.instance == 1 and picked.object_id == 8
     np.testing.assert_allclose(picked.position, (6.5, 0.5, 0.0), atol=1e-4)  # its centre
+
+
+def test_loaded_scenes_number_points_after_the_meshes():
+    from luciole.scene.object_ids import number_objects
+
+    scene = lc.Scene()
+    points = lc.Points([(0, 0, 0)])
+    lines = lc.Lines([(0, 0, 0), (1, 0, 0)], object_id=2)
+    mesh = lc.Mesh(lc.geometry.box())
+    scene.add(points, lines, mesh)
+    number_objects(scene)
+    assert (mesh.object_id, points.object_id, lines.object_id) == (1, 3, 2)
+    assert lines.object_id_is_set and not points.object_id_is_set
+    points.object_id = 9
+    assert points.object_id == 9 and points.object_id_is_set

@@ -17,12 +17,12 @@ from luciole.materials import Material, PhongMaterial
 from luciole.math.vectors import as_finite_scalar
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
-from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.object_ids import ObjectIdentified
 
 _EPSILON = 1e-9  # of a step: t = n dt computed in floating point still lands on step n
 
 
-class DynamicSystem(Node):
+class DynamicSystem(ObjectIdentified, Node):
     """Particles with mass under forces and collisions, drawn as spheres of their radius.
 
     The state advances by the framework's semi-implicit Euler step with a fixed ``dt``
@@ -73,10 +73,7 @@ class DynamicSystem(Node):
                  sphere_segments: int = 16, object_id: int | None = None,
                  **node_kwargs):  # fmt: skip
         super().__init__(**node_kwargs)
-        self._object_id = next_object_id()
-        self._object_id_set = False
-        if object_id is not None:
-            self.object_id = object_id
+        self._init_object_id(object_id)
         if not isinstance(sphere_segments, int) or sphere_segments < 3:
             raise ValidationError(
                 f"DynamicSystem.sphere_segments: expected an integer >= 3, got {sphere_segments!r}"
@@ -129,20 +126,6 @@ class DynamicSystem(Node):
         if not self._spheres_placed:
             self._place_spheres()
         return (self._spheres,)
-
-    @property
-    def object_id(self) -> int:
-        """The id the spheres write into the ``id`` output (1 to 4294967295)."""
-        return self._object_id
-
-    @object_id.setter
-    def object_id(self, value: int) -> None:
-        self._object_id = check_object_id(value, "DynamicSystem.object_id")
-        self._object_id_set = True
-
-    @property
-    def object_id_is_set(self) -> bool:
-        return self._object_id_set
 
     def _place_spheres(self) -> None:
         if self.particle_count:

@@ -16,7 +16,7 @@ from luciole.scene.emission import (
     uniforms,
 )
 from luciole.scene.node import Node
-from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.object_ids import ObjectIdentified
 from luciole.scene.point_style import PointStyle
 from luciole.validated import bounded_scalar, scalar_property, validated_property
 
@@ -31,7 +31,7 @@ def _optional_colour(value, where):
     return as_colour(value, where)
 
 
-class ParticleEmitter(Node, PointStyle):
+class ParticleEmitter(ObjectIdentified, Node, PointStyle):
     """A node that emits points with a closed-form motion (:mod:`luciole.scene.emission`).
 
     Particle ``k`` is born at ``start + k / rate`` at the emitter's world position at that
@@ -140,8 +140,7 @@ class ParticleEmitter(Node, PointStyle):
         self.opacity_end = opacity_end
         self._set_style(size_space, shape, sprite, opacity, blending, sort, soft)
         live_drawables.register(self)
-        self._object_id = next_object_id() if object_id is None else check_object_id(
-            object_id, "ParticleEmitter.object_id")  # fmt: skip
+        self._init_object_id(object_id)
         self._poses = _PoseMemo()
         self._time = 0.0
 
@@ -167,14 +166,6 @@ class ParticleEmitter(Node, PointStyle):
         """The most particles alive at once: ``min(max_particles, floor(rate lifetime) + 1)``."""
         most = int(np.floor(self._rate * self._lifetime)) + 1
         return most if self._max_particles is None else min(most, self._max_particles)
-
-    @property
-    def object_id(self) -> int:
-        return self._object_id
-
-    @object_id.setter
-    def object_id(self, value: int) -> None:
-        self._object_id = check_object_id(value, "ParticleEmitter.object_id")
 
     def translucent(self) -> bool:
         ends = self.opacity_end is not None and self.opacity_end < 1.0

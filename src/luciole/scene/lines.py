@@ -7,12 +7,12 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
-from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.object_ids import ObjectIdentified
 from luciole.scene.points import as_point_colours, as_positions
 from luciole.validated import scalar_property, uploaded_array_property
 
 
-class Lines(Node):
+class Lines(ObjectIdentified, Node):
     """A node drawing lines through ``points``, unlit, ``width`` pixels wide.
 
     Each segment from ``a`` to ``b`` covers the pixels whose centres lie within ``width / 2``
@@ -56,8 +56,7 @@ class Lines(Node):
         self.colors = colors
         self.width = width
         live_drawables.register(self)
-        self._object_id = next_object_id() if object_id is None else check_object_id(
-            object_id, "Lines.object_id")  # fmt: skip
+        self._init_object_id(object_id)
 
     @property
     def segments(self) -> bool:
@@ -84,10 +83,6 @@ class Lines(Node):
         lambda self, value: as_point_colours(value, len(self._points), "Lines.colors"),
         "(N, 4) float32 linear RGBA (read-only view; assign to change).",
     )
-
-    @property
-    def object_id(self) -> int:
-        return self._object_id
 
     def segment_ends(self) -> tuple[np.ndarray, np.ndarray]:
         """``(starts, ends)``: index arrays of each segment's two points."""

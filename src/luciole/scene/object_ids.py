@@ -49,16 +49,47 @@ def check_object_id(value, where: str = "Mesh.object_id") -> int:
     return number
 
 
+class ObjectIdentified:
+    """``object_id`` for the drawn nodes that are not meshes (points, emitters, sprites,
+    lines, dynamic systems): the number they write into the ``id`` output."""
+
+    def _init_object_id(self, object_id: int | None) -> None:
+        self._object_id = next_object_id()
+        self._object_id_set = False
+        if object_id is not None:
+            self.object_id = object_id
+
+    @property
+    def object_id(self) -> int:
+        """The id written into the ``id`` output: 1 to 4294967295 (0 is the background);
+        unique by default, numbered in scene order after the meshes when a scene file or
+        script is loaded (see :func:`number_objects`)."""
+        return self._object_id
+
+    @object_id.setter
+    def object_id(self, value: int) -> None:
+        self._object_id = check_object_id(value, f"{type(self).__name__}.object_id")
+        self._object_id_set = True
+
+    @property
+    def object_id_is_set(self) -> bool:
+        """Whether :attr:`object_id` was set (rather than given by default)."""
+        return self._object_id_set
+
+
 def number_objects(root) -> None:
     """Give the meshes under ``root`` whose id was never set the ids 1, 2, 3, ... in scene
-    order (parents before children), skipping the ids set explicitly under ``root``.
+    order (parents before children), then the other drawn nodes (points, emitters, sprites,
+    lines, dynamic systems) the next ones, skipping the ids set explicitly under ``root``.
 
     Loading a scene file or script calls this, so the ids do not depend on how many meshes
-    the process created before.
+    the process created before (the meshes' ids do not depend on the other nodes either).
     """
     from luciole.scene.mesh import Mesh
 
-    meshes = [node for node in root.traverse() if isinstance(node, Mesh)]
+    nodes = list(root.traverse())
+    meshes = [node for node in nodes if isinstance(node, Mesh)]
+    meshes += [node for node in nodes if isinstance(node, ObjectIdentified)]
     taken = {mesh.object_id for mesh in meshes if mesh.object_id_is_set}
     candidates = (n for n in itertools.count(1) if n not in taken)
     for mesh in meshes:

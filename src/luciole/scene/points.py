@@ -7,7 +7,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
-from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.object_ids import ObjectIdentified
 from luciole.scene.point_style import PointStyle
 from luciole.validated import uploaded_array_property
 
@@ -71,7 +71,7 @@ def as_point_sizes(value, count: int, where: str) -> np.ndarray:
     return array.astype(np.float32)
 
 
-class Points(Node, PointStyle):
+class Points(ObjectIdentified, Node, PointStyle):
     """A node drawing N points from NumPy arrays, unlit.
 
     Parameters
@@ -114,8 +114,7 @@ class Points(Node, PointStyle):
         self._sizes = as_point_sizes(sizes, self.count, "Points.sizes")
         self._set_style(size_space, shape, sprite, opacity, blending, sort, soft)
         live_drawables.register(self)
-        self._object_id = next_object_id() if object_id is None else check_object_id(
-            object_id, "Points.object_id")  # fmt: skip
+        self._init_object_id(object_id)
 
     @property
     def count(self) -> int:
@@ -144,14 +143,6 @@ class Points(Node, PointStyle):
         lambda self, value: as_point_sizes(value, self.count, "Points.sizes"),
         "(N,) float32 diameters (read-only view; assign to change).",
     )
-
-    @property
-    def object_id(self) -> int:
-        return self._object_id
-
-    @object_id.setter
-    def object_id(self, value: int) -> None:
-        self._object_id = check_object_id(value, "Points.object_id")
 
     def translucent(self) -> bool:
         return super().translucent() or bool(np.any(self._colors[:, 3] < 1.0))

@@ -8,7 +8,7 @@ from luciole.errors import ValidationError
 from luciole.math.vectors import as_colour, as_finite_vector
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
-from luciole.scene.object_ids import check_object_id, next_object_id
+from luciole.scene.object_ids import ObjectIdentified
 from luciole.scene.point_style import PointStyle
 from luciole.textures import as_texture
 from luciole.validated import colour_property, validated_property
@@ -21,7 +21,7 @@ def _size(value, where: str) -> np.ndarray:
     return size
 
 
-class Sprite(Node, PointStyle):
+class Sprite(ObjectIdentified, Node, PointStyle):
     """A quad facing the camera at the node's world position, ``size = (w, h)`` world units.
 
     Its projected width and height are ``w P[0][0] W / 2 / clip_w`` and
@@ -54,13 +54,8 @@ class Sprite(Node, PointStyle):
         self.color = as_colour(color, "Sprite.color")
         self._set_style("world", "square", texture, opacity, blending, None, 0.0)
         live_drawables.register(self)
-        self._object_id = next_object_id() if object_id is None else check_object_id(
-            object_id, "Sprite.object_id")  # fmt: skip
+        self._init_object_id(object_id)
 
     @property
     def texture(self):
         return self.sprite
-
-    @property
-    def object_id(self) -> int:
-        return self._object_id
