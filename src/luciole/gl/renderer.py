@@ -24,6 +24,7 @@ from luciole.gl.frame_stats import frame_stats
 from luciole.gl.gpu_cache import GeometryCache
 from luciole.gl.light_store import LightStore
 from luciole.gl.passes.chain import EffectChain
+from luciole.gl.passes.fogged_points import draw_fogged_points
 from luciole.gl.passes.lines import LinesPass
 from luciole.gl.passes.points import PointsPass
 from luciole.gl.passes.present import encode_srgb, tone_map
@@ -450,10 +451,15 @@ class Renderer:
         # 5. custom post passes; read() and render_to() take the target's colour.
         settings = chain_settings(scene, self.effects)
         plan = self.effect_chain.plan(frame, settings)
-        draw_calls = self.lit_pass.draw(frame, target, (width, height), self.wireframe, hdr)
+        draw_calls = self.lit_pass.draw(frame, target, (width, height), self.wireframe, hdr,
+                                        fogged=plan.fog is not None)  # fmt: skip
         self.effect_chain.draw_in_scene_pass(frame, plan, (width, height))
         target.resolve()
         self.effect_chain.post_process(frame, plan, target, settings)
+        if self.lit_pass.deferred_points is not None:  # translucent points in fog
+            draw_calls += draw_fogged_points(self, frame, self.lit_pass.deferred_points,
+                                             plan.fog, target)  # fmt: skip
+            self.lit_pass.deferred_points = None
         for post_pass in self.post_passes:
             post_pass.apply(self, frame)
         if hdr:

@@ -7,6 +7,7 @@ import weakref
 import moderngl
 import numpy as np
 
+from luciole.gl.passes.fog_pass import fog_uniforms
 from luciole.gl.programs import ProgramCache
 from luciole.gl.texture_cache import TextureCache
 from luciole.gl.uniforms import matrix_bytes, set_uniform
@@ -84,9 +85,11 @@ class PointsPass:
         self._seen: set[int] = set()
         self._depth_copy: tuple | None = None  # (size, texture, framebuffer) for soft points
 
-    def draw(self, draws: list[PointDraw], phase: str, frame,
-             target: moderngl.Framebuffer) -> int:  # fmt: skip
-        """Draw the ``phase`` draws of ``draws`` with ``frame``'s camera; returns the count."""
+    def draw(self, draws: list[PointDraw], phase: str, frame, target: moderngl.Framebuffer,
+             fog=None) -> int:  # fmt: skip
+        """Draw the ``phase`` draws of ``draws`` with ``frame``'s camera; returns the count.
+        ``fog``: the Fog or UnderwaterFog to apply in the shader (translucent and additive
+        points drawn after the fog pass, :mod:`luciole.gl.passes.fogged_points`)."""
         chosen = [d for d in draws if d.phase == phase]
         if not chosen:
             return 0
@@ -103,9 +106,11 @@ class PointsPass:
         soft = phase != "opaque" and any(d.source.soft > 0 for d in chosen)
         if soft:
             self._copy_depth(target)
+        fogging = None if fog is None else fog_uniforms(frame, fog, viewport)
         for draw in chosen:
             soft_frame = frame if soft and draw.source.soft > 0 else None
-            self._draw_one(draw, phase, view_projection, viewport, world_to_pixels, soft_frame)
+            self._draw_one(draw, phase, view_projection, viewport, world_to_pixels, soft_frame,
+                           fogging)  # fmt: skip
         target.depth_mask = True
         ctx.enable_only(moderngl.DEPTH_TEST)
         return len(chosen)
@@ -130,7 +135,7 @@ class PointsPass:
             self._depth_copy = None
 
     def _draw_one(self, draw: PointDraw, phase, view_projection, viewport, world_to_pixels,
-                  soft_frame=None):  # fmt: skip
+                  soft_frame=None, fogging: dict | None = None):  # fmt: skip
         style = draw.source
         world = style.size_space == "world"
         quads = world or draw.aspect != 1.0 or float(draw.sizes.max()) > self.max_point_size
@@ -149,7 +154,11 @@ class PointsPass:
             defines["ADDITIVE"] = 1
         if soft_frame is not None:
             defines["SOFT"] = 1
+        if fogging is not None:
+            defines["FOG"] = 1
         program = self.programs.get("points.vert", "points.frag", defines)
+        for name, value in (fogging or {}).items():
+            set_uniform(program, name, value)
         if soft_frame is not None:
             self._depth_copy[1].use(DEPTH_UNIT)
             set_uniform(program, "u_scene_depth", DEPTH_UNIT)

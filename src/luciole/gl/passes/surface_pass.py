@@ -50,6 +50,7 @@ class LitSurfacePass:
         # (material spec, light storage in texture, shadow variant, counts, hdr) -> program
         self._lit_programs: dict = {}
         self.hdr = False  # the frame being drawn writes unclamped colour (see draw)
+        self.deferred_points = None  # the frame's points to draw after the fog (see draw)
         self.environment = None  # the frame's scene.environment (see draw)
 
     def forget_programs(self) -> None:
@@ -57,10 +58,13 @@ class LitSurfacePass:
         self._lit_programs.clear()
 
     def draw(self, frame: FrameState, target, size: tuple[int, int], wireframe: bool,
-             hdr: bool = False) -> int:  # fmt: skip
+             hdr: bool = False, fogged: bool = False) -> int:  # fmt: skip
         """Draw ``frame`` into ``target`` (a scene target, its draw framebuffer bound);
         returns the number of draw calls. ``hdr``: the programs writing unclamped colour
-        (tone mapped afterwards)."""
+        (tone mapped afterwards). ``fogged``: the frame has fog, so translucent and additive
+        points are left in :attr:`deferred_points` for
+        :func:`~luciole.gl.passes.fogged_points.draw_fogged_points`."""
+        self.deferred_points = None
         self.hdr = hdr  # the variants lit_program picks this frame
         self.environment = frame.environment  # lights StandardMaterials (lit_program)
         intensity = float(getattr(frame.scene, "environment_intensity", 1.0))
@@ -132,8 +136,11 @@ class LitSurfacePass:
                                         blended=True)  # fmt: skip
             target.draw.depth_mask = True
             ctx.disable(moderngl.BLEND)
-        for phase in ("blended", "additive"):
-            draws += self.points.draw(points, phase, frame, target.draw)
+        if fogged and any(draw.phase != "opaque" for draw in points):
+            self.deferred_points = points  # drawn after the fog pass, fogged themselves
+        else:
+            for phase in ("blended", "additive"):
+                draws += self.points.draw(points, phase, frame, target.draw)
         ctx.wireframe = False
         return draws
 
