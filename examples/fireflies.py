@@ -12,10 +12,8 @@ writes ``out/fireflies.png`` at 1280 x 720.
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import luciole as lc
+from luciole.cli.example_main import example_main
 
 GLOW = (0.75, 1.0, 0.3)  # linear RGB: yellow-green
 
@@ -43,18 +41,7 @@ def build_scene():
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("output", nargs="?", default="out/fireflies.png")
-    parser.add_argument("--time", type=float, default=6.0)
-    parser.add_argument("--size", type=int, nargs=2, default=(1280, 720), metavar=("W", "H"))
-    args = parser.parse_args(argv)
-    scene, camera = build_scene()
-    image = lc.render(scene, camera, *args.size, time=args.time, samples=4)
-    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
-    from PIL import Image
-
-    Image.fromarray(image).save(args.output)
-    print(f"wrote {args.output}")
+    example_main(build_scene, "fireflies", time=6.0, description=__doc__, argv=argv)
 
 
 if __name__ == "__main__":

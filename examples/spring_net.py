@@ -12,13 +12,11 @@ writes ``out/spring_net.png`` at 1280 x 720.
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import numpy as np
 
 import luciole as lc
 from luciole import dynamics
+from luciole.cli.example_main import example_main
 
 N = 12
 SPACING = 0.25
@@ -51,18 +49,7 @@ def build_scene():
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("output", nargs="?", default="out/spring_net.png")
-    parser.add_argument("--time", type=float, default=2.0)
-    parser.add_argument("--size", type=int, nargs=2, default=(1280, 720), metavar=("W", "H"))
-    args = parser.parse_args(argv)
-    scene, camera = build_scene()
-    image = lc.render(scene, camera, *args.size, time=args.time, samples=4)
-    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
-    from PIL import Image
-
-    Image.fromarray(image).save(args.output)
-    print(f"wrote {args.output}")
+    example_main(build_scene, "spring_net", time=2.0, description=__doc__, argv=argv)
 
 
 if __name__ == "__main__":
