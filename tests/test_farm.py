@@ -235,3 +235,15 @@ def test_a_worker_killed_mid_run_loses_no_frame(tmp_path, client):
     assert result.rendered == 12
     assert victim not in client.run(os.getpid).values()  # that process is gone
     assert _files(out) == _files(serial)
+
+
+def test_a_scene_file_with_dynamics_is_baked_once_and_shipped(tmp_path, client):
+    from test_farm_bakes import scene_file
+
+    path = scene_file(tmp_path)
+    jobs = [lc.RenderJob(path, time=t, size=(40, 30), samples=0) for t in (0.4, 1.1, 1.7)]
+    results = dict(lc.render_batch(jobs, client=client))
+    loaded = load_scene(path)
+    for job in jobs:
+        expected = lc.render(loaded.scene, loaded.camera, 40, 30, time=job.time)
+        np.testing.assert_array_equal(results[job], expected)

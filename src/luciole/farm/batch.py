@@ -7,6 +7,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from luciole.errors import ValidationError
+from luciole.farm.bakes import baked_file_source
 from luciole.farm.cluster import farm_client
 from luciole.farm.engine import FarmStats, Work, rendered
 from luciole.farm.jobs import FrameItem, RenderJob, RenderSettings
@@ -111,14 +112,27 @@ def _works(jobs, distributed: bool, waiting: dict) -> Iterator[Work]:
     scenes: dict[int, tuple] = {}  # id(Scene) -> (Scene kept alive, source, data)
     if isinstance(jobs, RenderJob):
         raise ValidationError("jobs: expected an iterable of RenderJob, got one RenderJob")
+    # how far to bake each scene file's dynamic systems: the last time its jobs ask for
+    # (a list says it in advance; for an iterator, the first job's time, and the workers
+    # simulate on from the bake's end)
+    until: dict[str, float] = {}
+    if isinstance(jobs, (list, tuple)):
+        for job in jobs:
+            if isinstance(job, RenderJob) and isinstance(job.scene, str):
+                until[job.scene] = max(until.get(job.scene, 0.0), job.time or 0.0)
     for index, job in enumerate(jobs):
         if not isinstance(job, RenderJob):
             raise ValidationError(f"jobs[{index}]: expected a RenderJob, got {type(job).__name__}")
         camera = job.camera
         if isinstance(job.scene, str):
             if job.scene not in files:
-                files[job.scene] = file_source(job.scene, file_sha256(job.scene))
-            source, data = files[job.scene], None
+                sha256 = file_sha256(job.scene)
+                files[job.scene] = (
+                    baked_file_source(job.scene, sha256, job.time or 0.0)
+                    if distributed
+                    else (file_source(job.scene, sha256), None)
+                )
+            source, data = files[job.scene]
         else:
             if id(job.scene) not in scenes:
                 made = pickled(job.scene) if distributed else (object_source(job.scene), job.scene)

@@ -141,7 +141,7 @@ def _distributed(client, works: Iterator[Work], in_order: bool, total, stats: Fa
                 break
         given += len(chunk)
         data = first.data
-        if first.source.kind == "data":
+        if first.source.kind != "object" and first.data is not None:  # a pickle, or bakes
             if first.source.key not in scattered:
                 scattered[first.source.key] = client.scatter(first.data, hash=False)
             data = scattered[first.source.key]

@@ -17,10 +17,11 @@ import dataclasses
 import inspect
 from collections.abc import Callable
 
+from luciole.farm.bakes import baked_file_source
 from luciole.farm.cluster import farm_client
 from luciole.farm.engine import FarmStats, Work, rendered
 from luciole.farm.jobs import FrameItem, RenderSettings
-from luciole.farm.scenes import file_sha256, file_source, pickled
+from luciole.farm.scenes import file_sha256, pickled
 from luciole.io.export import (
     ExportResult,
     FrameTimes,
@@ -136,8 +137,9 @@ def export_video(
                 fingerprint=fingerprint, writer_options=writer_options, outputs=outputs,
                 device=device,
             )  # fmt: skip
-        if is_file:
-            source, data = file_source(scene, fingerprint), None
+        if is_file:  # its dynamic systems baked here once, for every worker
+            source, data = baked_file_source(scene, fingerprint, times[len(times) - 1],
+                                             loaded.scene)  # fmt: skip
         else:
             source, data = pickled(scene, camera)
 

@@ -179,6 +179,10 @@ def _scene(source: SceneSource, data) -> _Entry:
         stamp = _file_stamp(source.path)
         if entry is None or entry.stamp != stamp:
             entry = _load_file(source, stamp)
+            if data is not None:  # its dynamic systems, baked by the client
+                from luciole.farm.bakes import install_bakes
+
+                install_bakes(entry.scene, data)
     elif entry is None:
         import pickle
 
