@@ -581,6 +581,56 @@ def test_the_page_evaluates_the_emitters_closed_form_as_luciole_does(browser, tm
         np.testing.assert_allclose(got[:, 7], frame.sizes, rtol=0, atol=1e-6)
 
 
+def _soft_and_animated_scene():
+    """Soft points crossing a slanted wall, and an emitter whose colour, size, velocity,
+    gravity and opacity are animated (the page plays them as frame_at does)."""
+    scene = lc.Scene(background=(0.1, 0.1, 0.15))
+    wall = lc.Mesh(lc.geometry.box(200, 120, 0.5), lc.PhongMaterial(ambient=0.5, diffuse=0,
+                                                                    specular=0),
+                   rotation=lc.math.quat_from_axis_angle((0, 1, 0), 40))  # fmt: skip
+    scene.add(wall)
+    xs = np.linspace(-70.5, -10.5, 7)
+    scene.add(lc.Points(np.c_[xs, np.full(7, 20.5), -0.02 * xs * xs / 5], sizes=13,
+                        colors=(1, 0.8, 0.2, 0.8), soft=12.0))  # fmt: skip
+    scene.add(lc.Points(np.c_[xs + 80, np.full(7, 20.5), np.zeros(7)], sizes=13,
+                        blending="additive", colors=(0.2, 0.6, 1.0), soft=20.0))  # fmt: skip
+    emitter = lc.ParticleEmitter(15.0, 1.5, velocity=(20, 10, 0), spread=40, size=3.0,
+                                 color=(1, 0.6, 0.1), opacity=0.9, opacity_end=0.2,
+                                 blending="normal", seed=2, translation=(-40, -25, 30))  # fmt: skip
+    emitter.animate("color", [0.0, 2.0], [(1, 0.6, 0.1), (0.1, 0.4, 1.0)])
+    emitter.animate("size", [0.0, 2.0], [3.0, 6.0])
+    emitter.animate("velocity", [0.0, 2.0], [(20, 10, 0), (30, 25, 0)])
+    emitter.animate("gravity", [0.0, 2.0], [(0, 0, 0), (0, -20, 0)])
+    emitter.animate("opacity", [0.0, 2.0], [0.9, 0.6])
+    scene.add(emitter)
+    camera = lc.OrthographicCamera(height=SIZE[1], position=(0, 0, 60), target=(0, 0, 0),
+                                   near=1, far=200)  # fmt: skip
+    return scene, camera
+
+
+def test_soft_points_and_animated_emitter_properties_match_luciole_render(browser, tmp_path):
+    """Soft points against a copy of the page's depth, and an emitter's animated colour,
+    size, velocity, gravity and opacity, against the desktop (no warning left)."""
+    scene, camera = _soft_and_animated_scene()
+    path = tmp_path / "soft.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    for time in (0.4, 1.6):
+        page = open_page(browser, path, f"?still=1&time={time}")
+        try:
+            actual = canvas_image(page)
+        finally:
+            page.close()
+        expected = lc.render(scene, camera, *SIZE, time=time, samples=4)
+        assert_images_close(f"web_soft_{time}", actual, expected, **TOLERANCE)
+    # the comparison can tell: drawn hard, more pixels change than the tolerance lets differ
+    for node in scene.children:
+        if isinstance(node, lc.Points):
+            node.soft = 0.0
+    hard = lc.render(scene, camera, *SIZE, time=1.6, samples=4)
+    changed = np.abs(hard.astype(int) - expected).max(axis=2) > TOLERANCE["tolerance"]
+    assert changed.sum() > 1.5 * (1 - TOLERANCE["fraction"]) * SIZE[0] * SIZE[1]
+
+
 @pytest.mark.parametrize("model, time", [("rigged_simple", 0.6), ("morph_cube", 1.4)])
 def test_skins_and_morph_targets_play_in_the_page(browser, tmp_path, model, time):
     """The page deforms skinned and morphed meshes as the desktop does, at a time of their

@@ -5,7 +5,9 @@ the page evaluates the same closed form (:mod:`luciole.scene.emission`: the birt
 ``lowbias32`` draws, the motion and the interpolations) at each frame's time; a Sprite
 sends its size and tint. All three draw through ``points.vert`` / ``points.frag`` as quads
 (the page never relies on the browser's point size limit), with the desktop's blending and
-back-to-front order. Soft points are drawn hard in the page (it warns).
+back-to-front order; soft points fade against a copy of the depth drawn before them, as on
+the desktop. The animated properties of :data:`POINT_PROPERTIES` are played (an emitter's
+apply to every live particle with their value at the frame's time, as ``frame_at``'s).
 """
 
 from __future__ import annotations
@@ -18,6 +20,22 @@ from luciole.scene.sprite import Sprite
 from luciole.web.programs import web_program
 
 POINT_KINDS = (Points, ParticleEmitter, Sprite)
+#: the properties of each kind whose tracks the page plays (runtime/scene.js writes them
+#: into the node's points record)
+POINT_PROPERTIES = {
+    Points: {"opacity", "soft"},
+    Sprite: {"opacity", "color", "size"},
+    ParticleEmitter: {"velocity", "gravity", "spread", "speed_spread", "emit_radius", "size",
+                      "size_end", "color", "color_end", "opacity", "opacity_end", "soft"},
+}  # fmt: skip
+
+
+def point_properties(node) -> set:
+    """The animated properties of ``node`` the page plays (none for other nodes)."""
+    for kind, names in POINT_PROPERTIES.items():
+        if isinstance(node, kind):
+            return names
+    return set()
 
 
 def _phase(style) -> str:
@@ -36,6 +54,8 @@ def point_program(exporter, style) -> str:
     if style.sprite is not None:
         defines["SPRITE"] = 1
     phase = _phase(style)
+    if style.soft > 0 and phase != "opaque":  # opaque points write depth: never soft
+        defines["SOFT"] = 1
     if phase == "blended":
         defines["BLENDED"] = 1
     elif phase == "additive":
@@ -55,10 +75,8 @@ def point_record(exporter, node, blob) -> dict:
         "opacity": 1.0 if isinstance(node, ParticleEmitter) else float(node.opacity),
         "sprite": None if node.sprite is None else exporter.texture(node.sprite),
         "aspect": 1.0,
+        "soft": float(node.soft),
     }
-    if node.soft > 0:
-        exporter.warn(f"{node.name or type(node).__name__}: soft points are drawn hard in "
-                      "the page")  # fmt: skip
     if isinstance(node, Points):
         record.update(kind="points", count=node.count,
                       positions=blob(np.asarray(node.positions, np.float32)),

@@ -585,7 +585,9 @@ class SceneExporter:
         """(kind, index, properties the page animates or None for a material) of ``obj``."""
         key = id(obj)
         if key in self.node_index:
-            allowed = set(NODE_PROPERTIES)
+            from luciole.web.points_data import point_properties  # points, sprites, emitters
+
+            allowed = set(NODE_PROPERTIES) | point_properties(obj)
             if isinstance(obj, Light):
                 allowed |= LIGHT_PROPERTIES
             if isinstance(obj, Camera):

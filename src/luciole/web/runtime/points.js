@@ -5,6 +5,7 @@
 "use strict";
 
 const POINT_SPRITE_UNIT = 13;
+const POINT_DEPTH_UNIT = 14; // soft points: the copy of the depth drawn before them
 const POINT_FLOATS = 8; // position (3), colour (4), size (1)
 const EMISSION_EPSILON = 1e-9;
 
@@ -100,6 +101,40 @@ class LPointsPass {
     this.gl = renderer.gl;
     this.arrays = arrays; // node index -> Float32Array records of a Points node
     this.buffers = new Map();
+    this.depthCopy = null; // { width, height, texture, fbo } for soft points
+  }
+
+  // An animated property of a points record (web/points_data.POINT_PROPERTIES): the value
+  // at the frame's time, applied to every live particle of an emitter as frame_at does.
+  static animate(record, name, value) {
+    if (record.kind === "sprite" && name === "color") record.color = [...value, 1.0];
+    else if (record.kind === "sprite" && name === "size") {
+      record.size = value[1];
+      record.aspect = value[0] / value[1];
+    } else record[name] = value;
+  }
+
+  // Copy the depth drawn so far (resolved from MSAA) for soft points to sample.
+  copyDepth() {
+    const gl = this.gl, r = this.renderer;
+    let copy = this.depthCopy;
+    if (!copy || copy.width !== r.width || copy.height !== r.height) {
+      if (copy) {
+        gl.deleteFramebuffer(copy.fbo);
+        gl.deleteTexture(copy.texture);
+      }
+      const texture = r.texture2D(gl.DEPTH_COMPONENT24, gl.DEPTH_COMPONENT, gl.UNSIGNED_INT,
+        gl.NEAREST);
+      const fbo = gl.createFramebuffer();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_2D, texture, 0);
+      copy = this.depthCopy = { width: r.width, height: r.height, texture, fbo };
+    }
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, r.draw);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, copy.fbo);
+    gl.blitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, gl.DEPTH_BUFFER_BIT,
+      gl.NEAREST);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, r.draw);
   }
 
   // Interleaved records of a Points node's arrays (positions, colours, sizes).
@@ -137,6 +172,8 @@ class LPointsPass {
     }
     const camera = frame.camera;
     const worldToPixels = camera.projection[5] * this.renderer.height / 2.0;
+    const soft = phase !== "opaque" && items.some((item) => item.record.soft > 0);
+    if (soft) this.copyDepth();
     for (const item of items) {
       let { data, model } = this.records(scene, item);
       const count = data.length / POINT_FLOATS;
@@ -149,7 +186,17 @@ class LPointsPass {
       r.set(program, "u_viewport", [r.width, r.height]);
       r.set(program, "u_world_to_pixels", worldToPixels);
       r.set(program, "u_aspect", item.record.aspect);
-      r.set(program, "u_opacity", item.record.opacity);
+      // an emitter's opacity is in its particles' colours (PointDraw's opacity is 1)
+      r.set(program, "u_opacity", item.record.kind === "emitter" ? 1.0 : item.record.opacity);
+      if (soft && item.record.soft > 0) {
+        gl.activeTexture(gl.TEXTURE0 + POINT_DEPTH_UNIT);
+        gl.bindTexture(gl.TEXTURE_2D, this.depthCopy.texture);
+        r.set(program, "u_scene_depth", POINT_DEPTH_UNIT);
+        r.set(program, "u_soft", item.record.soft);
+        r.set(program, "u_camera_near", camera.near);
+        r.set(program, "u_camera_far", camera.far);
+        r.set(program, "u_perspective", camera.projection[15] === 0.0);
+      }
       if (item.record.sprite !== null) {
         gl.activeTexture(gl.TEXTURE0 + POINT_SPRITE_UNIT);
         gl.bindTexture(gl.TEXTURE_2D, r.textures[item.record.sprite]);
@@ -207,6 +254,10 @@ class LPointsPass {
     return out;
   }
 }
+
+// The record fields the page animates (web/points_data.POINT_PROPERTIES).
+LPointsPass.ANIMATED = new Set(["opacity", "soft", "color", "size", "velocity", "gravity",
+  "spread", "speed_spread", "emit_radius", "size_end", "color_end", "opacity_end"]);
 
 // Lines (gl/passes/lines.py): each segment an instanced strip `width` pixels wide, opaque.
 class LLinesPass {

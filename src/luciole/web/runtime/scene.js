@@ -58,7 +58,9 @@ class LScene {
     if (track.target === "node") {
       const node = this.nodes[track.index];
       if (track.kind === "rotation") value = LMath.normalize(value);
-      if (name in node) node[name] = value;
+      if (node.points && LPointsPass.ANIMATED.has(name)) {
+        LPointsPass.animate(node.points, name, value);
+      } else if (name in node) node[name] = value;
       else if (node.light && name in node.light) node.light[name] = value;
       else if (node.camera && name in node.camera) node.camera[name] = value;
     } else if (track.target === "material") {
