@@ -631,6 +631,39 @@ def test_soft_points_and_animated_emitter_properties_match_luciole_render(browse
     assert changed.sum() > 1.5 * (1 - TOLERANCE["fraction"]) * SIZE[0] * SIZE[1]
 
 
+@pytest.mark.parametrize(
+    "fog",
+    [
+        lc.Fog("exp", color=(0.5, 0.6, 0.7), density=0.02),
+        lc.Fog("linear", color=(0.6, 0.5, 0.4), near=10, far=90),
+    ],
+)
+def test_translucent_points_in_fog_match_luciole_render(browser, tmp_path, fog):
+    """Translucent and additive points in fog, in front of a far wall and of the sky: drawn
+    after the fog, fogged by their own depth, as on the desktop."""
+    scene = lc.Scene(background=(0.1, 0.1, 0.15))
+    scene.add(lc.Mesh(lc.geometry.box(90, 200, 0.5), lc.PhongMaterial(ambient=0.6, diffuse=0,
+                                                                     specular=0),
+                      translation=(-40, 0, -30)))  # fmt: skip
+    xs = np.linspace(-70.5, 69.5, 8)
+    scene.add(lc.Points(np.c_[xs, np.full(8, 15.5), -np.linspace(0, 60, 8)], sizes=11,
+                        colors=(1, 0.8, 0.2, 0.7)))  # fmt: skip
+    scene.add(lc.Points(np.c_[xs, np.full(8, -15.5), -np.linspace(60, 0, 8)], sizes=11,
+                        colors=(0.3, 0.7, 1.0), blending="additive"))  # fmt: skip
+    scene.fog = fog
+    camera = lc.OrthographicCamera(height=SIZE[1], position=(0, 0, 30), target=(0, 0, 0),
+                                   near=1, far=200)  # fmt: skip
+    path = tmp_path / "fogged.html"
+    assert lc.export_html(scene, camera, path, size=SIZE) == []
+    page = open_page(browser, path, "?still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    expected = lc.render(scene, camera, *SIZE, samples=4)
+    assert_images_close("web_fogged_points", actual, expected, **TOLERANCE)
+
+
 @pytest.mark.parametrize("model, time", [("rigged_simple", 0.6), ("morph_cube", 1.4)])
 def test_skins_and_morph_targets_play_in_the_page(browser, tmp_path, model, time):
     """The page deforms skinned and morphed meshes as the desktop does, at a time of their

@@ -44,9 +44,12 @@ def _phase(style) -> str:
     return "blended" if style.translucent() else "opaque"
 
 
-def point_program(exporter, style) -> str:
-    """Register (once) and name the quad program variant a style draws with."""
+def point_program(exporter, style, fogged: bool = False) -> str:
+    """Register (once) and name the quad program variant a style draws with (``fogged``:
+    the variant drawn after the fog pass, fogged by the point's own depth)."""
     defines = {"POINT_QUADS": 1}
+    if fogged:
+        defines["FOG"] = 1
     if style.size_space == "world":
         defines["WORLD_SIZE"] = 1
     if style.shape == "circle":
@@ -76,7 +79,11 @@ def point_record(exporter, node, blob) -> dict:
         "sprite": None if node.sprite is None else exporter.texture(node.sprite),
         "aspect": 1.0,
         "soft": float(node.soft),
+        "fog_program": None,
     }
+    if record["phase"] != "opaque" and getattr(exporter.scene, "fog", None) is not None:
+        # in a frame with fog: drawn after it, fogged by its own depth (fogged_points.py)
+        record["fog_program"] = point_program(exporter, node, fogged=True)
     if isinstance(node, Points):
         record.update(kind="points", count=node.count,
                       positions=blob(np.asarray(node.positions, np.float32)),

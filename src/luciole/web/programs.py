@@ -37,6 +37,7 @@ PASS_PROGRAMS: dict[str, tuple[str, str, dict]] = {
     "outline_screen": ("fullscreen.vert", "outline_screen.frag", {}),
     "fog": ("fullscreen.vert", "fog.frag", {}),
     "output_srgb": ("fullscreen.vert", "output_srgb.frag", {}),
+    "copy_color": ("fullscreen.vert", "copy_color.frag", {}),
     "skybox": ("skybox.vert", "skybox.frag", {}),
 }
 

@@ -453,8 +453,13 @@ class LRenderer {
       gl.depthMask(true);
       gl.disable(gl.BLEND);
     }
-    this.pointsPass.draw(scene, frame, "blended", viewProjection);
-    this.pointsPass.draw(scene, frame, "additive", viewProjection);
+    // translucent and additive points in fog: drawn after it, fogged themselves (points.js)
+    const lateFog = scene.activeFog(camera.eye);
+    const late = lateFog ? frame.points.filter((p) => p.record.phase !== "opaque") : [];
+    if (!late.length) {
+      this.pointsPass.draw(scene, frame, "blended", viewProjection);
+      this.pointsPass.draw(scene, frame, "additive", viewProjection);
+    }
     if (scene.chain.outlines) this.drawHulls(scene, frame, viewProjection);
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.DEPTH_TEST);
@@ -485,6 +490,7 @@ class LRenderer {
       image = this.screenOutlines.apply(scene, items, screen, camera, viewProjection, image);
     }
     if (fog) image = this.applyFog(fog, camera, image);
+    if (late.length) image = this.pointsPass.drawFogged(scene, frame, viewProjection, image, fog);
     this.present(image);
   }
 
@@ -599,10 +605,17 @@ class LRenderer {
     gl.bindTexture(gl.TEXTURE_2D, image.texture);
     gl.activeTexture(gl.TEXTURE0 + POST_UNIT + 1);
     gl.bindTexture(gl.TEXTURE_2D, image.depth);
+    const values = { u_color: POST_UNIT, u_depth: POST_UNIT + 1, ...this.fogValues(fog, camera) };
+    for (const [name, value] of Object.entries(values)) this.set(program, name, value);
+    this.fullscreen(program, this.post);
+    return { texture: this.postColor, depth: image.depth, fbo: this.post };
+  }
+
+  // The uniforms of fog_equations for `fog` seen by `camera` (the fog pass's and the
+  // fogged points', as gl/passes/fog_pass.fog_uniforms).
+  fogValues(fog, camera) {
     const p = camera.projection;
     const values = {
-      u_color: POST_UNIT,
-      u_depth: POST_UNIT + 1,
       u_viewport: [this.width, this.height],
       u_camera_near: camera.near,
       u_camera_far: camera.far,
@@ -620,9 +633,7 @@ class LRenderer {
         u_density: fog.density, u_fog_background: fog.fog_background,
       });
     }
-    for (const [name, value] of Object.entries(values)) this.set(program, name, value);
-    this.fullscreen(program, this.post);
-    return { texture: this.postColor, depth: image.depth, fbo: this.post };
+    return values;
   }
 
   // The finished image onto the canvas (sRGB-encoded first when asked for).

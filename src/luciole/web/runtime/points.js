@@ -102,6 +102,34 @@ class LPointsPass {
     this.arrays = arrays; // node index -> Float32Array records of a Points node
     this.buffers = new Map();
     this.depthCopy = null; // { width, height, texture, fbo } for soft points
+    this.fogging = null; // the fog uniforms while drawing after the fog (drawFogged)
+  }
+
+  // Translucent and additive points in a fogged frame (gl/passes/fogged_points.py): the
+  // fogged `image` copied back into the scene target (every sample), the points drawn there
+  // with the fog of their own depth, the target resolved again; returns the new image.
+  drawFogged(scene, frame, viewProjection, image, fog) {
+    const gl = this.gl, r = this.renderer;
+    const copy = r.program("copy_color");
+    gl.useProgram(copy.program);
+    gl.activeTexture(gl.TEXTURE0 + POINT_SPRITE_UNIT);
+    gl.bindTexture(gl.TEXTURE_2D, image.texture);
+    r.set(copy, "u_color", POINT_SPRITE_UNIT);
+    r.fullscreen(copy, r.draw);
+    gl.enable(gl.DEPTH_TEST);
+    gl.depthFunc(gl.LESS);
+    this.fogging = r.fogValues(fog, frame.camera);
+    this.draw(scene, frame, "blended", viewProjection);
+    this.draw(scene, frame, "additive", viewProjection);
+    this.fogging = null;
+    gl.disable(gl.DEPTH_TEST);
+    if (r.draw !== r.resolved) {
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, r.draw);
+      gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, r.resolved);
+      gl.blitFramebuffer(0, 0, r.width, r.height, 0, 0, r.width, r.height, gl.COLOR_BUFFER_BIT,
+        gl.NEAREST);
+    }
+    return { texture: r.color, depth: r.depth, fbo: r.resolved };
   }
 
   // An animated property of a points record (web/points_data.POINT_PROPERTIES): the value
@@ -179,9 +207,11 @@ class LPointsPass {
       const count = data.length / POINT_FLOATS;
       if (count === 0) continue;
       if (item.record.sort && count > 1) data = LPointsPass.backToFront(data, camera.view, model);
-      const program = this.renderer.program(item.record.program);
+      const fogged = this.fogging !== null;
+      const program = this.renderer.program(fogged ? item.record.fog_program : item.record.program);
       gl.useProgram(program.program);
       const r = this.renderer;
+      if (fogged) for (const [name, value] of Object.entries(this.fogging)) r.set(program, name, value);
       r.set(program, "u_model_view_projection", LMath.glMat4(LMath.multiply(viewProjection, model)));
       r.set(program, "u_viewport", [r.width, r.height]);
       r.set(program, "u_world_to_pixels", worldToPixels);
