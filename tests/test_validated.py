@@ -121,3 +121,20 @@ def test_custom_converter_and_label():
 def test_member_property_rejects_a_name_outside_its_group():
     with pytest.raises(ValueError, match="not one of"):
         member_property("middle", "set_span", ("low", "high"), "no")
+
+
+def test_require_finite_is_the_one_check_of_user_arrays():
+    """Every array check says what was expected and what it found, with the bounds asked."""
+    from luciole.math.vectors import require_finite
+
+    good = np.array([0.0, 1.5])
+    assert require_finite(good, "sizes", minimum=0) is good
+    with pytest.raises(ValidationError, match=r"^x: expected finite numbers \(NaN or infinity"):
+        require_finite(np.array([1.0, np.nan]), "x")
+    with pytest.raises(ValidationError, match=r"^c: expected finite colours >= 0, got -1"):
+        require_finite(np.array([0.5, -1.0]), "c", minimum=0, what="colours")
+    with pytest.raises(ValidationError, match=r"^s: expected finite sizes > 0, got 0"):
+        require_finite(np.array([0.0, 2.0]), "s", above=0, what="sizes")
+    with pytest.raises(ValidationError, match=r"^p: .*beyond what the GPU can represent"):
+        require_finite(np.array([1e39]), "p", float32=True)
+    assert require_finite(np.array([1e39]), "p").shape == (1,)  # float64 data may be large

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.math.vectors import require_finite
 from luciole.textures import COLORSPACES, FILTERS, _rgba8, effective_colorspace
 from luciole.validated import as_choice
 
@@ -389,8 +390,7 @@ def _rgba_float(array: np.ndarray, label: str) -> np.ndarray:
         raise ValidationError(
             f"{label}: expected an (H, W, 3) or (H, W, 4) float array, got shape {array.shape}"
         )
-    if not np.all(np.isfinite(array)) or np.any(array < 0):
-        raise ValidationError(f"{label}: expected finite radiance values >= 0")
+    require_finite(array, label, minimum=0, what="radiance values")
     rgba = np.ones(array.shape[:2] + (4,), np.float32)
     rgba[..., : array.shape[2]] = array
     return rgba

@@ -1,7 +1,7 @@
 """Stylized materials (pure data): the report's cartoon texture shader and toon shading.
 
 Both light every light of the scene, of every kind, with the attenuation and spot cones of
-:mod:`luciole.lights`. Every effect parameter is a plain number or vector with a validating
+:mod:`luciole.scene.lights`. Every effect parameter is a plain number or vector with a validating
 setter, so it can be keyframed (``material.animate("steps", [0, 2], [8, 2])``).
 """
 
@@ -11,6 +11,7 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.materials import Material, PhongMaterial
+from luciole.math.vectors import require_finite
 from luciole.textures import as_texture
 from luciole.validated import (
     colour_property,
@@ -298,6 +299,4 @@ def _numbers(value, name: str) -> np.ndarray:
         array = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError):
         raise ValidationError(f"{name}: expected a sequence of numbers, got {value!r}") from None
-    if not np.all(np.isfinite(array)):
-        raise ValidationError(f"{name}: expected finite numbers, got {value!r}")
-    return array
+    return require_finite(array, name)

@@ -12,7 +12,7 @@ import bisect
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import as_finite_scalar, as_finite_vector
+from luciole.math.vectors import as_finite_scalar, as_finite_vector, require_finite
 
 
 class Force:
@@ -107,9 +107,7 @@ def _per_spring(value, count: int, name: str) -> np.ndarray:
         array = np.full(count, float(array))
     if array.shape != (count,):
         raise ValidationError(f"{name}: expected one number or {count}, got shape {array.shape}")
-    if not np.all(np.isfinite(array)) or np.any(array < 0):
-        raise ValidationError(f"{name}: expected finite numbers >= 0")
-    return array
+    return require_finite(array, name, minimum=0)
 
 
 class SpringSet(Force):

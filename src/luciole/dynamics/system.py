@@ -14,7 +14,7 @@ from luciole.dynamics.solver import euler_step
 from luciole.dynamics.spheres import SystemSpheres
 from luciole.errors import ValidationError
 from luciole.materials import Material, PhongMaterial
-from luciole.math.vectors import as_finite_scalar
+from luciole.math.vectors import as_finite_scalar, require_finite
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import ObjectIdentified
@@ -346,9 +346,7 @@ def _rows(value, name: str, count: int | None = None) -> np.ndarray:
     if array.ndim != 2 or array.shape[1] != 3 or (count is not None and len(array) != count):
         expected = "(N, 3)" if count is None else f"({count}, 3)"
         raise ValidationError(f"{name}: expected {expected} numbers, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValidationError(f"{name}: expected finite numbers (NaN or infinity found)")
-    return array
+    return require_finite(array, name)
 
 
 def _per_particle(value, count: int, what: str, *, positive: bool) -> np.ndarray:
@@ -357,6 +355,4 @@ def _per_particle(value, count: int, what: str, *, positive: bool) -> np.ndarray
         array = np.broadcast_to(np.asarray(value, dtype=np.float64), (count,)).copy()
     except (TypeError, ValueError):
         raise ValidationError(f"{name}: expected one number or {count}, got {value!r}") from None
-    if not np.all(np.isfinite(array)) or (positive and np.any(array <= 0)):
-        raise ValidationError(f"{name}: expected finite numbers > 0, got {value!r}")
-    return array
+    return require_finite(array, name, above=0 if positive else None)

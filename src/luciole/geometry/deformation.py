@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.math.vectors import FLOAT32_MAX
+from luciole.math.vectors import require_finite
 
 #: joints a vertex can follow (glTF's JOINTS_0 / WEIGHTS_0)
 JOINTS_PER_VERTEX = 4
@@ -45,8 +45,7 @@ def weight_array(value, rows: int) -> np.ndarray:
             f"weights: expected shape ({rows}, {JOINTS_PER_VERTEX}), one row per vertex, "
             f"got {array.shape}"
         )
-    if not np.all(np.isfinite(array)) or (array.size and array.min() < 0):
-        raise ValidationError("weights: expected finite weights >= 0")
+    require_finite(array, "weights", minimum=0, what="weights")
     padded = np.zeros((rows, JOINTS_PER_VERTEX), np.float32)
     padded[:, : array.shape[1]] = array
     return padded
@@ -66,8 +65,7 @@ def morph_array(value, rows: int, name: str) -> np.ndarray:
         raise ValidationError(
             f"{name}: {len(array)} morph targets; luciole draws at most {MAX_MORPH_TARGETS}"
         )
-    if not np.all(np.isfinite(array)) or (array.size and np.abs(array).max() > FLOAT32_MAX):
-        raise ValidationError(f"{name}: expected finite float32 deltas")
+    require_finite(array, name, float32=True, what="deltas")
     return np.ascontiguousarray(array, np.float32)
 
 

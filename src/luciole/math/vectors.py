@@ -19,6 +19,34 @@ def _beyond_float32(name: str, value) -> ValidationError:
     )
 
 
+def require_finite(
+    array: np.ndarray,
+    name: str,
+    *,
+    minimum: float | None = None,
+    above: float | None = None,
+    float32: bool = False,
+    what: str = "numbers",
+) -> np.ndarray:
+    """Return ``array`` if every value is finite, else raise :class:`ValidationError`.
+
+    The one finite-number check of user arrays: ``minimum`` (values ``>=``) and ``above``
+    (values ``>``) bound them too, ``float32`` refuses magnitudes a float32 cannot hold, and
+    ``what`` names the values in the message (``"colours"``, ``"sizes"``).
+    """
+    bound = "" if minimum is None else f" >= {minimum:g}"
+    bound += "" if above is None else f" > {above:g}"
+    if not np.all(np.isfinite(array)):
+        raise ValidationError(f"{name}: expected finite {what}{bound} (NaN or infinity found)")
+    if array.size and minimum is not None and array.min() < minimum:
+        raise ValidationError(f"{name}: expected finite {what}{bound}, got {array.min():g}")
+    if array.size and above is not None and array.min() <= above:
+        raise ValidationError(f"{name}: expected finite {what}{bound}, got {array.min():g}")
+    if float32 and array.size and np.abs(array).max() > FLOAT32_MAX:
+        raise _beyond_float32(name, float(np.abs(array).max()))
+    return array
+
+
 def as_finite_vector(value, size: int, name: str) -> np.ndarray:
     """Return ``value`` as a float64 vector of ``size`` finite numbers.
 

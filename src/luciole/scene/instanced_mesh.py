@@ -8,7 +8,7 @@ from luciole.changes import CHANGES
 from luciole.errors import ValidationError
 from luciole.geometry.geometry import Geometry
 from luciole.materials import Material
-from luciole.math.vectors import FLOAT32_MAX
+from luciole.math.vectors import require_finite
 from luciole.scene.mesh import Mesh
 
 
@@ -398,8 +398,4 @@ def _array(value, row_shape: tuple, where: str, *, wrong_shape=None) -> np.ndarr
             f"{where}: expected shape (N, {', '.join(map(str, row_shape))}), "
             f"got {array.shape}{hint}"
         )
-    if not np.all(np.isfinite(array)):
-        raise ValidationError(f"{where}: expected finite numbers (found NaN or infinity)")
-    if np.any(np.abs(array) > FLOAT32_MAX):
-        raise ValidationError(f"{where}: holds values beyond float32's range")
-    return array
+    return require_finite(array, where, float32=True)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.math.vectors import require_finite
 from luciole.scene import live_drawables
 from luciole.scene.node import Node
 from luciole.scene.object_ids import ObjectIdentified
@@ -24,9 +25,7 @@ def as_positions(value, where: str) -> np.ndarray:
         array = array[None]
     if array.ndim != 2 or array.shape[1] != 3:
         raise ValidationError(f"{where}: expected (N, 3) numbers, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValidationError(f"{where}: expected finite numbers (NaN or infinity found)")
-    return array.astype(np.float32)
+    return require_finite(array, where, float32=True).astype(np.float32)
 
 
 def as_point_colours(value, count: int, where: str) -> np.ndarray:
@@ -47,8 +46,7 @@ def as_point_colours(value, count: int, where: str) -> np.ndarray:
         raise ValidationError(
             f"{where}: expected ({count}, 3) or ({count}, 4) colours, got shape {array.shape}"
         )
-    if not np.all(np.isfinite(array)) or np.any(array < 0):
-        raise ValidationError(f"{where}: expected finite colours >= 0")
+    require_finite(array, where, minimum=0, what="colours")
     if array.shape[1] == 3:
         array = np.concatenate([array, np.ones((count, 1))], axis=1)
     if np.any(array[:, 3] > 1):
@@ -66,9 +64,7 @@ def as_point_sizes(value, count: int, where: str) -> np.ndarray:
         array = np.full(count, float(array))
     if array.shape != (count,):
         raise ValidationError(f"{where}: expected one number or {count}, got shape {array.shape}")
-    if not np.all(np.isfinite(array)) or np.any(array <= 0):
-        raise ValidationError(f"{where}: expected sizes > 0")
-    return array.astype(np.float32)
+    return require_finite(array, where, above=0, float32=True, what="sizes").astype(np.float32)
 
 
 class Points(ObjectIdentified, Node, PointStyle):
