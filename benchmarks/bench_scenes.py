@@ -115,7 +115,7 @@ def ranged_lights(count: int, light_range: float | None = None, seed: int = 3):
         colour = rng.uniform(0.2, 0.6, 3)
         light = scene.add(lc.PointLight(position=(x, rng.uniform(0.3, 2.0), z), diffuse=colour,
                                         specular=colour, quadratic=4.0))  # fmt: skip
-        light.range = lc.lights.automatic_range(light) if light_range is None else light_range
+        light.range = lc.scene.lights.automatic_range(light) if light_range is None else light_range
     camera = lc.PerspectiveCamera(fov=60.0, position=(0, 18, 40), target=(0, 0, 0), far=400)
     return scene, camera
 

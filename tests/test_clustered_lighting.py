@@ -57,7 +57,7 @@ def _ranged_lights(count, seed=4, spots=True, spread=11.0):
         else:  # one light's automatic range (about 2.5 to 4.5 scene units), given explicitly:
             # among many automatic ranges each one grows (their cuts share half a step)
             light = lc.PointLight(position=position, diffuse=colour, specular=colour, quadratic=8.0)
-            light.range = lc.lights.automatic_range(light)
+            light.range = lc.scene.lights.automatic_range(light)
             lights.append(light)
     return lights
 

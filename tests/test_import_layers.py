@@ -37,7 +37,7 @@ def test_the_reference_imports_nothing_that_uses_it(path):
 @pytest.mark.parametrize("path", sorted((SRC / "animation").glob("*.py")), ids=lambda p: p.name)
 def test_the_animation_package_imports_no_scene_class(path):
     """Nodes, lights, cameras and the scene are Animatable: they import this package."""
-    animated = ("luciole.scene", "luciole.lights", "luciole.materials", "luciole.effects",
+    animated = ("luciole.scene", "luciole.materials", "luciole.effects",
                 "luciole.textures")  # fmt: skip
     assert offending(path, animated) == []
 
@@ -64,8 +64,8 @@ def test_the_page_executes_the_plan_without_gl(path):
     assert offending(path, ("moderngl", "luciole.gl")) == []
 
 
-_DATA_FILES = ("lights.py", "materials.py", "materials_stylized.py", "textures.py",
-               "cube_textures.py", "shadow.py")  # fmt: skip
+_DATA_FILES = ("materials.py", "materials_stylized.py", "materials_standard.py", "textures.py",
+               "cube_textures.py")  # fmt: skip
 SCENE_DATA = [*_package_modules("scene"), *_package_modules("effects"),
               *_package_modules("geometry"), *_package_modules("animation"),
               *(SRC / name for name in _DATA_FILES)]  # fmt: skip

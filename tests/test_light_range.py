@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, automatic_range, automatic_ranges
 from luciole.reference import range_factor, shade_point_light, shade_spot_light
 from luciole.render.light_packing import INFINITE_RANGE, field_slice, pack_lights
+from luciole.scene.lights import AUTOMATIC_RANGE_THRESHOLD, automatic_range, automatic_ranges
 
 MATERIAL = lc.PhongMaterial(ambient=1.0, diffuse=1.0, specular=1.0, shininess=8.0)
 

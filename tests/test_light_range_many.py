@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import luciole as lc
-from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, automatic_count, automatic_range
 from luciole.render.light_packing import field_slice, pack_lights
+from luciole.scene.lights import AUTOMATIC_RANGE_THRESHOLD, automatic_count, automatic_range
 
 COUNT = 5000
 SIZE = (48, 48)

@@ -40,7 +40,7 @@ TUTORIAL_TIMEOUT_S = 300  # per cell
 #: its module's own, titled by the module docstring's first line.
 REFERENCE_PAGES = [
     ("scene", "Scene graph and cameras", ("luciole.scene",), ("luciole.scene.framing",)),
-    ("lights", "Lights and shadows", ("luciole.lights", "luciole.shadow"), ()),
+    ("lights", "Lights and shadows", ("luciole.scene.lights", "luciole.scene.shadow"), ()),
     ("materials", "Materials and textures",
      ("luciole.materials", "luciole.textures", "luciole.cube_textures"),
      ("luciole.materials", "luciole.presets", "luciole.textures")),

@@ -27,7 +27,6 @@ from luciole.gl.renderer import Renderer  # importing creates no GL context
 from luciole.gl.shared_renderers import render
 from luciole.io.gltf import GltfScene, load_gltf
 from luciole.io.scene_file import LoadedScene, load_scene
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
 from luciole.materials import Material, PhongMaterial
 from luciole.materials_standard import StandardMaterial
 from luciole.materials_stylized import CartoonTextureMaterial, ToonMaterial
@@ -49,7 +48,8 @@ from luciole.scene import (
     Sprite,
     Transform,
 )
-from luciole.shadow import Shadow
+from luciole.scene.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.scene.shadow import Shadow
 from luciole.textures import Texture
 from luciole.viewer import view  # the window itself is imported on the first call
 from luciole.web import export_html

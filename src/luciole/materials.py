@@ -1,7 +1,7 @@
 """Surface materials (pure data) and the classic OpenGL material table.
 
 A :class:`PhongMaterial` gives the ``Ka``, ``Kd``, ``Ks`` colours and the shininess ``s`` of
-the Phong model described in :mod:`luciole.lights`.
+the Phong model described in :mod:`luciole.scene.lights`.
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ class PhongMaterial(Material):
 
             colour = sum over lights of  Ia*(Ka*T) + Id*(Kd*T)*max(N.L, 0) + Is*Ks*spec
 
-        with each light's attenuation and spot factor as in :mod:`luciole.lights`.
+        with each light's attenuation and spot factor as in :mod:`luciole.scene.lights`.
     alpha_cutoff : float in [0, 1], optional
         With a texture: fragments whose texture alpha is below it are discarded (cut-outs:
         leaves, lettering); ``None`` (default) keeps every fragment. Ignored without a texture.

@@ -33,7 +33,7 @@ class StandardMaterial(Material):
     Per light, with unit vectors ``N`` (normal), ``L`` (to the light), ``V`` (to the
     camera), ``H = normalize(L + V)``, the light's diffuse colour ``Ld`` and its attenuation
     and cone factor exactly as for :class:`~luciole.PhongMaterial` (see
-    :mod:`luciole.lights`)::
+    :mod:`luciole.scene.lights`)::
 
         alpha      = roughness^2
         D          = alpha^2 / (pi ((N.H)^2 (alpha^2 - 1) + 1)^2)

@@ -75,8 +75,8 @@ from luciole.io.scene_values import (
     suggest,
     toml_repr,
 )
-from luciole.lights import Light
 from luciole.scene import Mesh, Node
+from luciole.scene.lights import Light
 
 #: ``target`` values of a table without ``node`` or ``material``: scene-level objects
 SCENE_TARGETS = ("scene", "camera", "fog", "effects")

@@ -27,9 +27,9 @@ from luciole import materials
 from luciole.errors import LucioleWarning, ResourceError, SceneFileError, ValidationError
 from luciole.io import scene_schema as schema
 from luciole.io.scene_values import suggest
-from luciole.lights import DirectionalLight, PointLight, SpotLight
 from luciole.scene import Camera, Mesh, Node, OrthographicCamera, PerspectiveCamera, Scene
-from luciole.shadow import Shadow
+from luciole.scene.lights import DirectionalLight, PointLight, SpotLight
+from luciole.scene.shadow import Shadow
 
 _MAX_LISTED_ERRORS = 20
 

@@ -1,7 +1,7 @@
 """NumPy implementations of every shading equation, named like their GLSL counterparts.
 
 These are the oracle the tests compare GPU images with; they are written from the equations
-(see :mod:`luciole.lights`), independently of the GPU data layout. The ray caster
+(see :mod:`luciole.scene.lights`), independently of the GPU data layout. The ray caster
 (:mod:`~luciole.reference.raycast`, :mod:`~luciole.reference.raycast_shading`) renders exact
 spheres, planes and boxes with those equations and hard shadows, for what a rasterizer only
 approximates (depth, silhouettes, shadow maps).

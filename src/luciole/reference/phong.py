@@ -1,4 +1,4 @@
-"""The Phong model of :mod:`luciole.lights`, vectorized over surface points (float64).
+"""The Phong model of :mod:`luciole.scene.lights`, vectorized over surface points (float64).
 
 Arrays of points are (..., 3); every function broadcasts. Names match the GLSL chunks.
 """
@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight, automatic_count
+from luciole.scene.lights import DirectionalLight, Light, PointLight, SpotLight, automatic_count
 
 
 def _dot(a, b):

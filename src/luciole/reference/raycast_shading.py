@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, PointLight
 from luciole.reference.color import linear_to_srgb
 from luciole.reference.phong import to_unorm8
 from luciole.reference.raycast import Hits, occluded, pixel_hits
 from luciole.reference.stylized import shade_material_surface
+from luciole.scene.lights import DirectionalLight, PointLight
 
 #: Shadow rays start this far (relative to the scene's scale at the point) off the surface,
 #: along its normal, so that the surface does not block its own light by rounding.

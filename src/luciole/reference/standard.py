@@ -12,8 +12,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, PointLight, SpotLight
 from luciole.reference.phong import point_falloff, spot_factor
+from luciole.scene.lights import DirectionalLight, PointLight, SpotLight
 
 #: The smallest roughness the shaders use (``alpha = 0.03^2``): a mirror's D is a Dirac.
 MIN_ROUGHNESS = 0.03

@@ -11,7 +11,6 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, PointLight, SpotLight
 from luciole.reference.color import srgb_to_linear
 from luciole.reference.phong import (
     _dot,
@@ -22,6 +21,7 @@ from luciole.reference.phong import (
     specular_factor,
     spot_factor,
 )
+from luciole.scene.lights import DirectionalLight, PointLight, SpotLight
 
 
 # -- colour ---------------------------------------------------------------------------------

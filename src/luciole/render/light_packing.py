@@ -6,7 +6,7 @@ directional or point light needs only the first four (the spot axis and cone com
 * records are sorted by kind (directional, point, spot) and the shader runs one loop per kind
   with run-time counts, each doing only that kind's work;
 * a directional light's ``position`` is the unit vector *to* the light (``-direction``);
-* ``range`` is the effective range (:attr:`~luciole.lights.PointLight.effective_range`),
+* ``range`` is the effective range (:attr:`~luciole.scene.lights.PointLight.effective_range`),
   :data:`INFINITE_RANGE` when the light is never cut (and for directional lights), read with
   the position because the range test comes first;
 * the cone is ``clamp(dot(L, spot_axis) * cone_scale + cone_bias, 0, 1)``: the CPU turns the
@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from luciole.lights import (
+from luciole.scene.lights import (
     DirectionalLight,
     Light,
     PointLight,

@@ -20,13 +20,13 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.changes import CHANGES
-from luciole.lights import Light
 from luciole.render import visibility
 from luciole.render.batching import MaterialCodes, material_row
 from luciole.render.programs import material_program
 from luciole.render.surface_variants import is_deformed
 from luciole.scene.camera import Camera
 from luciole.scene.instanced_mesh import InstancedMesh, compose_trs_arrays
+from luciole.scene.lights import Light
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
 from luciole.scene.scene import Scene

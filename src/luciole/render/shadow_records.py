@@ -7,7 +7,7 @@ A light's record (:mod:`~luciole.render.light_packing`) holds ``shadow_first`` a
 * ``rect``: where the map lies in the atlas, ``uv = rect.xy + local_uv * rect.zw``;
 * ``depth_scale``: the world distance of a stored depth of 1;
 * ``texel_scale``: world width of one texel (per unit distance for spot and point maps);
-* ``bias``, ``normal_bias``: :class:`~luciole.shadow.Shadow`'s, in texels;
+* ``bias``, ``normal_bias``: :class:`~luciole.scene.shadow.Shadow`'s, in texels;
 * ``radius``: the filter radius in texels (0: bilinear only);
 * ``texel_uv``: one texel of this map in atlas uv;
 * ``light_size``: PCSS emitter diameter in world units (spot, point) or the tangent of its

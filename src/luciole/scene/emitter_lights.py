@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.lights import PointLight
 from luciole.scene.emitter import ParticleEmitter
+from luciole.scene.lights import PointLight
 from luciole.scene.node import Node
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from luciole.cube_textures import CubeTexture, as_cube_texture
 from luciole.math.vectors import as_colour
 from luciole.scene.camera import Camera
+from luciole.scene.lights import Light
 from luciole.scene.mesh import Mesh
 from luciole.scene.node import Node
 from luciole.validated import scalar_property, validated_property
@@ -87,8 +88,6 @@ class Scene(Node):
 
     def lights(self) -> list:
         """Enabled lights in visible subtrees."""
-        from luciole.lights import Light  # lights.py imports the scene package
-
         return [n for n in self._visible_nodes() if isinstance(n, Light) and n.enabled]
 
     def cameras(self) -> list[Camera]:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from luciole.lights import DirectionalLight, PointLight, SpotLight
+from luciole.scene.lights import DirectionalLight, PointLight, SpotLight
 
 
 @dataclass(frozen=True)

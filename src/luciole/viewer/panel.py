@@ -12,7 +12,7 @@ from dataclasses import replace
 from imgui_bundle import imgui
 
 from luciole.errors import LucioleError
-from luciole.lights import DirectionalLight, PointLight, SpotLight
+from luciole.scene.lights import DirectionalLight, PointLight, SpotLight
 from luciole.viewer.controllers import CONTROLLER_NAMES
 from luciole.viewer.state import SPEED_LIMITS, ViewerState
 
@@ -136,7 +136,7 @@ def _colour(obj, name: str, label: str) -> None:
 
 
 def _lights(scene) -> None:
-    from luciole.lights import Light
+    from luciole.scene.lights import Light
 
     lights = [n for n in scene.traverse() if isinstance(n, Light)]
     if not imgui.collapsing_header(f"Lights ({len(lights)})", imgui.TreeNodeFlags_.default_open):

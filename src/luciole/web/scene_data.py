@@ -21,7 +21,6 @@ from luciole.animation.evaluate import animatables
 from luciole.dynamics import DynamicSystem
 from luciole.effects import Fog, Outline, PostChain, UnderwaterFog
 from luciole.errors import ValidationError
-from luciole.lights import AUTOMATIC_RANGE_THRESHOLD, DirectionalLight, Light, PointLight, SpotLight
 from luciole.math.transforms import decompose_trs
 from luciole.reference.fog import FOG_MODE_CODES
 from luciole.render.batching import is_transparent
@@ -33,6 +32,13 @@ from luciole.render.surface_variants import is_deformed, surface_defines, with_d
 from luciole.scene.camera import Camera, OrthographicCamera, PerspectiveCamera
 from luciole.scene.emitter_lights import EmitterLights
 from luciole.scene.instanced_mesh import InstancedMesh
+from luciole.scene.lights import (
+    AUTOMATIC_RANGE_THRESHOLD,
+    DirectionalLight,
+    Light,
+    PointLight,
+    SpotLight,
+)
 from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture

@@ -14,8 +14,8 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.io.gltf.document import Document
-from luciole.lights import DirectionalLight
 from luciole.scene import Camera, OrthographicCamera, PerspectiveCamera
+from luciole.scene.lights import DirectionalLight
 
 #: A perspective camera without ``zfar`` (an infinite projection in glTF) gets this
 #: multiple of its ``znear``: within the depth buffer's precision.

@@ -25,7 +25,7 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.io.gltf.document import Document
-from luciole.lights import DirectionalLight, Light, PointLight, SpotLight
+from luciole.scene.lights import DirectionalLight, Light, PointLight, SpotLight
 
 EXTENSION = "KHR_lights_punctual"
 #: Attenuation (constant, linear, quadratic) of glTF's inverse-square law; the tiny constant

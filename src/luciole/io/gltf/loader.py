@@ -19,10 +19,10 @@ from luciole.io.gltf.lights import build_light, node_light
 from luciole.io.gltf.materials import MaterialReader
 from luciole.io.gltf.meshes import read_mesh
 from luciole.io.gltf.skins import attach_skin, build_skin, default_morph_weights
-from luciole.lights import Light
 from luciole.materials import PhongMaterial
 from luciole.scene import Camera, Mesh, Node, Scene
 from luciole.scene.framing import animation_samples, fit_camera, scene_corners
+from luciole.scene.lights import Light
 
 #: the tone mapping of the viewer set-up (files without lights)
 VIEWER_TONE_MAPPING = "neutral"

@@ -41,7 +41,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.math.vectors import as_finite_scalar, as_finite_vector, normalize
 from luciole.scene.node import Node
-from luciole.shadow import Shadow
+from luciole.scene.shadow import Shadow
 from luciole.validated import (
     colour_property,
     flag_property,
@@ -159,7 +159,7 @@ class Light(Node):
 
     ``cast_shadow`` (default False) makes the light cast shadows of meshes whose
     ``cast_shadow`` is True onto meshes whose ``receive_shadow`` is True; ``shadow`` holds the
-    map's settings (:class:`~luciole.shadow.Shadow`). A shadow scales the light's diffuse and
+    map's settings (:class:`~luciole.scene.shadow.Shadow`). A shadow scales the light's diffuse and
     specular terms, never its ambient term.
     """
 
@@ -191,7 +191,7 @@ class Light(Node):
         "cast_shadow", "Whether the light casts shadows (default False; see ``shadow``)."
     )
     shadow = validated_property(
-        "shadow", _shadow, "The shadow-map settings (:class:`~luciole.shadow.Shadow`)."
+        "shadow", _shadow, "The shadow-map settings (:class:`~luciole.scene.shadow.Shadow`)."
     )
 
 
