@@ -33,8 +33,10 @@ FACE_MARGIN_TEXELS = 4.0
 CASCADE_LAMBDA = 0.75
 #: The last fraction of each cascade is blended with the next one.
 CASCADE_BLEND = 0.1
-_SIZE_STEPS = 8  # quantization of a cascade's side: 8 steps per factor of two
-_CENTRE_GRID = 8  # a cascade's centre snaps to side / 8
+#: Quantization of a cascade's side: this many steps per factor of two.
+SIZE_STEPS = 8
+#: A cascade's centre snaps to side / CENTRE_GRID.
+CENTRE_GRID = 8
 
 #: The six cube faces: (direction of the face's axis, up) in the order +X -X +Y -Y +Z -Z
 #: (the shader picks a face by the major axis of surfel - light in this order).
@@ -230,9 +232,9 @@ def directional_views(
 def _quantized_square(low, high, size: int):
     """A square holding the rectangle ``low``-``high`` whose side is a step of a geometric
     series and whose centre lies on a grid of side / 8 (a whole number of texels)."""
-    extent = float(max(high - low)) * (1.0 + 2.0 / _CENTRE_GRID) + 1e-9
-    side = 2.0 ** (math.ceil(math.log2(extent) * _SIZE_STEPS) / _SIZE_STEPS)
-    grid = side / _CENTRE_GRID
+    extent = float(max(high - low)) * (1.0 + 2.0 / CENTRE_GRID) + 1e-9
+    side = 2.0 ** (math.ceil(math.log2(extent) * SIZE_STEPS) / SIZE_STEPS)
+    grid = side / CENTRE_GRID
     centre = np.round((low + high) / 2.0 / grid) * grid
     return side, centre
 
