@@ -13,6 +13,8 @@ from typer.testing import CliRunner
 
 import luciole as lc
 from cli_helpers import run_cli
+from luciole.gl.passes import shadow_maps
+from luciole.web import shadow_data
 from luciole.web.export import WebExportWarning
 from luciole.web.scene_data import export_scene
 
@@ -69,11 +71,44 @@ def test_tracks_carry_what_the_interpolation_derives():
 
 def test_what_the_page_cannot_draw_is_listed_never_dropped(tmp_path):
     scene, camera = _scene()
-    scene.add(lc.DirectionalLight(cast_shadow=True, name="sun"))
-    with pytest.warns(WebExportWarning, match="shadows"):
+    sun = lc.DirectionalLight(cast_shadow=True, name="sun")
+    sun.shadow.animate("map_size", [0.0, 1.0], [512, 1024], interpolation="step")
+    scene.add(sun)
+    with pytest.warns(WebExportWarning, match="map_size"):
         listed = lc.export_html(scene, camera, tmp_path / "w.html")
-    assert any("sun" in message for message in listed)
-    assert "cast_shadow=True" in (tmp_path / "w.html").read_text()
+    assert any("map_size" in message for message in listed)
+    assert "map_size" in (tmp_path / "w.html").read_text()
+
+
+def test_shadows_reach_the_page_with_no_warning():
+    """Every kind of shadowed light: its settings, the shadowed programs, the depth programs
+    and the fit's constants, and nothing about shadows among the warnings."""
+    scene, camera = _scene()
+    scene.add(lc.DirectionalLight(cast_shadow=True, name="sun",
+                                  shadow=lc.Shadow(filter="pcss", light_size=2.0)))  # fmt: skip
+    scene.add(lc.PointLight(position=(0, 3, 0), cast_shadow=True, name="bulb"))
+    scene.add(lc.SpotLight(position=(0, 4, 0), cast_shadow=True, name="key"))
+    hidden = lc.Mesh(lc.geometry.box(), lc.PhongMaterial())
+    hidden.cast_shadow = False
+    scene.add(hidden)
+    data = export_scene(scene, camera, (64, 36))
+    assert not any("shadow" in message for message in data["warnings"]), data["warnings"]
+    lights = {n["name"]: n["light"] for n in data["nodes"] if "light" in n}
+    assert lights["sun"]["shadow"]["light_size"] == pytest.approx(np.tan(np.radians(2.0)))
+    assert lights["bulb"]["shadow"]["light_size"] == 0.0  # PCF
+    materials = {m["program"] for m in data["materials"]}
+    for name in materials:
+        shadowed = data["programs"][data["programs"][name]["shadowed"]]["fragment"]
+        for define in ("SHADOWS", "SHADOW_PCSS", "SHADOWED_DIRECTIONAL_LIGHTS",
+                       "SHADOWED_POINT_LIGHTS", "SHADOWED_SPOT_LIGHTS"):  # fmt: skip
+            assert f"#define {define}" in shadowed
+        assert "sampler2DShadow" in shadowed
+    assert {"shadow_depth", "shadow_depth_distance"} <= set(data["programs"])
+    assert data["shadows"]["record_texels"] == 8 and data["shadows"]["cube_faces"]
+    assert any(n.get("mesh", {}).get("cast_shadow") is False for n in data["nodes"])
+    assert shadow_data.MAX_ATLAS_SIDE == shadow_maps.MAX_ATLAS_SIDE  # the desktop's atlas limit
+    scene_without = _scene()[0]
+    assert export_scene(scene_without, camera, (64, 36))["shadows"] is None
 
 
 def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():
@@ -83,7 +118,6 @@ def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():
     sky = lc.CubeTexture([np.full((4, 4, 3), 200, np.uint8)] * 6)
     mirror = lc.PhongMaterial(diffuse=(1, 0, 0), environment=sky, reflectivity=0.5, name="mirror")
     scene.add(lc.Mesh(lc.geometry.sphere(1.0), mirror))
-    scene.add(lc.SpotLight(position=(0, 4, 0), cast_shadow=True, name="key"))
     data = export_scene(scene, camera, (64, 36))
     floor = next(m for m in data["materials"] if m["name"] == "floor")
     assert floor["samplers"] == ["u_normal_map"]  # bound by the desktop's own binder
@@ -93,7 +127,6 @@ def test_maps_reach_the_page_and_what_it_cannot_draw_is_listed():
     assert "u_environment" not in reflecting["uniforms"]  # a unit, not a value to set
     listed = data["warnings"]
     assert not any("mirror" in message for message in listed), listed
-    assert any("key" in message and "shadows" in message for message in listed), listed
 
 
 def test_bad_arguments_name_the_value(tmp_path):

@@ -12,8 +12,8 @@ import json
 from importlib import resources
 
 #: Runtime scripts, in the order they are concatenated (each uses the ones before).
-RUNTIME_FILES = ("math.js", "animation.js", "scene.js", "gl.js", "screen_outlines.js", "points.js",
-                 "page.js")  # fmt: skip
+RUNTIME_FILES = ("math.js", "animation.js", "scene.js", "shadow_fitting.js", "shadows.js", "gl.js",
+                 "screen_outlines.js", "points.js", "page.js")  # fmt: skip
 
 _STYLE = """
 body { margin: 0; padding: 12px; font: 14px system-ui, sans-serif; background: #f4f4f4;

@@ -52,6 +52,7 @@ from luciole.web.programs import (
     unrolled_fragment,
     web_program,
 )
+from luciole.web.shadow_data import SHADOW_PROPERTIES, add_shadows, light_shadow
 from luciole.web.textures import texture_record
 from luciole.web.uniforms import ANIMATED_UNIFORMS, page_material_uniforms
 
@@ -139,6 +140,7 @@ class SceneExporter:
         self.outline_index: dict[int, int] = {}
         self.fogs: list[dict] = []
         self.fog_index: dict[int, int] = {}
+        self.shadow_index: dict[int, int] = {}  # id(light.shadow) -> the light's node
         self.warnings: list[str] = []
         self.skybox: int | None = None
         self.emitter_lights: list[tuple[dict, object]] = []  # resolved by finish_points
@@ -182,6 +184,7 @@ class SceneExporter:
                 record["morph_weights"] = _floats(node.morph_weights)
         elif isinstance(node, Light):
             record["light"] = self.light_record(node)
+            self.shadow_index[id(node.shadow)] = index  # its shadow's tracks target the light
         elif isinstance(node, Camera):
             record["camera"] = camera_record(node)
         elif isinstance(node, POINT_KINDS):
@@ -195,7 +198,6 @@ class SceneExporter:
             self.emitter_lights.append((record, node))
         elif isinstance(node, DynamicSystem):
             self.dynamics.append((record, node))  # baked by finish_dynamics
-        self.check_unsupported(node, record["name"])
         for child in node.children:
             self.add_node(child, index)
 
@@ -209,6 +211,9 @@ class SceneExporter:
                       f"({PAGE_INSTANCE_LIMIT}); not drawn in the page")  # fmt: skip
             return
         shape = mesh.geometry_transform
+        # the desktop plans shadows with one sphere holding every instance (its table's row)
+        centre, radius = mesh.bounding_sphere()
+        self.nodes[parent]["instanced_sphere"] = [*_floats(centre), float(radius)]
         materials: dict[bytes, dict] = {}
         for i in range(mesh.count):
             try:
@@ -264,6 +269,9 @@ class SceneExporter:
         material = self.material(mesh.material)
         program = self.programs[self.materials[material]["program"]]
         record = {"material": material}
+        for flag in ("cast_shadow", "receive_shadow"):  # both True by default
+            if getattr(mesh, flag, True) is False:
+                record[flag] = False
         extra = surface_defines(geometry, mesh if is_deformed(mesh) else None)
         if extra:
             # the material's program compiled to read the vertex colours, the second uv set,
@@ -314,12 +322,10 @@ class SceneExporter:
             record.update(
                 inner_angle=float(light.inner_angle), outer_angle=float(light.outer_angle)
             )
+        shadow = light_shadow(light)
+        if shadow is not None:
+            record["shadow"] = shadow
         return record
-
-    def check_unsupported(self, obj, label: str) -> None:
-        """Report what of ``obj`` the page does not draw: shadows cast by a light."""
-        if isinstance(obj, Light) and getattr(obj, "cast_shadow", False) is True:
-            self.warn(f"{label}: its shadows (cast_shadow=True) are not drawn in the page yet")
 
     # -- resources ---------------------------------------------------------------------------
     def geometry(self, geometry, attributes=("a_position", "a_normal", "a_uv")) -> int:
@@ -608,6 +614,8 @@ class SceneExporter:
             return "material", index, set(self.materials[index]["animated"])
         if key in self.fog_index:
             return "fog", self.fog_index[key], FOG_PROPERTIES
+        if key in self.shadow_index:
+            return "shadow", self.shadow_index[key], SHADOW_PROPERTIES
         if key in self.outline_index:
             return "outline", self.outline_index[key], OUTLINE_PROPERTIES
         if isinstance(obj, PostChain):
@@ -643,6 +651,7 @@ class _Placed:
     def __init__(self, mesh, material):
         self.geometry, self.material = mesh.geometry, material
         self.outline = getattr(mesh, "outline", None)
+        self.cast_shadow, self.receive_shadow = mesh.cast_shadow, mesh.receive_shadow
 
 
 def _animates(obj, property_name: str) -> bool:
@@ -754,6 +763,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
     exporter.finish_skins()
     exporter.finish_points()
     unrolled_counts = exporter.unroll_light_loops()
+    shadows = add_shadows(exporter, unrolled_counts)  # after the programs and their loops
     return {
         "size": [int(size[0]), int(size[1])],
         "samples": int(samples),
@@ -782,6 +792,7 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "lights_in_texture": exporter.lights_in_texture,
         "light_block_capacity": LIGHT_BLOCK_CAPACITY,
         "unrolled_light_counts": unrolled_counts,
+        "shadows": shadows,
         "infinite_range": INFINITE_RANGE,
         "range_threshold": AUTOMATIC_RANGE_THRESHOLD,
         "warnings": exporter.warnings,

@@ -43,6 +43,7 @@ class LRenderer {
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32UI, 1, 1, 0, gl.RGBA_INTEGER, gl.UNSIGNED_INT,
       new Uint32Array(4));
     this.emptyVao = gl.createVertexArray();
+    this.shadowPass = data.shadows ? new LShadowPass(this) : null; // shadows.js
     this.makeTargets();
   }
 
@@ -108,6 +109,10 @@ class LRenderer {
     }
     const block = gl.getUniformBlockIndex(program, "LightBlock");
     if (block !== gl.INVALID_INDEX) gl.uniformBlockBinding(program, block, LIGHT_BLOCK_BINDING);
+    const shadowBlock = gl.getUniformBlockIndex(program, "ShadowBlock");
+    if (shadowBlock !== gl.INVALID_INDEX) {
+      gl.uniformBlockBinding(program, shadowBlock, SHADOW_BLOCK_BINDING);
+    }
     const uniforms = {};
     const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
     for (let i = 0; i < count; i++) {
@@ -384,6 +389,8 @@ class LRenderer {
     const gl = this.gl;
     const camera = frame.camera;
     const viewProjection = LMath.multiply(camera.projection, camera.view);
+    // the shadow maps first: they fill the lights' shadow fields (shadows.js)
+    const shadowed = this.shadowPass !== null && this.shadowPass.update(scene, frame, camera);
     this.uploadLights(frame.lights);
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
     gl.viewport(0, 0, this.width, this.height);
@@ -398,16 +405,28 @@ class LRenderer {
     const exported = this.data.unrolled_light_counts;
     const unrolled = exported !== null
       && frame.lights.counts.every((count, kind) => count === exported[kind]);
+    const receiving = new Map(); // shadowed program -> the u_receive_shadow it holds
     const draw = (item, cull) => {
       const material = scene.materials[item.mesh.material];
       // a mesh whose geometry has vertex colours names its own variant of the program
-      const program = this.program(item.mesh.program ?? material.program, unrolled);
+      let name = item.mesh.program ?? material.program;
+      // a frame with shadow maps: the variant sampling them (as the desktop's lit_program)
+      if (shadowed) name = this.data.programs[name].shadowed ?? name;
+      const program = this.program(name, unrolled);
       gl.useProgram(program.program);
       if (!prepared.has(program)) {
         prepared.add(program);
         this.bindLights(program, frame.lights);
         this.set(program, "u_view_projection", LMath.glMat4(viewProjection));
         this.set(program, "u_camera_position", camera.eye);
+        if (shadowed) this.shadowPass.bind(program, camera);
+      }
+      if (shadowed) {
+        const receive = item.mesh.receive_shadow !== false;
+        if (receiving.get(program) !== receive) {
+          receiving.set(program, receive);
+          this.set(program, "u_receive_shadow", receive);
+        }
       }
       this.bindMaterial(program, material);
       if (item.joints || item.mesh.morph !== undefined) this.bindDeformation(program, item);

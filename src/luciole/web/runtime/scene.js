@@ -9,7 +9,8 @@ const HARD_EDGE = 1e-6;
 class LScene {
   constructor(data) {
     this.data = data;
-    this.nodes = data.nodes.map((n) => ({ ...n, light: n.light && { ...n.light } }));
+    this.nodes = data.nodes.map((n) => ({ ...n, light: n.light && { ...n.light,
+      shadow: n.light.shadow && { ...n.light.shadow } } }));
     this.materials = data.materials.map((m) => ({ ...m, uniforms: { ...m.uniforms } }));
     this.fogs = data.fogs.map((f) => f && { ...f });
     this.outlines = data.outlines.map((o) => ({ ...o }));
@@ -74,6 +75,13 @@ class LScene {
         material.program = material.transparent ? material.variants.blended
           : material.variants.opaque;
       }
+    } else if (track.target === "shadow") { // the record's light_size (web/shadow_data.py)
+      const shadow = this.nodes[track.index].light.shadow;
+      if (name === "light_size") {
+        value = shadow.filter !== "pcss" ? 0.0
+          : shadow.directional ? Math.tan(value * (Math.PI / 180)) : value;
+      }
+      shadow[name] = value;
     } else if (track.target === "fog") {
       this.fogs[track.index][name] = value;
     } else if (track.target === "outline") {
@@ -151,13 +159,14 @@ class LScene {
       const model = LMath.multiply(world, local);
       const centre = [model[3], model[7], model[11]];
       meshes.push({ node: index, mesh: { geometry: d.geometry, material: d.material }, model,
-        centre, radius: r * stretch, closed: true });
+        centre, radius: r * stretch, closed: true, dynamic: true });
     }
   }
 
   // World matrices (parents come before children in the node list) and what is visible.
   frame(aspect) {
     const worlds = [], shown = [], meshes = [], lights = [], points = [], lines = [];
+    const bounds = [], instanced = new Set(); // InstancedMeshes' spheres (shadows.js)
     this.nodes.forEach((node, i) => {
       const local = LMath.composeTRS(node.translation, node.rotation, node.scale);
       const parent = node.parent;
@@ -168,6 +177,12 @@ class LScene {
       if (node.emitter_lights) this.placeEmitterLights(i, world); // before its lights
       shown.push(node.visible && (parent < 0 || shown[parent]));
       if (!shown[i]) return;
+      if (node.instanced_sphere) { // an InstancedMesh: its instances are the nodes below
+        const c = node.instanced_sphere;
+        instanced.add(i);
+        bounds.push({ centre: [0, 1, 2].map((k) => world[k * 4] * c[0] + world[k * 4 + 1] * c[1]
+          + world[k * 4 + 2] * c[2] + world[k * 4 + 3]), radius: c[3] * LMath.largestStretch(world) });
+      }
       if (node.mesh && this.data.geometries[node.mesh.geometry].count > 0) {
         let model = world;
         if (node.geometry_translation) {
@@ -185,7 +200,7 @@ class LScene {
         const deformed = node.mesh.skin || node.mesh.morph !== undefined;
         meshes.push({ node: i, mesh: node.mesh, model, centre, closed: g.closed,
                       radius: deformed ? Infinity : radius,
-                      morphWeights: node.morph_weights });
+                      morphWeights: node.morph_weights, instance: instanced.has(parent) });
       } else if (node.light && node.light.enabled) {
         lights.push({ light: node.light, world });
       } else if (node.points) {
@@ -209,6 +224,7 @@ class LScene {
     const cameraWorld = worlds[this.data.camera];
     return {
       meshes,
+      bounds,
       points,
       lines,
       lights: this.packLights(lights),
@@ -252,7 +268,7 @@ class LScene {
       put("ambient", light.ambient);
       put("diffuse", light.diffuse);
       put("specular", light.specular);
-      if ("shadow_first" in at) r[at.shadow_first] = -1.0; // no shadow views in the page
+      r[at.shadow_first] = -1.0; // until the shadow pass gives the light its views
       let towards = null;
       if (light.kind !== 1) {
         const d = light.direction;
@@ -280,7 +296,7 @@ class LScene {
       }
       records.set(r, row * size);
     });
-    return { records, count: sorted.length, counts, texels };
+    return { records, count: sorted.length, counts, texels, lights: sorted };
   }
 
   automaticRange(light, count) {
