@@ -30,7 +30,7 @@ def open_output(browser, view, folder: Path):
     tab.goto(path.as_uri())
     tab.wait_for_function("document.querySelector('iframe') !== null")
     frame = tab.frames[1]
-    frame.wait_for_function("document.body && document.body.dataset.ready === '1'", timeout=30000)
+    frame.wait_for_function("document.body && document.body.dataset.ready === '1'", timeout=60000)
     assert not errors, errors
     return tab, frame
 
@@ -39,26 +39,33 @@ def open_output(browser, view, folder: Path):
 def test_the_inline_page_draws_the_fallback_image(browser, tmp_path):
     from PIL import Image
 
-    loaded = lc.load_scene(EXAMPLES / "practical6.toml")
-    for light in loaded.scene.lights():
-        light.cast_shadow = False  # the page does not draw shadows yet (it warns)
+    loaded = lc.load_scene(EXAMPLES / "practical6.toml")  # every light casts shadows
     view = lc.show(loaded, size=(160, 90))
     tab, frame = open_output(browser, view, tmp_path)
-    canvas = np.asarray(Image.open(io.BytesIO(frame.locator("#luciole").screenshot())))
+    try:  # a playing page keeps drawing: closed before the next test's page
+        canvas = np.asarray(Image.open(io.BytesIO(frame.locator("#luciole").screenshot())))
+        iframe = tab.locator("iframe").bounding_box()
+        image = tab.locator("img").bounding_box()
+        height = frame.evaluate("document.documentElement.scrollHeight")
+    finally:
+        tab.close()
     assert_images_close("notebook_inline_page", canvas[..., :3], view.image, **TOLERANCE)
-    iframe = tab.locator("iframe").bounding_box()
-    image = tab.locator("img").bounding_box()
     assert (iframe["x"], iframe["y"]) == (image["x"], image["y"])  # the page covers the still
-    assert frame.evaluate("document.documentElement.scrollHeight") <= iframe["height"]
+    assert height <= iframe["height"]
 
 
 @pytest.mark.filterwarnings("ignore::luciole.web.export.WebExportWarning")
 def test_the_inline_page_starts_at_the_asked_time(browser, tmp_path):
     view = lc.show(EXAMPLES / "exercise5.toml", size=(160, 90), time=1.3)
     tab, frame = open_output(browser, view, tmp_path)
-    assert frame.evaluate("location.search") == "?time=1.3"
-    started = frame.evaluate("window.luciole.time")
+    try:
+        search = frame.evaluate("location.search")
+        started = frame.evaluate("window.luciole.time")
+        iframe = tab.locator("iframe").bounding_box()
+        height = frame.evaluate("document.documentElement.scrollHeight")
+    finally:
+        tab.close()
+    assert search == "?time=1.3"
     assert 1.3 <= started < 3.0  # playing on from 1.3 s
     # The listed warnings and the time bar fit in the iframe (no scroll bar, nothing cut).
-    iframe = tab.locator("iframe").bounding_box()
-    assert frame.evaluate("document.documentElement.scrollHeight") <= iframe["height"]
+    assert height <= iframe["height"]

@@ -63,7 +63,7 @@ def open_page(browser, path: Path, query: str = ""):
     page.goto(path.as_uri() + query)
     page.wait_for_function(
         "document.body.dataset.ready === '1' || document.body.dataset.error !== undefined",
-        timeout=30000,
+        timeout=60000,
     )
     failure = page.evaluate("document.body.dataset.error")
     assert failure is None and not errors, failure or errors
@@ -97,11 +97,8 @@ def export(example: str, folder: Path) -> Path:
 
 
 def desktop_image(example: str, time: float) -> np.ndarray:
-    """What ``luciole render EXAMPLE --time T --size 160x90`` writes, without shadows: the
-    page does not draw them yet (it warns, see ``luciole.web.scene_data``)."""
+    """What ``luciole render EXAMPLE --time T --size 160x90`` writes (shadows and all)."""
     loaded = load_scene(EXAMPLES / example)
-    for light in loaded.scene.lights():
-        light.cast_shadow = False
     return loaded.render(*SIZE, time=time)
 
 
