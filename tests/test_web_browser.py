@@ -354,6 +354,8 @@ def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
         mesh = scene.add(lc.Mesh(lc.geometry.box(0.5, 0.5, 0.5), material, translation=(k, 0, 1)))
         mesh.outline = lc.Outline(width=2, method="hull" if k % 2 else "screen")
     scene.fog = lc.Fog("linear", near=1.0, far=20.0)
+    scene.add(lc.SpotLight(position=(0, 4, 2), cast_shadow=True,  # every shadowed variant
+                           shadow=lc.Shadow(filter="pcss")))  # fmt: skip
     path = tmp_path / "all.html"
     lc.export_html(scene, camera, path, size=SIZE, colorspace="srgb")
     page = open_page(browser, path, "?still=1")
@@ -365,6 +367,8 @@ def test_every_program_of_a_page_compiles_in_the_browser(browser, tmp_path):
     finally:
         page.close()
     assert len(names) >= 13, names  # 5 material variants, 7 passes, the sRGB output
+    assert sum(name.endswith(";shadows") for name in names) >= 5, names  # and shadowed
+    assert {"shadow_depth", "shadow_depth_distance"} <= set(names)
 
 
 def _animated_scene():

@@ -151,6 +151,29 @@ def test_each_light_kind_and_filter_matches_luciole_render(browser, tmp_path, ki
     assert_shadowed_like(f"web_shadows_{kind.replace(' ', '_')}", actual, expected, flat)
 
 
+def test_the_page_fits_the_desktops_views_number_for_number(browser, tmp_path):
+    """Every kind at once: the page's view records (matrices, atlas rects, scales, biases,
+    splits) equal the desktop's to float32 rounding, and so do the lights' view indices."""
+    scene, camera = _stage(LIGHTS["directional cascades"]())
+    for make in ("spot", "wide spot (cube)", "point (cube)"):
+        scene.add(LIGHTS[make]())
+    path = tmp_path / "fit.html"
+    lc.export_html(scene, camera, path, size=SIZE, samples=4)
+    page = open_page(browser, path, "?still=1")
+    try:
+        views = np.array(page.evaluate("Array.from(window.luciole.renderer.shadowPass.records)"))
+    finally:
+        page.close()
+    renderer = lc.Renderer(*SIZE, samples=4)
+    try:
+        renderer.render(scene, camera)
+        expected = np.frombuffer(renderer.shadows._block_data, np.float32)
+    finally:
+        renderer.release()
+    assert views.shape == expected.shape and len(views) >= 8 * (2 + 1 + 6 + 6)
+    np.testing.assert_allclose(views, expected, rtol=2e-6, atol=1e-7)
+
+
 @pytest.mark.parametrize("kind", ["directional cascades", "point (cube)"])
 @pytest.mark.parametrize("time", [0.4, 1.7])
 def test_moving_casters_and_lights_match_at_any_time(browser, tmp_path, kind, time):

@@ -136,6 +136,7 @@ class LShadowPass {
     this.views = views;
     const gl = this.gl;
     const used = records.subarray(0, views * this.size);
+    this.records = used; // this frame's view records (the tests compare them with the desktop's)
     const text = used.join(",");
     if (text !== this.blockData) {
       gl.bindBuffer(gl.UNIFORM_BUFFER, this.block);
