@@ -12,7 +12,8 @@ import json
 from importlib import resources
 
 #: Runtime scripts, in the order they are concatenated (each uses the ones before).
-RUNTIME_FILES = ("math.js", "animation.js", "scene.js", "shadow_fitting.js", "shadows.js", "gl.js",
+RUNTIME_FILES = ("math.js", "animation.js", "scene.js", "shadow_fitting.js",
+                 "shadow_resolution.js", "shadows.js", "gl.js",
                  "screen_outlines.js", "points.js", "page.js")  # fmt: skip
 
 _STYLE = """

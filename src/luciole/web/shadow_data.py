@@ -117,6 +117,22 @@ def shadow_constants() -> dict:
         "cube_faces": [[list(forward), list(up)] for forward, up in CUBE_FACES],
         "size_steps": SIZE_STEPS,
         "centre_grid": CENTRE_GRID,
+        **_screen_sizing(),
+    }
+
+
+def _screen_sizing() -> dict:
+    """The constants of the desktop's screen-sized maps (render/shadow_resolution.py), or
+    ``texels_per_pixel: None`` (every map at its map_size) where the desktop has none: the
+    page sizes its maps exactly as the desktop it was exported from."""
+    try:
+        from luciole.render import shadow_resolution
+    except ImportError:  # a desktop without screen-sized maps
+        return {"texels_per_pixel": None}
+    return {
+        "texels_per_pixel": shadow_resolution.TEXELS_PER_PIXEL,
+        "min_view_side": shadow_resolution.MIN_VIEW_SIDE,
+        "shrink_margin": shadow_resolution.SHRINK_MARGIN,
     }
 
 
@@ -204,11 +220,14 @@ def _add_depth_programs(exporter) -> None:
 
 
 def _add_deformed_bounds(exporter) -> None:
-    """What the page needs to bound a deformed caster as the desktop does
+    """Each geometry's box, and what the page needs to bound a deformed caster as the desktop does
     (:func:`~luciole.render.surface_variants.deformed_bounding_sphere`): each morphed
     geometry's largest position delta per target, each skin's weighted joints and the range
     of its vertices' weight sums."""
     for record, geometry in zip(exporter.geometries, exporter.geometry_objects, strict=True):
+        if geometry is not None and len(geometry.indices):
+            # its bounds: a rigid mesh's world box is its sphere's cut to this one moved
+            record["box"] = np.asarray(geometry.bounds, np.float64).tolist()
         if geometry is not None and geometry.morph_target_count:
             deltas = np.asarray(geometry.morph_positions, np.float64)
             record["morph_reach"] = np.linalg.norm(deltas, axis=2).max(axis=1).tolist()

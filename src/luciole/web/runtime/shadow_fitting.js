@@ -66,15 +66,16 @@ const LShadowFit = {
       texelScale: (2.0 * tanHalf) / size, perspective: true, position, split: 0.0 };
   },
 
-  cubeViews(position, far, size, c) {
-    const tanHalf = 1.0 + (2.0 * c.face_margin_texels) / size;
-    const fov = 2.0 * (Math.atan(tanHalf) * (180.0 / Math.PI));
-    const projection = LMath.perspective(fov, 1.0, far * 1e-4, far);
-    return c.cube_faces.map(([forward, up]) => ({
-      viewProjection: LMath.multiply(projection, LShadowFit.basisView(position, forward, up)),
-      depthScale: far, texelScale: (2.0 * tanHalf) / size, perspective: true, position,
-      split: 0.0,
-    }));
+  // The six faces in CUBE_FACES order; `sizes`: each face's side.
+  cubeViews(position, far, sizes, c) {
+    return c.cube_faces.map(([forward, up], k) => {
+      const tanHalf = 1.0 + (2.0 * c.face_margin_texels) / sizes[k];
+      const fov = 2.0 * (Math.atan(tanHalf) * (180.0 / Math.PI));
+      const projection = LMath.perspective(fov, 1.0, far * 1e-4, far);
+      return { viewProjection: LMath.multiply(projection, LShadowFit.basisView(position, forward, up)),
+        depthScale: far, texelScale: (2.0 * tanHalf) / sizes[k], perspective: true, position,
+        split: 0.0 };
+    });
   },
 
   cascadeCount(near, far) {

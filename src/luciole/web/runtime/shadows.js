@@ -43,6 +43,7 @@ class LShadowPass {
     this.signatures = [];
     this.active = false;
     this.redraws = 0; // maps drawn since the page opened (the tests read it)
+    this.sides = new Map(); // light -> its views' last sides (the hysteresis)
     this.views = 0;
   }
 
@@ -95,7 +96,23 @@ class LShadowPass {
   update(scene, frame, camera) {
     this.materials = scene.materials;
     const meshes = LShadowPass.sceneMeshes(this.renderer, frame);
-    const plans = this.requests(frame.lights, meshes, frame.bounds, camera);
+    let plans = this.requests(frame.lights, meshes, frame.bounds, camera);
+    for (const light of this.sides.keys()) {
+      if (!plans.some((plan) => plan.light === light)) this.sides.delete(light);
+    }
+    if (plans.length && this.c.texels_per_pixel !== null) {
+      // sides from the screen, unseen views marked (shadow_resolution.js)
+      const at = this.renderer.data.light_layout.offsets;
+      for (const plan of plans) {
+        const base = plan.row * frame.lights.texels * 4;
+        plan.reach = { position: [0, 1, 2].map((k) => frame.lights.records[base + at.position + k]),
+          range: frame.lights.records[base + at.range] };
+      }
+      const rows = this.rows(frame, meshes, camera);
+      plans = LShadowResolution.screenPlan(plans, (plan, sizes) => this.fit(plan, frame.lights,
+        meshes, camera, sizes), rows, this.renderer.data.geometries, camera,
+      [this.renderer.width, this.renderer.height], this.sides, this.c);
+    }
     this.active = plans.length > 0;
     this.views = 0; // views this frame (the tests compare it with the desktop's stats)
     if (!this.active) return false;
@@ -112,7 +129,7 @@ class LShadowPass {
       const sizes = plan.sizes.map((_, k) => rects[square + k][2]);
       const fitted = this.fit(plan, lights, meshes, camera, sizes);
       const first = views;
-      for (const view of fitted) {
+      fitted.forEach((view, k) => {
         if (views >= this.c.capacity) {
           throw new Error(`shadows: more than ${this.c.capacity} shadow maps (point lights use `
             + "6, directional lights up to 4); turn cast_shadow off on some lights");
@@ -120,7 +137,9 @@ class LShadowPass {
         const [x, y, side] = rects[square];
         const casters = LShadowPass.casters(view, meshes);
         const signature = casters.length ? LShadowPass.signature(view, casters) : SHADOW_EMPTY;
-        if (this.signatures[square] !== signature) {
+        if (plan.skipped && plan.skipped[k]) {
+          // no pixel on screen reads it: left as it is (its signature says what it holds)
+        } else if (this.signatures[square] !== signature) {
           this.draw(view, casters, [x, y, side]);
           this.signatures[square] = signature;
           if (casters.length) this.redraws += 1;
@@ -129,7 +148,7 @@ class LShadowPass {
           plan.light.shadow, 1.0 / width);
         views += 1;
         square += 1;
-      }
+      });
       lights.records[plan.row * lightSize + at.shadow_first] = first;
       lights.records[plan.row * lightSize + at.shadow_count] = fitted.length;
     }
@@ -144,6 +163,19 @@ class LShadowPass {
       this.blockData = text;
     }
     return true;
+  }
+
+  // The rows the desktop sizes maps with (SceneMeshes with receivers): every mesh but the
+  // instances of an InstancedMesh, which is one row of its own sphere; a receiver is a mesh
+  // the camera may see (its sphere in the frustum, or outlined) that takes shadows.
+  rows(frame, meshes, camera) {
+    const planes = LShadowResolution.frustumPlanes(LMath.multiply(camera.projection, camera.view));
+    const seen = (item) => planes.every((p) => LShadowFit.dot3(item.centre, p) + p[3] >= -item.radius);
+    const rows = meshes.filter((m) => !m.instance).map((item) => ({ ...item,
+      rigid: !item.mesh.skin && item.mesh.morph === undefined,
+      receiver: item.mesh.receive_shadow !== false && (item.mesh.outline !== undefined || seen(item)) }));
+    for (const group of frame.bounds) rows.push({ ...group, rigid: false, receiver: seen(group) });
+    return rows;
   }
 
   // The shadowed lights (in record order) and the map sides each needs.
@@ -188,7 +220,7 @@ class LShadowPass {
     }
     const position = field("position");
     const far = LShadowFit.lightFar(position, lights.records[base + at.range], low, high);
-    if (plan.cube) return LShadowFit.cubeViews(position, far, sizes[0], this.c);
+    if (plan.cube) return LShadowFit.cubeViews(position, far, sizes, this.c);
     const axis = field("spot_axis").map((v) => -v);
     return [LShadowFit.spotView(position, axis, plan.light.outer_angle, far, sizes[0], this.c)];
   }
