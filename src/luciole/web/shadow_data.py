@@ -21,7 +21,6 @@ import math
 
 import numpy as np
 
-from luciole.lights import Light
 from luciole.render.light_packing import layout_offsets, light_kind
 from luciole.render.shadow_atlas import allocate_atlas
 from luciole.render.shadow_fitting import (
@@ -57,7 +56,7 @@ SHADOWED_SUFFIX = ";shadows"
 SHADOW_PROPERTIES = {"bias", "normal_bias", "softness", "light_size", "max_distance"}
 
 
-def light_shadow(light: Light) -> dict | None:
+def light_shadow(light) -> dict | None:
     """A casting light's shadow settings as the page reads them, or None (casts none).
 
     ``light_size`` is the record's value (:func:`~luciole.render.shadow_planning.
@@ -144,8 +143,7 @@ def add_shadows(exporter, unrolled_counts) -> dict | None:
     """Everything the page's shadow pass reads, added to ``exporter`` (a SceneExporter whose
     nodes, programs and loops are complete); ``data["shadows"]``, or None without a light
     that casts shadows (the page then has no shadow pass at all)."""
-    lights = [light for light in exporter.scene.lights() if isinstance(light, Light)]
-    defines = shadowed_defines(lights)
+    defines = shadowed_defines(list(exporter.scene.lights()))
     if not defines:
         return None
     _add_shadowed_programs(exporter, defines, unrolled_counts)
