@@ -159,8 +159,9 @@ def test_what_the_page_does_not_draw_is_said_from_the_callers_line():
 
     scene = small_scene()
     lamp = scene.lights()[0]
-    lamp.cast_shadow = True
-    with pytest.warns(WebExportWarning, match=r"^lc.show: the interactive view: .*shadows") as got:
+    lamp.cast_shadow = True  # drawn in the page; a map size keyframed is not played there
+    lamp.shadow.animate("map_size", [0.0, 1.0], [512, 1024], interpolation="step")
+    with pytest.warns(WebExportWarning, match=r"^lc.show: the interactive view: .*map_size") as got:
         lc.show(scene, size=(32, 24))
     assert all(Path(w.filename).name == "test_show.py" for w in got)
     lc.show(scene, size=(32, 24), interactive=False)  # no page, nothing to say
