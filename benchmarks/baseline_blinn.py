@@ -12,14 +12,23 @@ Per light (world space, unit vectors; ``n`` flipped on back faces)::
     colour += att * (La*Ka + cone * (max(n.l, 0)*Ld*Kd + [n.l > 0] (n.h)^s * Ls*Ks))
     att = 1 / (c + l*d + q*d^2)    (1 for directional lights)
 
-the colour clamped to [0, 1] (luciole's Blinn-Phong, so the images agree).
+the colour clamped to [0, 1] (luciole's Blinn-Phong, so the images agree). The light loops,
+records, vertices and read-back are ``baseline_common.py``'s (shared with ``baseline_phong.py``).
 """
 
 from __future__ import annotations
 
 import moderngl
 import numpy as np
-from baseline_phong import light_records
+from baseline_common import (
+    begin_frame,
+    cull_closed,
+    fragment_shader,
+    light_records,
+    read_rgb,
+    use_material,
+    vertex_buffers,
+)
 
 VERTEX = """
 #version 330 core
@@ -33,64 +42,19 @@ void main() {
 }
 """
 
-FRAGMENT = """
-#version 330 core
-#define DIR_COUNT @DIR@
-#define POINT_COUNT @POINT@
-#define SPOT_COUNT @SPOT@
-in vec3 v_position; in vec3 v_normal;
-struct DirLight { vec4 direction; vec4 ambient; vec4 diffuse; vec4 specular; };
-struct PointLight { vec4 position_constant; vec4 ambient_linear; vec4 diffuse_quadratic;
-                    vec4 specular; };
-struct SpotLight { vec4 position_constant; vec4 direction_linear; vec4 ambient_quadratic;
-                   vec4 diffuse_cos_inner; vec4 specular_cos_outer; };
+_BLOCKS = """
 layout(std140) uniform Lights {
     DirLight dir_lights[max(DIR_COUNT, 1)];
     PointLight point_lights[max(POINT_COUNT, 1)];
     SpotLight spot_lights[max(SPOT_COUNT, 1)];
 };
-uniform vec3 u_ka; uniform vec3 u_kd; uniform vec3 u_ks; uniform float u_shininess;
-uniform vec3 u_camera;
-out vec4 f_color;
+"""
 
-vec3 blinn(vec3 n, vec3 l, vec3 v, vec3 la, vec3 ld, vec3 ls, float cone) {
+_BLINN = """
+vec3 shade(vec3 n, vec3 l, vec3 v, vec3 la, vec3 ld, vec3 ls, float cone) {
     float nl = dot(n, l);
     float spec = float(nl > 0.0) * pow(clamp(dot(n, normalize(l + v)), 0.0, 1.0), u_shininess);
     return la * u_ka + cone * (max(nl, 0.0) * ld * u_kd + spec * ls * u_ks);
-}
-
-void main() {
-    vec3 n = normalize(v_normal);
-    if (!gl_FrontFacing) n = -n;
-    vec3 v = normalize(u_camera - v_position);
-    vec3 color = vec3(0.0);
-    for (int i = 0; i < DIR_COUNT; ++i) {
-        DirLight L = dir_lights[i];
-        color += blinn(n, -L.direction.xyz, v, L.ambient.rgb, L.diffuse.rgb, L.specular.rgb, 1.0);
-    }
-    for (int i = 0; i < POINT_COUNT; ++i) {
-        PointLight L = point_lights[i];
-        vec3 o = L.position_constant.xyz - v_position;
-        float d = length(o);
-        float att = 1.0 / (L.position_constant.w + L.ambient_linear.w * d
-                           + L.diffuse_quadratic.w * d * d);
-        color += att * blinn(n, o / d, v, L.ambient_linear.rgb, L.diffuse_quadratic.rgb,
-                             L.specular.rgb, 1.0);
-    }
-    for (int i = 0; i < SPOT_COUNT; ++i) {
-        SpotLight L = spot_lights[i];
-        vec3 o = L.position_constant.xyz - v_position;
-        float d = length(o);
-        vec3 l = o / d;
-        float att = 1.0 / (L.position_constant.w + L.direction_linear.w * d
-                           + L.ambient_quadratic.w * d * d);
-        float cos_inner = L.diffuse_cos_inner.w, cos_outer = L.specular_cos_outer.w;
-        float cone = clamp((dot(l, -L.direction_linear.xyz) - cos_outer)
-                           / (cos_inner - cos_outer), 0.0, 1.0);
-        color += att * blinn(n, l, v, L.ambient_quadratic.rgb, L.diffuse_cos_inner.rgb,
-                             L.specular_cos_outer.rgb, cone);
-    }
-    f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
 }
 """
 
@@ -103,9 +67,10 @@ class BlinnPass:
         self.ctx, self.size = ctx, (width, height)
         self.background = background
         directional, point, spot = light_records(lights)
-        source = FRAGMENT
-        for name, records in (("DIR", directional), ("POINT", point), ("SPOT", spot)):
-            source = source.replace(f"@{name}@", str(len(records)))
+        counts = (("DIR", directional), ("POINT", point), ("SPOT", spot))
+        prelude = "".join(f"#define {name}_COUNT {len(records)}\n" for name, records in counts)
+        source = fragment_shader(_BLOCKS, _BLINN, ("DIR_COUNT", "POINT_COUNT", "SPOT_COUNT"),
+                                 prelude)  # fmt: skip
         self.program = ctx.program(vertex_shader=VERTEX, fragment_shader=source)
         rows = [np.asarray(r or np.zeros((1, n, 4)), "f4").reshape(-1, 4)
                 for r, n in ((directional, 4), (point, 4), (spot, 5))]  # fmt: skip
@@ -119,9 +84,7 @@ class BlinnPass:
         for geometry, model, material in items:
             vao = self._arrays.get(id(geometry))
             if vao is None:
-                vbo = self.ctx.buffer(np.hstack([geometry.positions, geometry.normals])
-                                      .astype("f4"))  # fmt: skip
-                ibo = self.ctx.buffer(geometry.indices.astype("u4"))
+                vbo, ibo = vertex_buffers(self.ctx, geometry)
                 vao = self.ctx.vertex_array(self.program, [(vbo, "3f 3f", "a_position",
                                                             "a_normal")], ibo)  # fmt: skip
                 self._arrays[id(geometry)] = vao
@@ -131,33 +94,22 @@ class BlinnPass:
             low, high = geometry.bounds
             centre = model[:3, :3] @ ((low + high) / 2) + model[:3, 3]
             uniforms = (model.T.astype("f4").tobytes(), normal.T.astype("f4").tobytes(),
-                        tuple(material.ambient), tuple(material.diffuse),
-                        tuple(material.specular), max(material.shininess, 1e-4))  # fmt: skip
+                        material)  # fmt: skip
             self.objects.append((centre, vao, geometry.closed, uniforms))
 
     def render(self, view_projection, camera_position) -> np.ndarray:
         p, ctx = self.program, self.ctx
-        self.fbo.use()
-        self.fbo.clear(*(3 * (self.background,)), 1.0)
-        ctx.enable_only(moderngl.DEPTH_TEST)
+        begin_frame(ctx, self.fbo, p, self.background, view_projection, camera_position)
         self.block.bind_to_uniform_block(0)
-        p["u_view_projection"].write(np.asarray(view_projection).T.astype("f4").tobytes())
-        p["u_camera"].value = tuple(camera_position)
         eye = np.asarray(camera_position)
         order = sorted(self.objects, key=lambda o: float(np.linalg.norm(o[0] - eye)))
-        for _, vao, closed, (model, normal, ka, kd, ks, shininess) in order:
-            if closed:
-                ctx.enable(moderngl.CULL_FACE)
-            else:
-                ctx.disable(moderngl.CULL_FACE)
+        for _, vao, closed, (model, normal, material) in order:
+            cull_closed(ctx, closed)
             p["u_model"].write(model)
             p["u_normal_matrix"].write(normal)
-            p["u_ka"].value, p["u_kd"].value, p["u_ks"].value = ka, kd, ks
-            p["u_shininess"].value = shininess
+            use_material(p, material)
             vao.render()
-        ctx.disable(moderngl.CULL_FACE)
-        data = self.fbo.read(components=3, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
+        return read_rgb(ctx, self.fbo, self.size)
 
     def release(self) -> None:
         for vao in self._arrays.values():

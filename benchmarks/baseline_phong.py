@@ -5,6 +5,7 @@ one loop per light kind with run-time counts, the full classic Phong model per l
 (ambient, diffuse and specular colours, constant-linear-quadratic attenuation, soft spot
 cone), lights in std140 uniform blocks (one per kind), the same meshes, render size and
 read-back as luciole. No scene graph, no caches, no validation, no generality beyond this.
+The light loops and records are ``baseline_common.py``'s (shared with ``baseline_blinn.py``).
 
 And it does what the best simple code does on heavy scenes: meshes that share a geometry
 and a material are drawn with one instanced call (model and normal matrices per instance),
@@ -17,6 +18,15 @@ from __future__ import annotations
 
 import moderngl
 import numpy as np
+from baseline_common import (
+    begin_frame,
+    cull_closed,
+    fragment_shader,
+    light_records,
+    read_rgb,
+    use_material,
+    vertex_buffers,
+)
 
 MAX_DIRECTIONAL, MAX_POINT, MAX_SPOT = 16, 1024, 16  # the point block is 64 KiB, the limit
 
@@ -33,85 +43,22 @@ void main() {
 }
 """
 
-FRAGMENT = """
-#version 330 core
-in vec3 v_position; in vec3 v_normal;
-struct DirLight { vec4 direction; vec4 ambient; vec4 diffuse; vec4 specular; };
-struct PointLight { vec4 position_constant; vec4 ambient_linear; vec4 diffuse_quadratic;
-                    vec4 specular; };
-struct SpotLight { vec4 position_constant; vec4 direction_linear; vec4 ambient_quadratic;
-                   vec4 diffuse_cos_inner; vec4 specular_cos_outer; };
-layout(std140) uniform DirLights { DirLight dir_lights[@MAX_DIRECTIONAL@]; };
-layout(std140) uniform PointLights { PointLight point_lights[@MAX_POINT@]; };
-layout(std140) uniform SpotLights { SpotLight spot_lights[@MAX_SPOT@]; };
+_BLOCKS = f"""
+layout(std140) uniform DirLights {{ DirLight dir_lights[{MAX_DIRECTIONAL}]; }};
+layout(std140) uniform PointLights {{ PointLight point_lights[{MAX_POINT}]; }};
+layout(std140) uniform SpotLights {{ SpotLight spot_lights[{MAX_SPOT}]; }};
 uniform int u_dir_count; uniform int u_point_count; uniform int u_spot_count;
-uniform vec3 u_ka; uniform vec3 u_kd; uniform vec3 u_ks; uniform float u_shininess;
-uniform vec3 u_camera;
-out vec4 f_color;
+"""
 
-vec3 phong(vec3 n, vec3 l, vec3 v, vec3 la, vec3 ld, vec3 ls, float spot) {
+_PHONG = """
+vec3 shade(vec3 n, vec3 l, vec3 v, vec3 la, vec3 ld, vec3 ls, float cone) {
     float diff = max(dot(n, l), 0.0);
     float spec = pow(clamp(dot(v, reflect(-l, n)), 0.0, 1.0), u_shininess);
-    return la * u_ka + spot * (diff * ld * u_kd + spec * ls * u_ks);
-}
-
-void main() {
-    vec3 n = normalize(v_normal);
-    if (!gl_FrontFacing) n = -n;
-    vec3 v = normalize(u_camera - v_position);
-    vec3 color = vec3(0.0);
-    for (int i = 0; i < u_dir_count; ++i) {
-        DirLight L = dir_lights[i];
-        color += phong(n, -L.direction.xyz, v, L.ambient.rgb, L.diffuse.rgb, L.specular.rgb, 1.0);
-    }
-    for (int i = 0; i < u_point_count; ++i) {
-        PointLight L = point_lights[i];
-        vec3 o = L.position_constant.xyz - v_position;
-        float d = length(o);
-        float att = 1.0 / (L.position_constant.w + L.ambient_linear.w * d
-                           + L.diffuse_quadratic.w * d * d);
-        color += att * phong(n, o / d, v, L.ambient_linear.rgb, L.diffuse_quadratic.rgb,
-                             L.specular.rgb, 1.0);
-    }
-    for (int i = 0; i < u_spot_count; ++i) {
-        SpotLight L = spot_lights[i];
-        vec3 o = L.position_constant.xyz - v_position;
-        float d = length(o);
-        vec3 l = o / d;
-        float att = 1.0 / (L.position_constant.w + L.direction_linear.w * d
-                           + L.ambient_quadratic.w * d * d);
-        float cos_inner = L.diffuse_cos_inner.w, cos_outer = L.specular_cos_outer.w;
-        float spot = clamp((dot(l, -L.direction_linear.xyz) - cos_outer)
-                           / (cos_inner - cos_outer), 0.0, 1.0);
-        color += att * phong(n, l, v, L.ambient_quadratic.rgb, L.diffuse_cos_inner.rgb,
-                             L.specular_cos_outer.rgb, spot);
-    }
-    f_color = vec4(clamp(color, 0.0, 1.0), 1.0);
+    return la * u_ka + cone * (diff * ld * u_kd + spec * ls * u_ks);
 }
 """
-for _name, _value in (("MAX_DIRECTIONAL", MAX_DIRECTIONAL), ("MAX_POINT", MAX_POINT),
-                      ("MAX_SPOT", MAX_SPOT)):  # fmt: skip
-    FRAGMENT = FRAGMENT.replace(f"@{_name}@", str(_value))
 
-
-def light_records(lights):
-    """Directional, point and spot records (lists of 4-float rows) of luciole lights."""
-    import luciole as lc
-
-    directional, point, spot = [], [], []
-    for light in lights:
-        la, ld, ls = light.ambient, light.diffuse, light.specular
-        if isinstance(light, lc.SpotLight):
-            cos_inner, cos_outer = np.cos(np.radians([light.inner_angle, light.outer_angle]))
-            spot.append([[*light.world_position, light.constant],
-                         [*light.world_direction, light.linear], [*la, light.quadratic],
-                         [*ld, cos_inner], [*ls, cos_outer]])  # fmt: skip
-        elif isinstance(light, lc.PointLight):
-            point.append([[*light.world_position, light.constant], [*la, light.linear],
-                          [*ld, light.quadratic], [*ls, 0.0]])  # fmt: skip
-        else:
-            directional.append([[*light.world_direction, 0.0], [*la, 0], [*ld, 0], [*ls, 0]])
-    return directional, point, spot
+FRAGMENT = fragment_shader(_BLOCKS, _PHONG, ("u_dir_count", "u_point_count", "u_spot_count"))
 
 
 class BaselineRenderer:
@@ -144,8 +91,7 @@ class BaselineRenderer:
                 model
             )
         for geometry, material, models in groups.values():
-            vbo = self.ctx.buffer(np.hstack([geometry.positions, geometry.normals]).astype("f4"))
-            ibo = self.ctx.buffer(geometry.indices.astype("u4"))
+            vbo, ibo = vertex_buffers(self.ctx, geometry)
             models = np.array(models)
             normals = np.linalg.inv(models[:, :3, :3]).transpose(0, 2, 1)
             records = np.hstack(
@@ -187,13 +133,9 @@ class BaselineRenderer:
 
     def render(self, view_projection, camera_position) -> np.ndarray:
         p = self.program
-        self.fbo.use()
-        self.fbo.clear(0.8, 0.8, 0.8, 1.0)
-        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        begin_frame(self.ctx, self.fbo, p, 0.8, view_projection, camera_position)
         for binding, block in enumerate(self.blocks):
             block.bind_to_uniform_block(binding)
-        p["u_view_projection"].write(view_projection.T.astype("f4").tobytes())
-        p["u_camera"].value = tuple(camera_position)
         p["u_dir_count"].value, p["u_point_count"].value, p["u_spot_count"].value = self.counts
         m = view_projection
         planes = np.stack([m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] + m[2],
@@ -211,15 +153,7 @@ class BaselineRenderer:
             draws.append((distance.min(), vao, len(order), closed, material))
         draws.sort(key=lambda d: d[0])
         for _, vao, count, closed, material in draws:
-            if closed:
-                self.ctx.enable(moderngl.CULL_FACE)
-            else:
-                self.ctx.disable(moderngl.CULL_FACE)
-            p["u_ka"].value = tuple(material.ambient)
-            p["u_kd"].value = tuple(material.diffuse)
-            p["u_ks"].value = tuple(material.specular)
-            p["u_shininess"].value = max(material.shininess, 1e-4)
+            cull_closed(self.ctx, closed)
+            use_material(p, material)
             vao.render(instances=count)
-        self.ctx.disable(moderngl.CULL_FACE)
-        data = self.fbo.read(components=3, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
+        return read_rgb(self.ctx, self.fbo, self.size)
