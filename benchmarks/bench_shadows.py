@@ -12,6 +12,8 @@ every frame:
 * ``cached``: scene static, camera moving: only directional cascades whose fit moved are
   redrawn;
 * ``all moving``: the light and the casters move every frame, every map is redrawn;
+* ``casters move``: the light still, three casters moving: a map is redrawn from the kept
+  depth of its still casters plus the moving ones (``gl/passes/shadow_layers.py``);
 * ``depth pass``: drawing the scene once more depth-only, 1280x720 from the camera, the
   cost the issue compares a dynamic spot shadow with.
 
@@ -151,19 +153,21 @@ def measure(ctx, scene, camera, light, width, height, budget_s, rounds) -> dict:
     shadowed = lc.Renderer(width, height, ctx=ctx)
     first = lc.Renderer(width, height, ctx=ctx)
     moving = lc.Renderer(width, height, ctx=ctx)
+    casters = lc.Renderer(width, height, ctx=ctx)
     depth = DepthPass(plain, width, height)
     movers = [m for m in scene.meshes() if m.geometry.triangle_count < 1e6][-3:]
     light_home = np.array(light.translation, float)
     clock = {"t": 0}
 
-    def frame(renderer, cast, animate=False, invalidate=False):
+    def frame(renderer, cast, animate=False, invalidate=False, light_moves=True):
         def run():
             orbit.advance()
             light.cast_shadow = cast
             if animate:
                 clock["t"] += 1
                 wobble = 0.05 * math.sin(clock["t"] * 0.3)
-                light.translation = light_home + (wobble, 0.0, wobble)
+                if light_moves:
+                    light.translation = light_home + (wobble, 0.0, wobble)
                 for mesh in movers:
                     mesh.geometry_translation = (0.0, wobble, 0.0)
             if invalidate:
@@ -181,6 +185,7 @@ def measure(ctx, scene, camera, light, width, height, budget_s, rounds) -> dict:
         "first frame": frame(first, True, invalidate=True),
         "cached": frame(shadowed, True),
         "all moving": frame(moving, True, animate=True),
+        "casters move": frame(casters, True, animate=True, light_moves=False),
         "depth pass": lambda: (orbit.advance(), depth.render(scene, camera)),
     }
     medians, samples = alternate(timers, budget_s, rounds)
@@ -189,7 +194,7 @@ def measure(ctx, scene, camera, light, width, height, budget_s, rounds) -> dict:
     stats = dict(shadowed.stats)
     light.cast_shadow = False
     depth.release()
-    for renderer in (plain, shadowed, first, moving):
+    for renderer in (plain, shadowed, first, moving, casters):
         renderer.release()
     return {"medians": medians, "spread": spread(samples["cached"]), "stats": stats}
 
@@ -206,8 +211,8 @@ def main(argv=None) -> int:
     ctx = create_context()
     info = lc.Renderer(8, 8, ctx=ctx).info()
     print(f"# {info['renderer']} | OpenGL {info['version']} | backend {info['backend']}")
-    columns = ("no shadow", "first frame", "cached", "all moving", "depth pass")
-    header = f"{'scene':<26}{'light':<12}" + "".join(f"{c:>12}" for c in columns)
+    columns = ("no shadow", "first frame", "cached", "all moving", "casters move", "depth pass")
+    header = f"{'scene':<26}{'light':<12}" + "".join(f"{c:>13}" for c in columns)
     print(header + f"{'cached/off':>11}{'±':>5}{'dyn/depth':>10}{'maps':>6}{'MiB':>6}")
     for scene_name, build in SCENES.items():
         for kind in KINDS:
@@ -218,7 +223,7 @@ def main(argv=None) -> int:
             m = result["medians"]
             dynamic = (m["all moving"] - m["no shadow"]) / m["depth pass"]
             stats = result["stats"]
-            line = f"{scene_name:<26}{kind:<12}" + "".join(f"{m[c]:>12.1f}" for c in columns)
+            line = f"{scene_name:<26}{kind:<12}" + "".join(f"{m[c]:>13.1f}" for c in columns)
             line += f"{m['cached'] / m['no shadow']:>11.2f}{result['spread']:>5.0%}"
             line += f"{dynamic:>10.2f}{stats['shadow_maps']:>6}"
             line += f"{stats['shadow_memory_bytes'] / 2**20:>6.0f}"
@@ -231,7 +236,7 @@ def main(argv=None) -> int:
                     continue
                 label, times = row
                 cells = "".join(
-                    f"{times[c]:>12.1f}" if c in times else f"{'-':>12}" for c in columns
+                    f"{times[c]:>13.1f}" if c in times else f"{'-':>13}" for c in columns
                 )
                 ratio = times["cached"] / times["no shadow"] if "no shadow" in times else 0
                 print(f"{'':<26}{label:<12}{cells}{ratio:>11.2f}")

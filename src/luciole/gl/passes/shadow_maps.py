@@ -9,7 +9,9 @@ Per frame (:meth:`ShadowMaps.update`):
 4. redraw a map only when its signature (volume, casters in reach, their matrices and
    geometry versions) differs from what its atlas square holds; a view with no caster in
    its frustum (a point light's face looking at the sky) is only cleared, once, and stays
-   so while it is empty, however the light moves (Filament's empty-face skip);
+   so while it is empty, however the light moves (Filament's empty-face skip); a still
+   light whose casters partly move is redrawn from a kept depth of its still casters plus
+   the moving ones (:mod:`~luciole.gl.passes.shadow_layers`);
 5. write the view records (:mod:`~luciole.render.shadow_records`) to a uniform block and each
    light's first view and view count into its light record.
 
@@ -24,6 +26,7 @@ import numpy as np
 
 from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
+from luciole.gl.passes.shadow_layers import StaticLayers
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import visibility
 from luciole.render.batching import instance_records
@@ -67,9 +70,11 @@ class ShadowMaps:
         (views no pixel on screen reads: not drawn), ``shadow_skipped_lights`` (shadowed
         lights whose maps no pixel on screen reads: no map), ``shadow_map_sizes`` (the
         side of each view's map in texels, in view order: from the screen,
-        :mod:`~luciole.render.shadow_resolution`), ``shadow_atlas`` ((width, height) or
-        None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were shrunk to
-        fit), ``shadow_ms``.
+        :mod:`~luciole.render.shadow_resolution`), ``shadow_layered_redraws``,
+        ``shadow_static_redraws``, ``shadow_moving_casters``, ``shadow_static_casters``
+        (:class:`~luciole.gl.passes.shadow_layers.StaticLayers`), ``shadow_atlas`` ((width,
+        height) or None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were
+        shrunk to fit), ``shadow_ms``.
     """
 
     def __init__(self, ctx: moderngl.Context, programs, geometries, deformation=None):
@@ -96,6 +101,7 @@ class ShadowMaps:
         )  # fmt: skip
         self._signatures: list[bytes] = []  # per atlas square, what it holds
         self._fits = FitCache()
+        self._layers = StaticLayers(ctx)  # still lights' maps with moving casters
         self.active = False
         self.redraws = 0
         self._sides = SizeMemory()
@@ -143,6 +149,7 @@ class ShadowMaps:
         rects = allocation.rects
         width, height = allocation.width, allocation.height
         records, redrawn, empty, skipped, square = [], 0, 0, 0, 0
+        self._layers.begin_frame()
         for plan in plans:
             sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
             fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits)
@@ -155,7 +162,7 @@ class ShadowMaps:
                 if unseen:  # no pixel reads it: left as it is (its signature says what)
                     skipped += 1
                 elif self._signatures[square] != signature:
-                    self._draw_view(planned, scene_meshes, (x, y, side), plan.kind != 0)
+                    self._draw_view(square, planned, scene_meshes, (x, y, side), plan.kind != 0)
                     self._signatures[square] = signature
                     redrawn += not nothing
                 empty += nothing and not unseen
@@ -185,15 +192,19 @@ class ShadowMaps:
             self._block.write(data)
             self._block_data = data
         self.redraws += redrawn
-        self.stats = _stats(
-            len(records),
-            redrawn,
-            self._size(),
-            self._memory(),
-            allocation.scale,
-            (time.perf_counter() - start) * 1000.0,
-            empty,
-            tuple(rect[2] for rect in rects),
+        self._layers.end_frame()
+        self.stats = (
+            _stats(
+                len(records),
+                redrawn,
+                self._size(),
+                self._memory(),
+                allocation.scale,
+                (time.perf_counter() - start) * 1000.0,
+                empty,
+                tuple(rect[2] for rect in rects),
+            )
+            | self._layers.stats
         )
         self.stats["shadow_skipped_views"] = skipped
         self.stats["shadow_skipped_lights"] = skipped_lights
@@ -205,7 +216,7 @@ class ShadowMaps:
         if self._texture is None:
             return 0
         width, height = self._texture.size
-        return width * height * _BYTES_PER_TEXEL
+        return width * height * _BYTES_PER_TEXEL + self._layers.memory()
 
     def _reallocate(self, requested: tuple) -> None:
         max_side = min(MAX_ATLAS_SIDE, int(self.ctx.info.get("GL_MAX_TEXTURE_SIZE", 8192)))
@@ -213,18 +224,19 @@ class ShadowMaps:
         self._requested = requested
         self._allocation = allocation
         self._signatures = [b""] * len(requested)
+        self._layers.reset(len(requested))
         size = (allocation.width, allocation.height)
         if self._texture is None or self._texture.size != size:
             self._release_texture()
             self._texture = self.ctx.depth_texture(size)
             self._framebuffer = self.ctx.framebuffer(depth_attachment=self._texture)
 
-    def _draw_view(self, planned, scene: SceneMeshes, rect, distance_depth: bool) -> None:
-        x, y, side = rect
-        self._framebuffer.use()
-        self.ctx.viewport = (x, y, side, side)
-        self._framebuffer.clear(depth=1.0, viewport=(x, y, side, side))
-        self.draw_depth(planned.view, planned.casters, scene, distance_depth, ("atlas", x, y))
+    def _draw_view(self, square: int, planned, scene: SceneMeshes, rect,
+                   distance_depth: bool) -> None:  # fmt: skip
+        def draw(casters, slot):
+            self.draw_depth(planned.view, casters, scene, distance_depth, slot)
+
+        self._layers.redraw(square, planned, scene, rect, self._framebuffer, draw)
 
     def draw_depth(self, view, casters, scene: SceneMeshes, distance_depth: bool, slot) -> None:
         """Draw the depth of ``casters`` (indices into ``scene``) as ``view`` sees them into
@@ -292,6 +304,7 @@ class ShadowMaps:
     def invalidate(self) -> None:
         """Forget what the atlas holds: every map is redrawn next frame."""
         self._signatures = [b""] * len(self._signatures)
+        self._layers.invalidate()
 
     def bind(self, program: moderngl.Program, receive: bool = True) -> None:
         """Point a shadowed lit program at the atlas and the view records."""
@@ -318,6 +331,7 @@ class ShadowMaps:
 
     def release(self) -> None:
         self._release_texture()
+        self._layers.release()
         self._instances.release()
         self._block.release()
         self._compare.release()
@@ -359,4 +373,8 @@ def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float, em
         "shadow_memory_bytes": memory,
         "shadow_scale": scale,
         "shadow_ms": ms,
+        "shadow_layered_redraws": 0,
+        "shadow_static_redraws": 0,
+        "shadow_moving_casters": 0,
+        "shadow_static_casters": 0,
     }
