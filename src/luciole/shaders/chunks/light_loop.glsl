@@ -151,6 +151,9 @@ bool next_in_range(inout int k, int total, int first_global, int global_count,
 LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
+#ifdef SHADOWS
+    shadow_footprint(surfel_position);  // the filter's tap count (shadow_sampling)
+#endif
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = u_directional_count;
     int first_spot = first_point + u_point_count;
@@ -182,6 +185,9 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
 LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surfel_normal,
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
+#ifdef SHADOWS
+    shadow_footprint(surfel_position);  // the filter's tap count (shadow_sampling)
+#endif
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = DIRECTIONAL_LOOP_COUNT;
     int first_spot = first_point + POINT_LOOP_COUNT;

@@ -7,7 +7,11 @@
 // The filter: up to 16 Poisson taps (the Shadow's `samples`) rotated per pixel (interleaved gradient noise, a function of
 // the pixel only, so frames are deterministic), each a bilinear 2x2 comparison; with
 // SHADOW_PCSS, lights whose view has a light_size get a blocker search first and a radius
-// from the blocker distance (Fernando 2005).
+// from the blocker distance (Fernando 2005). Where the whole kernel falls inside a quarter
+// of the pixel (the map's texels much smaller than the pixel: a distant receiver, a big
+// map) the taps would only average within the pixel, so one bilinear comparison at the
+// centre is taken instead: the tap count follows the texel footprint on screen
+// (shadow_footprint()).
 // Needs: light_record, shadow_record. Empty unless SHADOWS is defined.
 #ifdef SHADOWS
 uniform sampler2DShadow u_shadow_atlas;   // comparison sampler: reference <= stored
@@ -17,6 +21,14 @@ uniform vec4 u_camera_depth_row;          // view depth = -(dot(row.xyz, p) + ro
 
 const int SHADOW_TAPS = 16;
 const float SHADOW_MAX_RADIUS = 32.0;  // texels
+
+// The world size of the fragment's pixel on the surface (the shorter of its two sides),
+// set once per fragment by shadow_footprint(), called where the control flow is uniform.
+float shadow_pixel_world = 0.0;
+
+void shadow_footprint(vec3 surfel_position) {
+    shadow_pixel_world = min(length(dFdx(surfel_position)), length(dFdy(surfel_position)));
+}
 // Any prefix of the disk is spread out: the first four taps are the outermost, one per
 // quadrant (a shadow with fewer `samples` takes the first ones).
 const vec2 POISSON_DISK[16] = vec2[](
@@ -53,18 +65,20 @@ vec2 shadow_texel(ShadowView view) {
 // The fraction of the view's `samples` taps (at most SHADOW_TAPS) within `radius` texels of
 // `local` (the map's [0, 1] coordinates) whose stored depth is at least `reference`; taps
 // stay inside the view's rect. With `early_out`, pixels whose four outermost taps agree stop
-// there (PCSS does not: its wide penumbrae would lose their inner gradient).
-float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, bool early_out) {
+// there (PCSS does not: its wide penumbrae would lose their inner gradient). `single`: one
+// tap at the centre (a hard edge, or a kernel inside the pixel). The tap count is the loop's
+// bound rather than a branch: a CPU driver runs both sides of a branch, but leaves a loop
+// once no fragment of its batch needs another pass.
+float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, bool early_out,
+                 bool single) {
     vec2 texel = shadow_texel(view);
     vec2 low = view.rect.xy + 0.5 * texel;
     vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
     vec2 centre = view.rect.xy + local * view.rect.zw;
-    if (radius <= 0.0) {  // a hard edge: every tap would read the same texel
-        return texture(u_shadow_atlas, vec3(clamp(centre, low, high), reference));
-    }
     mat2 rotation = shadow_kernel_rotation();
-    vec2 reach = radius * texel;
-    int taps = int(view.samples);
+    single = single || radius <= 0.0;  // a hard edge: every tap would read the same texel
+    vec2 reach = single ? vec2(0.0) : radius * texel;
+    int taps = single ? 1 : int(view.samples);
     float lit = 0.0;
     for (int i = 0; i < taps; ++i) {
         vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * reach, low, high);
@@ -134,7 +148,10 @@ float filtered_shadow(ShadowView view, vec2 local, float reference, float receiv
     if (inside == 0.0) {
         return 1.0;
     }
-    return shadow_pcf(view, local, reference, radius, early_out);
+    // The kernel's diameter in world units against the pixel's: within a quarter of it, the
+    // taps' average and the centre's comparison differ only on a sliver of edge pixels.
+    bool single = 8.0 * radius * texel_world <= shadow_pixel_world;
+    return shadow_pcf(view, local, reference, radius, early_out, single);
 }
 
 // sin and the capped tan of the angle between the normal and the direction to the light.
