@@ -91,3 +91,18 @@ def test_reading_the_log_while_another_thread_appends_and_trims(monkeypatch):
     thread.join()
     assert position == total and log.position == total
     assert reads > 0 and len(log.nodes) <= 64
+
+
+def test_a_dynamic_system_growing_rebuilds_its_own_scene_only(monkeypatch):
+    from luciole.dynamics import DynamicSystem
+
+    counts = _counting_rebuilds(monkeypatch)
+    first, _ = _scene()
+    second, _ = _scene()
+    system = second.add(DynamicSystem())
+    scene_table(first), scene_table(second)
+    assert counts == {id(first): 1, id(second): 1}
+    system.add_particles([(0, 1, 0), (1, 1, 0)], radii=0.2)
+    assert scene_table(first).version == 1 and counts[id(first)] == 1
+    table = scene_table(second)
+    assert counts[id(second)] == 2 and system.spheres in table.meshes

@@ -257,7 +257,7 @@ class DynamicSystem(ObjectIdentified, Node):
         self._prepared = None
         self._cache = None
         self._spheres_placed = False  # placed when next drawn (drawn_parts)
-        CHANGES.changed_structure()  # the spheres may appear: the scene table walks again
+        CHANGES.changed_node(self)  # the spheres may appear: its scene's table walks again
 
     # -- simulation ----------------------------------------------------------------------------
     def _prepare(self):
