@@ -71,6 +71,8 @@ class ViewerApp:
         try:
             self.renderer = Renderer(*self.window.buffer_size, samples=samples,
                                      colorspace=colorspace, ctx=self.ctx)  # fmt: skip
+            # interactive: a shadow map keeps its size while the screen rule wavers
+            self.renderer.shadows.hysteresis = True
             self.overlay = OverlayPainter(self.ctx)
         except BaseException:
             self.window.destroy()
