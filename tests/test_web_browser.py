@@ -92,7 +92,7 @@ def export(example: str, folder: Path) -> Path:
     loaded = load_scene(EXAMPLES / example)
     path = folder / (Path(example).stem + ".html")
     lc.export_html(loaded.scene, loaded.camera, path, size=SIZE, samples=loaded.samples,
-                   colorspace=loaded.colorspace)  # fmt: skip
+                   colorspace=loaded.colorspace, tone_mapping=loaded.tone_mapping)  # fmt: skip
     return path
 
 
@@ -118,10 +118,6 @@ TOLERANCE_FOR = {
     # (test_the_page_evaluates_the_emitters_closed_form_as_luciole_does)
     "particles_fountain.py": {"tolerance": 8, "fraction": 0.98, "mean": 1.5},
 }
-NOT_IN_THE_PAGE["pbr_spheres.py"] = (
-    "the page does not draw StandardMaterial, image-based light or tone mapping yet "
-    "(issue 21, item 4)"
-)
 EXAMPLE_FRAMES = [
     pytest.param(
         path.name,
@@ -672,10 +668,12 @@ def test_skins_and_morph_targets_play_in_the_page(browser, tmp_path, model, time
     import skinned_models
 
     path = getattr(skinned_models, model)(tmp_path)
-    loaded = load_scene(path, materials="phong")  # the page draws Phong (see NOT_IN_THE_PAGE)
+    loaded = load_scene(path)  # StandardMaterial, the room, neutral tone mapping, sRGB
+    assert loaded.tone_mapping == "neutral" and loaded.scene.environment is not None
     page_path = tmp_path / f"{model}.html"
     assert lc.export_html(loaded.scene, loaded.camera, page_path, size=SIZE,
-                          samples=loaded.samples, colorspace=loaded.colorspace) == []  # fmt: skip
+                          samples=loaded.samples, colorspace=loaded.colorspace,
+                          tone_mapping=loaded.tone_mapping) == []  # fmt: skip
     page = open_page(browser, page_path, f"?time={time}&still=1")
     try:
         actual = canvas_image(page)

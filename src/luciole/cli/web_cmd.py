@@ -61,7 +61,7 @@ def web(
         loaded.scene, loaded.camera, output, size=(width, height),
         samples=loaded.samples if samples is None else samples,
         colorspace=colorspace.value if colorspace else loaded.colorspace,
-        title=scene_file.stem,
+        tone_mapping=loaded.tone_mapping, title=scene_file.stem,
     )  # fmt: skip
     if not quiet:
         seconds = clock.perf_counter() - start

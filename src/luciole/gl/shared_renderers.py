@@ -7,6 +7,7 @@ import threading
 import numpy as np
 
 from luciole.errors import ContextError
+from luciole.gl import environment_export  # noqa: F401 - the page's image-based light provider
 from luciole.gl.context import check_target, target_failure
 from luciole.gl.renderer import Renderer
 from luciole.render.image_size import check_size
@@ -42,13 +43,7 @@ def render(
     together), each getting its own image.
     """
     width, height = check_size(width, height)
-    with _shared_lock:
-        key = (samples, colorspace, device, tone_mapping)
-        renderer = _shared.get(key)
-        if renderer is None or renderer.released:
-            renderer = Renderer(width, height, samples=samples, colorspace=colorspace,
-                                device=device, tone_mapping=tone_mapping)  # fmt: skip
-            _shared[key] = renderer
+    renderer = shared_renderer(samples, colorspace, device, tone_mapping, (width, height))
     with renderer._lock:  # resize and draw as one step: no other thread's size in between
         if (width, height) != renderer.size:
             check_target(renderer.ctx, width, height, renderer.samples)
@@ -57,3 +52,17 @@ def render(
             except ContextError as exc:
                 raise target_failure(renderer.ctx, exc, width, height, renderer.samples) from None
         return renderer.render(scene, camera, time=time, outputs=outputs)
+
+
+def shared_renderer(samples: int = 0, colorspace: str = "linear", device: int | None = None,
+                    tone_mapping: str | None = None, size=(64, 64)) -> Renderer:  # fmt: skip
+    """The renderer :func:`render` keeps for these settings (made at ``size`` if there is
+    none yet); take its ``_lock`` around any use."""
+    with _shared_lock:
+        key = (samples, colorspace, device, tone_mapping)
+        renderer = _shared.get(key)
+        if renderer is None or renderer.released:
+            renderer = Renderer(*size, samples=samples, colorspace=colorspace, device=device,
+                                tone_mapping=tone_mapping)  # fmt: skip
+            _shared[key] = renderer
+    return renderer

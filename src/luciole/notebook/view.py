@@ -166,12 +166,13 @@ def show(
     from luciole.io.scene_file import LoadedScene, load_scene
 
     width, height = _check_size(size)
-    colorspace = "linear"
+    colorspace, tone_mapping = "linear", None
     if isinstance(scene, (str, os.PathLike)):
         scene = load_scene(scene)
     if isinstance(scene, LoadedScene):
         loaded = scene
         scene, colorspace, samples = loaded.scene, loaded.colorspace, loaded.samples or samples
+        tone_mapping = loaded.tone_mapping  # a glTF's viewer set-up, a file's [render]
         camera = camera if camera is not None else loaded.camera
     label = f"Scene {scene.name!r}" if getattr(scene, "name", None) else type(scene).__name__
     animated = _animated(scene)
@@ -183,7 +184,7 @@ def show(
     from luciole.gl.shared_renderers import render
 
     image = render(scene, camera, width, height, time=still_time, samples=samples,
-                   colorspace=colorspace)  # fmt: skip
+                   colorspace=colorspace, tone_mapping=tone_mapping)  # fmt: skip
     if duration is not None:
         seconds = _check_time(duration, "duration")
         if width % 2 or height % 2:
@@ -198,12 +199,13 @@ def show(
     page = None
     if interactive:
         page = _web_page(scene, camera, width, height, samples=samples, colorspace=colorspace,
-                         start=None if time is None else still_time)  # fmt: skip
+                         start=None if time is None else still_time,
+                         tone_mapping=tone_mapping)  # fmt: skip
     return SceneView(image, (width, height), still_time, page=page, label=label)
 
 
 def _web_page(scene, camera, width: int, height: int, *, samples: int, colorspace: str,
-              start: float | None) -> str:  # fmt: skip
+              start: float | None, tone_mapping: str | None = None) -> str:  # fmt: skip
     """``lc.export_html``'s page, made to sit in an iframe: no margin, starting at ``start``.
 
     What the page cannot draw is issued as :class:`luciole.web.export.WebExportWarning`
@@ -218,7 +220,7 @@ def _web_page(scene, camera, width: int, height: int, *, samples: int, colorspac
         with warnings.catch_warnings(record=True) as missing:
             warnings.simplefilter("always")
             export_html(scene, camera, path, size=(width, height), samples=samples,
-                        colorspace=colorspace)  # fmt: skip
+                        colorspace=colorspace, tone_mapping=tone_mapping)  # fmt: skip
         page = path.read_text(encoding="utf-8")
     for warning in missing:  # said again from the caller's line, without the temporary name
         what = str(warning.message).removeprefix(f"{path.name}: ")

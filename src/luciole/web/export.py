@@ -33,6 +33,7 @@ def export_html(
     *,
     samples: int = 4,
     colorspace: str = "linear",
+    tone_mapping: str | None = None,
     title: str | None = None,
 ) -> list[str]:
     """Write ``scene`` seen by ``camera`` as one self-contained HTML page.
@@ -60,6 +61,12 @@ def export_html(
         Multisampling of the page (capped at what the browser's WebGL offers).
     colorspace : {"linear", "srgb"}
         As for :class:`luciole.Renderer`.
+    tone_mapping : {None, "aces", "agx", "neutral"}
+        As for :class:`luciole.Renderer`: with an operator, or a camera exposure other than
+        0 (``camera.exposure``, played when animated), the page draws unclamped into a float
+        target and tone maps it as the desktop does. StandardMaterial's image-based light
+        (``scene.environment``) is prefiltered here, by the desktop renderer, and shipped in
+        the page as half floats (so making the page needs an OpenGL context then).
     title : str, optional
         The page's title (default: the file's name).
 
@@ -97,10 +104,14 @@ def export_html(
         )
     if colorspace not in ("linear", "srgb"):
         raise ValidationError(f"colorspace: expected 'linear' or 'srgb', got {colorspace!r}")
+    if tone_mapping not in (None, "aces", "agx", "neutral"):
+        raise ValidationError(
+            f"tone_mapping: expected None, 'aces', 'agx' or 'neutral', got {tone_mapping!r}"
+        )
     if int(samples) < 0:
         raise ValidationError(f"samples: expected 0 or more, got {samples!r}")
     path = Path(os.fspath(path))
-    data = export_scene(scene, camera, (width, height), int(samples), colorspace)
+    data = export_scene(scene, camera, (width, height), int(samples), colorspace, tone_mapping)
     data["pivot_distance"] = pivot_distance(scene, camera)
     text = build_page(data, title or path.stem)
     try:

@@ -43,6 +43,13 @@ from luciole.scene.lines import Lines
 from luciole.scene.mesh import Mesh
 from luciole.textures import Texture
 from luciole.web.dynamics_data import DEFAULT_SECONDS, dynamics_record
+from luciole.web.environment_data import (
+    brdf_lut_record,
+    environment_light_record,
+    frame_is_hdr,
+    hdr_cube_faces,
+    output_program,
+)
 from luciole.web.points_data import POINT_KINDS, lines_record, point_record
 from luciole.web.programs import (
     LIGHT_BLOCK_CAPACITY,
@@ -67,7 +74,7 @@ LIGHT_PROPERTIES = {
 }  # fmt: skip
 #: the most instances of one InstancedMesh the page draws (one record each)
 PAGE_INSTANCE_LIMIT = 5000
-CAMERA_PROPERTIES = {"fov", "height", "near", "far", "aspect"}
+CAMERA_PROPERTIES = {"fov", "height", "near", "far", "aspect", "exposure"}
 FOG_PROPERTIES = {"color", "near", "far", "density", "level", "absorption", "scatter_color"}
 OUTLINE_PROPERTIES = {"color", "width"}
 #: Attributes of newer features the page does not draw yet: (attribute, what to say).
@@ -109,9 +116,13 @@ def _floats(value) -> list[float]:
 class SceneExporter:
     """Collects the page's data for one scene and camera (see :func:`export_scene`)."""
 
-    def __init__(self, scene, camera: Camera, colorspace: str = "linear"):
+    def __init__(self, scene, camera: Camera, colorspace: str = "linear",
+                 tone_mapping: str | None = None):  # fmt: skip
         self.scene, self.camera = scene, camera
         self.colorspace = colorspace  # the page's output: how "auto" images are read
+        self.tone_mapping = tone_mapping
+        #: drawn unclamped into a float target and tone mapped (web/environment_data.py)
+        self.hdr = frame_is_hdr(tone_mapping, camera)
         #: Past the uniform block's capacity the page reads its lights from a data texture.
         self.lights_in_texture = sum(1 for _ in scene.lights()) > LIGHT_BLOCK_CAPACITY
         self.nodes: list[dict] = []
@@ -123,7 +134,13 @@ class SceneExporter:
         self.programs: dict[str, dict] = {
             name: web_program(*spec) for name, spec in PASS_PROGRAMS.items()
         }
+        if self.hdr:
+            self.programs["fog"] = web_program("fullscreen.vert", "fog.frag", {"HDR_OUTPUT": 1})
+            self.programs["output_tone_mapped"] = output_program(tone_mapping, colorspace)
         self.material_sources: dict[str, tuple[str, dict]] = {}  # program -> (file, defines)
+        self.environment_lights: list[dict] = []  # image-based lights (environment_data)
+        self.environment_light_index: dict[int, int] = {}
+        self.brdf_lut = None  # the split-sum table the environment lights came with
         self.hulls: dict[int, int] = {}
         self.materials: list[dict] = []
         self.material_index: dict[int, int] = {}
@@ -176,6 +193,7 @@ class SceneExporter:
         self.nodes.append(record)
         if node is self.scene:
             record["background"] = self.background(node)
+            record["environment_intensity"] = float(getattr(node, "environment_intensity", 1.0))
         if isinstance(node, InstancedMesh):
             self.add_instances(node, index)
         elif isinstance(node, Mesh):
@@ -277,12 +295,7 @@ class SceneExporter:
             # the material's program compiled to read the vertex colours, the second uv set,
             # the skin or the morph targets (as the desktop's)
             vertex, fragment, defines = self.material_specs[material]
-            name, merged = material_program_key(
-                vertex, fragment, with_defines(defines, extra), self.lights_in_texture
-            )
-            if name not in self.programs:
-                self.programs[name] = web_program(vertex, fragment, merged)
-                self.material_sources[name] = (fragment, merged)
+            name = self.material_program(vertex, fragment, with_defines(defines, extra))
             program, record["program"] = self.programs[name], name
         record["geometry"] = self.geometry(geometry, program["attributes"])
         skin = getattr(mesh, "skin", None)  # an InstancedMesh's placed copies have none
@@ -402,14 +415,18 @@ class SceneExporter:
         if key not in self.cube_index:
             self.cube_index[key] = len(self.cubes)
             self._cube_sources.append(cube)
-            self.cubes.append(
-                {
-                    "size": int(cube.size),
-                    "faces": blob(np.frombuffer(cube_faces_in_gl_order(cube), np.uint8)),
-                    "srgb": cube.effective_colorspace(self.colorspace) == "srgb",
-                    "filter": cube.filter,
-                }
-            )
+            record = {"size": int(cube.size), "filter": cube.filter, "half": bool(cube.is_hdr)}
+            if cube.is_hdr:  # linear radiance: half floats (RGBA16F), never 8-bit bytes
+                faces, clamped = hdr_cube_faces(cube)
+                record.update(faces=blob(faces), srgb=False)
+                if clamped:
+                    self.warn(f"{cube._label()}: radiance above {65504:g} is clamped in the "
+                              "page (half floats)")  # fmt: skip
+            else:
+                texels = np.frombuffer(cube_faces_in_gl_order(cube), np.uint8)
+                srgb = cube.effective_colorspace(self.colorspace) == "srgb"
+                record.update(faces=blob(texels), srgb=srgb)
+            self.cubes.append(record)
         return self.cube_index[key]
 
     def hull(self, geometry) -> int:
@@ -451,20 +468,15 @@ class SceneExporter:
 
         environment = getattr(self.scene, "environment", None)
         try:
-            spec, uniforms, samplers, cubes = page_material_uniforms(
-                material, register, self.cube, environment
+            spec, uniforms, samplers, cubes, light = page_material_uniforms(
+                material, register, self.cube, environment, self.environment_light
             )
         except Exception as exc:  # noqa: BLE001 - reported, and drawn as its plain Phong
             self.warn(f"material {label}: drawn as a plain Phong material in the page ({exc})")
-            spec, uniforms, samplers, cubes = page_material_uniforms(
+            spec, uniforms, samplers, cubes, light = page_material_uniforms(
                 _plain_phong(material), register
             )
-        name, defines = material_program_key(
-            spec.vertex, spec.fragment, spec.defines, self.lights_in_texture
-        )
-        if name not in self.programs:
-            self.programs[name] = web_program(spec.vertex, spec.fragment, defines)
-            self.material_sources[name] = (spec.fragment, defines)
+        name = self.material_program(spec.vertex, spec.fragment, spec.defines)
         # Cube samplers hold a unit; the page binds the cube found there.
         cube_samplers = {}
         for sampler in _CUBE_SAMPLER.findall(self.programs[name]["fragment"]):
@@ -472,6 +484,8 @@ class SceneExporter:
             if unit in cubes:
                 cube_samplers[sampler] = cubes[unit]
         bound_cubes = {id(c) for c in self._cube_objects(cubes)}
+        if light is not None:
+            bound_cubes.add(id(getattr(material, "_environment", None) or environment))
         for attribute, value in sorted(vars(material).items()):
             image = isinstance(value, Texture) and id(value) not in bound
             cube = type(value).__name__ == "CubeTexture" and id(value) not in bound_cubes
@@ -487,8 +501,10 @@ class SceneExporter:
             "cubes": cube_samplers,
             "side": getattr(material, "side", None),
             "transparent": is_transparent(material),
-            "animated": ANIMATED_UNIFORMS["toon" if "u_toon.color" in uniforms else "phong"],
+            "animated": ANIMATED_UNIFORMS[_uniform_family(uniforms)],
         }
+        if light is not None:
+            record["environment_light"] = light
         if _animates(material, "opacity"):
             record["variants"] = self.opacity_variants(material, name, record["transparent"])
         self.materials.append(record)
@@ -501,16 +517,38 @@ class SceneExporter:
         other = copy.copy(material)
         other.opacity = 1.0 if transparent else 0.5
         spec, *_ = page_material_uniforms(
-            other, self.texture, self.cube, getattr(self.scene, "environment", None)
+            other,
+            self.texture,
+            self.cube,
+            getattr(self.scene, "environment", None),
+            self.environment_light,
         )
-        other_name, defines = material_program_key(
-            spec.vertex, spec.fragment, spec.defines, self.lights_in_texture
-        )
-        if other_name not in self.programs:
-            self.programs[other_name] = web_program(spec.vertex, spec.fragment, defines)
-            self.material_sources[other_name] = (spec.fragment, defines)
+        other_name = self.material_program(spec.vertex, spec.fragment, spec.defines)
         blended, opaque = (name, other_name) if transparent else (other_name, name)
         return {"blended": blended, "opaque": opaque}
+
+    def material_program(self, vertex: str, fragment: str, defines) -> str:
+        """The page's name of a material program, exported once: the light storage added
+        and, in an HDR page, the unclamped output (``HDR_OUTPUT``), as the desktop's
+        ``SurfacePass.lit_program`` compiles it."""
+        if self.hdr:
+            defines = with_defines(tuple(defines), (("HDR_OUTPUT", 1),))
+        name, merged = material_program_key(vertex, fragment, tuple(defines),
+                                            self.lights_in_texture)  # fmt: skip
+        if name not in self.programs:
+            self.programs[name] = web_program(vertex, fragment, merged)
+            self.material_sources[name] = (fragment, merged)
+        return name
+
+    def environment_light(self, cube) -> tuple[int, dict]:
+        """The page's index and record of the image-based light of ``cube``."""
+        key = id(cube)
+        if key not in self.environment_light_index:
+            self.environment_light_index[key] = len(self.environment_lights)
+            record, self.brdf_lut = environment_light_record(cube, self.colorspace, blob)
+            self.environment_lights.append(record)
+        index = self.environment_light_index[key]
+        return index, self.environment_lights[index]
 
     def light_counts(self) -> list[int]:
         """Directional, point and spot lights the page draws (enabled, in a shown chain)."""
@@ -605,7 +643,7 @@ class SceneExporter:
             if isinstance(obj, Camera):
                 allowed |= CAMERA_PROPERTIES
             if obj is self.scene:
-                allowed |= {"background"}
+                allowed |= {"background", "environment_intensity"}
             if isinstance(obj, Mesh) and obj.geometry.morph_target_count:
                 allowed |= {"morph_weights"}
             return "node", self.node_index[key], allowed
@@ -658,6 +696,13 @@ def _animates(obj, property_name: str) -> bool:
     return any(len(t) and t.property_name == property_name for t in getattr(obj, "tracks", ()))
 
 
+def _uniform_family(uniforms: dict) -> str:
+    """The :data:`ANIMATED_UNIFORMS` family of a material's recorded uniforms."""
+    if "u_toon.color" in uniforms:
+        return "toon"
+    return "standard" if "u_material.base_color" in uniforms else "phong"
+
+
 def _plain_phong(material):
     """A PhongMaterial with the coefficients ``material`` has (the defaults for the others)."""
     from luciole.materials import PhongMaterial
@@ -689,6 +734,7 @@ def camera_record(camera: Camera) -> dict:
         "near": float(camera.near),
         "far": float(camera.far),
         "aspect": None if camera.aspect is None else float(camera.aspect),
+        "exposure": float(getattr(camera, "exposure", 0.0)),
     }
     if isinstance(camera, PerspectiveCamera):
         record.update(type="perspective", fov=float(camera.fov))
@@ -728,9 +774,9 @@ def track_record(track, kind: str, index: int) -> dict:
 
 
 def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
-                 colorspace: str = "linear") -> dict:  # fmt: skip
+                 colorspace: str = "linear", tone_mapping: str | None = None) -> dict:  # fmt: skip
     """The page's data for ``scene`` seen by ``camera`` (see the module docstring)."""
-    exporter = SceneExporter(scene, camera, colorspace)
+    exporter = SceneExporter(scene, camera, colorspace, tone_mapping)
     exporter.add_node(scene, -1)
     if id(camera) not in exporter.node_index:  # a camera outside the scene: its own chain
         chain = []
@@ -768,6 +814,10 @@ def export_scene(scene, camera: Camera, size: tuple[int, int], samples: int = 0,
         "size": [int(size[0]), int(size[1])],
         "samples": int(samples),
         "colorspace": colorspace,
+        "tone_mapping": tone_mapping,
+        "hdr": exporter.hdr,
+        "environment_lights": exporter.environment_lights,
+        "brdf_lut": None if exporter.brdf_lut is None else brdf_lut_record(exporter.brdf_lut, blob),
         "background": exporter.nodes[0]["background"],
         "duration": None if duration is None else float(duration),
         "animation_end": end,

@@ -8,7 +8,7 @@ import numpy as np
 
 from luciole.render.layouts import texture_mapping
 from luciole.render.material_uniforms import ANIMATED_UNIFORMS, material_uniforms
-from luciole.render.programs import material_program
+from luciole.render.programs import material_program, with_scene_environment
 
 __all__ = ["ANIMATED_UNIFORMS", "page_material_uniforms"]
 
@@ -27,16 +27,22 @@ def _page_value(value):
     return float(value)
 
 
-def page_material_uniforms(material, register_texture, register_cube=None, environment=None):
-    """The desktop program spec of ``material``, its uniform values, its 2D sampler uniforms
-    and the cube textures it binds (texture unit -> page index).
+def page_material_uniforms(material, register_texture, register_cube=None, environment=None,
+                           register_light=None):  # fmt: skip
+    """The desktop program spec of ``material`` (in a scene whose environment is
+    ``environment``), its uniform values, its 2D sampler uniforms, the cube textures it binds
+    (texture unit -> page index) and the page index of the image-based light it reads (or
+    None).
 
     ``register_texture(texture) -> int`` gives the index of a texture in the page; a sampler
     uniform's recorded value is that index (the page assigns texture units itself), with
     its ``TextureMapping``. A ``samplerCube`` uniform holds its texture unit, which ``cubes``
-    maps to the cube bound there.
+    maps to the cube bound there. ``register_light(cube) -> (index, record)`` gives the page's
+    image-based light of a cube (``web.environment_data.environment_light_record``): its
+    level count and SH coefficients become the program's uniforms, the page binds its
+    textures.
     """
-    spec = material_program(material)
+    spec = with_scene_environment(material_program(material), environment)
     uniforms = material_uniforms(material, environment)
     values = {name: _page_value(value) for name, value in uniforms.values.items()}
     samplers = []
@@ -49,4 +55,10 @@ def page_material_uniforms(material, register_texture, register_cube=None, envir
     cubes = {}
     if register_cube is not None:
         cubes = {int(b.unit): register_cube(b.cube) for b in uniforms.cubes}
-    return spec, values, samplers, cubes
+    light = None
+    reads_light = ("USE_ENVIRONMENT", 1) in spec.defines and spec.fragment == "standard.frag"
+    if register_light is not None and reads_light and uniforms.environment_light is not None:
+        light, record = register_light(uniforms.environment_light)
+        values["u_prefiltered_max_lod"] = record["max_lod"]
+        values["u_irradiance_sh"] = record["sh"]
+    return spec, values, samplers, cubes, light

@@ -28,6 +28,11 @@ class LRenderer {
     this.geometries = data.geometries.map((g, i) => this.uploadGeometry(g, blobs.geometries[i]));
     this.textures = data.textures.map((t, i) => this.uploadTexture(t, blobs.textures[i]));
     this.cubes = data.cubes.map((c, i) => this.uploadCube(c, blobs.cubes[i]));
+    // StandardMaterial's image-based light: the desktop's prefiltered cubes and BRDF table
+    // (web/environment_data.py), half floats
+    this.environmentLights = data.environment_lights.map(
+      (e, i) => this.uploadPrefiltered(e, blobs.environment_lights[i]));
+    this.brdfLut = data.brdf_lut ? this.uploadBrdfLut(data.brdf_lut, blobs.brdf_lut) : null;
     this.pointsPass = new LPointsPass(this, blobs.points || {});
     this.morphs = data.morphs.map((m, i) => this.uploadFloats(m.width, m.height, blobs.morphs[i]));
     this.jointTexture = null; // rewritten for every skinned draw
@@ -210,17 +215,23 @@ class LRenderer {
     return texture;
   }
 
-  // Faces in GL slot order, as gl/cube_texture_cache.gl_face_data lays them out.
+  // Faces in GL slot order, as gl/cube_texture_cache.gl_face_data lays them out; a float
+  // (HDR) cube's as half floats (RGBA16F, filtered by every WebGL2).
   uploadCube(record, faces) {
     const gl = this.gl;
     const texture = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, texture);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
-    const n = record.size, faceBytes = n * n * 4;
-    const internal = record.srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8;
+    const n = record.size, faceValues = n * n * 4;
+    let internal = record.srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, type = gl.UNSIGNED_BYTE;
+    if (record.half) {
+      internal = gl.RGBA16F;
+      type = gl.HALF_FLOAT;
+      faces = new Uint16Array(faces.buffer, faces.byteOffset, faces.byteLength / 2);
+    }
     for (let i = 0; i < 6; i++) {
       gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, 0, internal, n, n, 0, gl.RGBA,
-        gl.UNSIGNED_BYTE, faces.subarray(i * faceBytes, (i + 1) * faceBytes));
+        type, faces.subarray(i * faceValues, (i + 1) * faceValues));
     }
     const filters = {
       nearest: [gl.NEAREST, gl.NEAREST],
@@ -233,6 +244,46 @@ class LRenderer {
     for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) {
       gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
     }
+    return texture;
+  }
+
+  // A prefiltered environment (gl/environment_maps.py): every level of the six faces, as
+  // the desktop drew them, sampled trilinearly by textureLod (image_based_light.glsl).
+  uploadPrefiltered(record, halves) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    let at = 0;
+    for (let level = 0; level < record.levels; level++) {
+      const n = Math.max(record.size >> level, 1), faceValues = n * n * 4;
+      for (let i = 0; i < 6; i++) {
+        gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, level, gl.RGBA16F, n, n, 0, gl.RGBA,
+          gl.HALF_FLOAT, halves.subarray(at, at + faceValues));
+        at += faceValues;
+      }
+    }
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAX_LEVEL, record.levels - 1);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) {
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
+    }
+    return texture;
+  }
+
+  // The split-sum table (rows roughness, columns N.V), RG16F, linear, clamped.
+  uploadBrdfLut(record, halves) {
+    const gl = this.gl;
+    const texture = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RG16F, record.size, record.size, 0, gl.RG,
+      gl.HALF_FLOAT, halves);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
     return texture;
   }
 
@@ -263,8 +314,15 @@ class LRenderer {
   // resolved into them when samples > 0) and one more colour target for the post passes.
   makeTargets() {
     const gl = this.gl;
-    const srgb = this.data.colorspace === "srgb" && this.floatTargets;
-    this.colorFormat = srgb ? [gl.RGBA16F, gl.RGBA, gl.HALF_FLOAT] : [gl.RGBA8, gl.RGBA,
+    // sRGB output and HDR frames (tone mapping, an exposure) keep linear light in half
+    // floats until the output pass, as the desktop's target does
+    const float = (this.data.colorspace === "srgb" || this.data.hdr) && this.floatTargets;
+    if (this.data.hdr && !this.floatTargets && !this.warnedHdr) {
+      this.warnedHdr = true;
+      console.warn("luciole: this browser cannot render to float targets: light above 1 is "
+        + "clamped before tone mapping");
+    }
+    this.colorFormat = float ? [gl.RGBA16F, gl.RGBA, gl.HALF_FLOAT] : [gl.RGBA8, gl.RGBA,
       gl.UNSIGNED_BYTE];
     const color = () => this.texture2D(...this.colorFormat, gl.NEAREST);
     this.color = color();
@@ -280,7 +338,7 @@ class LRenderer {
     // full-screen copy fewer.
     const data = this.data;
     this.direct = this.samples > 0 && data.fog === null && data.colorspace === "linear"
-      && !data.outlines.some((outline) => outline.method === "screen");
+      && !data.hdr && !data.outlines.some((outline) => outline.method === "screen");
     if (this.samples > 0) {
       this.draw = gl.createFramebuffer();
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
@@ -381,6 +439,15 @@ class LRenderer {
       this.set(program, name, unit);
       unit += 1;
     }
+    if (material.environment_light !== undefined && program.uniforms.u_prefiltered_environment) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, this.environmentLights[material.environment_light]);
+      this.set(program, "u_prefiltered_environment", unit);
+      gl.activeTexture(gl.TEXTURE0 + unit + 1);
+      gl.bindTexture(gl.TEXTURE_2D, this.brdfLut);
+      this.set(program, "u_brdf_lut", unit + 1);
+      this.set(program, "u_environment_intensity", this.environmentIntensity);
+    }
   }
 
   // -- the frame --------------------------------------------------------------------------
@@ -395,6 +462,8 @@ class LRenderer {
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.draw);
     gl.viewport(0, 0, this.width, this.height);
     const bg = scene.background.map((c) => Math.min(Math.max(c, 0), 1));
+    this.exposure = camera.exposure || 0.0; // stops, for the output pass
+    this.environmentIntensity = scene.environmentIntensity; // for bindMaterial
     gl.clearColor(bg[0], bg[1], bg[2], 1.0);
     gl.clearDepth(1.0);
     gl.depthMask(true);
@@ -655,9 +724,20 @@ class LRenderer {
     return values;
   }
 
-  // The finished image onto the canvas (sRGB-encoded first when asked for).
+  // The finished image onto the canvas: exposed and tone mapped in an HDR page
+  // (gl/passes/present.tone_map), else sRGB-encoded first when asked for.
   present(image) {
     const gl = this.gl;
+    if (this.data.hdr) {
+      const program = this.program("output_tone_mapped");
+      gl.useProgram(program.program);
+      gl.activeTexture(gl.TEXTURE0 + POST_UNIT);
+      gl.bindTexture(gl.TEXTURE_2D, image.texture);
+      this.set(program, "u_color", POST_UNIT);
+      this.set(program, "u_exposure_scale", Math.pow(2.0, this.exposure));
+      this.fullscreen(program, null);
+      return;
+    }
     if (this.data.colorspace === "srgb") {
       const program = this.program("output_srgb");
       gl.useProgram(program.program);

@@ -38,7 +38,10 @@ async function decodeBlobs(data) {
   }));
   const morphs = await Promise.all(
     data.morphs.map(async (m) => new Float32Array(await inflate(m.data))));
-  return { geometries, textures, cubes, points, morphs };
+  const halves = async (base64) => new Uint16Array(await inflate(base64));
+  const environment_lights = await Promise.all(data.environment_lights.map((e) => halves(e.faces)));
+  const brdf_lut = data.brdf_lut ? await halves(data.brdf_lut.data) : null;
+  return { geometries, textures, cubes, points, morphs, environment_lights, brdf_lut };
 }
 
 // Turns about a pivot in front of the scene's camera; takes over from it on the first drag.

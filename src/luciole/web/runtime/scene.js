@@ -21,6 +21,11 @@ class LScene {
     return this.nodes[0].background; // animatable like any property of the scene node
   }
 
+  get environmentIntensity() {
+    const value = this.nodes[0].environment_intensity;
+    return value === undefined ? 1.0 : value;
+  }
+
   // Every track's value at `time` seconds (wrapped by the scene's duration).
   evaluate(time) {
     const local = LAnimation.sceneTime(this.data.duration, time);
@@ -245,6 +250,7 @@ class LScene {
       view: LMath.viewFromWorld(world),
       projection,
       eye: [world[3], world[7], world[11]],
+      exposure: camera.exposure || 0.0,
       near: camera.near,
       far: camera.far,
     };
