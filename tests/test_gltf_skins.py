@@ -60,6 +60,22 @@ def test_skinning_weights_blend_matrices_not_positions():
     np.testing.assert_allclose(turned[0], blended / np.linalg.norm(blended))
 
 
+def test_morph_tangent_deltas_are_reported_not_dropped_silently(tmp_path):
+    from gltf_builder import GltfBuilder, cube
+    from luciole.io.gltf import GltfWarning
+
+    builder = GltfBuilder()
+    positions, normals, indices = cube(1.0)
+    up = np.where(positions[:, 1:2] > 0, [0.0, 0.8, 0.0], 0.0)
+    turn = np.where(positions[:, :1] > 0, [0.0, 0.2, 0.0], 0.0)
+    mesh = builder.mesh(positions, indices, normals, targets=[{"POSITION": up, "TANGENT": turn}])
+    builder.node(name="morphed", mesh=mesh)
+    path = builder.save_glb(tmp_path / "tangent_morph.glb")
+    with pytest.warns(GltfWarning, match=r"meshes\[0\].*TANGENT deltas are ignored"):
+        model = lc.load_gltf(path)
+    assert model.scene.find("morphed").geometry.morph_target_count == 1
+
+
 def test_morph_targets_load_and_animate(tmp_path, recwarn):
     model = lc.load_gltf(morph_cube(tmp_path), loop=False)
     mesh = model.scene.find("morphed")

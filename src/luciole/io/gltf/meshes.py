@@ -159,6 +159,9 @@ def _targets(doc, primitive, count, where):
             if len(values) != count:
                 raise doc.error(f"{here}.{name}", f"{len(values)} values for {count} vertices")
             rows.append(values)
+    if any(t.TANGENT is not None for t in targets):
+        doc.warn(where, "morph targets' TANGENT deltas are ignored: normal maps of the morphed "
+                 "mesh use its stored tangents")  # fmt: skip
     has_normals = any(t.NORMAL is not None for t in targets)
     return np.stack(positions), (np.stack(normals) if has_normals else None)
 
