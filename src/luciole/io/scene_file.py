@@ -93,6 +93,7 @@ except ImportError:  # pragma: no cover
 EXTENSIONS: tuple[str, ...] = (
     "luciole.io.scene_stylized",  # textures, cartoon_texture and toon materials
     "luciole.io.scene_surfaces",  # maps, environment, opacity; cube backgrounds
+    "luciole.io.scene_standard",  # type = "standard" materials, the room environment
     "luciole.io.scene_effects",  # [fog], [effects], mesh outline = {...}
     "luciole.io.scene_gltf",  # [[node]] type = "gltf": a glTF file's scene as a node
     "luciole.io.scene_particles",  # points, emitter, lines, dynamics nodes
