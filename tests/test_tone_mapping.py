@@ -115,11 +115,16 @@ def test_exposure_is_read_from_scene_files_and_animates(tmp_path):
 
 def test_render_sections_and_scripts_choose_the_tone_mapping(tmp_path):
     path = tmp_path / "toned.toml"
-    path.write_text('[render]\nsize = "8x8"\ntone_mapping = "agx"\n')
+    path.write_text(
+        '[render]\nsize = "8x8"\ntone_mapping = "agx"\n[[node]]\ntype = "mesh"\n'
+        'geometry = { primitive = "sphere", radius = 1 }\n'
+        '[[node]]\ntype = "directional"\ndirection = [0, 0, -1]\ndiffuse = 3\n'
+    )
     loaded = lc.load_scene(path)
     assert loaded.tone_mapping == "agx"
-    bright = loaded.render()  # the grey default background, tone mapped by AgX
-    assert not np.array_equal(bright, loaded.render(tone_mapping=None))
+    toned, clamped = loaded.render(), loaded.render(tone_mapping=None)
+    assert not np.array_equal(toned[4, 4], clamped[4, 4])  # the sphere, tone mapped by AgX
+    np.testing.assert_array_equal(toned[0, 0], clamped[0, 0])  # the clear colour is not
     path.write_text('[render]\ntone_mapping = "filmic"\n')
     with pytest.raises(lc.SceneFileError, match="tone_mapping"):
         lc.load_scene(path)
@@ -140,12 +145,28 @@ def test_fog_runs_on_the_unclamped_image_before_tone_mapping(make_renderer):
     camera = lc.PerspectiveCamera(position=(0, 1, 6), target=(0, 0, -5), near=0.5, far=60.0)
     renderer = make_renderer(64, 48, tone_mapping="neutral")
     renderer.render(scene, camera)
-    hdr = read_texture(renderer.target.color)[..., :3].astype(np.float64)  # GL order
+    drawn = read_texture(renderer.target.color).astype(np.float64)  # GL order
+    hdr, coverage = drawn[..., :3], drawn[..., 3:]  # cleared to alpha 0
     assert hdr.max() > 2.0  # light above 1 reaches the fog pass
     scene.fog = lc.Fog("exp", color=(0.6, 0.6, 0.7), density=0.12)
     image = renderer.render(scene, camera)
     depth = read_texture(renderer.target.depth)
     fogged = fog_image(hdr, depth, scene.fog, camera.near, camera.far,
                        renderer.last_frame.projection)  # fmt: skip
-    expected = np.round(tone_map(fogged, "neutral") * 255.0)[::-1]
+    # the clear colour laid under the uncovered part, not tone mapped (no fog_background)
+    uncovered = (1.0 - np.clip(coverage, 0.0, 1.0)) * np.asarray(scene.background)
+    expected = np.round((tone_map(fogged, "neutral") + uncovered) * 255.0)[::-1]
     assert np.abs(image.astype(float) - expected).max() <= 2  # half floats in between
+
+
+@pytest.mark.parametrize("operator", ["aces", "agx", "neutral"])
+def test_the_clear_colour_is_neither_exposed_nor_tone_mapped(make_renderer, operator):
+    """As three.js treats its clear colour: the glTF viewer's #191919 stays #191919."""
+    grey = lc.reference.color.srgb_to_linear(np.full(3, 0x19 / 255.0))
+    scene = lc.Scene(background=grey)
+    scene.add(lc.Mesh(lc.geometry.sphere(0.5), lc.StandardMaterial((0.8, 0.8, 0.8))))
+    scene.add(lc.DirectionalLight(direction=(0, 0, -1), diffuse=3.0))
+    camera = lc.PerspectiveCamera(position=(0, 0, 4), exposure=-1.0)
+    image = make_renderer(32, 24, colorspace="srgb", tone_mapping=operator).render(scene, camera)
+    assert (image[0, 0] == 0x19).all() and (image[-1, -1] == 0x19).all()
+    assert image[12, 16].min() > 0x30  # the sphere is drawn, and tone mapped

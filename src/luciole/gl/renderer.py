@@ -445,7 +445,10 @@ class Renderer:
         self.ctx.viewport = (0, 0, width, height)
         skybox = isinstance(frame.background, CubeTexture)  # drawn after the opaque meshes
         background = np.zeros(3) if skybox else np.clip(frame.background, 0.0, 1.0)
-        target.draw.clear(*background, 1.0, depth=1.0)
+        if hdr:  # the clear colour is not tone mapped: the output pass lays it under (alpha 0)
+            target.draw.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        else:
+            target.draw.clear(*background, 1.0, depth=1.0)
         # The pass sequence (luciole.effects.chain): 1. scene, 2. hull outlines in the same
         # framebuffer, resolve, 3. screen outlines, 4. fog / underwater, back into the target,
         # 5. custom post passes; read() and render_to() take the target's colour.
@@ -465,7 +468,7 @@ class Renderer:
         if hdr:
             exposure = float(getattr(frame.camera, "exposure", 0.0))
             tone_map(self.effect_chain.fullscreen, target, self._tone_mapping, exposure,
-                     self.colorspace == "srgb")  # fmt: skip
+                     self.colorspace == "srgb", background)  # fmt: skip
         elif target.encoded is not None:
             encode_srgb(self.effect_chain.fullscreen, target)
         self.last_frame = frame

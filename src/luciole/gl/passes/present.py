@@ -40,10 +40,13 @@ def encode_srgb(fullscreen, target) -> None:
     fullscreen.draw(program, target.encoded)
 
 
-def tone_map(fullscreen, target, tone_mapping: str | None, exposure: float, srgb: bool) -> None:
+def tone_map(fullscreen, target, tone_mapping: str | None, exposure: float, srgb: bool,
+             background=(0.0, 0.0, 0.0)) -> None:  # fmt: skip
     """Expose and tone map the target's unclamped float colour into its 8-bit image, encoded
     to sRGB when ``srgb`` (``output_tone_mapped.frag``; reference:
-    :func:`luciole.reference.tone_mapping.tone_map`)."""
+    :func:`luciole.reference.tone_mapping.tone_map`). The target was cleared to alpha 0:
+    ``background`` (linear, the clear colour) is laid under what covers each pixel, neither
+    exposed nor tone mapped (as three.js treats its clear colour)."""
     defines = {"SRGB_OUTPUT": 1} if srgb else {}
     if tone_mapping is not None:
         defines[f"TONE_MAPPING_{tone_mapping.upper()}"] = 1
@@ -51,4 +54,5 @@ def tone_map(fullscreen, target, tone_mapping: str | None, exposure: float, srgb
     target.color.use(0)
     set_uniform(program, "u_color", 0)
     set_uniform(program, "u_exposure_scale", float(2.0**exposure))
+    set_uniform(program, "u_background", np.asarray(background, np.float32))
     fullscreen.draw(program, target.encoded)

@@ -43,7 +43,9 @@ void main() {
         color = mix(u_fog_color, source.rgb, kept);
     }
 #ifdef HDR_OUTPUT
-    f_color = vec4(max(color, 0.0), source.a);  // tone mapped afterwards
+    // tone mapped afterwards; a fogged background covers the clear colour laid under it
+    bool covered = background && (u_fog_background || u_mode == FOG_UNDERWATER);
+    f_color = vec4(max(color, 0.0), covered ? 1.0 : source.a);
 #else
     f_color = vec4(clamp(color, 0.0, 1.0), source.a);
 #endif

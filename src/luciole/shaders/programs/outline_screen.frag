@@ -58,7 +58,7 @@ void main() {
     }
     vec4 source = texelFetch(u_color, p, 0);
     if (best_z < FAR_AWAY) {
-        f_color = vec4(clamp(best_color, 0.0, 1.0), source.a);
+        f_color = vec4(clamp(best_color, 0.0, 1.0), 1.0);  // covers the pixel
         f_depth = vec4(best_depth, 0.0, 0.0, 1.0);
     } else {
         f_color = source;

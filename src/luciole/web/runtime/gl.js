@@ -464,7 +464,11 @@ class LRenderer {
     const bg = scene.background.map((c) => Math.min(Math.max(c, 0), 1));
     this.exposure = camera.exposure || 0.0; // stops, for the output pass
     this.environmentIntensity = scene.environmentIntensity; // for bindMaterial
-    gl.clearColor(bg[0], bg[1], bg[2], 1.0);
+    this.background = this.data.skybox !== null ? [0, 0, 0] : bg;
+    // an HDR frame is cleared to alpha 0: the output pass lays the clear colour under what
+    // covers each pixel, not tone mapped (gl/passes/present.tone_map)
+    if (this.data.hdr) gl.clearColor(0.0, 0.0, 0.0, 0.0);
+    else gl.clearColor(bg[0], bg[1], bg[2], 1.0);
     gl.clearDepth(1.0);
     gl.depthMask(true);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
@@ -735,6 +739,7 @@ class LRenderer {
       gl.bindTexture(gl.TEXTURE_2D, image.texture);
       this.set(program, "u_color", POST_UNIT);
       this.set(program, "u_exposure_scale", Math.pow(2.0, this.exposure));
+      this.set(program, "u_background", this.background);
       this.fullscreen(program, null);
       return;
     }
