@@ -102,3 +102,16 @@ def test_show_draws_a_loaded_files_tone_mapping(tmp_path):
     assert data["tone_mapping"] == "neutral" and data["hdr"] and data["environment_lights"]
     expected = lc.render(loaded.scene, loaded.camera, 64, 48, samples=4, tone_mapping="neutral")
     np.testing.assert_array_equal(view.image, expected)
+
+
+def test_show_takes_a_tone_mapping_for_a_scene():
+    import json
+    import re
+
+    scene, camera, _ = _spheres()
+    view = lc.show(scene, camera, size=(64, 48), tone_mapping="aces")
+    script = r'<script type="application/json" id="luciole-data">(.*?)</script>'
+    data = json.loads(re.search(script, view.page, re.S).group(1))
+    assert data["tone_mapping"] == "aces"
+    expected = lc.render(scene, camera, 64, 48, samples=4, tone_mapping="aces")
+    np.testing.assert_array_equal(view.image, expected)

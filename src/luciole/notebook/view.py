@@ -118,6 +118,7 @@ def show(
     duration: float | None = None,
     fps: float = 30.0,
     samples: int = 4,
+    tone_mapping: str | None = None,
 ) -> SceneView:
     """Show ``scene`` in a notebook: an interactive page, a still image or a looping video.
 
@@ -150,6 +151,9 @@ def show(
         Frames per second of the video.
     samples : int, default 4
         MSAA samples of the still and the video (a loaded file's ``[render] samples`` wins).
+    tone_mapping : {None, "aces", "agx", "neutral"}
+        Of the still and the page (as for :class:`luciole.Renderer`); None: a loaded file's
+        (``[render] tone_mapping``, a glTF's viewer set-up), else none.
 
     Returns
     -------
@@ -166,13 +170,13 @@ def show(
     from luciole.io.scene_file import LoadedScene, load_scene
 
     width, height = _check_size(size)
-    colorspace, tone_mapping = "linear", None
+    colorspace = "linear"
     if isinstance(scene, (str, os.PathLike)):
         scene = load_scene(scene)
     if isinstance(scene, LoadedScene):
         loaded = scene
         scene, colorspace, samples = loaded.scene, loaded.colorspace, loaded.samples or samples
-        tone_mapping = loaded.tone_mapping  # a glTF's viewer set-up, a file's [render]
+        tone_mapping = tone_mapping or loaded.tone_mapping  # a glTF's viewer set-up
         camera = camera if camera is not None else loaded.camera
     label = f"Scene {scene.name!r}" if getattr(scene, "name", None) else type(scene).__name__
     animated = _animated(scene)
