@@ -170,3 +170,20 @@ def test_the_clear_colour_is_neither_exposed_nor_tone_mapped(make_renderer, oper
     image = make_renderer(32, 24, colorspace="srgb", tone_mapping=operator).render(scene, camera)
     assert (image[0, 0] == 0x19).all() and (image[-1, -1] == 0x19).all()
     assert image[12, 16].min() > 0x30  # the sphere is drawn, and tone mapped
+
+
+def test_videos_take_the_tone_mapping(tmp_path):
+    from PIL import Image
+
+    from luciole.io.export import export_video
+
+    scene = lc.Scene(environment=lc.cube_textures.room(8))
+    scene.add(lc.Mesh(lc.geometry.sphere(0.8), lc.StandardMaterial((1, 0.8, 0.3), 1.0, 0.4)))
+    scene.add(lc.DirectionalLight(direction=(0, -1, -1), diffuse=3.0))
+    camera = lc.PerspectiveCamera(position=(0, 0, 3))
+    export_video(scene, camera, tmp_path / "frames/", fps=1.0, duration=1.0, width=32,
+                 height=24, tone_mapping="aces")  # fmt: skip
+    (frame,) = sorted((tmp_path / "frames").glob("*.png"))
+    expected = lc.render(scene, camera, 32, 24, tone_mapping="aces")
+    np.testing.assert_array_equal(np.asarray(Image.open(frame).convert("RGB")), expected)
+    assert not np.array_equal(expected, lc.render(scene, camera, 32, 24))

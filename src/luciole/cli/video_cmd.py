@@ -182,7 +182,8 @@ def video(
             result = export_on_farm(scene_file, spec.path, workers=workers,
                                     scheduler=scheduler, loaded=loaded, **options)  # fmt: skip
         else:
-            result = export_video(loaded.scene, loaded.camera, spec.path, **options)
+            result = export_video(loaded.scene, loaded.camera, spec.path,
+                                  tone_mapping=loaded.tone_mapping, **options)  # fmt: skip
     except FarmError:
         raise
     except LucioleError as exc:

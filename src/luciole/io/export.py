@@ -159,6 +159,7 @@ def export_video(
     writer_options: dict | None = None,
     outputs=None,
     device: int | None = None,
+    tone_mapping: str | None = None,
 ) -> ExportResult:
     """Render ``scene`` at ``start + k / fps`` and write the frames to ``output``.
 
@@ -206,6 +207,8 @@ def export_video(
         ``NAME.gif``. A PNG frame counts as complete for resuming only with all its outputs.
     device : int, optional
         EGL device of the renderer created here (see :class:`luciole.Renderer`).
+    tone_mapping : {None, "aces", "agx", "neutral"}
+        Of the renderer created here (see :class:`luciole.Renderer`).
 
     Returns
     -------
@@ -235,7 +238,7 @@ def export_video(
         from luciole.gl.renderer import Renderer
 
         renderer = Renderer(width or 640, height or 480, samples=samples, colorspace=colorspace,
-                            device=device)  # fmt: skip
+                            device=device, tone_mapping=tone_mapping)  # fmt: skip
     try:
         if width or height:
             resize_renderer(renderer, width or renderer.width, height or renderer.height)

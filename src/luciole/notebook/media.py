@@ -54,7 +54,8 @@ def page_over_image(page: str, png: bytes, width: int, height: int, page_height:
 
 
 def mp4_bytes(scene, camera, width: int, height: int, *, duration: float, fps: float,
-              start: float, samples: int, colorspace: str) -> bytes:  # fmt: skip
+              start: float, samples: int, colorspace: str,
+              tone_mapping: str | None = None) -> bytes:  # fmt: skip
     """The animation from ``start`` for ``duration`` seconds as H.264 MP4 bytes (crf 23)."""
     from luciole.io.export import export_video
 
@@ -62,5 +63,5 @@ def mp4_bytes(scene, camera, width: int, height: int, *, duration: float, fps: f
         path = Path(folder) / "view.mp4"
         export_video(scene, camera, path, fps=fps, duration=duration, start=start,
                      width=width, height=height, samples=samples, colorspace=colorspace,
-                     writer_options={"crf": 23})  # fmt: skip
+                     tone_mapping=tone_mapping, writer_options={"crf": 23})  # fmt: skip
         return path.read_bytes()

@@ -198,7 +198,7 @@ def show(
             )
         mp4 = media.mp4_bytes(scene, camera, width, height, duration=seconds, fps=fps,
                               start=still_time or 0.0, samples=samples,
-                              colorspace=colorspace)  # fmt: skip
+                              colorspace=colorspace, tone_mapping=tone_mapping)  # fmt: skip
         return SceneView(image, (width, height), still_time, mp4=mp4, label=label)
     page = None
     if interactive:
