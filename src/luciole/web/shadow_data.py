@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from luciole.render import shadow_resolution
 from luciole.render.light_packing import layout_offsets, light_kind
 from luciole.render.shadow_atlas import allocate_atlas
 from luciole.render.shadow_fitting import (
@@ -121,17 +122,14 @@ def shadow_constants() -> dict:
 
 
 def _screen_sizing() -> dict:
-    """The constants of the desktop's screen-sized maps (render/shadow_resolution.py), or
-    ``texels_per_pixel: None`` (every map at its map_size) where the desktop has none: the
-    page sizes its maps exactly as the desktop it was exported from."""
-    try:
-        from luciole.render import shadow_resolution
-    except ImportError:  # a desktop without screen-sized maps
-        return {"texels_per_pixel": None}
+    """The constants of the desktop's screen-sized maps (:mod:`~luciole.render.
+    shadow_resolution`), with ``luciole render``'s settings: every side a function of the
+    frame alone (no hysteresis)."""
     return {
         "texels_per_pixel": shadow_resolution.TEXELS_PER_PIXEL,
         "min_view_side": shadow_resolution.MIN_VIEW_SIDE,
         "shrink_margin": shadow_resolution.SHRINK_MARGIN,
+        "hysteresis": False,
     }
 
 

@@ -12,10 +12,12 @@ const LShadowResolution = {
     return Math.min(Math.max(side, low), high);
   },
 
-  // SizeMemory.choose: grow at once, shrink only below 1 / shrink_margin of the next size
-  // (`memory`: this light's sides by view).
+  // SizeMemory.choose: a function of the frame alone, as luciole render; with hysteresis
+  // (an interactive session's option) grow at once, shrink only below 1 / shrink_margin of
+  // the next size down (`memory`: this light's sides by view).
   choose(memory, name, wanted, low, high, c) {
     let side = LShadowResolution.powerOfTwo(wanted, low, high);
+    if (!c.hysteresis) return side;
     const previous = memory.get(name);
     if (previous !== undefined && low <= previous && previous <= high && side < previous) {
       side = Math.max(side, Math.min(previous,
@@ -78,6 +80,38 @@ const LShadowResolution = {
     });
   },
 
+  // The vertices of the box cut by the half-spaces n . p + d >= 0 (convex_vertices): every
+  // triple of the box's six planes and the cutting ones solved, the points inside all kept.
+  convexVertices(low, high, planes) {
+    const corners = LShadowFit.boxCorners(low, high);
+    const cutting = [];
+    for (const plane of planes) {
+      const d = corners.map((p) => LShadowFit.dot3(p, plane) + plane[3]);
+      if (d.every((v) => v < 0)) return [];
+      if (!d.every((v) => v >= 0)) cutting.push(plane);
+    }
+    if (!cutting.length) return corners;
+    const all = [[1, 0, 0, -low[0]], [0, 1, 0, -low[1]], [0, 0, 1, -low[2]],
+      [-1, 0, 0, high[0]], [0, -1, 0, high[1]], [0, 0, -1, high[2]], ...cutting].map((p) => {
+      const n = Math.max(Math.sqrt(LShadowFit.dot3(p, p)), 1e-300);
+      return p.map((v) => v / n);
+    });
+    const size = 1.0 + Math.max(...low.map(Math.abs), ...high.map(Math.abs));
+    const out = [];
+    const n = all.length;
+    for (let i = 0; i < n; i++) {
+      for (let j = i + 1; j < n; j++) {
+        for (let k = j + 1; k < n; k++) {
+          const m = [all[i], all[j], all[k]].map((p) => [p[0], p[1], p[2]]);
+          if (!(Math.abs(LShadowFit.det3(m)) > 1e-9)) continue;
+          const p = LShadowFit.solve3(m, [-all[i][3], -all[j][3], -all[k][3]]);
+          if (all.every((q) => LShadowFit.dot3(p, q) + q[3] >= -1e-7 * size)) out.push(p);
+        }
+      }
+    }
+    return out;
+  },
+
   // Each row's world box (SceneMeshes.boxes): its sphere's box, cut to its geometry's box
   // moved by its matrix where that holds every vertex (not instanced, skinned or morphed).
   box(row, geometries) {
@@ -108,7 +142,7 @@ const LShadowResolution = {
       const corners = LShadowFit.boxCorners(low, high);
       const whole = corners.every((p) => cameraPlanes.every((q) => LShadowFit.dot3(p, q) + q[3] >= 0));
       if (!whole) {
-        const points = LShadowFit.clipBox(low, high, cameraPlanes);
+        const points = LShadowResolution.convexVertices(low, high, cameraPlanes);
         if (!points.length) continue;
         low = [0, 1, 2].map((k) => Math.min(...points.map((p) => p[k])));
         high = [0, 1, 2].map((k) => Math.max(...points.map((p) => p[k])));
@@ -130,7 +164,7 @@ const LShadowResolution = {
     const high = [0, 1, 2].map((a) => Math.max(...chosen.map((b) => b.high[a])));
     let planes = cameraPlanes.concat(LShadowResolution.frustumPlanes(view.viewProjection));
     if (plan.kind === 0) planes = planes.concat(LShadowResolution.cascadeSlab(views, k, plan.range, cameraView));
-    const points = LShadowFit.clipBox(low, high, planes);
+    const points = LShadowResolution.convexVertices(low, high, planes);
     return points.length ? points : null;
   },
 
@@ -215,7 +249,7 @@ const LShadowResolution = {
         const low = Math.min(c.min_view_side, high);
         if (region === null) {
           skipped.push(true);
-          sizes.push(memory.get(name) ?? low);
+          sizes.push((c.hysteresis ? memory.get(name) : undefined) ?? low);
           return;
         }
         skipped.push(false);
