@@ -232,6 +232,7 @@ class SceneExporter:
         # the desktop plans shadows with one sphere holding every instance (its table's row)
         centre, radius = mesh.bounding_sphere()
         self.nodes[parent]["instanced_sphere"] = [*_floats(centre), float(radius)]
+        self.nodes[parent]["instanced_receive"] = bool(mesh.receive_shadow)
         materials: dict[bytes, dict] = {}
         for i in range(mesh.count):
             try:

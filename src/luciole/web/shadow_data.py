@@ -147,6 +147,10 @@ def add_shadows(exporter, unrolled_counts) -> dict | None:
     _add_shadowed_programs(exporter, defines, unrolled_counts)
     _add_depth_programs(exporter)
     _add_deformed_bounds(exporter)
+    for record, system in exporter.dynamics:  # its spheres cast and take shadows as meshes
+        if "dynamics" in record:
+            for flag in ("cast_shadow", "receive_shadow"):
+                record["dynamics"][flag] = bool(getattr(system.spheres, flag))
     return shadow_constants()
 
 

@@ -152,10 +152,17 @@ class LScene {
 
   // A baked DynamicSystem (web/dynamics_data.py): each particle a mesh of the system's
   // sphere at the positions blended between the two samples around the scene time.
-  dynamicsMeshes(d, world, index, meshes) {
+  // The spheres are the system's InstancedMesh on the desktop (dynamics/spheres.py): they
+  // cast and take shadows as its instances, and bound the scene by one sphere holding them
+  // all (InstancedMesh.bounding_sphere), pushed to `bounds`.
+  dynamicsMeshes(d, world, index, meshes, bounds) {
     const s = Math.min(Math.max(this.time * d.rate, 0), d.frames - 1);
     const n = Math.min(Math.floor(s), d.frames - 1), f = s - n, next = Math.min(n + 1, d.frames - 1);
     const stretch = LMath.largestStretch(world);
+    const mesh = { geometry: d.geometry, material: d.material, cast_shadow: d.cast_shadow,
+      receive_shadow: d.receive_shadow };
+    const sphere = this.data.geometries[d.geometry].sphere;
+    const centres = [], radii = [];
     for (let p = 0; p < d.count; p++) {
       const a = (n * d.count + p) * 3, b = (next * d.count + p) * 3;
       const x = [0, 1, 2].map((k) => d.samples[a + k] + f * (d.samples[b + k] - d.samples[a + k]));
@@ -163,9 +170,19 @@ class LScene {
       const local = [r, 0, 0, x[0], 0, r, 0, x[1], 0, 0, r, x[2], 0, 0, 0, 1];
       const model = LMath.multiply(world, local);
       const centre = [model[3], model[7], model[11]];
-      meshes.push({ node: index, mesh: { geometry: d.geometry, material: d.material }, model,
-        centre, radius: r * stretch, closed: true, dynamic: true });
+      meshes.push({ node: index, mesh, model, centre, radius: r * stretch, closed: true,
+        instance: true });
+      centres.push([0, 1, 2].map((k) => x[k] + r * sphere[k]));
+      radii.push(sphere[3] * Math.abs(r));
     }
+    if (!d.count) return;
+    const middle = [0, 1, 2].map((k) => (Math.min(...centres.map((c) => c[k]))
+      + Math.max(...centres.map((c) => c[k]))) / 2);
+    const reach = Math.max(...centres.map((c, p) => LMath.norm(
+      [0, 1, 2].map((k) => c[k] - middle[k])) + radii[p]));
+    bounds.push({ centre: [0, 1, 2].map((k) => world[k * 4] * middle[0] + world[k * 4 + 1] * middle[1]
+      + world[k * 4 + 2] * middle[2] + world[k * 4 + 3]), radius: reach * stretch,
+    receive: d.receive_shadow !== false });
   }
 
   // World matrices (parents come before children in the node list) and what is visible.
@@ -186,7 +203,8 @@ class LScene {
         const c = node.instanced_sphere;
         instanced.add(i);
         bounds.push({ centre: [0, 1, 2].map((k) => world[k * 4] * c[0] + world[k * 4 + 1] * c[1]
-          + world[k * 4 + 2] * c[2] + world[k * 4 + 3]), radius: c[3] * LMath.largestStretch(world) });
+          + world[k * 4 + 2] * c[2] + world[k * 4 + 3]), radius: c[3] * LMath.largestStretch(world),
+          receive: node.instanced_receive });
       }
       if (node.mesh && this.data.geometries[node.mesh.geometry].count > 0) {
         let model = world;
@@ -211,7 +229,7 @@ class LScene {
       } else if (node.points) {
         points.push({ node: i, record: node.points, world });
       } else if (node.dynamics) {
-        this.dynamicsMeshes(node.dynamics, world, i, meshes);
+        this.dynamicsMeshes(node.dynamics, world, i, meshes, bounds);
       } else if (node.lines) {
         lines.push({ node: i, record: node.lines, world, points: this.linePoints(node.lines) });
       }

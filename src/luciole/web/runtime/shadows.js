@@ -48,13 +48,12 @@ class LShadowPass {
   }
 
   // Every drawable mesh of the frame with the sphere the desktop plans with (a deformed
-  // mesh's from its joints and morph weights); a dynamic system's spheres cast nothing.
+  // mesh's from its joints and morph weights).
   // The scene's bounds are theirs, an InstancedMesh counting as one sphere (frame.bounds)
   // rather than as its instances (which cast).
   static sceneMeshes(renderer, frame) {
     const out = [];
     for (const item of frame.meshes) {
-      if (item.dynamic) continue;
       if (item.radius !== Infinity) {
         out.push(item);
         continue;
@@ -174,7 +173,9 @@ class LShadowPass {
     const rows = meshes.filter((m) => !m.instance).map((item) => ({ ...item,
       rigid: !item.mesh.skin && item.mesh.morph === undefined,
       receiver: item.mesh.receive_shadow !== false && (item.mesh.outline !== undefined || seen(item)) }));
-    for (const group of frame.bounds) rows.push({ ...group, rigid: false, receiver: seen(group) });
+    for (const group of frame.bounds) {
+      rows.push({ ...group, rigid: false, receiver: group.receive !== false && seen(group) });
+    }
     return rows;
   }
 
