@@ -245,3 +245,24 @@ def test_animated_shadow_settings_play_in_the_page(browser, tmp_path):
     expected, _ = desktop(scene, camera, 0.8)
     assert_shadowed_like("web_shadows_animated_softness", actual, expected,
                          unshadowed(scene, camera, 0.8))  # fmt: skip
+
+
+def test_a_dynamic_systems_spheres_cast_and_take_shadows(browser, tmp_path):
+    """The spheres are the system's InstancedMesh on the desktop: they cast, receive and
+    bound the scene there, and so in the page (its baked positions)."""
+    from luciole.io.scene_file import load_scene
+
+    loaded = load_scene(test_web_browser.EXAMPLES / "bouncing_balls.py")
+    for light in loaded.scene.lights():
+        light.cast_shadow = True
+        light.name = "caster"
+    path = tmp_path / "balls.html"
+    lc.export_html(loaded.scene, loaded.camera, path, size=SIZE, samples=4)
+    page = open_page(browser, path, "?time=1.5&still=1")
+    try:
+        actual = canvas_image(page)
+    finally:
+        page.close()
+    expected, _ = desktop(loaded.scene, loaded.camera, 1.5)
+    flat = unshadowed(loaded.scene, loaded.camera, 1.5)
+    assert_shadowed_like("web_shadows_dynamics", actual, expected, flat)
