@@ -257,21 +257,23 @@ def whole_frames(ctx, only, budget_s, rounds) -> None:
     for name, build in shadow_scenes.CASES.items():
         if only and only not in name:
             continue
-        case = build()
+        # Two copies of the scene, one with its lights' cast_shadow off: toggling the flag
+        # on one scene every frame would change its structure every frame (CHANGES), which
+        # no still scene does, and end every cache keyed on it (the shadow mask's).
+        case, case_off = build(), build()
+        for light in case_off.casting:
+            light.cast_shadow = False
         plain = lc.Renderer(width, height, samples=case.samples, ctx=ctx)
         shadowed = lc.Renderer(width, height, samples=case.samples, ctx=ctx)
         depth = DepthPass(plain, width, height)
 
-        def frame(renderer, cast, case=case):
+        def frame(renderer, case):
             def run():
-                time = case.advance()
-                for light in case.casting:
-                    light.cast_shadow = cast
-                renderer.render(case.scene, case.camera, time=time)
+                renderer.render(case.scene, case.camera, time=case.advance())
 
             return run
 
-        timers = {"no shadow": frame(plain, False), "shadowed": frame(shadowed, True),
+        timers = {"no shadow": frame(plain, case_off), "shadowed": frame(shadowed, case),
                   "depth pass": lambda c=case, d=depth: d.render(c.scene, c.camera)}  # fmt: skip
         medians, samples = alternate(timers, budget_s, rounds)
         stats = dict(shadowed.stats)

@@ -81,6 +81,7 @@ class LightStore:
         self.in_texture = False
         self._counts = (0, 0, 0, 0, 0)
         self._casting = 0  # bit i: record i casts a shadow (compiled_counts)
+        self._records = np.zeros((0, 1), np.float32)  # the last upload's, in block order
         self.clustering = True
         self.cluster_settings = ClusterSettings()
         self.clusters = ClusterTextures(ctx)
@@ -95,6 +96,11 @@ class LightStore:
         if self.in_texture or sum(self._counts[:3]) > COMPILED_COUNT_LIMIT:
             return None
         return (*self._counts[:3], self._casting)
+
+    def compiled_records(self) -> np.ndarray | None:
+        """The frame's records in the order the block holds them, when their counts are
+        compiled in (:attr:`compiled_counts`), else None."""
+        return None if self.compiled_counts is None else self._records
 
     def defines(self, in_texture: bool, compiled: tuple | None = None) -> dict[str, object]:
         """The preprocessor definitions of the light storage variant (``compiled``: what
@@ -143,6 +149,7 @@ class LightStore:
             plan.global_spot_count if clustered else plan.spot_count,
         )
         self._store_records(records, in_texture=clustered or lights.count > self.capacity)
+        self._records = records
         casting = np.flatnonzero(records[:COMPILED_COUNT_LIMIT, _SHADOW_FIRST] >= 0.0)
         self._casting = int(sum(1 << int(k) for k in casting))
         self.stats = _stats(plan, (time.perf_counter() - start) * 1000.0)

@@ -41,6 +41,8 @@ def build_program(
     """Compile and link ``programs/<vertex>`` with ``programs/<fragment>``."""
     vs = compose(vertex, defines)
     fs = compose(fragment, defines)
+    if defines and defines.get("UNROLL_LIGHT_LOOPS"):
+        fs = _light_loops_written_out(fs, defines)
     try:
         return ctx.program(vertex_shader=vs.text, fragment_shader=fs.text)
     except moderngl.Error as exc:
@@ -56,3 +58,17 @@ def _describe(log: str, vertex: str, fragment: str, vs: ComposedSource, fs: Comp
         stage_sources = [fs]
     detail = explain_compiler_log(log, stage_sources)
     return f"GLSL program {vertex} + {fragment} failed to build:\n{detail}"
+
+
+def _light_loops_written_out(source: ComposedSource, defines: dict) -> ComposedSource:
+    """``source`` with its ``@unroll`` light loops written out for the compiled counts (the
+    web page's :func:`~luciole.web.unroll.unroll_loops`): the shadow mask's variants need each
+    record's index to be a literal, or llvmpipe keeps the masked lights' lookups."""
+    from luciole.web.unroll import unroll_loops
+
+    counts = {
+        "DIRECTIONAL_LOOP_COUNT": int(defines["LIGHT_DIRECTIONAL_COUNT"]),
+        "POINT_LOOP_COUNT": int(defines["LIGHT_POINT_COUNT"]),
+        "SPOT_LOOP_COUNT": int(defines["LIGHT_SPOT_COUNT"]),
+    }
+    return ComposedSource(unroll_loops(source.text, counts), source.files)

@@ -27,6 +27,7 @@ import numpy as np
 from luciole.errors import ValidationError
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.passes.shadow_layers import StaticLayers
+from luciole.gl.passes.shadow_mask import ShadowMask
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import visibility
 from luciole.render.batching import instance_records
@@ -102,6 +103,7 @@ class ShadowMaps:
         self._signatures: list[bytes] = []  # per atlas square, what it holds
         self._fits = FitCache()
         self._layers = StaticLayers(ctx)  # still lights' maps with moving casters
+        self.mask = ShadowMask(ctx)  # still lights' factors per pixel (the lit pass's)
         self.active = False
         self.redraws = 0
         self._sides = SizeMemory()
@@ -301,10 +303,26 @@ class ShadowMaps:
         ctx.disable(moderngl.CULL_FACE)
         ctx.front_face = "ccw"
 
+    def view_content(self, first: int, count: int) -> bytes:
+        """What the factors of views ``first`` to ``first + count - 1`` depend on: their
+        squares' signatures and sides and their records but for where the atlas placed them
+        (the shadow mask's test of a still light: a new atlas layout, which redraws every
+        map, changes no factor of a map that kept its side)."""
+        records = np.frombuffer(self._block_data, np.float32).reshape(-1, SHADOW_RECORD_BYTES // 4)
+        placed = np.ones(records.shape[1], bool)
+        placed[16:20] = placed[25] = False  # the rect and the texel's atlas uv
+        sides = [rect[2] for rect in self._allocation.rects[first : first + count]]
+        return (
+            b"".join(self._signatures[first : first + count])
+            + np.array(sides, np.int64).tobytes()
+            + records[first : first + count][:, placed].tobytes()
+        )
+
     def invalidate(self) -> None:
         """Forget what the atlas holds: every map is redrawn next frame."""
         self._signatures = [b""] * len(self._signatures)
         self._layers.invalidate()
+        self.mask.invalidate()
 
     def bind(self, program: moderngl.Program, receive: bool = True) -> None:
         """Point a shadowed lit program at the atlas and the view records."""
@@ -332,6 +350,7 @@ class ShadowMaps:
     def release(self) -> None:
         self._release_texture()
         self._layers.release()
+        self.mask.release()
         self._instances.release()
         self._block.release()
         self._compare.release()
@@ -377,4 +396,6 @@ def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float, em
         "shadow_static_redraws": 0,
         "shadow_moving_casters": 0,
         "shadow_static_casters": 0,
+        "shadow_mask_lights": 0,
+        "shadow_mask_drawn": False,
     }

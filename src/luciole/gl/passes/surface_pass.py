@@ -9,6 +9,7 @@ import numpy as np
 
 from luciole.cube_textures import CubeTexture
 from luciole.gl.material_binders import apply_material_uniforms
+from luciole.gl.passes.shadow_mask import mask_defines
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import programs as program_choice
 from luciole.render.batching import two_sided_passes
@@ -80,12 +81,16 @@ class LitSurfacePass:
         previous = None  # (program, material) of the last draw: its bindings still hold
         receiving: dict[int, bool] = {}  # program -> the u_receive_shadow it holds
 
-        def program_for(batch) -> moderngl.Program:
+        mask = None  # the screen-space shadow mask's plan (opaque batches only)
+
+        def program_for(batch, mode: str | None = None) -> moderngl.Program:
             spec = material_program(batch.material)
             if batch.material_rows:
                 spec = per_instance_variant(spec)
             # the batch's geometry (and its skin or morph targets) may add defines
             spec = surface_program(spec, batch.geometry, batch.deformed)
+            if mask is not None and not batch.transparent:
+                return self.lit_program(spec, (*shadow_variant, mask.variant(mode or "read")))
             return self.lit_program(spec, shadow_variant)
 
         def before(program: moderngl.Program, batch) -> None:
@@ -98,6 +103,7 @@ class LitSurfacePass:
                 set_uniform(program, "u_environment_intensity", intensity)
                 if shadow_variant:
                     self.shadows.bind(program)
+                    self.shadows.mask.bind(program)
                     set_uniform(program, "u_camera_depth_row", depth_row)
             if shadow_variant and receiving.get(program.glo) is not batch.receive_shadow:
                 set_uniform(program, "u_receive_shadow", batch.receive_shadow)
@@ -117,6 +123,17 @@ class LitSurfacePass:
         if nodes is None:
             nodes = list(frame.scene._visible_nodes()) if live_drawables.any_alive() else []
         opaque = [batch for batch in frame.batches if not batch.transparent]
+        if shadow_variant:  # still lights' factors per pixel (gl/passes/shadow_mask.py)
+            samples = target.draw.samples
+            mask = self.shadows.mask.plan(frame, opaque, self.lights, self.shadows, size,
+                                          samples)  # fmt: skip
+            self.shadows.stats |= self.shadows.mask.stats
+        if mask is not None and mask.build:
+            self.shadows.mask.begin_drawing(size, mask.samples)
+            self.surfaces.draw(opaque, lambda batch: program_for(batch, "write"), before)
+            self.shadows.mask.end_drawing()
+            target.draw.use()
+            ctx.viewport = (0, 0, *size)
         draws = self.surfaces.draw(opaque, program_for, before)
         points = plan_point_draws(nodes, frame.view)
         draws += self.points.draw(points, "opaque", frame, target.draw)
@@ -178,14 +195,19 @@ class LitSurfacePass:
             defines = dict(spec.defines)
             if hdr:
                 defines["HDR_OUTPUT"] = 1
+            masked = False
             if shadows:
                 defines |= {"SHADOWS": 1, "SHADOW_VIEW_CAPACITY": self.shadows.capacity}
                 if shadows[0] == "pcss":
                     defines["SHADOW_PCSS"] = 1
                 for kind in shadows[1:]:
-                    defines[_SHADOWED_KIND_DEFINES[kind]] = 1
+                    if isinstance(kind, tuple):  # the shadow mask (compiled counts only)
+                        defines |= mask_defines(kind) | {"UNROLL_LIGHT_LOOPS": 1}
+                        masked = True
+                    else:
+                        defines[_SHADOWED_KIND_DEFINES[kind]] = 1
             variants = [(False, None), (True, None)]  # run-time counts: compiled together
-            if (spec, False, shadows, None, hdr) in self._lit_programs:
+            if masked or (spec, False, shadows, None, hdr) in self._lit_programs:
                 variants = []
             if counts is not None:
                 variants.append((False, counts))

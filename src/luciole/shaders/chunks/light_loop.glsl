@@ -49,6 +49,19 @@
 #else
 #define LIGHT_CASTS(i) true
 #endif
+// The screen-space shadow mask's channel of record i (shadow_sampling), -1: none: a masked
+// light's factor is read, never looked up (a fallback lookup in a branch or a 0-or-1 loop
+// would cost the lookup anyway: llvmpipe runs both sides of a branch, and a loop's body
+// once even for no iteration).
+// SHADOW_MASK_RECORDS: the records of channels 0-3 (-1: unused), compared as integers so
+// that the channel folds to a constant once the loops are unrolled.
+#ifdef SHADOW_MASK_RECORDS
+const ivec4 SHADOW_MASK_RECORD = ivec4(SHADOW_MASK_RECORDS);
+#define SHADOW_CHANNEL(i) ((i) == SHADOW_MASK_RECORD.x ? 0 : (i) == SHADOW_MASK_RECORD.y ? 1 \
+    : (i) == SHADOW_MASK_RECORD.z ? 2 : (i) == SHADOW_MASK_RECORD.w ? 3 : -1)
+#else
+#define SHADOW_CHANNEL(i) -1
+#endif
 
 // `shadow` (1 without SHADOWS) is the light's shadow factor; a material defining
 // SHADOWED_RESPONSE takes it into its response (toon bands of the shadowed light), the others
@@ -74,15 +87,18 @@ void add_light(inout LightSums sums, Light light, LIGHT_MATERIAL material, vec3 
 // A point light `offset` (surfel to light, world space) away; `in_range` 0 or 1.
 void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                      vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
-                     float distance_squared, float in_range, bool casts) {
+                     float distance_squared, float in_range, bool casts, int channel) {
     float distance_to_light = sqrt(distance_squared);
     float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
                                            light.quadratic);
     vec3 surfel_to_light = offset / distance_to_light;
     float shadow = 1.0;
 #ifdef SHADOWED_POINT_LIGHTS
-    if (casts) {
-        shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    if (casts && shadow_from_mask(channel)) {
+        shadow = shadow_mask_value(channel);
+    } else if (casts) {
+        shadow = shadow_to_mask(channel, point_shadow(light, light.position - offset,
+                                                      surfel_normal, surfel_to_light));
     }
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
@@ -91,7 +107,7 @@ void add_point_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
 
 void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                     vec3 surfel_normal, vec3 surfel_to_camera, vec3 offset,
-                    float distance_squared, float in_range, bool casts) {
+                    float distance_squared, float in_range, bool casts, int channel) {
     float distance_to_light = sqrt(distance_squared);
     vec3 surfel_to_light = offset / distance_to_light;
     float falloff = in_range * attenuation(distance_to_light, light.constant, light.linear,
@@ -100,8 +116,11 @@ void add_spot_light(inout LightSums sums, Light light, LIGHT_MATERIAL material,
                                       light.cone_bias);
     float shadow = 1.0;
 #ifdef SHADOWED_SPOT_LIGHTS
-    if (casts) {
-        shadow = point_shadow(light, light.position - offset, surfel_normal, surfel_to_light);
+    if (casts && shadow_from_mask(channel)) {
+        shadow = shadow_mask_value(channel);
+    } else if (casts) {
+        shadow = shadow_to_mask(channel, point_shadow(light, light.position - offset,
+                                                      surfel_normal, surfel_to_light));
     }
 #endif
     add_light(sums, light, material, surfel_normal, surfel_to_light, surfel_to_camera, falloff,
@@ -115,9 +134,12 @@ void add_directional_lights(inout LightSums sums, LIGHT_MATERIAL material,
         Light light = fetch_light(i);  // position.xyz is the unit vector to the light
         float shadow = 1.0;
 #ifdef SHADOWED_DIRECTIONAL_LIGHTS
-        if (LIGHT_CASTS(i)) {
-            shadow = directional_shadow(light, surfel_position, surfel_normal,
-                                        light.position.xyz);
+        if (LIGHT_CASTS(i) && shadow_from_mask(SHADOW_CHANNEL(i))) {
+            shadow = shadow_mask_value(SHADOW_CHANNEL(i));
+        } else if (LIGHT_CASTS(i)) {
+            shadow = shadow_to_mask(SHADOW_CHANNEL(i),
+                                    directional_shadow(light, surfel_position, surfel_normal,
+                                                       light.position.xyz));
         }
 #endif
         add_light(sums, light, material, surfel_normal, light.position.xyz, surfel_to_camera,
@@ -152,7 +174,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
 #ifdef SHADOWS
-    shadow_footprint(surfel_position);  // the filter's tap count (shadow_sampling)
+    shadow_fragment_setup(surfel_position);
 #endif
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = u_directional_count;
@@ -168,7 +190,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                          surfel_position, slot, position_range, offset, distance_squared)) {
         Light light = fetch_light_rest(slot, position_range);
         add_point_light(sums, light, material, surfel_normal, surfel_to_camera,
-                        offset, distance_squared, 1.0, true);
+                        offset, distance_squared, 1.0, true, -1);
     }
     k = 0;
     int spot_total = u_global_spot_count + cluster.spot_count;
@@ -177,7 +199,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                          surfel_position, slot, position_range, offset, distance_squared)) {
         Light light = fetch_light_rest(slot, position_range);
         add_spot_light(sums, light, material, surfel_normal, surfel_to_camera,
-                       offset, distance_squared, 1.0, true);
+                       offset, distance_squared, 1.0, true, -1);
     }
     return sums;
 }
@@ -186,7 +208,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
                         vec3 surfel_to_camera) {
     LightSums sums = LightSums(vec3(0.0), vec3(0.0), vec3(0.0));
 #ifdef SHADOWS
-    shadow_footprint(surfel_position);  // the filter's tap count (shadow_sampling)
+    shadow_fragment_setup(surfel_position);
 #endif
     add_directional_lights(sums, material, surfel_position, surfel_normal, surfel_to_camera);
     int first_point = DIRECTIONAL_LOOP_COUNT;
@@ -198,7 +220,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
         float distance_squared = dot(offset, offset);
         float in_range = float(distance_squared < light.range * light.range);
         add_point_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
-                        distance_squared, in_range, LIGHT_CASTS(i));
+                        distance_squared, in_range, LIGHT_CASTS(i), SHADOW_CHANNEL(i));
     }
     // @unroll SPOT_LOOP_COUNT
     for (int i = first_spot; i < first_spot + SPOT_LOOP_COUNT; ++i) {
@@ -207,7 +229,7 @@ LightSums gather_lights(LIGHT_MATERIAL material, vec3 surfel_position, vec3 surf
         float distance_squared = dot(offset, offset);
         float in_range = float(distance_squared < light.range * light.range);
         add_spot_light(sums, light, material, surfel_normal, surfel_to_camera, offset,
-                       distance_squared, in_range, LIGHT_CASTS(i));
+                       distance_squared, in_range, LIGHT_CASTS(i), SHADOW_CHANNEL(i));
     }
     return sums;
 }

@@ -11,7 +11,7 @@
 // of the pixel (the map's texels much smaller than the pixel: a distant receiver, a big
 // map) the taps would only average within the pixel, so one bilinear comparison at the
 // centre is taken instead: the tap count follows the texel footprint on screen
-// (shadow_footprint()).
+// (shadow_fragment_setup()).
 // Needs: light_record, shadow_record. Empty unless SHADOWS is defined.
 #ifdef SHADOWS
 uniform sampler2DShadow u_shadow_atlas;   // comparison sampler: reference <= stored
@@ -23,11 +23,81 @@ const int SHADOW_TAPS = 16;
 const float SHADOW_MAX_RADIUS = 32.0;  // texels
 
 // The world size of the fragment's pixel on the surface (the shorter of its two sides),
-// set once per fragment by shadow_footprint(), called where the control flow is uniform.
+// set by shadow_fragment_setup() once per fragment, where the control flow is uniform.
 float shadow_pixel_world = 0.0;
 
-void shadow_footprint(vec3 surfel_position) {
+// The screen-space shadow mask (luciole.gl.passes.shadow_mask): the shadow factors of up to
+// four still lights, one per channel, kept while the lights, the receivers and the camera
+// are still. SHADOW_MASK_RECORDS lists the light record of each channel (-1: none;
+// light_loop's SHADOW_CHANNEL(i) is a record's channel). With SHADOW_MASK_WRITE the program looks the
+// masked lights up and outputs their factors (surface_output) instead of a colour; with
+// SHADOW_MASK_READ it reads them from the mask (one fetch per fragment; with MSAA, the sample
+// of its own surface) and looks up only the other lights.
+#ifdef SHADOW_MASK_READ
+// SHADOW_MASK_SAMPLER: the multisample sampler type with MSAA, else the plain one (a define
+// from the CPU: the web page's GLSL ES 3.00 has no multisample sampler, nor this variant).
+uniform SHADOW_MASK_SAMPLER u_shadow_mask;        // per sample: the factors of the surface there
+uniform SHADOW_MASK_SAMPLER u_shadow_mask_depth;  // and its depth (24-bit; MSAA only)
+#if SHADOW_MASK_SAMPLES > 0
+const vec2 SHADOW_SAMPLE_OFFSETS_4X[4] = vec2[](vec2(-0.125, -0.375), vec2(0.375, -0.125),
+                                               vec2(-0.375, 0.125), vec2(0.125, 0.375));
+#endif
+vec4 shadow_mask_texel = vec4(1.0);
+#endif
+#ifdef SHADOW_MASK_WRITE
+vec4 shadow_mask_out = vec4(1.0);
+#endif
+
+void shadow_fragment_setup(vec3 surfel_position) {
     shadow_pixel_world = min(length(dFdx(surfel_position)), length(dFdy(surfel_position)));
+#ifdef SHADOW_MASK_READ
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+#if SHADOW_MASK_SAMPLES > 0
+    // With MSAA each sample holds the factors of the surface covering it, shaded at the
+    // pixel centre as this fragment is: this fragment's surface is at the samples whose
+    // depth is its own plane's there (4x: the standard sample positions).
+    float nearest = 2.0;
+    vec2 slope = vec2(dFdx(gl_FragCoord.z), dFdy(gl_FragCoord.z));
+    for (int s = 0; s < SHADOW_MASK_SAMPLES; ++s) {
+        vec2 offset = SHADOW_MASK_SAMPLES == 4 ? SHADOW_SAMPLE_OFFSETS_4X[s] : vec2(0.0);
+        float gap = abs(texelFetch(u_shadow_mask_depth, pixel, s).r
+                        - (gl_FragCoord.z + dot(slope, offset)));
+        if (gap < nearest) {
+            nearest = gap;
+            shadow_mask_texel = texelFetch(u_shadow_mask, pixel, s);
+        }
+    }
+#else
+    shadow_mask_texel = texelFetch(u_shadow_mask, pixel, 0);
+#endif
+#endif
+}
+
+// Whether light record `channel`'s factor comes from the mask (a constant once unrolled).
+bool shadow_from_mask(int channel) {
+#ifdef SHADOW_MASK_READ
+    return channel >= 0;
+#else
+    return false;
+#endif
+}
+
+float shadow_mask_value(int channel) {
+#ifdef SHADOW_MASK_READ
+    return shadow_mask_texel[channel];
+#else
+    return 1.0;
+#endif
+}
+
+// The looked-up factor of a light, kept for the mask where it has a channel.
+float shadow_to_mask(int channel, float shadow) {
+#ifdef SHADOW_MASK_WRITE
+    if (channel >= 0) {
+        shadow_mask_out[channel] = shadow;
+    }
+#endif
+    return shadow;
 }
 // Any prefix of the disk is spread out: the first four taps are the outermost, one per
 // quadrant (a shadow with fewer `samples` takes the first ones).

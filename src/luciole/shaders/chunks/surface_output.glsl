@@ -16,7 +16,9 @@ vec3 clamp_lit(vec3 color) {
 }
 
 vec4 surface_output(vec3 clamped_color, float alpha) {
-#ifdef BLENDED
+#if defined(SHADOW_MASK_WRITE)
+    return shadow_mask_out;  // the mask pass (shadow_sampling): the factors, not a colour
+#elif defined(BLENDED)
     float a = alpha * u_opacity;
     return vec4(clamped_color * a, a);
 #else

@@ -1,0 +1,187 @@
+"""The screen-space shadow mask: the shadow factors of up to four still lights, kept per pixel
+while nothing they depend on changes (Unity's screen-space shadows, cached).
+
+On a CPU driver the shadow lookups cost more than the rest of the frame (each filter tap is a
+software comparison). When a frame's camera, receivers (the opaque batches) and some
+shadowed lights are what they were the frame before, the factors of those lights are drawn
+once into a float RGBA texture of the frame's size and samples, one channel per light, by
+the lit programs compiled with ``SHADOW_MASK_WRITE`` (they output the factors they look up
+instead of a colour: ``shadow_sampling.glsl``); while that stays so, the lit programs
+compiled with ``SHADOW_MASK_READ`` read the factors and look up only the other lights.
+Without MSAA the fragment reads its pixel, which holds the factors of the same fragment
+(float32: the frame is the one drawn with the lookups, bit for bit); with MSAA it reads the
+sample whose stored depth lies on its own plane (the samples a farther surface's fragment
+covers at an edge hold that surface's factors, shaded at the pixel centre as the fragment
+is). No fragment falls back to a lookup: on llvmpipe a lookup in a branch, or in a loop of
+0 or 1 passes, costs as much as an unconditional one. Transparent batches always look up.
+
+A light is *still* when its record and its maps (their signatures and view records) are
+those of the frame before; a light that moves or whose casters move is looked up. The mask is
+drawn on the second still frame, so a scene that never keeps still never pays for it. Only
+the compiled-count light block has mask variants (at most
+:data:`~luciole.gl.light_store.COMPILED_COUNT_LIMIT` lights); skinned or morphed receivers
+and any change of the scene's structure (:data:`luciole.changes.CHANGES`) end it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from luciole.changes import CHANGES
+from luciole.render.layouts import TEXTURE_UNITS
+from luciole.render.light_packing import field_slice
+
+SHADOW_MASK_UNIT = TEXTURE_UNITS["shadow_mask"]
+SHADOW_MASK_DEPTH_UNIT = TEXTURE_UNITS["shadow_mask_depth"]
+MASK_CHANNELS = 4
+_RECORDS = 16  # SHADOW_MASK_CHANNELS lists a channel per record of the compiled block
+
+
+@dataclass(frozen=True)
+class MaskPlan:
+    """This frame's use of the mask: a channel per light record (-1: looked up) and whether
+    the mask is drawn first (``build``)."""
+
+    channels: tuple[int, ...]
+    build: bool
+    samples: int = 0  # the frame's MSAA samples (0: none)
+
+    def variant(self, mode: str) -> tuple:
+        """The element of the lit programs' shadow variant (``"write"`` or ``"read"``)."""
+        return ("mask", mode, self.channels, self.samples)
+
+
+def mask_defines(element: tuple) -> dict:
+    """The preprocessor definitions of a shadow variant's mask element."""
+    _, mode, channels, samples = element
+    records = [channels.index(c) if c in channels else -1 for c in range(MASK_CHANNELS)]
+    return {
+        "SHADOW_MASK_WRITE" if mode == "write" else "SHADOW_MASK_READ": 1,
+        "SHADOW_MASK_RECORDS": ", ".join(str(r) for r in records),
+        "SHADOW_MASK_SAMPLES": samples,
+        "SHADOW_MASK_SAMPLER": "sampler2DMS" if samples else "sampler2D",
+    }
+
+
+class ShadowMask:
+    """The mask texture of one renderer and what it holds (see the module docstring).
+
+    Attributes
+    ----------
+    stats : dict
+        Of the last frame: ``shadow_mask_lights`` (lights read from the mask) and
+        ``shadow_mask_drawn`` (whether the mask was drawn this frame).
+    """
+
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self.enabled = True
+        self._texture: moderngl.Texture | None = None
+        self._depth: moderngl.Texture | None = None
+        self._framebuffer: moderngl.Framebuffer | None = None
+        self._previous_lights: dict[int, bytes] = {}  # record -> its key, last frame
+        self._previous_key: bytes | None = None  # the last frame's mask key
+        self._built_key: bytes | None = None  # what the texture holds
+        self.stats = {"shadow_mask_lights": 0, "shadow_mask_drawn": False}
+
+    def plan(self, frame, opaque, lights, shadows, size, samples: int = 0) -> MaskPlan | None:
+        """Whether this frame reads (and first draws) the mask, for the ``opaque`` batches."""
+        self.stats = {"shadow_mask_lights": 0, "shadow_mask_drawn": False}
+        records = lights.compiled_records()
+        if not self.enabled or records is None or not shadows.active:
+            self._previous_lights, self._previous_key = {}, None
+            return None
+        keys = {}
+        for index in range(min(len(records), _RECORDS)):
+            first = int(records[index, field_slice("shadow_first")][0])
+            if first >= 0:
+                count = int(records[index, field_slice("shadow_count")][0])
+                keys[index] = records[index].tobytes() + shadows.view_content(first, count)
+        still = [i for i, key in keys.items() if self._previous_lights.get(i) == key]
+        self._previous_lights = keys
+        receivers = _receivers_key(opaque)
+        if receivers is None or not still:
+            self._previous_key = None
+            return None
+        masked = still[:MASK_CHANNELS]
+        channels = [-1] * _RECORDS
+        for channel, index in enumerate(masked):
+            channels[index] = channel
+        key = b"".join([
+            np.asarray(frame.view_projection, np.float64).tobytes(),
+            repr((tuple(size), samples, CHANGES.structure, lights.compiled_counts,
+                  masked)).encode(),  # fmt: skip
+            receivers,
+            *(keys[i] for i in masked),
+        ])  # fmt: skip
+        previous, self._previous_key = self._previous_key, key
+        if key == self._built_key:
+            build = False
+        elif key == previous:
+            build = True
+        else:
+            return None
+        self.stats = {"shadow_mask_lights": len(masked), "shadow_mask_drawn": build}
+        return MaskPlan(tuple(channels), build, samples)
+
+    def begin_drawing(self, size, samples: int = 0) -> None:
+        """Bind and clear the mask (every factor 1: lit) before the mask pass draws; with
+        MSAA the mask has the frame's samples, its depth read back per sample."""
+        size = tuple(size)
+        if self._texture is None or (self._texture.size, self._texture.samples) != (size, samples):
+            self._release()
+            self._texture = self.ctx.texture(size, 4, dtype="f4", samples=samples)
+            self._depth = self.ctx.depth_texture(size, samples=samples)
+            if not samples:
+                self._texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            else:
+                self._depth.compare_func = ""  # read as depth (shadow_sampling.glsl)
+            self._framebuffer = self.ctx.framebuffer([self._texture], self._depth)
+        self._framebuffer.use()
+        self.ctx.viewport = (0, 0, *size)
+        self._framebuffer.clear(1.0, 1.0, 1.0, 1.0, depth=1.0)
+
+    def end_drawing(self) -> None:
+        """The mask now holds what the last :meth:`plan` keyed."""
+        self._built_key = self._previous_key
+
+    def bind(self, program: moderngl.Program) -> None:
+        """Point a ``SHADOW_MASK_READ`` program at the mask."""
+        if self._texture is not None and "u_shadow_mask" in program:
+            self._texture.use(SHADOW_MASK_UNIT)
+            self._depth.use(SHADOW_MASK_DEPTH_UNIT)
+            program["u_shadow_mask"].value = SHADOW_MASK_UNIT
+            if "u_shadow_mask_depth" in program:
+                program["u_shadow_mask_depth"].value = SHADOW_MASK_DEPTH_UNIT
+
+    def invalidate(self) -> None:
+        self._built_key = self._previous_key = None
+        self._previous_lights = {}
+
+    def _release(self) -> None:
+        for item in (self._framebuffer, self._texture, self._depth):
+            if item is not None:
+                item.release()
+        self._framebuffer = self._texture = self._depth = None
+        self._built_key = None
+
+    def release(self) -> None:
+        self._release()
+
+
+def _receivers_key(opaque) -> bytes | None:
+    """What the opaque batches' pixels depend on: which batches, their geometry versions
+    and instance records; None when a batch is skinned or morphed (its shape can change
+    with nothing here changing)."""
+    parts = []
+    for batch in opaque:
+        if batch.deformed is not None:
+            return None
+        geometry = batch.geometry
+        parts.append(repr((batch.key, getattr(geometry, "id", 0),
+                           getattr(geometry, "version", 0))).encode())  # fmt: skip
+        parts.append(np.ascontiguousarray(batch.instances).tobytes())
+    return b"".join(parts)

@@ -1,0 +1,56 @@
+"""The screen-space shadow mask: still lights' factors kept per pixel and read back, the
+frames those of the lookups."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from luciole.io.scene_file import load_scene
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _frames(make_renderer, name: str, samples: int, times=(0.5,) * 4):
+    loaded = load_scene(EXAMPLES / name)
+    renderer = make_renderer(160, 90, samples=samples)
+    frames, stats = [], []
+    for t in times:
+        frames.append(renderer.render(loaded.scene, loaded.camera, time=t))
+        stats.append(dict(renderer.stats))
+    fresh = [make_renderer(160, 90, samples=samples).render(loaded.scene, loaded.camera, time=t)
+             for t in times]  # fmt: skip
+    return frames, fresh, stats
+
+
+def test_a_still_frame_reads_the_mask_and_matches_the_lookups_bit_for_bit(make_renderer):
+    frames, fresh, stats = _frames(make_renderer, "practical6.toml", 0)
+    assert [s["shadow_mask_lights"] for s in stats] == [0, 0, 4, 4]
+    assert [s["shadow_mask_drawn"] for s in stats] == [False, False, True, False]
+    for image, expected in zip(frames, fresh, strict=True):
+        np.testing.assert_array_equal(image, expected)
+
+
+def test_with_msaa_each_fragment_reads_its_own_surfaces_sample(make_renderer):
+    frames, fresh, stats = _frames(make_renderer, "practical6.toml", 4)
+    assert stats[-1]["shadow_mask_lights"] == 4
+    diff = np.abs(frames[-1].astype(int) - fresh[-1])
+    assert diff.max() <= 8 and (diff.max(axis=2) > 0).mean() < 0.002  # a few edge pixels
+
+
+def test_a_moving_light_is_looked_up_and_the_still_ones_read(make_renderer):
+    times = [0.5, 0.5 + 1 / 30, 0.5 + 2 / 30, 0.5 + 3 / 30]  # the white light sweeps
+    frames, fresh, stats = _frames(make_renderer, "exercise5.toml", 0, times)
+    assert stats[-1]["shadow_mask_lights"] == 4  # sun, red, blue, spot; not white
+    np.testing.assert_array_equal(frames[-1], fresh[-1])
+
+
+def test_cast_shadow_off_draws_no_mask(make_renderer):
+    loaded = load_scene(EXAMPLES / "practical6.toml")
+    for light in loaded.scene.lights():
+        light.cast_shadow = False
+    renderer = make_renderer(64, 36)
+    for _ in range(3):
+        renderer.render(loaded.scene, loaded.camera)
+    assert renderer.stats["shadow_mask_lights"] == 0
