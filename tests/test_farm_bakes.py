@@ -66,3 +66,24 @@ def test_a_looping_scene_is_baked_over_its_duration(tmp_path):
     [(path, bake)] = dynamics_bakes(scene, until=0.5)
     assert path == (1,)
     assert bake.steps == 300
+
+
+def test_a_worker_draws_a_scene_files_tone_mapping(tmp_path):
+    """A farmed frame of a tone-mapped file is the frame `luciole render` draws of it."""
+    lights = SCENE.split('[[node]]\ntype = "dynamics"')[0]
+    box = '[[node]]\ntype = "mesh"\ngeometry = { primitive = "box" }\ntranslation = [0, 1, 0]\n'
+    text = lights.replace("[2, 5, 4]", "[2, 5, 4]\ndiffuse = 3") + box
+    path = scene_file(tmp_path, '[render]\ntone_mapping = "aces"\n' + text)
+    loaded = lc.load_scene(path)
+    assert loaded.tone_mapping == "aces"
+    expected = loaded.render(48, 36, time=0.5)
+    untoned = loaded.render(48, 36, time=0.5, tone_mapping=None)
+    assert np.abs(expected.astype(int) - untoned).max() > 10  # the file's tone mapping shows
+    source, data = baked_file_source(path, None, until=1.0)
+    worker.clear_cache()
+    result = worker.render_chunk(
+        source, RenderSettings(48, 36), [FrameItem(0, "frame 0", 0.5)], data
+    )
+    assert result.failure is None, result.failure
+    np.testing.assert_array_equal(result.frames[0][1], expected)
+    worker.clear_cache()

@@ -6,8 +6,9 @@ A worker keeps, between tasks (module state, so for the life of the worker proce
   again while its size and modification time stay the same (a changed file is loaded
   again); a pickled scene once per content hash. The meshes and textures a renderer uploads
   stay uploaded with them;
-* one :class:`~luciole.Renderer` (its own headless context) per samples, colorspace and
-  EGL device (:func:`default_device`), resized when a task asks for another size.
+* one :class:`~luciole.Renderer` (its own headless context) per samples, colorspace, tone
+  mapping (a scene file's own) and EGL device (:func:`default_device`), resized when a task
+  asks for another size.
 
 A task is a chunk of frames of one scene (:func:`render_chunk`); each frame is rendered
 exactly as a serial export renders it, which is why a farm's frames are bit-identical to a
@@ -256,10 +257,14 @@ def _renderer(settings: RenderSettings, entry: _Entry):
     )
     colorspace = settings.colorspace or (loaded.colorspace if loaded else "linear")
     device = settings.device if settings.device is not None else default_device()
-    key = (samples, colorspace, device)
+    # A scene file's tone mapping is part of its picture, as `luciole render` and a serial
+    # `luciole video` draw it; a scene object has none of its own.
+    tone_mapping = loaded.tone_mapping if loaded else None
+    key = (samples, colorspace, device, tone_mapping)
     renderer = _renderers.get(key)
     if renderer is None or renderer.released:
-        renderer = Renderer(width, height, samples=samples, colorspace=colorspace, device=device)
+        renderer = Renderer(width, height, samples=samples, colorspace=colorspace, device=device,
+                            tone_mapping=tone_mapping)  # fmt: skip
         _renderers[key] = renderer
     resize_renderer(renderer, width, height)
     return renderer
