@@ -110,7 +110,8 @@ def run_row(count: int, kind: str, instanced: bool, budget_s: float, rounds: int
     spawn = multiprocessing.get_context("spawn")
     sides = {}
     names = ["luciole", "baseline"]
-    if pygfx and instanced and kind != "own colours":
+    # pygfx gives every instance an object id, at most 2**20 in a process
+    if pygfx and instanced and kind != "own colours" and count <= 500_000:
         names.append("pygfx")
     for side in names:  # built one after the other, not competing
         parent, child = spawn.Pipe()
