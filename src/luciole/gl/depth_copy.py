@@ -9,10 +9,10 @@ values unchanged, so a copied depth is the drawn one bit for bit.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
-import functools
 
 import moderngl
+
+from luciole.gl.native_gl import gl_function
 
 _GL_READ_FRAMEBUFFER = 0x8CA8
 _GL_DRAW_FRAMEBUFFER = 0x8CA9
@@ -20,24 +20,10 @@ _GL_DEPTH_BUFFER_BIT = 0x00000100
 _GL_NEAREST = 0x2600
 
 
-@functools.cache
 def _gl_functions():
-    for name in ("OpenGL", "GL"):
-        path = ctypes.util.find_library(name)
-        candidates = [path] if path else []
-        candidates += [f"lib{name}.so.0", f"lib{name}.so.1"]
-        for candidate in candidates:
-            try:
-                library = ctypes.CDLL(candidate)
-                blit, bind = library.glBlitFramebuffer, library.glBindFramebuffer
-            except (OSError, AttributeError):
-                continue
-            blit.argtypes = [ctypes.c_int] * 8 + [ctypes.c_uint, ctypes.c_uint]
-            blit.restype = None
-            bind.argtypes = [ctypes.c_uint, ctypes.c_uint]
-            bind.restype = None
-            return blit, bind
-    return None
+    blit = gl_function("glBlitFramebuffer", (ctypes.c_int,) * 8 + (ctypes.c_uint, ctypes.c_uint))
+    bind = gl_function("glBindFramebuffer", (ctypes.c_uint, ctypes.c_uint))
+    return (blit, bind) if blit is not None and bind is not None else None
 
 
 def depth_copy_available() -> bool:

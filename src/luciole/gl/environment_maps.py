@@ -24,6 +24,7 @@ import numpy as np
 
 from luciole.cube_textures import CubeTexture
 from luciole.errors import ContextError
+from luciole.gl.native_gl import gl_function
 from luciole.gl.owned_entries import OwnedEntries
 from luciole.gl.uniforms import set_uniform
 from luciole.render.layouts import TEXTURE_UNITS
@@ -43,21 +44,11 @@ _GL_COLOR_ATTACHMENT0 = 0x8CE0
 _GL_TEXTURE_CUBE_MAP_POSITIVE_X = 0x8515
 
 
-@functools.cache
 def _gl_framebuffer_texture_2d():
-    for name in ("OpenGL", "GL"):
-        path = ctypes.util.find_library(name)
-        candidates = [path] if path else []
-        candidates += [f"lib{name}.so.0", f"lib{name}.so.1"]
-        for candidate in candidates:
-            try:
-                function = ctypes.CDLL(candidate).glFramebufferTexture2D
-            except (OSError, AttributeError):
-                continue
-            function.argtypes = [ctypes.c_uint, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint,
-                                 ctypes.c_int]  # fmt: skip
-            function.restype = None
-            return function
+    uint = ctypes.c_uint
+    function = gl_function("glFramebufferTexture2D", (uint, uint, uint, uint, ctypes.c_int))
+    if function is not None:
+        return function
     raise ContextError(
         "image-based light: cannot find glFramebufferTexture2D in libOpenGL or libGL, "
         "needed to prefilter environment cubes"
