@@ -169,7 +169,10 @@ def test_moving_camera_redraws_only_directional_cascades(make_renderer):
     assert 0 < redrawn <= 5 * cascades  # the spot map was never redrawn
     sun.direction = (0.3, -1, 0.3)
     renderer.render(scene, camera)
-    assert renderer.stats["shadow_redraws"] == cascades
+    # Every cascade that holds a caster (the floor shadows nothing: caster_shapes.py), not
+    # the spot map.
+    assert renderer.stats["shadow_redraws"] == cascades - renderer.stats["shadow_empty_views"]
+    assert renderer.stats["shadow_redraws"] >= 1
 
 
 def test_cascades_keep_a_small_object_crisp_on_a_large_floor(make_renderer):

@@ -50,9 +50,10 @@ def test_a_moving_caster_under_still_lights_redraws_from_the_static_layer(make_r
         mover.translation = (0.8 - 0.2 * step, 0.5, 0.1 * step)
         image = renderer.render(scene, camera)
         stats = renderer.stats
-        assert stats["shadow_layered_redraws"] > 0
-        assert stats["shadow_layered_redraws"] == stats["shadow_redraws"]
-        assert stats["shadow_moving_casters"] == 1 and stats["shadow_static_casters"] == 2
+        # The floor shadows nothing and is in no map (caster_shapes.py): a view holding the
+        # sphere alone is drawn whole, every other redrawn view is layered over the box.
+        assert 0 < stats["shadow_layered_redraws"] <= stats["shadow_redraws"]
+        assert stats["shadow_moving_casters"] == 1 and stats["shadow_static_casters"] == 1
         # The static layers are drawn once, when the sphere starts moving.
         assert stats["shadow_static_redraws"] == (stats["shadow_layered_redraws"] if step == 1
                                                   else 0)  # fmt: skip

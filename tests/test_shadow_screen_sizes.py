@@ -106,7 +106,8 @@ def test_a_floor_reaches_only_the_cube_faces_its_box_meets():
 
 def test_a_ceiling_that_casts_nothing_leaves_the_upward_face_empty(make_renderer):
     """The +Y face sees the ceiling (a receiver) and no caster: the floor under the light
-    no longer counts as one of its casters."""
+    no longer counts as one of its casters. Nor does it in the other faces: nothing lies
+    beyond it (caster_shapes.py), so every face is empty."""
     scene = lc.Scene(background=0.1)
     scene.add(lc.Mesh(lc.geometry.plane(40, 40), lc.materials.PEARL))
     ceiling = scene.add(lc.Mesh(lc.geometry.plane(3, 3), lc.materials.PEARL,
@@ -118,7 +119,7 @@ def test_a_ceiling_that_casts_nothing_leaves_the_upward_face_empty(make_renderer
     renderer = make_renderer(96, 72)
     renderer.render(scene, camera)
     assert renderer.stats["shadow_skipped_views"] == 0
-    assert renderer.stats["shadow_empty_views"] == 1  # +Y: the ceiling, nothing casting
+    assert renderer.stats["shadow_empty_views"] == 6  # +Y: the ceiling, nothing casting
 
 
 @pytest.mark.parametrize("light", ["spot", "point"])

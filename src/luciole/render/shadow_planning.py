@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from luciole.render import visibility
+from luciole.render.caster_shapes import needless_casters
 from luciole.render.light_packing import field_slice, light_kind
 from luciole.render.shadow_fitting import (
     CUBE_SPOT_ANGLE,
@@ -173,12 +174,33 @@ def fit_views(
     projection,
     sizes: list[int],
     cache: FitCache | None = None,
+    leave_out: bool = True,
 ) -> None:
-    """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling)."""
+    """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling);
+    ``leave_out``: without the flat casters that shadow nothing in a view."""
     fitted = fitted_views(plan, packed, scene, view, projection, sizes, cache)
     casters = np.array([m.cast_shadow for m in scene.meshes], bool)
+    receiving = np.array([m.receive_shadow for m in scene.meshes], bool)
     reach = None if plan.kind == 0 else light_reach(plan, packed)
-    plan.views = [_planned(v, scene, casters, reach) for v in fitted]
+    travel = None
+    if plan.kind == 0:
+        travel = -packed.records[plan.row, field_slice("position")].astype(np.float64)
+    camera = camera_placement(view, projection)
+    if plan.light.shadow.filter == "pcss" or not leave_out:
+        # PCSS averages the depth of every blocker its search finds, the floor's own texels
+        # included (its penumbrae were measured so): its maps keep every caster.
+        receiving = None
+    plan.views = [_planned(v, scene, casters, reach, receiving, travel, camera) for v in fitted]
+
+
+def camera_placement(view, projection) -> tuple:
+    """``(eye, near_reach, orthographic_forward or None)`` of a camera (what
+    :func:`~luciole.render.caster_shapes.shadows_itself` asks)."""
+    world = np.linalg.inv(np.asarray(view, np.float64))
+    eye = world[:3, 3]
+    reach = visibility.near_reach(np.asarray(projection, np.float64) @ view, eye)
+    orthographic = abs(float(np.asarray(projection)[3, 3]) - 1.0) < 1e-12
+    return eye, reach, (-world[:3, 2] if orthographic else None)
 
 
 def fitted_views(plan: LightShadowPlan, packed, scene: SceneMeshes, view, projection,
@@ -236,9 +258,17 @@ def view_members(view: ShadowView, centres, radii, boxes, reach=None) -> np.ndar
     return inside
 
 
-def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray,
-             reach=None) -> PlannedView:  # fmt: skip
-    inside = view_members(view, scene.centres, scene.radii, scene.boxes(), reach) & casters
+def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray, reach=None,
+             receiving=None, travel=None, camera=None) -> PlannedView:  # fmt: skip
+    """The map's casters: those in its volume, less the flat ones that shadow nothing
+    there (:mod:`~luciole.render.caster_shapes`; given ``receiving``, the meshes' receive
+    flags, ``travel``, a directional light's direction, and the ``camera``)."""
+    volume = view_members(view, scene.centres, scene.radii, scene.boxes(), reach)
+    inside = volume & casters
+    if receiving is not None and inside.any():
+        position = None if travel is not None else view.position
+        inside &= ~needless_casters(inside, volume & receiving, scene.meshes, scene.models,
+                                    scene.boxes(), position, travel, camera)  # fmt: skip
     indices = np.flatnonzero(inside)
     parts = [view.key()]
     if len(indices):

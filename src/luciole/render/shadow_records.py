@@ -13,7 +13,11 @@ A light's record (:mod:`~luciole.render.light_packing`) holds ``shadow_first`` a
 * ``light_size``: PCSS emitter diameter in world units (spot, point) or the tangent of its
   angular diameter (directional); 0 means plain PCF;
 * ``split``: a cascade's far view depth;
-* ``samples``: the filter's taps (1 to 16).
+* ``samples``: the filter's taps (1 to 16);
+* ``caster_gate``, ``caster_rect``: with a gate of 1, every texel a caster was drawn into lies
+  in ``caster_rect`` (``low.xy, high.xy`` in the map's [0, 1] coordinates), widened by the
+  filter's reach: a lookup outside it is fully lit without a tap (0: no gate, as the page
+  packs it).
 """
 
 from __future__ import annotations
@@ -35,8 +39,12 @@ SHADOW_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("light_size", 6, "z"),
     ("split", 6, "w"),
     ("samples", 7, "x"),
+    ("caster_gate", 7, "y"),
+    ("caster_rect", 8, "xyzw"),
 )
 SHADOW_TEXELS, _OFFSETS, _SIZES = layout_offsets(SHADOW_LAYOUT)
+#: The widest filter reach in texels (shadow_sampling.glsl's SHADOW_MAX_RADIUS: PCSS).
+SHADOW_MAX_RADIUS_TEXELS = 32.0
 SHADOW_RECORD_BYTES = SHADOW_TEXELS * 16
 
 
@@ -50,8 +58,9 @@ def pack_shadow_view(
     texel_uv: float,
     light_size: float,
     samples: int = 16,
+    caster_rect: tuple[float, float, float, float] | None = None,
 ) -> np.ndarray:
-    """One record, (SHADOW_TEXELS * 4,) float32."""
+    """One record, (SHADOW_TEXELS * 4,) float32; ``caster_rect`` None: no gate."""
     record = np.zeros(SHADOW_TEXELS * 4, np.float64)
     record[:16] = view.view_projection.T.reshape(16)  # column-major, as GLSL reads a mat4
     values = {
@@ -65,6 +74,8 @@ def pack_shadow_view(
         "light_size": light_size,
         "split": view.split,
         "samples": samples,
+        "caster_gate": 0.0 if caster_rect is None else 1.0,
+        "caster_rect": (0.0, 0.0, 0.0, 0.0) if caster_rect is None else caster_rect,
     }
     for name, value in values.items():
         start = _OFFSETS[name]
@@ -87,6 +98,7 @@ def shadow_record_glsl() -> str:
 // Empty unless SHADOWS is defined (a frame with shadow maps).
 #ifdef SHADOWS
 const float CASCADE_BLEND = {CASCADE_BLEND!r};  // the blended end of each cascade
+const float SHADOW_MAX_RADIUS = {SHADOW_MAX_RADIUS_TEXELS!r};  // texels: the widest filter
 
 struct ShadowView {{
     mat4 matrix;

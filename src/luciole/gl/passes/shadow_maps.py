@@ -42,7 +42,12 @@ from luciole.render.shadow_planning import (
     light_size_value,
     shadow_requests,
 )
-from luciole.render.shadow_records import SHADOW_RECORD_BYTES, pack_shadow_view
+from luciole.render.shadow_coverage import caster_rect
+from luciole.render.shadow_records import (
+    SHADOW_MAX_RADIUS_TEXELS,
+    SHADOW_RECORD_BYTES,
+    pack_shadow_view,
+)
 from luciole.render.shadow_resolution import TEXELS_PER_PIXEL, SizeMemory, screen_plan
 from luciole.render.surface_variants import deformation_defines, is_deformed
 from luciole.scene.instanced_mesh import InstancedMesh
@@ -112,6 +117,12 @@ class ShadowMaps:
         self.texels_per_pixel: float | None = TEXELS_PER_PIXEL
         #: leave undrawn the maps no pixel on screen reads (False: draw every map)
         self.skip_unseen = True
+        #: leave out of a map the flat casters that shadow nothing in it (a floor with
+        #: nothing beneath: :mod:`~luciole.render.caster_shapes`; False: every caster)
+        self.leave_out_flat = True
+        #: skip the filter's taps outside the rect of each map's casters, where they would
+        #: all read the far depth (:mod:`~luciole.render.shadow_coverage`; False: always)
+        self.gate_lookups = True
         #: keep a map's size while the screen rule wavers across a power of two (an
         #: interactive session); frames then depend on what this renderer drew before
         self.hysteresis = False
@@ -154,9 +165,13 @@ class ShadowMaps:
         self._layers.begin_frame()
         for plan in plans:
             sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
-            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits)
+            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits,
+                      leave_out=self.leave_out_flat)  # fmt: skip
             first = len(records)
             settings = plan.light.shadow
+            filter_reach = settings.softness
+            if light_size_value(plan) > 0.0:  # PCSS: the blocker search's and the filter's
+                filter_reach = max(filter_reach, SHADOW_MAX_RADIUS_TEXELS)
             for planned, unseen in zip(plan.views, plan.skipped, strict=True):
                 x, y, side = rects[square]
                 nothing = not len(planned.casters)  # cleared once, whatever the volume
@@ -168,6 +183,11 @@ class ShadowMaps:
                     self._signatures[square] = signature
                     redrawn += not nothing
                 empty += nothing and not unseen
+                gate = None
+                if self.gate_lookups:
+                    lows, highs = scene_meshes.boxes()
+                    gate = caster_rect(planned.view, lows[planned.casters],
+                                       highs[planned.casters], filter_reach, side)  # fmt: skip
                 records.append(
                     pack_shadow_view(
                         planned.view,
@@ -178,6 +198,7 @@ class ShadowMaps:
                         texel_uv=1.0 / width,
                         light_size=light_size_value(plan),
                         samples=settings.samples,
+                        caster_rect=gate,
                     )
                 )
                 square += 1

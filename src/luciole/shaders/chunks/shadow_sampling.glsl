@@ -20,7 +20,6 @@ uniform bool u_receive_shadow;            // the mesh's receive_shadow
 uniform vec4 u_camera_depth_row;          // view depth = -(dot(row.xyz, p) + row.w)
 
 const int SHADOW_TAPS = 16;
-const float SHADOW_MAX_RADIUS = 32.0;  // texels
 
 // The world size of the fragment's pixel on the surface (the shorter of its two sides),
 // set by shadow_fragment_setup() once per fragment, where the control flow is uniform.
@@ -134,13 +133,13 @@ vec2 shadow_texel(ShadowView view) {
 
 // The fraction of the view's `samples` taps (at most SHADOW_TAPS) within `radius` texels of
 // `local` (the map's [0, 1] coordinates) whose stored depth is at least `reference`; taps
-// stay inside the view's rect. With `early_out`, pixels whose four outermost taps agree stop
+// stay inside the view's rect. Not `covered` (no caster texel within reach): 1, no tap. With `early_out`, pixels whose four outermost taps agree stop
 // there (PCSS does not: its wide penumbrae would lose their inner gradient). `single`: one
 // tap at the centre (a hard edge, or a kernel inside the pixel). The tap count is the loop's
 // bound rather than a branch: a CPU driver runs both sides of a branch, but leaves a loop
 // once no fragment of its batch needs another pass.
 float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, bool early_out,
-                 bool single) {
+                 bool single, bool covered) {
     vec2 texel = shadow_texel(view);
     vec2 low = view.rect.xy + 0.5 * texel;
     vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
@@ -148,7 +147,7 @@ float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, boo
     mat2 rotation = shadow_kernel_rotation();
     single = single || radius <= 0.0;  // a hard edge: every tap would read the same texel
     vec2 reach = single ? vec2(0.0) : radius * texel;
-    int taps = single ? 1 : int(view.samples);
+    int taps = !covered ? 0 : single ? 1 : int(view.samples);
     float lit = 0.0;
     for (int i = 0; i < taps; ++i) {
         vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * reach, low, high);
@@ -160,7 +159,7 @@ float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, boo
             return lit * 0.25;
         }
     }
-    return lit / float(taps);
+    return taps == 0 ? 1.0 : lit / float(taps);
 }
 
 #ifdef SHADOW_PCSS
@@ -169,7 +168,7 @@ float shadow_pcf(ShadowView view, vec2 local, float reference, float radius, boo
 // or (receiver - blocker) * light_size (directional: light_size is tan(angular size)).
 // Returns -1 when no blocker is found.
 float pcss_radius(ShadowView view, vec2 local, float reference, float receiver,
-                  float texel_world, bool perspective) {
+                  float texel_world, bool perspective, bool covered) {
     vec2 texel = shadow_texel(view);
     vec2 low = view.rect.xy + 0.5 * texel;
     vec2 high = view.rect.xy + view.rect.zw - 0.5 * texel;
@@ -182,7 +181,7 @@ float pcss_radius(ShadowView view, vec2 local, float reference, float receiver,
     mat2 rotation = shadow_kernel_rotation();
     float blockers = 0.0;
     float depth_sum = 0.0;
-    for (int i = 0; i < SHADOW_TAPS; ++i) {
+    for (int i = 0; i < (covered ? SHADOW_TAPS : 0); ++i) {
         vec2 uv = clamp(centre + rotation * POISSON_DISK[i] * search * texel, low, high);
         float stored = texture(u_shadow_atlas_depth, uv).r;
         float blocking = float(stored < reference);
@@ -199,29 +198,37 @@ float pcss_radius(ShadowView view, vec2 local, float reference, float receiver,
 }
 #endif
 
-// The filtered lookup; 1 outside the map (nothing there was rendered into it).
+// The filtered lookup; 1 outside the map (nothing there was rendered into it) and outside
+// the rect of its casters' texels widened by the filter's reach (shadow_coverage.py): there
+// every tap would read the cleared far depth. The taps are skipped by a loop bound, not a
+// branch: a CPU driver runs both sides of a branch, but leaves a loop once no fragment of
+// its batch needs another pass.
 float filtered_shadow(ShadowView view, vec2 local, float reference, float receiver,
                       float texel_world, bool perspective) {
-    float inside = float(all(greaterThanEqual(local, vec2(0.0)))
-                         && all(lessThanEqual(local, vec2(1.0))) && reference < 1.0);
+    bool covered = all(greaterThanEqual(local, vec2(0.0))) && all(lessThanEqual(local, vec2(1.0)))
+                   && reference < 1.0
+                   && (view.caster_gate < 0.5
+                       || (all(greaterThanEqual(local, view.caster_rect.xy))
+                           && all(lessThanEqual(local, view.caster_rect.zw))));
     float radius = view.radius;
     bool early_out = true;
 #ifdef SHADOW_PCSS
     if (view.light_size > 0.0) {
-        radius = pcss_radius(view, local, reference, receiver, texel_world, perspective);
+        radius = pcss_radius(view, local, reference, receiver, texel_world, perspective,
+                             covered);
         early_out = false;
     }
     if (radius < 0.0) {
         return 1.0;
     }
 #endif
-    if (inside == 0.0) {
+    if (!covered) {
         return 1.0;
     }
     // The kernel's diameter in world units against the pixel's: within a quarter of it, the
     // taps' average and the centre's comparison differ only on a sliver of edge pixels.
     bool single = 8.0 * radius * texel_world <= shadow_pixel_world;
-    return shadow_pcf(view, local, reference, radius, early_out, single);
+    return shadow_pcf(view, local, reference, radius, early_out, single, covered);
 }
 
 // sin and the capped tan of the angle between the normal and the direction to the light.
