@@ -46,6 +46,15 @@ class SceneMeshes:
     radii: np.ndarray  # (n,)
     receivers: np.ndarray | None = None  # (n,) bool
     _boxes: tuple | None = field(default=None, repr=False, compare=False)
+    _volatile: list | None = field(default=None, repr=False, compare=False)
+
+    def volatile_rows(self) -> list[int]:
+        """The meshes whose shadow can change while their row stays: instanced (their
+        instances), skinned or morphed (their pose)."""
+        if self._volatile is None:
+            self._volatile = [k for k, mesh in enumerate(self.meshes)
+                              if isinstance(mesh, InstancedMesh) or is_deformed(mesh)]  # fmt: skip
+        return self._volatile
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
         if not self.meshes:

@@ -49,7 +49,11 @@ from luciole.render.shadow_records import (
     pack_shadow_view,
 )
 from luciole.render.shadow_resolution import TEXELS_PER_PIXEL, SizeMemory, screen_plan
-from luciole.render.surface_variants import deformation_defines, is_deformed
+from luciole.render.surface_variants import (
+    deformation_defines,
+    deformation_signature,
+    is_deformed,
+)
 from luciole.scene.instanced_mesh import InstancedMesh
 
 SHADOW_COMPARE_UNIT = TEXTURE_UNITS["shadow_compare"]
@@ -106,6 +110,8 @@ class ShadowMaps:
             repeat_y=False,
         )  # fmt: skip
         self._signatures: list[bytes] = []  # per atlas square, what it holds
+        #: per light, its last views and records and what they were made from (_plan_key)
+        self._plans: dict[int, tuple] = {}
         self._fits = FitCache()
         self._layers = StaticLayers(ctx)  # still lights' maps with moving casters
         self.mask = ShadowMask(ctx)  # still lights' factors per pixel (the lit pass's)
@@ -163,16 +169,26 @@ class ShadowMaps:
         width, height = allocation.width, allocation.height
         records, redrawn, empty, skipped, square = [], 0, 0, 0, 0
         self._layers.begin_frame()
+        held = {}
+        volatile = _volatile_key(scene_meshes)
         for plan in plans:
-            sizes = [rects[square + k][2] for k in range(len(plan.sizes))]
-            fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes, self._fits,
-                      leave_out=self.leave_out_flat)  # fmt: skip
-            first = len(records)
+            count = len(plan.sizes)
+            sizes = [rects[square + k][2] for k in range(count)]
             settings = plan.light.shadow
+            key = _plan_key(plan, packed, sizes, rects[square : square + count], (width, height),
+                            volatile, (self.leave_out_flat, self.gate_lookups))  # fmt: skip
+            kept = self._plans.get(id(plan.light))
+            if kept is not None and kept[0] is scene_meshes and kept[1] == key:
+                plan.views, view_records = kept[2], kept[3]  # nothing it depends on changed
+            else:
+                fit_views(plan, packed, scene_meshes, frame.view, frame.projection, sizes,
+                          self._fits, leave_out=self.leave_out_flat)  # fmt: skip
+                view_records = None
+            first = len(records)
             filter_reach = settings.softness
             if light_size_value(plan) > 0.0:  # PCSS: the blocker search's and the filter's
                 filter_reach = max(filter_reach, SHADOW_MAX_RADIUS_TEXELS)
-            for planned, unseen in zip(plan.views, plan.skipped, strict=True):
+            for index, (planned, unseen) in enumerate(zip(plan.views, plan.skipped, strict=True)):
                 x, y, side = rects[square]
                 nothing = not len(planned.casters)  # cleared once, whatever the volume
                 signature = _EMPTY_VIEW if nothing else planned.signature
@@ -183,6 +199,10 @@ class ShadowMaps:
                     self._signatures[square] = signature
                     redrawn += not nothing
                 empty += nothing and not unseen
+                square += 1
+                if view_records is not None:
+                    records.append(view_records[index])
+                    continue
                 gate = None
                 if self.gate_lookups:
                     lows, highs = scene_meshes.boxes()
@@ -201,9 +221,10 @@ class ShadowMaps:
                         caster_rect=gate,
                     )
                 )
-                square += 1
+            held[id(plan.light)] = (scene_meshes, key, plan.views, records[first:])
             packed.records[plan.row, field_slice("shadow_first")] = first
             packed.records[plan.row, field_slice("shadow_count")] = len(plan.views)
+        self._plans = held
         if len(records) > self.capacity:
             raise ValidationError(
                 f"shadows: {len(records)} shadow maps (point lights use 6, directional lights "
@@ -398,6 +419,35 @@ def _caster_groups(casters: np.ndarray, scene: SceneMeshes) -> dict:
 
 
 _EMPTY_VIEW = b"empty"  # the signature of a square holding a cleared, casterless view
+
+
+def _plan_key(plan, packed, sizes, rects, atlas, volatile: bytes, switches) -> tuple:
+    """What a light's views and records are made of besides the frame's SceneMeshes (kept,
+    with the camera, while neither the scene's table nor the camera changed): its record
+    (less the shadow fields written from the views), its Shadow settings, its squares in
+    the atlas, and the instances and deformations of the scene's meshes."""
+    record = packed.records[plan.row].copy()
+    record[field_slice("shadow_first")] = 0
+    record[field_slice("shadow_count")] = 0
+    shadow = plan.light.shadow
+    settings = (shadow.map_size, shadow.bias, shadow.normal_bias, shadow.softness,
+                shadow.filter, shadow.light_size, shadow.samples, shadow.cascades,
+                shadow.max_distance, getattr(plan.light, "outer_angle", None))  # fmt: skip
+    return (record.tobytes(), plan.kind, plan.cube, plan.depth_range, tuple(sizes),
+            tuple(map(tuple, rects)), atlas, settings, volatile, switches)  # fmt: skip
+
+
+def _volatile_key(scene: SceneMeshes) -> bytes:
+    """The state of the meshes whose shadow can change with their table row unchanged: an
+    InstancedMesh's instances, a skin's pose, morph weights."""
+    rows = scene.volatile_rows()
+    parts = []
+    for index in rows:
+        mesh = scene.meshes[index]
+        parts.append(repr((index, getattr(mesh, "instance_version", 0))).encode())
+        if is_deformed(mesh):
+            parts.append(deformation_signature(mesh))
+    return b"".join(parts)
 
 
 def _stats(maps: int, redraws: int, size, memory: int, scale: int, ms: float, empty: int,
