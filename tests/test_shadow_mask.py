@@ -6,20 +6,21 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from luciole.io.scene_file import load_scene
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
-def _frames(make_renderer, name: str, samples: int, times=(0.5,) * 4):
+def _frames(make_renderer, name: str, samples: int, times=(0.5,) * 4, size=(160, 90)):
     loaded = load_scene(EXAMPLES / name)
-    renderer = make_renderer(160, 90, samples=samples)
+    renderer = make_renderer(*size, samples=samples)
     frames, stats = [], []
     for t in times:
         frames.append(renderer.render(loaded.scene, loaded.camera, time=t))
         stats.append(dict(renderer.stats))
-    fresh = [make_renderer(160, 90, samples=samples).render(loaded.scene, loaded.camera, time=t)
+    fresh = [make_renderer(*size, samples=samples).render(loaded.scene, loaded.camera, time=t)
              for t in times]  # fmt: skip
     return frames, fresh, stats
 
@@ -32,11 +33,14 @@ def test_a_still_frame_reads_the_mask_and_matches_the_lookups_bit_for_bit(make_r
         np.testing.assert_array_equal(image, expected)
 
 
-def test_with_msaa_each_fragment_reads_its_own_surfaces_sample(make_renderer):
-    frames, fresh, stats = _frames(make_renderer, "practical6.toml", 4)
-    assert stats[-1]["shadow_mask_lights"] == 4
-    diff = np.abs(frames[-1].astype(int) - fresh[-1])
-    assert diff.max() <= 8 and (diff.max(axis=2) > 0).mean() < 0.002  # a few edge pixels
+@pytest.mark.parametrize("name", ["practical6.toml", "exercise5.toml"])
+def test_with_msaa_each_fragment_reads_the_sample_it_wrote(make_renderer, name):
+    """Bit for bit at the edges too, where a pixel's samples hold two surfaces' factors
+    (320x180: the size where reading the sample nearest in depth missed 7-10 pixels)."""
+    times = (0.5, 0.5 + 1 / 30, 0.5 + 2 / 30, 0.5 + 3 / 30)
+    frames, fresh, stats = _frames(make_renderer, name, 4, times, size=(320, 180))
+    assert stats[-1]["shadow_mask_lights"] == 4 and not stats[-1]["shadow_mask_drawn"]
+    np.testing.assert_array_equal(frames[-1], fresh[-1])
 
 
 def test_a_moving_light_is_looked_up_and_the_still_ones_read(make_renderer):

@@ -22,8 +22,8 @@ TEXTURE_UNITS = {
     "cluster_cells": 3,
     "shadow_compare": 5,
     "shadow_depth": 6,
-    "shadow_mask_depth": 4,  # the screen-space shadow mask (gl/passes/shadow_mask.py)
-    "shadow_mask": 7,
+    "shadow_mask_id": 7,  # the screen-space shadow mask (gl/passes/shadow_mask.py)
+    "shadow_mask": 4,
     "normal_map": 8,
     "specular_map": 9,
     "emissive_map": 10,

@@ -9,11 +9,15 @@ the lit programs compiled with ``SHADOW_MASK_WRITE`` (they output the factors th
 instead of a colour: ``shadow_sampling.glsl``); while that stays so, the lit programs
 compiled with ``SHADOW_MASK_READ`` read the factors and look up only the other lights.
 Without MSAA the fragment reads its pixel, which holds the factors of the same fragment
-(float32: the frame is the one drawn with the lookups, bit for bit); with MSAA it reads the
-sample whose stored depth lies on its own plane (the samples a farther surface's fragment
-covers at an edge hold that surface's factors, shaded at the pixel centre as the fragment
-is). No fragment falls back to a lookup: on llvmpipe a lookup in a branch, or in a loop of
-0 or 1 passes, costs as much as an unconditional one. Transparent batches always look up.
+(float32: the frame is the one drawn with the lookups, bit for bit); with MSAA each sample
+holds the factors of the fragment that covers it, shaded at the pixel centre as that
+fragment is, and a second target who wrote it (the triangle's number in the frame,
+:func:`triangle_numbers`): a fragment reads the first sample it wrote, so at an edge too
+its factors are its own lookups' (a fragment that wrote no sample is hidden at all of
+them). No fragment falls back to a lookup: on llvmpipe a lookup in a branch, or in a loop of
+0 or 1 passes, costs as much as an unconditional one (and every sample's number is read
+without a loop, which costs its bookkeeping for every fragment). Transparent batches always
+look up.
 
 A light is *still* when its record and its maps (their signatures and view records) are
 those of the frame before; a light that moves or whose casters move is looked up. The mask is
@@ -25,7 +29,7 @@ and any change of the scene's structure (:data:`luciole.changes.CHANGES`) end it
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import moderngl
 import numpy as np
@@ -35,7 +39,7 @@ from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 
 SHADOW_MASK_UNIT = TEXTURE_UNITS["shadow_mask"]
-SHADOW_MASK_DEPTH_UNIT = TEXTURE_UNITS["shadow_mask_depth"]
+SHADOW_MASK_ID_UNIT = TEXTURE_UNITS["shadow_mask_id"]
 MASK_CHANNELS = 4
 _RECORDS = 16  # SHADOW_MASK_CHANNELS lists a channel per record of the compiled block
 
@@ -48,6 +52,8 @@ class MaskPlan:
     channels: tuple[int, ...]
     build: bool
     samples: int = 0  # the frame's MSAA samples (0: none)
+    #: with MSAA, per opaque batch (by id): its first triangle number and triangles
+    numbers: dict = field(default_factory=dict, compare=False)
 
     def variant(self, mode: str) -> tuple:
         """The element of the lit programs' shadow variant (``"write"`` or ``"read"``)."""
@@ -63,6 +69,7 @@ def mask_defines(element: tuple) -> dict:
         "SHADOW_MASK_RECORDS": ", ".join(str(r) for r in records),
         "SHADOW_MASK_SAMPLES": samples,
         "SHADOW_MASK_SAMPLER": "sampler2DMS" if samples else "sampler2D",
+        "SHADOW_MASK_PRIMITIVE": "gl_PrimitiveID",
     }
 
 
@@ -80,8 +87,10 @@ class ShadowMask:
         self.ctx = ctx
         self.enabled = True
         self._texture: moderngl.Texture | None = None
-        self._depth: moderngl.Texture | None = None
+        self._depth: moderngl.Renderbuffer | None = None
+        self._identity: moderngl.Texture | None = None  # MSAA: who wrote each sample
         self._framebuffer: moderngl.Framebuffer | None = None
+        self._identity_framebuffer: moderngl.Framebuffer | None = None  # to clear it
         self._previous_lights: dict[int, bytes] = {}  # record -> its key, last frame
         self._previous_key: bytes | None = None  # the last frame's mask key
         self._built_key: bytes | None = None  # what the texture holds
@@ -103,7 +112,8 @@ class ShadowMask:
         still = [i for i, key in keys.items() if self._previous_lights.get(i) == key]
         self._previous_lights = keys
         receivers = _receivers_key(opaque)
-        if receivers is None or not still:
+        numbers = triangle_numbers(opaque) if samples else {}
+        if receivers is None or not still or numbers is None:
             self._previous_key = None
             return None
         masked = still[:MASK_CHANNELS]
@@ -125,24 +135,31 @@ class ShadowMask:
         else:
             return None
         self.stats = {"shadow_mask_lights": len(masked), "shadow_mask_drawn": build}
-        return MaskPlan(tuple(channels), build, samples)
+        return MaskPlan(tuple(channels), build, samples, numbers)
 
     def begin_drawing(self, size, samples: int = 0) -> None:
         """Bind and clear the mask (every factor 1: lit) before the mask pass draws; with
-        MSAA the mask has the frame's samples, its depth read back per sample."""
+        MSAA the mask has the frame's samples, and a second target the identity of the
+        fragment that wrote each sample (cleared to 0: nobody's)."""
         size = tuple(size)
         if self._texture is None or (self._texture.size, self._texture.samples) != (size, samples):
             self._release()
             self._texture = self.ctx.texture(size, 4, dtype="f4", samples=samples)
-            self._depth = self.ctx.depth_texture(size, samples=samples)
-            if not samples:
-                self._texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._depth = self.ctx.depth_renderbuffer(size, samples=samples)
+            targets = [self._texture]
+            if samples:
+                self._identity = self.ctx.texture(size, 1, dtype="f4", samples=samples)
+                self._identity_framebuffer = self.ctx.framebuffer([self._identity])
+                targets.append(self._identity)
             else:
-                self._depth.compare_func = ""  # read as depth (shadow_sampling.glsl)
-            self._framebuffer = self.ctx.framebuffer([self._texture], self._depth)
+                self._texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._framebuffer = self.ctx.framebuffer(targets, self._depth)
         self._framebuffer.use()
         self.ctx.viewport = (0, 0, *size)
         self._framebuffer.clear(1.0, 1.0, 1.0, 1.0, depth=1.0)
+        if self._identity_framebuffer is not None:
+            self._identity_framebuffer.clear(0.0, 0.0, 0.0, 0.0)
+            self._framebuffer.use()
 
     def end_drawing(self) -> None:
         """The mask now holds what the last :meth:`plan` keyed."""
@@ -152,24 +169,44 @@ class ShadowMask:
         """Point a ``SHADOW_MASK_READ`` program at the mask."""
         if self._texture is not None and "u_shadow_mask" in program:
             self._texture.use(SHADOW_MASK_UNIT)
-            self._depth.use(SHADOW_MASK_DEPTH_UNIT)
             program["u_shadow_mask"].value = SHADOW_MASK_UNIT
-            if "u_shadow_mask_depth" in program:
-                program["u_shadow_mask_depth"].value = SHADOW_MASK_DEPTH_UNIT
+            if self._identity is not None and "u_shadow_mask_id" in program:
+                self._identity.use(SHADOW_MASK_ID_UNIT)
+                program["u_shadow_mask_id"].value = SHADOW_MASK_ID_UNIT
 
     def invalidate(self) -> None:
         self._built_key = self._previous_key = None
         self._previous_lights = {}
 
     def _release(self) -> None:
-        for item in (self._framebuffer, self._texture, self._depth):
+        for item in (self._framebuffer, self._identity_framebuffer, self._texture,
+                     self._identity, self._depth):  # fmt: skip
             if item is not None:
                 item.release()
         self._framebuffer = self._texture = self._depth = None
+        self._identity_framebuffer = self._identity = None
         self._built_key = None
 
     def release(self) -> None:
         self._release()
+
+
+#: Triangle numbers start here (the bits of the smallest normal float) and stay below the
+#: bits of the float infinities (NaNs could be rewritten by a driver).
+FIRST_TRIANGLE_NUMBER = 1 << 23
+LAST_TRIANGLE_NUMBER = 0x7F800000
+
+
+def triangle_numbers(opaque) -> dict[int, tuple[int, int]] | None:
+    """Per opaque batch (by id), its first triangle number and its geometry's triangles,
+    numbering every instance's triangles of the frame in turn; None when they do not fit
+    (the mask is then not used with MSAA)."""
+    numbers, first = {}, FIRST_TRIANGLE_NUMBER
+    for batch in opaque:
+        triangles = int(batch.geometry.triangle_count)
+        numbers[id(batch)] = (first, triangles)
+        first += triangles * max(batch.count, 1)
+    return numbers if first <= LAST_TRIANGLE_NUMBER else None
 
 
 def _receivers_key(opaque) -> bytes | None:

@@ -105,6 +105,11 @@ class LitSurfacePass:
                     self.shadows.bind(program)
                     self.shadows.mask.bind(program)
                     set_uniform(program, "u_camera_depth_row", depth_row)
+            if mask is not None and id(batch) in mask.numbers:
+                # which samples of the mask its fragments wrote (shadow_sampling.glsl)
+                first, triangles = mask.numbers[id(batch)]
+                set_uniform(program, "u_shadow_mask_first", first)
+                set_uniform(program, "u_shadow_mask_triangles", triangles)
             if shadow_variant and receiving.get(program.glo) is not batch.receive_shadow:
                 set_uniform(program, "u_receive_shadow", batch.receive_shadow)
                 receiving[program.glo] = batch.receive_shadow

@@ -30,21 +30,39 @@ float shadow_pixel_world = 0.0;
 // are still. SHADOW_MASK_RECORDS lists the light record of each channel (-1: none;
 // light_loop's SHADOW_CHANNEL(i) is a record's channel). With SHADOW_MASK_WRITE the program looks the
 // masked lights up and outputs their factors (surface_output) instead of a colour; with
-// SHADOW_MASK_READ it reads them from the mask (one fetch per fragment; with MSAA, the sample
-// of its own surface) and looks up only the other lights.
+// SHADOW_MASK_READ it reads them from the mask (one fetch per fragment) and looks up only
+// the other lights. With MSAA a pixel's samples may hold several surfaces' factors, each
+// shaded at the pixel centre by its own fragment as this one is: the write pass stores,
+// per sample, who wrote it (its triangle's number in the frame: the batch's first, plus
+// the instance times the geometry's triangles, plus gl_PrimitiveID), and a fragment reads
+// the first sample it wrote (sample 0 inside a surface, another at an edge). A fragment
+// that wrote none is hidden at every sample: what it reads is never seen. Either way the
+// factors it uses are its own lookups', bit for bit.
+// SHADOW_MASK_SAMPLER: the multisample sampler type with MSAA, else the plain one, and
+// SHADOW_MASK_PRIMITIVE the triangle's index (gl_PrimitiveID): defines from the CPU, as the
+// web page's GLSL ES 3.00 has neither, nor these variants.
+#if defined(SHADOW_MASK_READ) || defined(SHADOW_MASK_WRITE)
+uniform uint u_shadow_mask_first;      // the batch's first triangle number in the frame
+uniform uint u_shadow_mask_triangles;  // its geometry's triangles
+// Who wrote a sample: its triangle's number, kept as the bits of a float (numbers start at
+// 2^23, so that none is a denormal a driver could flush; the CPU keeps them below NaNs).
+uint shadow_fragment_identity() {
+    return u_shadow_mask_first + uint(v_instance) * u_shadow_mask_triangles
+           + uint(SHADOW_MASK_PRIMITIVE);
+}
+#endif
 #ifdef SHADOW_MASK_READ
-// SHADOW_MASK_SAMPLER: the multisample sampler type with MSAA, else the plain one (a define
-// from the CPU: the web page's GLSL ES 3.00 has no multisample sampler, nor this variant).
-uniform SHADOW_MASK_SAMPLER u_shadow_mask;        // per sample: the factors of the surface there
-uniform SHADOW_MASK_SAMPLER u_shadow_mask_depth;  // and its depth (24-bit; MSAA only)
+uniform SHADOW_MASK_SAMPLER u_shadow_mask;     // per sample: the factors of the surface there
 #if SHADOW_MASK_SAMPLES > 0
-const vec2 SHADOW_SAMPLE_OFFSETS_4X[4] = vec2[](vec2(-0.125, -0.375), vec2(0.375, -0.125),
-                                               vec2(-0.375, 0.125), vec2(0.125, 0.375));
+uniform SHADOW_MASK_SAMPLER u_shadow_mask_id;  // and who wrote them (one channel; MSAA only)
 #endif
 vec4 shadow_mask_texel = vec4(1.0);
 #endif
 #ifdef SHADOW_MASK_WRITE
 vec4 shadow_mask_out = vec4(1.0);
+#if SHADOW_MASK_SAMPLES > 0
+layout(location = 1) out vec4 f_shadow_mask_id;
+#endif
 #endif
 
 void shadow_fragment_setup(vec3 surfel_position) {
@@ -52,23 +70,23 @@ void shadow_fragment_setup(vec3 surfel_position) {
 #ifdef SHADOW_MASK_READ
     ivec2 pixel = ivec2(gl_FragCoord.xy);
 #if SHADOW_MASK_SAMPLES > 0
-    // With MSAA each sample holds the factors of the surface covering it, shaded at the
-    // pixel centre as this fragment is: this fragment's surface is at the samples whose
-    // depth is its own plane's there (4x: the standard sample positions).
-    float nearest = 2.0;
-    vec2 slope = vec2(dFdx(gl_FragCoord.z), dFdy(gl_FragCoord.z));
-    for (int s = 0; s < SHADOW_MASK_SAMPLES; ++s) {
-        vec2 offset = SHADOW_MASK_SAMPLES == 4 ? SHADOW_SAMPLE_OFFSETS_4X[s] : vec2(0.0);
-        float gap = abs(texelFetch(u_shadow_mask_depth, pixel, s).r
-                        - (gl_FragCoord.z + dot(slope, offset)));
-        if (gap < nearest) {
-            nearest = gap;
-            shadow_mask_texel = texelFetch(u_shadow_mask, pixel, s);
-        }
+    // The first sample this fragment wrote (0 if none: it is hidden at every one). Every
+    // sample's identity is read, without a loop: on a CPU driver a loop costs its
+    // bookkeeping for every fragment, and an edge's fragments need the later samples.
+    uint identity = shadow_fragment_identity();
+    int chosen = 0;
+    for (int s = SHADOW_MASK_SAMPLES - 1; s > 0; --s) {  // unrolled: a constant count
+        chosen = floatBitsToUint(texelFetch(u_shadow_mask_id, pixel, s).r) == identity ? s
+                                                                                   : chosen;
     }
+    chosen = floatBitsToUint(texelFetch(u_shadow_mask_id, pixel, 0).r) == identity ? 0 : chosen;
+    shadow_mask_texel = texelFetch(u_shadow_mask, pixel, chosen);
 #else
     shadow_mask_texel = texelFetch(u_shadow_mask, pixel, 0);
 #endif
+#endif
+#if defined(SHADOW_MASK_WRITE) && SHADOW_MASK_SAMPLES > 0
+    f_shadow_mask_id = vec4(uintBitsToFloat(shadow_fragment_identity()));
 #endif
 }
 

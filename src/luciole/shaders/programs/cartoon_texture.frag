@@ -23,7 +23,7 @@
 uniform vec3 u_camera_position;  // world space
 uniform float u_steps;           // posterize levels, >= 1
 
-out vec4 f_color;
+layout(location = 0) out vec4 f_color;
 
 void main() {
     vec4 texel = diffuse_map_texel(v_uv);

@@ -49,7 +49,7 @@
 
 uniform vec3 u_camera_position;  // world space
 
-out vec4 f_color;
+layout(location = 0) out vec4 f_color;
 
 void main() {
     // Every texture is sampled before the cut-out may discard (derivatives need all four

@@ -45,7 +45,7 @@ uniform vec3 u_camera_position;  // world space
 uniform float u_standard_alpha_cutoff;
 #endif
 
-out vec4 f_color;
+layout(location = 0) out vec4 f_color;
 
 void main() {
     // Every texture is sampled before the cut-out may discard (derivatives need all four

@@ -26,7 +26,7 @@ uniform bool u_rim;
 uniform float u_rim_threshold;
 uniform vec3 u_rim_color;
 
-out vec4 f_color;
+layout(location = 0) out vec4 f_color;
 
 void main() {
     vec4 texel = u_use_texture ? diffuse_map_texel(v_uv) : vec4(1.0);
