@@ -14,6 +14,8 @@ from typer.testing import CliRunner
 import luciole as lc
 from cli_helpers import run_cli
 from luciole.gl.passes import shadow_maps
+from luciole.render.shadow_coverage import EMPTY_RECT
+from luciole.render.shadow_records import SHADOW_TEXELS
 from luciole.web import shadow_data
 from luciole.web.export import WebExportWarning
 from luciole.web.scene_data import export_scene
@@ -104,7 +106,10 @@ def test_shadows_reach_the_page_with_no_warning():
             assert f"#define {define}" in shadowed
         assert "sampler2DShadow" in shadowed
     assert {"shadow_depth", "shadow_depth_distance"} <= set(data["programs"])
-    assert data["shadows"]["record_texels"] == 8 and data["shadows"]["cube_faces"]
+    assert data["shadows"]["record_texels"] == SHADOW_TEXELS and data["shadows"]["cube_faces"]
+    assert data["shadows"]["empty_rect"] == list(EMPTY_RECT)  # the caster rects' constants
+    boxes = [g for g in data["geometries"] if "caster_shape" in g]  # the box's planes
+    assert boxes and all(len(g["caster_shape"]["planes"]) == 6 for g in boxes)
     assert any(n.get("mesh", {}).get("cast_shadow") is False for n in data["nodes"])
     assert shadow_data.MAX_ATLAS_SIDE == shadow_maps.MAX_ATLAS_SIDE  # the desktop's atlas limit
     scene_without = _scene()[0]

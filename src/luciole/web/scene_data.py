@@ -233,6 +233,7 @@ class SceneExporter:
         centre, radius = mesh.bounding_sphere()
         self.nodes[parent]["instanced_sphere"] = [*_floats(centre), float(radius)]
         self.nodes[parent]["instanced_receive"] = bool(mesh.receive_shadow)
+        self.nodes[parent]["instanced_cast"] = bool(mesh.cast_shadow)
         materials: dict[bytes, dict] = {}
         for i in range(mesh.count):
             try:

@@ -9,6 +9,9 @@ Python is data:
 * each shadow-casting light's :class:`~luciole.shadow.Shadow` settings (:func:`light_shadow`);
 * the constants of the fit, the atlas and the view records, read from the desktop's own
   modules (:func:`shadow_constants`), so there is one source for each;
+* each flat-faced geometry's face planes (:func:`~luciole.render.caster_shapes.caster_shape`,
+  found once here rather than again in JavaScript), so that the page leaves out of its maps
+  the flat casters the desktop leaves out (``runtime/caster_shapes.js``);
 * the lit programs in their shadowed variant (the desktop's ``SHADOWS`` defines, for every
   kind with a casting light) and the depth programs of the shadow pass
   (:func:`shadowed_defines`, :data:`DEPTH_PROGRAMS`).
@@ -22,8 +25,10 @@ import math
 import numpy as np
 
 from luciole.render import shadow_resolution
+from luciole.render.caster_shapes import MAX_EXAMINED, caster_shape
 from luciole.render.light_packing import layout_offsets, light_kind
 from luciole.render.shadow_atlas import allocate_atlas
+from luciole.render.shadow_coverage import BILINEAR_REACH_TEXELS, EMPTY_RECT
 from luciole.render.shadow_fitting import (
     CASCADE_BLEND,
     CASCADE_LAMBDA,
@@ -33,7 +38,12 @@ from luciole.render.shadow_fitting import (
     FACE_MARGIN_TEXELS,
     SIZE_STEPS,
 )
-from luciole.render.shadow_records import SHADOW_LAYOUT, SHADOW_RECORD_BYTES, SHADOW_TEXELS
+from luciole.render.shadow_records import (
+    SHADOW_LAYOUT,
+    SHADOW_MAX_RADIUS_TEXELS,
+    SHADOW_RECORD_BYTES,
+    SHADOW_TEXELS,
+)
 from luciole.render.surface_variants import MORPH_TARGETS_DEFINE, SKINNING_DEFINE
 from luciole.web.programs import unrolled_fragment, web_program, web_stage
 
@@ -103,7 +113,9 @@ def shadowed_defines(lights) -> dict:
 
 
 def shadow_constants() -> dict:
-    """The fit's, the atlas's and the records' constants, for ``runtime/shadow_fitting.js``."""
+    """The fit's, the atlas's and the records' constants, for ``runtime/shadow_fitting.js``,
+    and those of the casters' rects (``runtime/shadow_coverage.js``) and of the casters left
+    out (``runtime/caster_shapes.js``)."""
     return {
         "record_texels": SHADOW_TEXELS,
         "offsets": dict(layout_offsets(SHADOW_LAYOUT)[1]),
@@ -117,6 +129,10 @@ def shadow_constants() -> dict:
         "cube_faces": [[list(forward), list(up)] for forward, up in CUBE_FACES],
         "size_steps": SIZE_STEPS,
         "centre_grid": CENTRE_GRID,
+        "bilinear_reach_texels": BILINEAR_REACH_TEXELS,
+        "max_radius_texels": SHADOW_MAX_RADIUS_TEXELS,
+        "empty_rect": list(EMPTY_RECT),
+        "max_examined": MAX_EXAMINED,
         **_screen_sizing(),
     }
 
@@ -147,6 +163,7 @@ def add_shadows(exporter, unrolled_counts) -> dict | None:
     _add_shadowed_programs(exporter, defines, unrolled_counts)
     _add_depth_programs(exporter)
     _add_deformed_bounds(exporter)
+    _add_caster_shapes(exporter)
     for record, system in exporter.dynamics:  # its spheres cast and take shadows as meshes
         if "dynamics" in record:
             for flag in ("cast_shadow", "receive_shadow"):
@@ -241,3 +258,16 @@ def _add_deformed_bounds(exporter) -> None:
         sums = weights.sum(axis=1)
         skin["used"] = used.tolist()
         skin["weight_range"] = [float(sums.min()), float(sums.max())]
+
+
+def _add_caster_shapes(exporter) -> None:
+    """Each planar or closed convex geometry's face planes (object space, ``n . x <= d``
+    inside) and whether it is planar: the desktop's :class:`~luciole.render.caster_shapes.
+    CasterShape`, which the page moves by each mesh's matrix."""
+    for record, geometry in zip(exporter.geometries, exporter.geometry_objects, strict=True):
+        if geometry is None or not len(geometry.indices):
+            continue
+        shape = caster_shape(geometry)
+        if shape is not None:
+            record["caster_shape"] = {"planes": np.asarray(shape.planes, np.float64).tolist(),
+                                      "planar": bool(shape.planar)}  # fmt: skip
