@@ -15,6 +15,7 @@ import pytest
 import luciole as lc
 import test_web_browser
 from conftest import assert_images_close
+from luciole.web.shadow_data import shadow_constants
 from test_web_browser import TOLERANCE, after_redraw, canvas_image, open_page
 
 browser = test_web_browser.browser  # its Chromium fixture (skips, saying why, without one)
@@ -172,6 +173,60 @@ def test_the_page_fits_the_desktops_views_number_for_number(browser, tmp_path):
         renderer.release()
     assert views.shape == expected.shape and len(views) >= 8 * (2 + 1 + 6 + 6)
     np.testing.assert_allclose(views, expected, rtol=2e-6, atol=1e-7)
+
+
+def _leave_out_stage() -> tuple[lc.Scene, lc.Camera]:
+    """The stage with every kind of light, named meshes, a row of instanced boxes, a slab
+    hovering above the floor and a tile on it (flat casters that do shadow the floor)."""
+    scene, camera = _stage(LIGHTS["directional cascades"]())
+    for make in ("spot", "wide spot (cube)", "point (cube)", "spot pcss"):
+        scene.add(LIGHTS[make]())
+    for k, mesh in enumerate(scene.meshes()):
+        mesh.name = f"mesh{k}"
+    scene.add(lc.Mesh(lc.geometry.box(1.2, 0.05, 0.8), lc.PhongMaterial(diffuse=0.6),
+                      translation=(2.2, 0.6, -1.0), name="slab"))  # fmt: skip
+    scene.add(lc.Mesh(lc.geometry.plane(0.8, 0.8), lc.PhongMaterial(diffuse=0.6),
+                      translation=(-2.5, -0.95, 1.0), name="tile"))  # fmt: skip
+    positions = [(x, 0.6, 2.0) for x in (-1.0, 0.0, 1.0)]  # their sphere's box off the floor
+    scene.add(lc.InstancedMesh(lc.geometry.box(0.3, 0.3, 0.3), lc.PhongMaterial(diffuse=0.4),
+                               positions=positions, name="crowd"))  # fmt: skip
+    return scene, camera
+
+
+def test_the_page_leaves_out_the_casters_the_desktop_leaves_out(browser, tmp_path):
+    """Per view, the page's casters are the desktop's (flat casters that shadow nothing
+    left out: the floor under the lights, but not from the PCSS spot's map), and its
+    records, caster rects and gates included, equal the desktop's to float32 rounding."""
+    scene, camera = _leave_out_stage()
+    path = tmp_path / "leave_out.html"
+    lc.export_html(scene, camera, path, size=SIZE, samples=4)
+    page = open_page(browser, path, "?still=1")
+    try:
+        found = page.evaluate("""(() => { const r = window.luciole.renderer;
+            const names = r.data.nodes.map((node) => node.name);
+            return { records: Array.from(r.shadowPass.records),
+                     casters: r.shadowPass.casterNodes.map((v) => v.map((n) => names[n])) };
+            })()""")
+    finally:
+        page.close()
+    renderer = lc.Renderer(*SIZE, samples=4)
+    try:
+        renderer.render(scene, camera)
+        expected = np.frombuffer(renderer.shadows._block_data, np.float32)
+        casters = [[kept[0].meshes[i].name for i in planned.casters.tolist()]
+                   for kept in renderer.shadows._plans.values() for planned in kept[2]]  # fmt: skip
+    finally:
+        renderer.release()
+    assert found["casters"] == casters
+    left_out = [view for view in casters if view and "mesh0" not in view]  # the floor
+    assert len(left_out) >= 8 and any("tile" in view for view in left_out)  # it shadows
+    assert any("mesh0" in view for view in casters)  # the PCSS spot's map keeps it
+    assert any("crowd" in view for view in left_out)
+    records = np.array(found["records"]).reshape(len(casters), -1)
+    np.testing.assert_allclose(records, expected.reshape(records.shape), rtol=2e-6, atol=1e-7)
+    gate = shadow_constants()["offsets"]["caster_gate"]
+    # gated, but where a caster's box reaches behind a cube face's eye (then no gate)
+    assert set(records[:, gate].tolist()) == {0.0, 1.0}
 
 
 @pytest.mark.parametrize("kind", ["directional cascades", "point (cube)"])

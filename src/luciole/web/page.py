@@ -13,8 +13,8 @@ from importlib import resources
 
 #: Runtime scripts, in the order they are concatenated (each uses the ones before).
 RUNTIME_FILES = ("math.js", "animation.js", "scene.js", "shadow_fitting.js",
-                 "shadow_resolution.js", "shadows.js", "gl.js",
-                 "screen_outlines.js", "points.js", "page.js")  # fmt: skip
+                 "shadow_resolution.js", "caster_shapes.js", "shadow_coverage.js", "shadows.js",
+                 "gl.js", "screen_outlines.js", "points.js", "page.js")  # fmt: skip
 
 _STYLE = """
 body { margin: 0; padding: 12px; font: 14px system-ui, sans-serif; background: #f4f4f4;

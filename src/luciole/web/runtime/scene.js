@@ -171,7 +171,7 @@ class LScene {
       const model = LMath.multiply(world, local);
       const centre = [model[3], model[7], model[11]];
       meshes.push({ node: index, mesh, model, centre, radius: r * stretch, closed: true,
-        instance: true });
+        instance: true, group: index });
       centres.push([0, 1, 2].map((k) => x[k] + r * sphere[k]));
       radii.push(sphere[3] * Math.abs(r));
     }
@@ -182,7 +182,7 @@ class LScene {
       [0, 1, 2].map((k) => c[k] - middle[k])) + radii[p]));
     bounds.push({ centre: [0, 1, 2].map((k) => world[k * 4] * middle[0] + world[k * 4 + 1] * middle[1]
       + world[k * 4 + 2] * middle[2] + world[k * 4 + 3]), radius: reach * stretch,
-    receive: d.receive_shadow !== false });
+    receive: d.receive_shadow !== false, cast: d.cast_shadow !== false, node: index });
   }
 
   // World matrices (parents come before children in the node list) and what is visible.
@@ -204,7 +204,7 @@ class LScene {
         instanced.add(i);
         bounds.push({ centre: [0, 1, 2].map((k) => world[k * 4] * c[0] + world[k * 4 + 1] * c[1]
           + world[k * 4 + 2] * c[2] + world[k * 4 + 3]), radius: c[3] * LMath.largestStretch(world),
-          receive: node.instanced_receive });
+          receive: node.instanced_receive, cast: node.instanced_cast !== false, node: i });
       }
       if (node.mesh && this.data.geometries[node.mesh.geometry].count > 0) {
         let model = world;
@@ -223,7 +223,8 @@ class LScene {
         const deformed = node.mesh.skin || node.mesh.morph !== undefined;
         meshes.push({ node: i, mesh: node.mesh, model, centre, closed: g.closed,
                       radius: deformed ? Infinity : radius,
-                      morphWeights: node.morph_weights, instance: instanced.has(parent) });
+                      morphWeights: node.morph_weights, instance: instanced.has(parent),
+                      group: instanced.has(parent) ? parent : undefined });
       } else if (node.light && node.light.enabled) {
         lights.push({ light: node.light, world });
       } else if (node.points) {

@@ -99,14 +99,15 @@ class LShadowPass {
     for (const light of this.sides.keys()) {
       if (!plans.some((plan) => plan.light === light)) this.sides.delete(light);
     }
+    const at = this.renderer.data.light_layout.offsets;
+    for (const plan of plans) { // light_reach, and a directional light's travel
+      const base = plan.row * frame.lights.texels * 4;
+      const position = [0, 1, 2].map((k) => frame.lights.records[base + at.position + k]);
+      plan.reach = { position, range: frame.lights.records[base + at.range] };
+      plan.travel = position.map((v) => -v);
+    }
     if (plans.length && this.c.texels_per_pixel !== null) {
       // sides from the screen, unseen views marked (shadow_resolution.js)
-      const at = this.renderer.data.light_layout.offsets;
-      for (const plan of plans) {
-        const base = plan.row * frame.lights.texels * 4;
-        plan.reach = { position: [0, 1, 2].map((k) => frame.lights.records[base + at.position + k]),
-          range: frame.lights.records[base + at.range] };
-      }
       const rows = this.rows(frame, meshes, camera);
       plans = LShadowResolution.screenPlan(plans, (plan, sizes) => this.fit(plan, frame.lights,
         meshes, camera, sizes), rows, this.renderer.data.geometries, camera,
@@ -121,20 +122,28 @@ class LShadowPass {
     const { width, height, rects } = this.allocation;
     const records = new Float32Array(this.c.capacity * this.size);
     const lights = frame.lights;
-    const at = this.renderer.data.light_layout.offsets;
     const lightSize = lights.texels * 4;
     let views = 0, square = 0;
+    const rows = LShadowPass.casterRows(meshes, frame.bounds, this.renderer.data.geometries);
+    const placement = LCasterShapes.placement(camera.view, camera.projection);
+    this.casterNodes = []; // per view, its casters' nodes (the tests compare them)
     for (const plan of plans) {
       const sizes = plan.sizes.map((_, k) => rects[square + k][2]);
       const fitted = this.fit(plan, lights, meshes, camera, sizes);
       const first = views;
+      let filterReach = plan.light.shadow.softness; // PCSS: its blocker search's, if wider
+      if (plan.light.shadow.light_size > 0.0) {
+        filterReach = Math.max(filterReach, this.c.max_radius_texels);
+      }
       fitted.forEach((view, k) => {
         if (views >= this.c.capacity) {
           throw new Error(`shadows: more than ${this.c.capacity} shadow maps (point lights use `
             + "6, directional lights up to 4); turn cast_shadow off on some lights");
         }
         const [x, y, side] = rects[square];
-        const casters = LShadowPass.casters(view, meshes);
+        const chosen = this.casterRowsOf(view, plan, rows, placement);
+        const casters = LShadowPass.casters(view, meshes, chosen.map((k) => rows[k]));
+        this.casterNodes.push(chosen.map((k) => rows[k].node));
         const signature = casters.length ? LShadowPass.signature(view, casters) : SHADOW_EMPTY;
         if (plan.skipped && plan.skipped[k]) {
           // no pixel on screen reads it: left as it is (its signature says what it holds)
@@ -143,8 +152,10 @@ class LShadowPass {
           this.signatures[square] = signature;
           if (casters.length) this.redraws += 1;
         }
+        const gate = LShadowCoverage.casterRect(view, chosen.map((k) => rows[k]), filterReach,
+          side, this.c);
         this.pack(records, views, view, [x / width, y / height, side / width, side / height],
-          plan.light.shadow, 1.0 / width);
+          plan.light.shadow, 1.0 / width, gate);
         views += 1;
         square += 1;
       });
@@ -226,15 +237,52 @@ class LShadowPass {
     return [LShadowFit.spotView(position, axis, plan.light.outer_angle, far, sizes[0], this.c)];
   }
 
-  // The casting meshes whose bounding sphere meets the view's volume.
-  static casters(view, meshes) {
+  // The desktop's SceneMeshes rows: every mesh but an InstancedMesh's instances, then each
+  // InstancedMesh (or dynamic system) as one row of its sphere; each with its world box
+  // (shadow_resolution.js) and, if rigid, its geometry's planes (caster_shapes.js).
+  static casterRows(meshes, bounds, geometries) {
+    const rows = meshes.filter((m) => !m.instance).map((item) => {
+      const rigid = !item.mesh.skin && item.mesh.morph === undefined;
+      const shape = rigid ? geometries[item.mesh.geometry].caster_shape || null : null;
+      const row = { ...item, item, rigid, shape, cast: item.mesh.cast_shadow !== false,
+        receive: item.mesh.receive_shadow !== false };
+      return { ...row, ...LShadowResolution.box(row, geometries) };
+    });
+    for (const group of bounds) {
+      rows.push({ ...group, ...LShadowResolution.box(group, geometries), group: true,
+        rigid: false, shape: null, cast: group.cast !== false, receive: group.receive !== false });
+    }
+    return rows;
+  }
+
+  // shadow_planning._planned: the rows casting into the view (in its volume and, for a
+  // point or spot light, its range), less the flat casters that shadow nothing there (not
+  // for PCSS, whose blocker search averages the floor's own depths too).
+  casterRowsOf(view, plan, rows, placement) {
+    const inside = LShadowResolution.members(view, rows, plan.kind === 0 ? null : plan.reach);
+    const volume = rows.map((_, k) => k).filter((k) => inside[k]);
+    const members = volume.filter((k) => rows[k].cast);
+    if (!members.length || plan.light.shadow.filter === "pcss") return members;
+    const light = plan.kind === 0 ? { direction: plan.travel } : { position: view.position };
+    const needless = LCasterShapes.needless(members, volume, rows, light, placement,
+      this.c.max_examined);
+    return members.filter((k) => !needless.has(k));
+  }
+
+  // The meshes a map draws: its caster rows' meshes, and of its InstancedMeshes the
+  // instances whose bounding sphere meets the view's volume.
+  static casters(view, meshes, chosen) {
+    const items = new Set(chosen.filter((row) => !row.group).map((row) => row.item));
+    const groups = new Set(chosen.filter((row) => row.group).map((row) => row.node));
     const m = view.viewProjection;
     const rows = LShadowFit.planes(m).map((p) => {
       const n = Math.max(Math.sqrt(LShadowFit.dot3(p, p)), 1e-300);
       return p.map((v) => v / n);
     });
-    return meshes.filter((item) => item.mesh.cast_shadow !== false && rows.every(
-      (p) => LShadowFit.dot3(item.centre, p) + p[3] >= -item.radius));
+    return meshes.filter((item) => (item.instance ? groups.has(item.group)
+      && item.mesh.cast_shadow !== false
+      && rows.every((p) => LShadowFit.dot3(item.centre, p) + p[3] >= -item.radius)
+      : items.has(item)));
   }
 
   // What a map's content depends on: its volume, its casters, their matrices and poses.
@@ -312,8 +360,9 @@ class LShadowPass {
     gl.frontFace(gl.CCW);
   }
 
-  // One view record (shadow_records.pack_shadow_view) at `index`.
-  pack(records, index, view, rect, shadow, texelUv) {
+  // One view record (shadow_records.pack_shadow_view) at `index`; `casterRect` null: no
+  // gate (shadow_coverage.js).
+  pack(records, index, view, rect, shadow, texelUv, casterRect) {
     const at = this.c.offsets;
     const base = index * this.size;
     records.set(LMath.glMat4(view.viewProjection), base); // column-major, as GLSL reads it
@@ -322,8 +371,10 @@ class LShadowPass {
       depth_scale: view.depthScale, texel_scale: view.texelScale, bias: shadow.bias,
       normal_bias: shadow.normal_bias, radius: shadow.softness, texel_uv: texelUv,
       light_size: shadow.light_size, split: view.split, samples: shadow.samples,
+      caster_gate: casterRect === null ? 0.0 : 1.0,
     };
     for (const [name, value] of Object.entries(values)) records[base + at[name]] = value;
+    records.set(casterRect === null ? [0, 0, 0, 0] : casterRect, base + at.caster_rect);
   }
 
   // Point a shadowed lit program at the atlas and the view records.
