@@ -195,8 +195,9 @@ def _leave_out_stage() -> tuple[lc.Scene, lc.Camera]:
 
 def test_the_page_leaves_out_the_casters_the_desktop_leaves_out(browser, tmp_path):
     """Per view, the page's casters are the desktop's (flat casters that shadow nothing
-    left out: the floor under the lights, but not from the PCSS spot's map), and its
-    records, caster rects and gates included, equal the desktop's to float32 rounding."""
+    left out: the floor under the lights, but not from the PCSS spot's map), its records,
+    caster rects and gates included, equal the desktop's to float32 rounding, and so does
+    its picture (within the comparisons' tolerance)."""
     scene, camera = _leave_out_stage()
     path = tmp_path / "leave_out.html"
     lc.export_html(scene, camera, path, size=SIZE, samples=4)
@@ -207,11 +208,12 @@ def test_the_page_leaves_out_the_casters_the_desktop_leaves_out(browser, tmp_pat
             return { records: Array.from(r.shadowPass.records),
                      casters: r.shadowPass.casterNodes.map((v) => v.map((n) => names[n])) };
             })()""")
+        actual = canvas_image(page)
     finally:
         page.close()
     renderer = lc.Renderer(*SIZE, samples=4)
     try:
-        renderer.render(scene, camera)
+        picture = renderer.render(scene, camera)
         expected = np.frombuffer(renderer.shadows._block_data, np.float32)
         casters = [[kept[0].meshes[i].name for i in planned.casters.tolist()]
                    for kept in renderer.shadows._plans.values() for planned in kept[2]]  # fmt: skip
@@ -227,6 +229,7 @@ def test_the_page_leaves_out_the_casters_the_desktop_leaves_out(browser, tmp_pat
     gate = shadow_constants()["offsets"]["caster_gate"]
     # gated, but where a caster's box reaches behind a cube face's eye (then no gate)
     assert set(records[:, gate].tolist()) == {0.0, 1.0}
+    assert_shadowed_like("web_shadows_left_out", actual, picture, unshadowed(scene, camera))
 
 
 @pytest.mark.parametrize("kind", ["directional cascades", "point (cube)"])
