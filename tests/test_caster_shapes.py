@@ -104,8 +104,12 @@ def test_a_floor_with_something_beneath_it_stays_in_the_maps(make_renderer):
 def test_lookups_outside_the_casters_rect_change_no_pixel(make_renderer, filter_name):
     scene, _ = _room(lc.geometry.box(6.0, 0.2, 6.0))
     for light in scene.lights():
-        light.shadow = lc.Shadow(map_size=256, filter=filter_name, softness=2.0,
-                                 light_size=2.0 if isinstance(light, lc.DirectionalLight) else 0.3)
+        light.shadow = lc.Shadow(
+            map_size=256,
+            filter=filter_name,
+            softness=2.0,
+            light_size=2.0 if isinstance(light, lc.DirectionalLight) else 0.3,
+        )
     gated = make_renderer(96, 72)
     plain = make_renderer(96, 72)
     plain.shadows.gate_lookups = False

@@ -30,6 +30,8 @@ from luciole.scene.instanced_mesh import InstancedMesh
 
 #: Larger geometry is never left out (its planes would cost more than its draw saves).
 MAX_TRIANGLES = 256
+#: A directional light within this cosine of a face's plane is taken as grazing it.
+ANGLE_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -75,10 +77,12 @@ def _find_shape(geometry) -> CasterShape | None:
     heights = positions @ planes[:, :3].T - planes[:, 3]  # (vertices, planes)
     used = np.unique(indices)
     heights = heights[used]
-    if len(planes) <= 2 and np.all(np.abs(heights[:, 0]) <= tolerance):
-        if len(planes) == 1 or np.allclose(planes[1, :3], -planes[0, :3], atol=1e-6):
-            # Both sides: a ray crosses the plane from either.
-            return CasterShape(np.vstack([planes[:1], -planes[:1]]), planar=True, closed=False)
+    flat = np.all(np.abs(heights[:, 0]) <= tolerance)
+    one_plane = len(planes) == 1 or (
+        len(planes) == 2 and np.allclose(planes[1, :3], -planes[0, :3], atol=1e-6)
+    )
+    if flat and one_plane:  # both sides: a ray crosses the plane from either
+        return CasterShape(np.vstack([planes[:1], -planes[:1]]), planar=True, closed=False)
     if geometry.closed and np.all(heights <= tolerance):
         return CasterShape(planes, planar=False, closed=True)
     return None
@@ -112,12 +116,15 @@ def light_sides(planes: np.ndarray, light_position=None, light_direction=None) -
 
 
 def shadows_others(planes: np.ndarray, sides: np.ndarray, lows: np.ndarray,
-                   highs: np.ndarray, tolerance: float) -> np.ndarray:  # fmt: skip
+                   highs: np.ndarray, tolerance: float,
+                   side_tolerance: float | None = None) -> np.ndarray:  # fmt: skip
     """Mask of the receiver boxes (``lows``, ``highs`` (m, 3)) that reach beyond a face
     plane the light's rays leave the shape through (the light behind it, ``sides``:
     :func:`light_sides`): the only ones a ray from the light can reach through the caster,
     which it leaves through such a face. A plane the light lies in (within ``tolerance``),
-    or is parallel to, counts for the boxes touching it."""
+    or is parallel to, counts for the boxes touching it. ``tolerance`` is a length;
+    ``side_tolerance`` the sides' (a length for a point light, the default; a cosine for a
+    directional one)."""
     if not len(lows):
         return np.zeros(0, bool)
     normals, offsets = planes[:, :3], planes[:, 3]
@@ -125,8 +132,9 @@ def shadows_others(planes: np.ndarray, sides: np.ndarray, lows: np.ndarray,
     middle = centres @ normals.T - offsets  # (m, k)
     spread = halves @ np.abs(normals).T
     nearest, farthest = middle - spread, middle + spread  # the box's range of heights
-    front = sides > tolerance
-    back = sides < -tolerance  # a face the light's rays leave through: what is beyond it
+    side_tolerance = tolerance if side_tolerance is None else side_tolerance
+    front = sides > side_tolerance
+    back = sides < -side_tolerance  # a face the light's rays leave through: what is beyond it
     crossing = back & (farthest > tolerance)  # resting on the plane is not beyond it
     # A light in the plane (or parallel to it) sends no ray across it: only a box touching
     # the plane can be reached along it.
@@ -154,8 +162,8 @@ def shadows_itself(shape: CasterShape, planes: np.ndarray, sides: np.ndarray, ey
     return bool(np.any(away & facing))
 
 
-#: At most this many shaped casters per map are examined, the largest first (floors and
-#: walls: where the texels are); the others are drawn.
+#: At most this many shaped casters per map are examined, the largest first by their box's
+#: surface (floors and walls: where the texels are); the others are drawn.
 MAX_EXAMINED = 16
 
 
@@ -176,7 +184,9 @@ def needless_casters(members: np.ndarray, receivers: np.ndarray, meshes, models,
             continue  # their boxes are spheres' (and instances are many shapes)
         shape = caster_shape(mesh.geometry)
         if shape is not None:
-            candidates.append((float(np.prod(highs[index] - lows[index] + 1e-9)), index, shape))
+            extent = highs[index] - lows[index]  # ranked by the box's area: a plane's has none
+            area = float(extent[0] * extent[1] + extent[1] * extent[2] + extent[2] * extent[0])
+            candidates.append((area, index, shape))
     candidates.sort(key=lambda c: -c[0])
     for _, index, shape in candidates[:MAX_EXAMINED]:
         planes = world_planes(shape, models[index])
@@ -186,7 +196,9 @@ def needless_casters(members: np.ndarray, receivers: np.ndarray, meshes, models,
         others = receivers.copy()
         others[index] = False
         rows = np.flatnonzero(others)
-        if len(rows) and shadows_others(planes, sides, lows[rows], highs[rows], tolerance).any():
+        side_tolerance = tolerance if light_position is not None else ANGLE_TOLERANCE
+        if len(rows) and shadows_others(planes, sides, lows[rows], highs[rows], tolerance,
+                                        side_tolerance).any():  # fmt: skip
             continue
         if receivers[index] and (camera is None or shadows_itself(shape, planes, sides, *camera)):
             continue

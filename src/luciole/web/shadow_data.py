@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from luciole.render import shadow_resolution
-from luciole.render.caster_shapes import MAX_EXAMINED, caster_shape
+from luciole.render.caster_shapes import ANGLE_TOLERANCE, MAX_EXAMINED, caster_shape
 from luciole.render.light_packing import layout_offsets, light_kind
 from luciole.render.shadow_atlas import allocate_atlas
 from luciole.render.shadow_coverage import BILINEAR_REACH_TEXELS, EMPTY_RECT
@@ -133,6 +133,7 @@ def shadow_constants() -> dict:
         "max_radius_texels": SHADOW_MAX_RADIUS_TEXELS,
         "empty_rect": list(EMPTY_RECT),
         "max_examined": MAX_EXAMINED,
+        "angle_tolerance": ANGLE_TOLERANCE,
         **_screen_sizing(),
     }
 

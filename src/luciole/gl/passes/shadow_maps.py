@@ -35,6 +35,7 @@ from luciole.render.instanced_items import instance_mirroring, instance_streams,
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
 from luciole.render.shadow_atlas import AtlasAllocation, allocate_atlas
+from luciole.render.shadow_coverage import caster_rect
 from luciole.render.shadow_planning import (
     FitCache,
     SceneMeshes,
@@ -42,7 +43,6 @@ from luciole.render.shadow_planning import (
     light_size_value,
     shadow_requests,
 )
-from luciole.render.shadow_coverage import caster_rect
 from luciole.render.shadow_records import (
     SHADOW_MAX_RADIUS_TEXELS,
     SHADOW_RECORD_BYTES,

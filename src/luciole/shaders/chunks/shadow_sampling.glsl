@@ -34,12 +34,12 @@ float shadow_pixel_world = 0.0;
 // the other lights. With MSAA a pixel's samples may hold several surfaces' factors, each
 // shaded at the pixel centre by its own fragment as this one is: the write pass stores,
 // per sample, who wrote it (its triangle's number in the frame: the batch's first, plus
-// the instance times the geometry's triangles, plus gl_PrimitiveID), and a fragment reads
-// the first sample it wrote (sample 0 inside a surface, another at an edge). A fragment
-// that wrote none is hidden at every sample: what it reads is never seen. Either way the
-// factors it uses are its own lookups', bit for bit.
+// the instance times the geometry's triangles, plus the triangle's index in the draw), and
+// a fragment reads the first sample it wrote (sample 0 inside a surface, another at an
+// edge). A fragment that wrote none is hidden at every sample: what it reads is never seen.
+// Either way the factors it uses are its own lookups', bit for bit.
 // SHADOW_MASK_SAMPLER: the multisample sampler type with MSAA, else the plain one, and
-// SHADOW_MASK_PRIMITIVE the triangle's index (gl_PrimitiveID): defines from the CPU, as the
+// SHADOW_MASK_PRIMITIVE the index of the triangle in the draw: defines from the CPU, as the
 // web page's GLSL ES 3.00 has neither, nor these variants.
 #if defined(SHADOW_MASK_READ) || defined(SHADOW_MASK_WRITE)
 uniform uint u_shadow_mask_first;      // the batch's first triangle number in the frame

@@ -42,7 +42,7 @@ const LCasterShapes = {
 
   // shadows_others: whether one receiver box reaches beyond a plane the light's rays leave
   // the shape through (or, for a plane the light lies in, touches it).
-  shadowsBox(planes, sides, low, high, tolerance) {
+  shadowsBox(planes, sides, low, high, tolerance, sideTolerance = tolerance) {
     return planes.some((p, k) => {
       let middle = -p[3], spread = 0;
       for (let a = 0; a < 3; a++) {
@@ -50,7 +50,7 @@ const LCasterShapes = {
         spread += ((high[a] - low[a]) / 2.0) * Math.abs(p[a]);
       }
       const nearest = middle - spread, farthest = middle + spread;
-      const front = sides[k] > tolerance, back = sides[k] < -tolerance;
+      const front = sides[k] > sideTolerance, back = sides[k] < -sideTolerance;
       if (back) return farthest > tolerance;
       return !front && nearest <= tolerance && farthest >= -tolerance;
     });
@@ -91,16 +91,16 @@ const LCasterShapes = {
   // needless_casters: the indices of the casters among `members` (row indices into `rows`,
   // each {low, high, model, shape (or null), receive}) that shadow nothing in the map:
   // no receiver of `volume` (the rows in its volume) beyond their planes, and none of their
-  // own faces in their shadow where the camera sees them. The `maxExamined` largest boxes
-  // are examined (a stable sort, as Python's), the others kept.
-  needless(members, volume, rows, light, camera, maxExamined) {
+  // own faces in their shadow where the camera sees them. The `maxExamined` boxes of the
+  // largest surface are examined (a stable sort, as Python's), the others kept.
+  needless(members, volume, rows, light, camera, maxExamined, angleTolerance) {
     const candidates = [];
     for (const index of members) {
       const row = rows[index];
       if (!row.shape) continue;
-      let size = 1.0;
-      for (let a = 0; a < 3; a++) size *= row.high[a] - row.low[a] + 1e-9;
-      candidates.push([size, index]);
+      const e = [0, 1, 2].map((a) => row.high[a] - row.low[a]);
+      // ranked by the box's area, as caster_shapes.py does (a plane's box has no volume)
+      candidates.push([e[0] * e[1] + e[1] * e[2] + e[2] * e[0], index]);
     }
     candidates.sort((a, b) => b[0] - a[0]);
     const needless = new Set();
@@ -111,8 +111,10 @@ const LCasterShapes = {
       const extent = Math.max(...[0, 1, 2].map((a) => row.high[a] - row.low[a]));
       const tolerance = 1e-6 * Math.max(extent, 1.0);
       const others = volume.filter((k) => k !== index && rows[k].receive);
+      // sides are lengths for a point light, cosines for a directional one
+      const sideTolerance = light.position ? tolerance : angleTolerance;
       if (others.some((k) => LCasterShapes.shadowsBox(planes, sides, rows[k].low, rows[k].high,
-        tolerance))) continue;
+        tolerance, sideTolerance))) continue;
       if (row.receive && LCasterShapes.shadowsItself(row.shape, planes, sides, camera)) continue;
       needless.add(index);
     }

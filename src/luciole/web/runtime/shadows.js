@@ -265,7 +265,7 @@ class LShadowPass {
     if (!members.length || plan.light.shadow.filter === "pcss") return members;
     const light = plan.kind === 0 ? { direction: plan.travel } : { position: view.position };
     const needless = LCasterShapes.needless(members, volume, rows, light, placement,
-      this.c.max_examined);
+      this.c.max_examined, this.c.angle_tolerance);
     return members.filter((k) => !needless.has(k));
   }
 
