@@ -58,3 +58,29 @@ def test_cast_shadow_off_draws_no_mask(make_renderer):
     for _ in range(3):
         renderer.render(loaded.scene, loaded.camera)
     assert renderer.stats["shadow_mask_lights"] == 0
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_nine_still_point_lights_fill_three_targets_bit_for_bit(make_renderer, samples):
+    """Past four lights the mask takes more float targets (four lights each): nine still
+    shadowed point lights are all read from it, and the frame is the lookups'."""
+    import luciole as lc
+
+    scene = lc.Scene(background=0.8)
+    scene.add(lc.Mesh(lc.geometry.box(12, 0.2, 12), lc.materials.PEARL, translation=(0, -1.2, 0)))
+    monkey = lc.geometry.monkey()
+    for i in range(9):
+        x, z = (i % 3 - 1) * 3.0, (i // 3 - 1) * 3.0
+        scene.add(lc.Mesh(monkey, lc.materials.BRONZE, translation=(x, 0, z)))
+        scene.add(lc.PointLight(position=(x + 0.8, 2.0, z + 0.8), diffuse=0.6, specular=0.6,
+                                constant=1.0, linear=0.35, quadratic=0.44, cast_shadow=True,
+                                shadow=lc.Shadow(map_size=256)))  # fmt: skip
+    camera = lc.PerspectiveCamera(fov=50.0, position=(0, 7, 9), target=(0, -0.5, 0))
+    renderer = make_renderer(160, 90, samples=samples)
+    for _ in range(4):
+        image = renderer.render(scene, camera)
+    assert renderer.stats["shadow_mask_lights"] == 9
+    assert not renderer.stats["shadow_mask_drawn"]
+    np.testing.assert_array_equal(
+        image, make_renderer(160, 90, samples=samples).render(scene, camera)
+    )

@@ -1,10 +1,12 @@
-"""The screen-space shadow mask: the shadow factors of up to four still lights, kept per pixel
-while nothing they depend on changes (Unity's screen-space shadows, cached).
+"""The screen-space shadow mask: the shadow factors of up to sixteen still lights, kept per
+pixel while nothing they depend on changes (Unity's screen-space shadows, cached).
 
 On a CPU driver the shadow lookups cost more than the rest of the frame (each filter tap is a
 software comparison). When a frame's camera, receivers (the opaque batches) and some
 shadowed lights are what they were the frame before, the factors of those lights are drawn
-once into a float RGBA texture of the frame's size and samples, one channel per light, by
+once into float RGBA targets of the frame's size and samples, one channel per light (four
+lights a target; the second to fourth only where the driver has more than the 16 texture
+units every driver has, as Mesa and desktop GPUs do), by
 the lit programs compiled with ``SHADOW_MASK_WRITE`` (they output the factors they look up
 instead of a colour: ``shadow_sampling.glsl``); while that stays so, the lit programs
 compiled with ``SHADOW_MASK_READ`` read the factors and look up only the other lights.
@@ -40,8 +42,13 @@ from luciole.render.light_packing import field_slice
 
 SHADOW_MASK_UNIT = TEXTURE_UNITS["shadow_mask"]
 SHADOW_MASK_ID_UNIT = TEXTURE_UNITS["shadow_mask_id"]
-MASK_CHANNELS = 4
-_RECORDS = 16  # SHADOW_MASK_CHANNELS lists a channel per record of the compiled block
+#: Units of the mask's second to fourth targets: past the 16 every driver has, so used only
+#: where the driver has them (:meth:`ShadowMask.plan`).
+EXTRA_TARGET_UNITS = (16, 17, 18)
+MAX_TARGETS = 1 + len(EXTRA_TARGET_UNITS)
+CHANNELS_PER_TARGET = 4
+MASK_CHANNELS = MAX_TARGETS * CHANNELS_PER_TARGET
+_RECORDS = 16  # the records of the compiled block (light_store.COMPILED_COUNT_LIMIT)
 
 
 @dataclass(frozen=True)
@@ -52,19 +59,21 @@ class MaskPlan:
     channels: tuple[int, ...]
     build: bool
     samples: int = 0  # the frame's MSAA samples (0: none)
+    targets: int = 1  # float RGBA targets, four lights each
     #: with MSAA, per opaque batch (by id): its first triangle number and triangles
     numbers: dict = field(default_factory=dict, compare=False)
 
     def variant(self, mode: str) -> tuple:
         """The element of the lit programs' shadow variant (``"write"`` or ``"read"``)."""
-        return ("mask", mode, self.channels, self.samples)
+        return ("mask", mode, self.channels, self.samples, self.targets)
 
 
 def mask_defines(element: tuple) -> dict:
     """The preprocessor definitions of a shadow variant's mask element."""
-    _, mode, channels, samples = element
+    _, mode, channels, samples, targets = element
     records = [channels.index(c) if c in channels else -1 for c in range(MASK_CHANNELS)]
     return {
+        "SHADOW_MASK_TARGETS": targets,
         "SHADOW_MASK_WRITE" if mode == "write" else "SHADOW_MASK_READ": 1,
         "SHADOW_MASK_RECORDS": ", ".join(str(r) for r in records),
         "SHADOW_MASK_SAMPLES": samples,
@@ -86,7 +95,8 @@ class ShadowMask:
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self.enabled = True
-        self._texture: moderngl.Texture | None = None
+        self._textures: list[moderngl.Texture] = []  # four lights' factors each
+        self._layout: tuple | None = None  # their (size, samples, targets)
         self._depth: moderngl.Renderbuffer | None = None
         self._identity: moderngl.Texture | None = None  # MSAA: who wrote each sample
         self._framebuffer: moderngl.Framebuffer | None = None
@@ -116,7 +126,7 @@ class ShadowMask:
         if receivers is None or not still or numbers is None:
             self._previous_key = None
             return None
-        masked = still[:MASK_CHANNELS]
+        masked = still[: self._channels_here()]
         channels = [-1] * _RECORDS
         for channel, index in enumerate(masked):
             channels[index] = channel
@@ -135,25 +145,30 @@ class ShadowMask:
         else:
             return None
         self.stats = {"shadow_mask_lights": len(masked), "shadow_mask_drawn": build}
-        return MaskPlan(tuple(channels), build, samples, numbers)
+        targets = -(-len(masked) // CHANNELS_PER_TARGET)
+        return MaskPlan(tuple(channels), build, samples, targets, numbers)
 
-    def begin_drawing(self, size, samples: int = 0) -> None:
-        """Bind and clear the mask (every factor 1: lit) before the mask pass draws; with
-        MSAA the mask has the frame's samples, and a second target the identity of the
-        fragment that wrote each sample (cleared to 0: nobody's)."""
+    def begin_drawing(self, size, samples: int = 0, targets: int = 1) -> None:
+        """Bind and clear the mask (every factor 1: lit) before the mask pass draws: its
+        ``targets``, with MSAA of the frame's samples and one more target, the number of the
+        triangle that wrote each sample (cleared to 0: none)."""
         size = tuple(size)
-        if self._texture is None or (self._texture.size, self._texture.samples) != (size, samples):
+        layout = (size, samples, targets)
+        if self._layout != layout:
             self._release()
-            self._texture = self.ctx.texture(size, 4, dtype="f4", samples=samples)
+            self._layout = layout
+            self._textures = [self.ctx.texture(size, 4, dtype="f4", samples=samples)
+                              for _ in range(targets)]  # fmt: skip
             self._depth = self.ctx.depth_renderbuffer(size, samples=samples)
-            targets = [self._texture]
+            attachments = list(self._textures)
             if samples:
                 self._identity = self.ctx.texture(size, 1, dtype="f4", samples=samples)
                 self._identity_framebuffer = self.ctx.framebuffer([self._identity])
-                targets.append(self._identity)
+                attachments.append(self._identity)
             else:
-                self._texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._framebuffer = self.ctx.framebuffer(targets, self._depth)
+                for texture in self._textures:
+                    texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._framebuffer = self.ctx.framebuffer(attachments, self._depth)
         self._framebuffer.use()
         self.ctx.viewport = (0, 0, *size)
         self._framebuffer.clear(1.0, 1.0, 1.0, 1.0, depth=1.0)
@@ -161,30 +176,45 @@ class ShadowMask:
             self._identity_framebuffer.clear(0.0, 0.0, 0.0, 0.0)
             self._framebuffer.use()
 
+    def _channels_here(self) -> int:
+        """The lights the mask can hold on this driver: four per target, and its extra
+        targets only where it has their texture units and draw buffers."""
+        info = self.ctx.info
+        units = int(info.get("GL_MAX_TEXTURE_IMAGE_UNITS", 16))
+        buffers = int(info.get("GL_MAX_DRAW_BUFFERS", 8))
+        targets = MAX_TARGETS if units > max(EXTRA_TARGET_UNITS) and buffers > MAX_TARGETS else 1
+        return targets * CHANNELS_PER_TARGET
+
     def end_drawing(self) -> None:
         """The mask now holds what the last :meth:`plan` keyed."""
         self._built_key = self._previous_key
 
     def bind(self, program: moderngl.Program) -> None:
         """Point a ``SHADOW_MASK_READ`` program at the mask."""
-        if self._texture is not None and "u_shadow_mask" in program:
-            self._texture.use(SHADOW_MASK_UNIT)
-            program["u_shadow_mask"].value = SHADOW_MASK_UNIT
-            if self._identity is not None and "u_shadow_mask_id" in program:
-                self._identity.use(SHADOW_MASK_ID_UNIT)
-                program["u_shadow_mask_id"].value = SHADOW_MASK_ID_UNIT
+        if not self._textures or "u_shadow_mask" not in program:
+            return
+        units = (SHADOW_MASK_UNIT, *EXTRA_TARGET_UNITS)
+        for target, (texture, unit) in enumerate(zip(self._textures, units, strict=False)):
+            name = "u_shadow_mask" + (str(target) if target else "")
+            if name in program:
+                texture.use(unit)
+                program[name].value = unit
+        if self._identity is not None and "u_shadow_mask_id" in program:
+            self._identity.use(SHADOW_MASK_ID_UNIT)
+            program["u_shadow_mask_id"].value = SHADOW_MASK_ID_UNIT
 
     def invalidate(self) -> None:
         self._built_key = self._previous_key = None
         self._previous_lights = {}
 
     def _release(self) -> None:
-        for item in (self._framebuffer, self._identity_framebuffer, self._texture,
+        for item in (self._framebuffer, self._identity_framebuffer, *self._textures,
                      self._identity, self._depth):  # fmt: skip
             if item is not None:
                 item.release()
-        self._framebuffer = self._texture = self._depth = None
+        self._framebuffer = self._depth = None
         self._identity_framebuffer = self._identity = None
+        self._textures, self._layout = [], None
         self._built_key = None
 
     def release(self) -> None:

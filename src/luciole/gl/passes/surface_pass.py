@@ -134,7 +134,7 @@ class LitSurfacePass:
                                           samples)  # fmt: skip
             self.shadows.stats |= self.shadows.mask.stats
         if mask is not None and mask.build:
-            self.shadows.mask.begin_drawing(size, mask.samples)
+            self.shadows.mask.begin_drawing(size, mask.samples, mask.targets)
             self.surfaces.draw(opaque, lambda batch: program_for(batch, "write"), before)
             self.shadows.mask.end_drawing()
             target.draw.use()

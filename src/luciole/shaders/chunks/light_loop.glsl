@@ -53,12 +53,16 @@
 // light's factor is read, never looked up (a fallback lookup in a branch or a 0-or-1 loop
 // would cost the lookup anyway: llvmpipe runs both sides of a branch, and a loop's body
 // once even for no iteration).
-// SHADOW_MASK_RECORDS: the records of channels 0-3 (-1: unused), compared as integers so
+// SHADOW_MASK_RECORDS: the records of channels 0-15 (-1: unused), compared as integers so
 // that the channel folds to a constant once the loops are unrolled.
 #ifdef SHADOW_MASK_RECORDS
-const ivec4 SHADOW_MASK_RECORD = ivec4(SHADOW_MASK_RECORDS);
-#define SHADOW_CHANNEL(i) ((i) == SHADOW_MASK_RECORD.x ? 0 : (i) == SHADOW_MASK_RECORD.y ? 1 \
-    : (i) == SHADOW_MASK_RECORD.z ? 2 : (i) == SHADOW_MASK_RECORD.w ? 3 : -1)
+const int SHADOW_MASK_RECORD[16] = int[](SHADOW_MASK_RECORDS);
+#define SHADOW_CHANNEL_OF4(i, c) ((i) == SHADOW_MASK_RECORD[c] ? (c) \
+    : (i) == SHADOW_MASK_RECORD[(c) + 1] ? (c) + 1 : (i) == SHADOW_MASK_RECORD[(c) + 2] ? (c) + 2 \
+    : (i) == SHADOW_MASK_RECORD[(c) + 3] ? (c) + 3 : -1)
+#define SHADOW_CHANNEL(i) (SHADOW_CHANNEL_OF4(i, 0) >= 0 ? SHADOW_CHANNEL_OF4(i, 0) \
+    : SHADOW_CHANNEL_OF4(i, 4) >= 0 ? SHADOW_CHANNEL_OF4(i, 4) \
+    : SHADOW_CHANNEL_OF4(i, 8) >= 0 ? SHADOW_CHANNEL_OF4(i, 8) : SHADOW_CHANNEL_OF4(i, 12))
 #else
 #define SHADOW_CHANNEL(i) -1
 #endif

@@ -26,7 +26,7 @@ const int SHADOW_TAPS = 16;
 float shadow_pixel_world = 0.0;
 
 // The screen-space shadow mask (luciole.gl.passes.shadow_mask): the shadow factors of up to
-// four still lights, one per channel, kept while the lights, the receivers and the camera
+// sixteen still lights, one per channel, kept while the lights, the receivers and the camera
 // are still. SHADOW_MASK_RECORDS lists the light record of each channel (-1: none;
 // light_loop's SHADOW_CHANNEL(i) is a record's channel). With SHADOW_MASK_WRITE the program looks the
 // masked lights up and outputs their factors (surface_output) instead of a colour; with
@@ -51,17 +51,37 @@ uint shadow_fragment_identity() {
            + uint(SHADOW_MASK_PRIMITIVE);
 }
 #endif
+// SHADOW_MASK_TARGETS float RGBA targets hold four lights each (channel c: target c / 4,
+// component c % 4).
 #ifdef SHADOW_MASK_READ
 uniform SHADOW_MASK_SAMPLER u_shadow_mask;     // per sample: the factors of the surface there
+#if SHADOW_MASK_TARGETS > 1
+uniform SHADOW_MASK_SAMPLER u_shadow_mask1;
+#endif
+#if SHADOW_MASK_TARGETS > 2
+uniform SHADOW_MASK_SAMPLER u_shadow_mask2;
+#endif
+#if SHADOW_MASK_TARGETS > 3
+uniform SHADOW_MASK_SAMPLER u_shadow_mask3;
+#endif
 #if SHADOW_MASK_SAMPLES > 0
 uniform SHADOW_MASK_SAMPLER u_shadow_mask_id;  // and who wrote them (one channel; MSAA only)
 #endif
-vec4 shadow_mask_texel = vec4(1.0);
+vec4 shadow_mask_texel[4] = vec4[](vec4(1.0), vec4(1.0), vec4(1.0), vec4(1.0));
 #endif
 #ifdef SHADOW_MASK_WRITE
-vec4 shadow_mask_out = vec4(1.0);
+vec4 shadow_mask_out[4] = vec4[](vec4(1.0), vec4(1.0), vec4(1.0), vec4(1.0));
+#if SHADOW_MASK_TARGETS > 1
+layout(location = 1) out vec4 f_shadow_mask1;
+#endif
+#if SHADOW_MASK_TARGETS > 2
+layout(location = 2) out vec4 f_shadow_mask2;
+#endif
+#if SHADOW_MASK_TARGETS > 3
+layout(location = 3) out vec4 f_shadow_mask3;
+#endif
 #if SHADOW_MASK_SAMPLES > 0
-layout(location = 1) out vec4 f_shadow_mask_id;
+layout(location = SHADOW_MASK_TARGETS) out vec4 f_shadow_mask_id;
 #endif
 #endif
 
@@ -80,9 +100,18 @@ void shadow_fragment_setup(vec3 surfel_position) {
                                                                                    : chosen;
     }
     chosen = floatBitsToUint(texelFetch(u_shadow_mask_id, pixel, 0).r) == identity ? 0 : chosen;
-    shadow_mask_texel = texelFetch(u_shadow_mask, pixel, chosen);
 #else
-    shadow_mask_texel = texelFetch(u_shadow_mask, pixel, 0);
+    int chosen = 0;
+#endif
+    shadow_mask_texel[0] = texelFetch(u_shadow_mask, pixel, chosen);
+#if SHADOW_MASK_TARGETS > 1
+    shadow_mask_texel[1] = texelFetch(u_shadow_mask1, pixel, chosen);
+#endif
+#if SHADOW_MASK_TARGETS > 2
+    shadow_mask_texel[2] = texelFetch(u_shadow_mask2, pixel, chosen);
+#endif
+#if SHADOW_MASK_TARGETS > 3
+    shadow_mask_texel[3] = texelFetch(u_shadow_mask3, pixel, chosen);
 #endif
 #endif
 #if defined(SHADOW_MASK_WRITE) && SHADOW_MASK_SAMPLES > 0
@@ -101,7 +130,7 @@ bool shadow_from_mask(int channel) {
 
 float shadow_mask_value(int channel) {
 #ifdef SHADOW_MASK_READ
-    return shadow_mask_texel[channel];
+    return shadow_mask_texel[channel / 4][channel % 4];
 #else
     return 1.0;
 #endif
@@ -111,7 +140,7 @@ float shadow_mask_value(int channel) {
 float shadow_to_mask(int channel, float shadow) {
 #ifdef SHADOW_MASK_WRITE
     if (channel >= 0) {
-        shadow_mask_out[channel] = shadow;
+        shadow_mask_out[channel / 4][channel % 4] = shadow;
     }
 #endif
     return shadow;

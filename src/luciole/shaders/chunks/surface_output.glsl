@@ -17,7 +17,17 @@ vec3 clamp_lit(vec3 color) {
 
 vec4 surface_output(vec3 clamped_color, float alpha) {
 #if defined(SHADOW_MASK_WRITE)
-    return shadow_mask_out;  // the mask pass (shadow_sampling): the factors, not a colour
+    // the mask pass (shadow_sampling): the factors, not a colour
+#if SHADOW_MASK_TARGETS > 1
+    f_shadow_mask1 = shadow_mask_out[1];
+#endif
+#if SHADOW_MASK_TARGETS > 2
+    f_shadow_mask2 = shadow_mask_out[2];
+#endif
+#if SHADOW_MASK_TARGETS > 3
+    f_shadow_mask3 = shadow_mask_out[3];
+#endif
+    return shadow_mask_out[0];
 #elif defined(BLENDED)
     float a = alpha * u_opacity;
     return vec4(clamped_color * a, a);
