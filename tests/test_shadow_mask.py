@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import luciole as lc
 from luciole.io.scene_file import load_scene
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -64,8 +65,6 @@ def test_cast_shadow_off_draws_no_mask(make_renderer):
 def test_nine_still_point_lights_fill_three_targets_bit_for_bit(make_renderer, samples):
     """Past four lights the mask takes more float targets (four lights each): nine still
     shadowed point lights are all read from it, and the frame is the lookups'."""
-    import luciole as lc
-
     scene = lc.Scene(background=0.8)
     scene.add(lc.Mesh(lc.geometry.box(12, 0.2, 12), lc.materials.PEARL, translation=(0, -1.2, 0)))
     monkey = lc.geometry.monkey()

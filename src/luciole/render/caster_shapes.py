@@ -167,22 +167,26 @@ def shadows_itself(shape: CasterShape, planes: np.ndarray, sides: np.ndarray, ey
 MAX_EXAMINED = 16
 
 
-def needless_casters(members: np.ndarray, receivers: np.ndarray, meshes, models,
+def mesh_shapes(meshes) -> list[CasterShape | None]:
+    """Each mesh's :class:`CasterShape`, or None where it has none or is instanced,
+    skinned or morphed (their boxes are spheres', and instances are many shapes)."""
+    return [None if isinstance(mesh, InstancedMesh) or is_deformed(mesh)
+            else caster_shape(mesh.geometry) for mesh in meshes]  # fmt: skip
+
+
+def needless_casters(members: np.ndarray, receivers: np.ndarray, shapes, models,
                      boxes: tuple[np.ndarray, np.ndarray], light_position=None,
                      light_direction=None, camera=None) -> np.ndarray:  # fmt: skip
     """Mask of the casters among ``members`` (a mask of the map's casters) that shadow
-    nothing the map serves: flat-faced, planar or closed convex, rigid meshes whose planes
-    hold no receiver (``receivers``: the mask of the meshes in the map's volume that take
-    shadows) beyond them, and that cannot shadow themselves where the camera (``camera``:
-    ``(eye, near_reach, orthographic_forward or None)``) sees them."""
+    nothing the map serves: meshes with a shape (``shapes``: :func:`mesh_shapes`) whose
+    planes hold no receiver (``receivers``: the mask of the meshes in the map's volume that
+    take shadows) beyond them, and that cannot shadow themselves where the camera
+    (``camera``: ``(eye, near_reach, orthographic_forward or None)``) sees them."""
     needless = np.zeros(len(members), bool)
     lows, highs = boxes
     candidates = []
     for index in np.flatnonzero(members).tolist():
-        mesh = meshes[index]
-        if isinstance(mesh, InstancedMesh) or is_deformed(mesh):
-            continue  # their boxes are spheres' (and instances are many shapes)
-        shape = caster_shape(mesh.geometry)
+        shape = shapes[index]
         if shape is not None:
             extent = highs[index] - lows[index]  # ranked by the box's area: a plane's has none
             area = float(extent[0] * extent[1] + extent[1] * extent[2] + extent[2] * extent[0])

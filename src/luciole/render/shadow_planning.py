@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from luciole.render import visibility
-from luciole.render.caster_shapes import needless_casters
+from luciole.render.caster_shapes import mesh_shapes, needless_casters
 from luciole.render.light_packing import field_slice, light_kind
 from luciole.render.shadow_fitting import (
     CUBE_SPOT_ANGLE,
@@ -47,6 +47,22 @@ class SceneMeshes:
     receivers: np.ndarray | None = None  # (n,) bool
     _boxes: tuple | None = field(default=None, repr=False, compare=False)
     _volatile: list | None = field(default=None, repr=False, compare=False)
+    _flags: tuple | None = field(default=None, repr=False, compare=False)
+    _shapes: list | None = field(default=None, repr=False, compare=False)
+
+    def shadow_flags(self) -> tuple[np.ndarray, np.ndarray]:
+        """The meshes' ``cast_shadow`` and ``receive_shadow`` masks (n,) (a change of either
+        is a change of structure: a new table, new SceneMeshes)."""
+        if self._flags is None:
+            self._flags = (np.array([m.cast_shadow for m in self.meshes], bool),
+                           np.array([m.receive_shadow for m in self.meshes], bool))  # fmt: skip
+        return self._flags
+
+    def caster_shapes(self) -> list:
+        """Each mesh's flat shape, or None (:func:`~luciole.render.caster_shapes.mesh_shapes`)."""
+        if self._shapes is None:
+            self._shapes = mesh_shapes(self.meshes)
+        return self._shapes
 
     def volatile_rows(self) -> list[int]:
         """The meshes whose shadow can change while their row stays: instanced (their
@@ -188,8 +204,7 @@ def fit_views(
     """Fill ``plan.views`` for the allocated map ``sizes`` (after the atlas scaling);
     ``leave_out``: without the flat casters that shadow nothing in a view."""
     fitted = fitted_views(plan, packed, scene, view, projection, sizes, cache)
-    casters = np.array([m.cast_shadow for m in scene.meshes], bool)
-    receiving = np.array([m.receive_shadow for m in scene.meshes], bool)
+    casters, receiving = scene.shadow_flags()
     reach = None if plan.kind == 0 else light_reach(plan, packed)
     travel = None
     if plan.kind == 0:
@@ -276,7 +291,8 @@ def _planned(view: ShadowView, scene: SceneMeshes, casters: np.ndarray, reach=No
     inside = volume & casters
     if receiving is not None and inside.any():
         position = None if travel is not None else view.position
-        inside &= ~needless_casters(inside, volume & receiving, scene.meshes, scene.models,
+        shapes = scene.caster_shapes()
+        inside &= ~needless_casters(inside, volume & receiving, shapes, scene.models,
                                     scene.boxes(), position, travel, camera)  # fmt: skip
     indices = np.flatnonzero(inside)
     parts = [view.key()]
