@@ -96,7 +96,7 @@ def check_target(ctx: moderngl.Context, width: int, height: int, samples: int = 
             )
     renderer = str(info.get("GL_RENDERER", ""))
     free = available_memory()
-    if free and any(name in renderer for name in _SOFTWARE_RENDERERS):
+    if free and software_renderer(ctx):
         needed = framebuffer_bytes(width, height, samples)
         if needed > free:  # a software renderer's framebuffers live in this machine's memory
             raise ValidationError(
@@ -108,6 +108,12 @@ def check_target(ctx: moderngl.Context, width: int, height: int, samples: int = 
 
 
 _SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "lavapipe", "SwiftShader")
+
+
+def software_renderer(ctx: moderngl.Context) -> bool:
+    """Whether ``ctx`` renders on the CPU (Mesa's llvmpipe or softpipe, SwiftShader)."""
+    renderer = str(ctx.info.get("GL_RENDERER", ""))
+    return any(name in renderer for name in _SOFTWARE_RENDERERS)
 
 
 def framebuffer_bytes(width: int, height: int, samples: int = 0) -> int:

@@ -196,6 +196,18 @@ class Renderer:
     def clustering(self, value: bool) -> None:
         self.lights.clustering = bool(value)
 
+    @property
+    def draw_apart(self) -> bool:
+        """Few heavy instances drawn one a draw, their records in uniforms (default: on a CPU
+        driver such as llvmpipe, where instanced draws cost more per vertex; never changes
+        the image). Applies to the lit pass, every data output and the shadow maps; see
+        :func:`luciole.render.batching.drawn_apart`."""
+        return self.surfaces.draw_apart
+
+    @draw_apart.setter
+    def draw_apart(self, value: bool) -> None:
+        self.surfaces.draw_apart = self.shadows.draw_apart = bool(value)
+
     # -- size and lifetime -------------------------------------------------------------------
     @property
     def size(self) -> tuple[int, int]:

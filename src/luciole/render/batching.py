@@ -37,6 +37,16 @@ INSTANCE_ATTRIBUTES = (
 )  # fmt: skip
 #: program defines that rows can stand for (everything else stays one material per batch)
 _ROW_DEFINES = frozenset({(), (("BLINN_PHONG", 1),)})
+#: On a CPU driver a batch of at most APART_MAX_INSTANCES instances of at least
+#: APART_MIN_TRIANGLES triangles each is drawn one instance a draw, its record in uniforms
+#: (:func:`drawn_apart`). llvmpipe's instanced draws are slower per vertex: 64 spheres drawn
+#: apart took 0.92 the time of one instanced draw at 1,280 triangles each, 0.80 at 5,120,
+#: 0.88 at 20,480, but 1.10 at 320 (a draw's own cost, about 30 us, then dominates); the
+#: cap bounds the Python loop (about 30 ms). A GPU keeps the one instanced draw.
+APART_MIN_TRIANGLES = 1024
+APART_MAX_INSTANCES = 1024
+#: the program define of a batch drawn apart (surface_varyings_vs.glsl)
+INSTANCE_UNIFORMS_DEFINE = ("INSTANCE_UNIFORMS", 1)
 
 
 @dataclass
@@ -83,6 +93,22 @@ class DrawBatch:
         material = id(self.geometry), id(self.material)
         node = () if self.node is None else ("node", id(self.node))
         return (*material, self.cull, self.mirrored, *shade, *rows, *extra, *node)
+
+
+def heavy_and_few(geometry, count: int) -> bool:
+    """Whether ``count`` instances of ``geometry`` are few and heavy enough for a CPU driver
+    to draw them one a draw (:data:`APART_MIN_TRIANGLES`, :data:`APART_MAX_INSTANCES`)."""
+    triangles = getattr(geometry, "triangle_count", 0)
+    return count <= APART_MAX_INSTANCES and triangles >= APART_MIN_TRIANGLES
+
+
+def drawn_apart(batch: DrawBatch) -> bool:
+    """Whether a CPU driver should draw ``batch`` one instance a draw with its records in
+    uniforms (``INSTANCE_UNIFORMS``): few heavy instances of a mesh batch (not an
+    InstancedMesh's streams, nor a skinned or morphed mesh). The image is the same."""
+    if batch.node is not None or batch.deformed is not None:
+        return False
+    return heavy_and_few(batch.geometry, batch.count)
 
 
 def material_row(material) -> np.ndarray:

@@ -85,12 +85,13 @@ def _variant(spec, extra: tuple):
     return dataclasses.replace(spec, defines=with_defines(spec.defines, extra))
 
 
-def surface_program(spec, geometry, deformed=None):
+def surface_program(spec, geometry, deformed=None, drawing=()):
     """``spec`` (a ProgramSpec), or its variant for what a batch of ``geometry`` (and its
     deformed mesh) needs: one object per spec and set of defines, so batches of it group
     together. Batches that are not meshes of the scene (a dynamic system's instances) pass
-    their geometry alone."""
-    extra = surface_defines(geometry, deformed)
+    their geometry alone. ``drawing``: the defines of how the batch is drawn
+    (:meth:`luciole.gl.surface_draws.SurfaceDraws.vertex_defines`)."""
+    extra = surface_defines(geometry, deformed) + tuple(drawing)
     return spec if not extra else _variant(spec, extra)
 
 

@@ -123,6 +123,7 @@ class ScreenOutlines:
 
         def program_for(batch) -> moderngl.Program:
             defines = () if batch.deformed is None else deformation_defines(batch.deformed)
+            defines += self.surfaces.vertex_defines(batch)
             program = prepared.get(defines)
             if program is None:
                 program = self.programs.get(SURFACE_VERTEX, SURFACE_FRAGMENT, dict(defines))

@@ -25,12 +25,13 @@ import moderngl
 import numpy as np
 
 from luciole.errors import ValidationError
+from luciole.gl.context import software_renderer
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.passes.shadow_layers import StaticLayers
 from luciole.gl.passes.shadow_mask import ShadowMask
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import visibility
-from luciole.render.batching import instance_records
+from luciole.render.batching import INSTANCE_UNIFORMS_DEFINE, heavy_and_few, instance_records
 from luciole.render.instanced_items import instance_mirroring, instance_streams, visible_runs
 from luciole.render.layouts import TEXTURE_UNITS
 from luciole.render.light_packing import field_slice
@@ -85,10 +86,14 @@ class ShadowMaps:
         (:class:`~luciole.gl.passes.shadow_layers.StaticLayers`), ``shadow_atlas`` ((width,
         height) or None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were
         shrunk to fit), ``shadow_ms``.
+    draw_apart : bool
+        Few heavy casters drawn one a draw, their model matrix a uniform (True on a CPU
+        driver: :attr:`luciole.gl.surface_draws.SurfaceDraws.draw_apart`).
     """
 
     def __init__(self, ctx: moderngl.Context, programs, geometries, deformation=None):
         self.ctx = ctx
+        self.draw_apart = software_renderer(ctx)
         self._programs = programs
         self._deformation = deformation  # joint matrices and morph deltas (SurfaceDraws)
         self._geometries = geometries
@@ -293,8 +298,9 @@ class ShadowMaps:
         defines = {"DISTANCE_DEPTH": 1} if distance_depth else {}
         programs: dict[tuple, moderngl.Program] = {}
 
-        def program_for(deformed) -> moderngl.Program:
+        def program_for(deformed, apart: bool = False) -> moderngl.Program:
             extra = () if deformed is None else deformation_defines(deformed)
+            extra += (INSTANCE_UNIFORMS_DEFINE,) if apart else ()
             program = programs.get(extra)
             if program is None:
                 program = self._programs.get("shadow_depth.vert", "shadow_depth.frag",
@@ -307,7 +313,10 @@ class ShadowMaps:
 
         for key, members in _caster_groups(casters, scene).items():
             geometry, cull, mirrored, deformed = key
-            program = program_for(deformed)
+            apart = (self.draw_apart and deformed is None
+                     and not isinstance(geometry, InstancedMesh)
+                     and heavy_and_few(geometry, len(members)))  # fmt: skip
+            program = program_for(deformed, apart)
             if deformed is not None:
                 self._deformation.bind(program, deformed)
             streams = None
@@ -329,6 +338,13 @@ class ShadowMaps:
                 ctx.cull_face = cull
             ctx.front_face = "cw" if mirrored else "ccw"
             buffer_key = (*slot, id(key[0]), cull, mirrored, id(deformed))
+            if apart:  # few heavy casters on a CPU driver (surface_draws.SurfaceDraws)
+                vao = self._geometries.vertex_array(geometry, program)
+                model = program["i_model"]
+                for record in records:
+                    model.write(record[:16].tobytes())
+                    vao.render(moderngl.TRIANGLES)
+                continue
             if streams is None:
                 instances = self._instances.buffer(buffer_key, records)
                 vao = self._geometries.vertex_array(geometry, program, instances)

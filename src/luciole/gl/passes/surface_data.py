@@ -59,6 +59,7 @@ class SurfaceDataTarget:
 
         def program_for(batch) -> moderngl.Program:
             deformed = () if batch.deformed is None else deformation_defines(batch.deformed)
+            deformed += renderer.surfaces.vertex_defines(batch)
             if not cuts_out(batch.material) and not deformed:
                 return plain
             defines = dict(deformed) | ({"ALPHA_CUTOUT": 1} if cuts_out(batch.material) else {})

@@ -85,10 +85,11 @@ class LitSurfacePass:
 
         def program_for(batch, mode: str | None = None) -> moderngl.Program:
             spec = material_program(batch.material)
-            if batch.material_rows:
+            drawing = self.surfaces.vertex_defines(batch)
+            if batch.material_rows and not drawing:  # drawn apart: rows set u_material
                 spec = per_instance_variant(spec)
             # the batch's geometry (and its skin or morph targets) may add defines
-            spec = surface_program(spec, batch.geometry, batch.deformed)
+            spec = surface_program(spec, batch.geometry, batch.deformed, drawing)
             if mask is not None and not batch.transparent:
                 return self.lit_program(spec, (*shadow_variant, mask.variant(mode or "read")))
             return self.lit_program(spec, shadow_variant)
@@ -120,6 +121,8 @@ class LitSurfacePass:
                 apply_material_uniforms(program, uniforms, self.textures, self.cube_textures,
                                         self.environment_maps)  # fmt: skip
                 previous = (program, material)
+            if batch.material_rows and self.surfaces.apart(batch):
+                previous = None  # its draws leave the last instance's row in u_material
 
         # points (luciole.render.point_draws): opaque points with the opaque surfaces, before
         # the sky; translucent and additive ones after the transparent surfaces (a dynamic

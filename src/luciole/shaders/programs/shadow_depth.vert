@@ -2,7 +2,11 @@
 // The depth of shadow casters as a light sees them (the shadow pass, one map at a time).
 in vec3 a_position;
 in vec3 a_normal;  // read only by morph targets (the vertex stage's shared chunk)
+#ifdef INSTANCE_UNIFORMS
+uniform mat4 i_model;  // a caster drawn apart (render.batching.heavy_and_few)
+#else
 in mat4 i_model;  // per instance: object -> world
+#endif
 #include "vertex_deformation"
 
 uniform mat4 u_light_view_projection;  // world -> the map's clip space
