@@ -90,7 +90,8 @@ class Renderer:
     (``frustum_culling``), back faces are culled where that cannot change the picture (see
     :attr:`luciole.materials.Material.side`), opaque meshes are drawn front to back grouped
     by program and material (``sort_objects``), and meshes sharing a geometry and a material
-    are drawn with one instanced call (``instancing``); each attribute can be set to
+    are drawn with one instanced call (``instancing``), except that on a CPU driver a few
+    heavy ones are drawn one a draw (``draw_apart``); each attribute can be set to
     ``False`` for comparisons. ``stats`` describes the last frame. ``render`` returns
     (H, W, 3) uint8 linear RGB, row 0 at the top.
     """

@@ -347,8 +347,10 @@ float cascade_shadow(ShadowView view, vec3 surfel_position, vec3 surfel_normal,
 
 // The cascade holding the surfel's view depth; in the last CASCADE_BLEND of a cascade the
 // next one is chosen with a probability rising from 0 to 1 (a dithered blend, one lookup).
-// The records are read with indices every fragment shares (first + j) and the chosen one
-// kept, rather than read at first + k: a per-fragment index makes a CPU driver gather.
+// The chosen record alone is read. Reading every cascade's at first + j and keeping the
+// chosen one gathered them all on llvmpipe, which takes first + j for a per-fragment index
+// (first is read from the light's record): 2.4-2.5x the unshadowed frame on 2 M triangles
+// against 1.85-1.9x reading one (bench_shadows' high-poly directional row, cached).
 float directional_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
                          vec3 surfel_to_light) {
     if (light.shadow_first < 0.0 || !u_receive_shadow) {
@@ -369,13 +371,7 @@ float directional_shadow(Light light, vec3 surfel_position, vec3 surfel_normal,
     }
     float band = CASCADE_BLEND * (split - previous);
     chosen += int(chosen < count - 1 && shadow_noise() < (depth - (split - band)) / band);
-    ShadowView view = fetch_shadow_view(first);
-    for (int j = 1; j < count; ++j) {
-        ShadowView other = fetch_shadow_view(first + j);
-        if (j == chosen) {
-            view = other;
-        }
-    }
+    ShadowView view = fetch_shadow_view(first + chosen);
     float beyond = float(depth > shadow_view_split(first + count - 1));
     return mix(cascade_shadow(view, surfel_position, surfel_normal, surfel_to_light), 1.0,
                beyond);
