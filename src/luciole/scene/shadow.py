@@ -87,9 +87,11 @@ class Shadow(Animatable):
         disk rotated per pixel, each a bilinear 2x2 comparison. 0 gives the hard (bilinear
         only) edge. With ``filter = "pcss"`` it is the smallest radius (in contact).
     samples : int in [1, 16], default 16
-        Filter taps per lookup. Each costs a texture comparison per pixel and light: fewer
-        are faster and noisier in the penumbra (on a CPU driver such as llvmpipe, 8 taps
-        make a shadowed frame markedly cheaper).
+        Filter taps per lookup, each a texture comparison per pixel and light; fewer are
+        noisier in the penumbra. A lookup stops after four taps where they agree (away
+        from any shadow edge, most pixels), so fewer than 16 mostly saves time in penumbrae:
+        on llvmpipe, 4 or 8 taps made the practical-6 frame under one shadowed point light
+        no faster than 16 (2.99 and 2.95x the unshadowed frame, against 2.98x).
     filter : {"pcf", "pcss"}, default "pcf"
         ``"pcss"``: percentage-closer soft shadows (Fernando 2005); the penumbra widens with
         the distance between blocker and receiver, ``w = light_size * (d_receiver -
