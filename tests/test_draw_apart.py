@@ -62,10 +62,12 @@ def test_drawing_apart_changes_no_pixel(make_renderer, samples):
     # the spheres (several materials: rows) and the torus, in that order, and the floor
     assert [b.count for b in drawn_apart] == [6, 1] and drawn_apart[0].material_rows
     assert batches.index(drawn_apart[0]) < batches.index(drawn_apart[1])
+    # a renderer of its own: the first one would keep the maps it drew apart (cached)
+    renderer = make_renderer(160, 120, samples=samples)
     renderer.draw_apart = False
     instanced = renderer.render(scene, camera)
     assert apart_calls == renderer.stats["draw_calls"] + 5
-    assert renderer.stats["shadow_maps"] > 0
+    assert renderer.stats["shadow_maps"] > 0 and renderer.stats["shadow_redraws"] > 0
     np.testing.assert_array_equal(apart, instanced)
     assert len(np.unique(apart.reshape(-1, 3), axis=0)) > 50  # a real picture
 
