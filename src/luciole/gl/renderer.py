@@ -154,8 +154,7 @@ class Renderer:
         self.wireframe = False
         self.stats: dict = {}
         self.lights = LightStore(self.ctx)
-        self.shadows = ShadowMaps(self.ctx, self.programs, self.geometries,
-                                  self.surfaces.deformation)  # fmt: skip
+        self.shadows = ShadowMaps(self.ctx, self.programs, self.surfaces)
         self.clustering = clustering
         self.lit_pass = LitSurfacePass(self.ctx, self.programs, self.surfaces, self.lights,
                                        self.shadows, self.skybox, self.textures,
@@ -207,7 +206,7 @@ class Renderer:
 
     @draw_apart.setter
     def draw_apart(self, value: bool) -> None:
-        self.surfaces.draw_apart = self.shadows.draw_apart = bool(value)
+        self.surfaces.draw_apart = bool(value)
 
     # -- size and lifetime -------------------------------------------------------------------
     @property

@@ -25,10 +25,10 @@ import moderngl
 import numpy as np
 
 from luciole.errors import ValidationError
-from luciole.gl.context import software_renderer
 from luciole.gl.instances import InstanceBuffers
 from luciole.gl.passes.shadow_layers import StaticLayers
 from luciole.gl.passes.shadow_mask import ShadowMask
+from luciole.gl.surface_draws import SurfaceDraws
 from luciole.gl.uniforms import matrix_bytes, set_uniform
 from luciole.render import visibility
 from luciole.render.batching import INSTANCE_UNIFORMS_DEFINE, heavy_and_few, instance_records
@@ -86,17 +86,18 @@ class ShadowMaps:
         (:class:`~luciole.gl.passes.shadow_layers.StaticLayers`), ``shadow_atlas`` ((width,
         height) or None), ``shadow_memory_bytes``, ``shadow_scale`` (how much the maps were
         shrunk to fit), ``shadow_ms``.
-    draw_apart : bool
-        Few heavy casters drawn one a draw, their model matrix a uniform (True on a CPU
-        driver: :attr:`luciole.gl.surface_draws.SurfaceDraws.draw_apart`).
+
+    Casters are drawn with the surfaces' geometry cache and joint matrices, and, like the
+    surfaces, few heavy ones one a draw where ``surfaces.draw_apart`` says so
+    (:class:`~luciole.gl.surface_draws.SurfaceDraws`).
     """
 
-    def __init__(self, ctx: moderngl.Context, programs, geometries, deformation=None):
+    def __init__(self, ctx: moderngl.Context, programs, surfaces: SurfaceDraws):
         self.ctx = ctx
-        self.draw_apart = software_renderer(ctx)
         self._programs = programs
-        self._deformation = deformation  # joint matrices and morph deltas (SurfaceDraws)
-        self._geometries = geometries
+        self._surfaces = surfaces
+        self._deformation = surfaces.deformation  # joint matrices and morph deltas
+        self._geometries = geometries = surfaces.geometries
         self._instances = InstanceBuffers(ctx, on_release=geometries.forget_instances)
         limit = int(ctx.info.get("GL_MAX_UNIFORM_BLOCK_SIZE", 16384))
         self.capacity = min(limit, _BLOCK_CAP_BYTES) // SHADOW_RECORD_BYTES
@@ -313,7 +314,7 @@ class ShadowMaps:
 
         for key, members in _caster_groups(casters, scene).items():
             geometry, cull, mirrored, deformed = key
-            apart = (self.draw_apart and deformed is None
+            apart = (self._surfaces.draw_apart and deformed is None
                      and not isinstance(geometry, InstancedMesh)
                      and heavy_and_few(geometry, len(members)))  # fmt: skip
             program = program_for(deformed, apart)

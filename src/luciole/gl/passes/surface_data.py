@@ -58,11 +58,11 @@ class SurfaceDataTarget:
         prepared: set[int] = set()
 
         def program_for(batch) -> moderngl.Program:
-            deformed = () if batch.deformed is None else deformation_defines(batch.deformed)
-            deformed += renderer.surfaces.vertex_defines(batch)
-            if not cuts_out(batch.material) and not deformed:
+            vertex = () if batch.deformed is None else deformation_defines(batch.deformed)
+            vertex += renderer.surfaces.vertex_defines(batch)
+            if not cuts_out(batch.material) and not vertex:
                 return plain
-            defines = dict(deformed) | ({"ALPHA_CUTOUT": 1} if cuts_out(batch.material) else {})
+            defines = dict(vertex) | ({"ALPHA_CUTOUT": 1} if cuts_out(batch.material) else {})
             return renderer.programs.get("surface.vert", "debug_surface.frag", defines)
 
         def before(program: moderngl.Program, batch) -> None:
